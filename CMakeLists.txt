@@ -1,0 +1,53 @@
+cmake_minimum_required(VERSION 3.16)
+project(Sinew VERSION 0.1.0 LANGUAGES CXX)
+
+# Simbody 3.7's headers do not compile as C++20 (SIMBODY-NOTES.md).
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(SINEW_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(SINEW_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+option(SINEW_USE_CCACHE "Compile through ccache when it is installed" ON)
+option(SINEW_USE_PCH "Precompile Simbody.h for the engine" ON)
+
+if(SINEW_USE_CCACHE)
+  find_program(SINEW_CCACHE ccache)
+  if(SINEW_CCACHE)
+    set(CMAKE_CXX_COMPILER_LAUNCHER ${SINEW_CCACHE})
+  endif()
+endif()
+
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
+set(SINEW_PLUGIN_OUTPUT_DIR ${CMAKE_BINARY_DIR}/lib/sinew/plugins)
+set(CMAKE_BUILD_RPATH_USE_ORIGIN ON)
+
+find_package(Simbody 3.7 CONFIG REQUIRED)
+find_package(yaml-cpp REQUIRED)
+find_package(CLI11 CONFIG REQUIRED)
+find_package(Threads REQUIRED)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+
+add_compile_options(-Wall -Wextra -Wno-unused-parameter)
+
+add_subdirectory(engine)
+add_subdirectory(plugins)
+add_subdirectory(tools/sinew)
+
+if(SINEW_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(SINEW_BUILD_BENCHMARKS)
+  find_package(benchmark CONFIG)
+  if(benchmark_FOUND)
+    add_subdirectory(tools/benchmarks)
+  else()
+    message(STATUS "Google Benchmark not found: benchmarks are not built")
+  endif()
+endif()

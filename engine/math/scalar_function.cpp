@@ -1,0 +1,125 @@
+#include "math/scalar_function.h"
+
+#include "math/simm_spline.h"
+
+namespace sinew {
+namespace {
+
+class Constant final : public ScalarFunction {
+public:
+    explicit Constant(double v) : v_(v) {}
+    double value(double) const override { return v_; }
+    double derivative(double, int) const override { return 0.0; }
+    bool isConstant() const override { return true; }
+
+private:
+    double v_;
+};
+
+class Linear final : public ScalarFunction {
+public:
+    Linear(double a, double b) : a_(a), b_(b) {}
+    double value(double x) const override { return a_ * x + b_; }
+    double derivative(double, int order) const override { return order == 1 ? a_ : 0.0; }
+    bool isConstant() const override { return a_ == 0.0; }
+
+private:
+    double a_, b_;
+};
+
+class Spline final : public ScalarFunction {
+public:
+    Spline(std::vector<double> x, std::vector<double> y) : s_(std::move(x), std::move(y)) {}
+    double value(double x) const override { return s_.value(x); }
+    double derivative(double x, int order) const override {
+        switch (order) {
+            case 1: return s_.firstDerivative(x);
+            case 2: return s_.secondDerivative(x);
+            case 3: return s_.thirdDerivative(x);
+            default: return 0.0;
+        }
+    }
+
+private:
+    SimmSpline s_;
+};
+
+class Multiplier final : public ScalarFunction {
+public:
+    Multiplier(double k, std::unique_ptr<ScalarFunction> f) : k_(k), f_(std::move(f)) {}
+    double value(double x) const override { return k_ * f_->value(x); }
+    double derivative(double x, int order) const override { return k_ * f_->derivative(x, order); }
+    bool isConstant() const override { return k_ == 0.0 || f_->isConstant(); }
+
+private:
+    double k_;
+    std::unique_ptr<ScalarFunction> f_;
+};
+
+// Chain rule (Faa di Bruno up to third order) for f(g(x)).
+class Composed final : public ScalarFunction {
+public:
+    Composed(std::shared_ptr<const ScalarFunction> f, std::shared_ptr<const ScalarFunction> g)
+        : f_(std::move(f)), g_(std::move(g)) {}
+    double value(double x) const override { return f_->value(g_->value(x)); }
+    double derivative(double x, int order) const override {
+        const double u = g_->value(x);
+        const double g1 = g_->derivative(x, 1);
+        const double f1 = f_->derivative(u, 1);
+        if (order == 1) return f1 * g1;
+        const double g2 = g_->derivative(x, 2);
+        const double f2 = f_->derivative(u, 2);
+        if (order == 2) return f2 * g1 * g1 + f1 * g2;
+        if (order == 3) {
+            const double g3 = g_->derivative(x, 3);
+            const double f3 = f_->derivative(u, 3);
+            return f3 * g1 * g1 * g1 + 3.0 * f2 * g1 * g2 + f1 * g3;
+        }
+        return 0.0;
+    }
+    bool isConstant() const override { return f_->isConstant() || g_->isConstant(); }
+
+private:
+    std::shared_ptr<const ScalarFunction> f_, g_;
+};
+
+}  // namespace
+
+std::unique_ptr<ScalarFunction> makeFunction(const FunctionSpec& s) {
+    switch (s.kind) {
+        case FunctionKind::Constant: return std::make_unique<Constant>(s.value);
+        case FunctionKind::Linear: return std::make_unique<Linear>(s.slope, s.intercept);
+        case FunctionKind::Spline: return std::make_unique<Spline>(s.x, s.y);
+        case FunctionKind::Multiplier:
+            return std::make_unique<Multiplier>(s.scale, s.inner.empty() ? std::make_unique<Constant>(0.0)
+                                                                          : makeFunction(s.inner.front()));
+    }
+    return std::make_unique<Constant>(0.0);
+}
+
+std::unique_ptr<ScalarFunction> makeConstant(double v) { return std::make_unique<Constant>(v); }
+
+std::unique_ptr<ScalarFunction> compose(std::shared_ptr<const ScalarFunction> outer,
+                                        std::shared_ptr<const ScalarFunction> inner) {
+    return std::make_unique<Composed>(std::move(outer), std::move(inner));
+}
+
+bool isIdentity(const FunctionSpec& s) {
+    return s.kind == FunctionKind::Linear && s.slope == 1.0 && s.intercept == 0.0;
+}
+
+bool isConstantSpec(const FunctionSpec& s) {
+    switch (s.kind) {
+        case FunctionKind::Constant: return true;
+        case FunctionKind::Linear: return s.slope == 0.0;
+        case FunctionKind::Spline: {
+            for (double v : s.y)
+                if (v != s.y.front()) return false;
+            return true;
+        }
+        case FunctionKind::Multiplier: return s.scale == 0.0 || s.inner.empty() || isConstantSpec(s.inner.front());
+    }
+    return false;
+}
+
+}  // namespace sinew

@@ -1,0 +1,141 @@
+#include "model/joint_adapters.h"
+
+#include <stdexcept>
+
+#include "model/spatial_function_mobilizer.h"
+
+namespace sinew {
+namespace {
+
+// SimTK::Function view of a ScalarFunction of zero or one argument, for
+// MobilizedBody::FunctionBased (which owns and deletes it).
+class FunctionAdapter final : public SimTK::Function {
+public:
+    FunctionAdapter(std::shared_ptr<const ScalarFunction> f, int numArguments)
+        : f_(std::move(f)), n_(numArguments) {}
+    SimTK::Real calcValue(const SimTK::Vector& x) const override { return f_->value(n_ ? x[0] : 0.0); }
+    SimTK::Real calcDerivative(const SimTK::Array_<int>& components, const SimTK::Vector& x) const override {
+        if (n_ == 0) return 0.0;
+        return f_->derivative(x[0], static_cast<int>(components.size()));
+    }
+    int getArgumentSize() const override { return n_; }
+    int getMaxDerivativeOrder() const override { return 3; }
+
+private:
+    std::shared_ptr<const ScalarFunction> f_;
+    int n_;
+};
+
+// Constant part of the joint motion: rotations k1..k2-1 and all translations.
+SimTK::Rotation constantRotations(const JointPlan& p, int from, int to) {
+    SimTK::Rotation R;  // identity
+    for (int k = from; k < to; ++k) R = R * SimTK::Rotation(p.functions[k]->value(0.0), p.axes[k]);
+    return R;
+}
+
+SimTK::Vec3 constantTranslation(const JointPlan& p) {
+    SimTK::Vec3 t(0);
+    for (int k = 3; k < 6; ++k) t += p.functions[k]->value(0.0) * SimTK::Vec3(p.axes[k]);
+    return t;
+}
+
+// The rotation axis driven by the joint's single coordinate, if the joint is a
+// pure revolute: one rotation is identity(q), the other five functions constant.
+int pinAxis(const JointPlan& p) {
+    if (p.numCoordinates != 1) return -1;
+    int axis = -1;
+    for (int k = 0; k < 6; ++k) {
+        if (p.argument[k] < 0 || p.functions[k]->isConstant()) continue;
+        if (k >= 3 || !p.identity[k] || axis >= 0) return -1;
+        axis = k;
+    }
+    return axis;
+}
+
+// The rotation C = [a1 a2 a3] if the joint is three identity rotations about
+// orthonormal, right-handed axes in coordinate order with constant
+// translations: then R1 R2 R3 = C Rx(q0) Ry(q1) Rz(q2) C^T, a Gimbal (body-fixed
+// 1-2-3, u = dq/dt) on frames turned by C. The hip of gait2392 and Delp 1990
+// (axes z, x, y) is one.
+bool gimbalFrame(const JointPlan& p, SimTK::Rotation& C) {
+    if (p.numCoordinates != 3) return false;
+    for (int k = 0; k < 3; ++k)
+        if (p.argument[k] != k || !p.identity[k]) return false;
+    for (int k = 3; k < 6; ++k)
+        if (p.argument[k] >= 0 && !p.functions[k]->isConstant()) return false;
+    SimTK::Mat33 m;
+    for (int k = 0; k < 3; ++k) m.col(k) = SimTK::Vec3(p.axes[k]);
+    if ((~m * m - SimTK::Mat33(1)).norm() > 1e-12 || SimTK::det(m) < 0) return false;
+    C = SimTK::Rotation(m, true);
+    return true;
+}
+
+}  // namespace
+
+AddedMobilizer addMobilizer(SimTK::MobilizedBody& parent, const SimTK::Body& body, const JointPlan& p) {
+    if (p.numCoordinates == 0 && p.specialize) {
+        const SimTK::Transform X_FM(constantRotations(p, 0, 3), constantTranslation(p));
+        return {SimTK::MobilizedBody::Weld(parent, p.X_PF * X_FM, body, p.X_BM), "Weld"};
+    }
+    const int k = p.specialize ? pinAxis(p) : -1;
+    if (k >= 0) {
+        // X_FM = T(t) C_b R_axis(q) C_a with R_axis(q) = A Rz(q) A^T, A taking z to
+        // the axis; Simbody's Pin turns about z, so the constant parts move into
+        // the two frames: X_PF' = X_PF T(t) C_b A,  X_BM' = X_BM C_a^T A.
+        const SimTK::Rotation A(p.axes[k], SimTK::ZAxis);
+        const SimTK::Transform X_PFpin =
+            p.X_PF * SimTK::Transform(constantRotations(p, 0, k), constantTranslation(p)) * SimTK::Transform(A);
+        const SimTK::Transform X_BMpin = p.X_BM * SimTK::Transform(~constantRotations(p, k + 1, 3) * A);
+        return {SimTK::MobilizedBody::Pin(parent, X_PFpin, body, X_BMpin), "Pin"};
+    }
+    SimTK::Rotation C;
+    if (p.specialize && gimbalFrame(p, C)) {
+        return {SimTK::MobilizedBody::Gimbal(parent, p.X_PF * SimTK::Transform(C, constantTranslation(p)), body,
+                                             p.X_BM * SimTK::Transform(C)),
+                "Gimbal"};
+    }
+    if (p.specialize && p.numCoordinates == 1) {
+        JointKinematics motion;
+        for (int i = 0; i < 6; ++i) {
+            motion.functions[i] = p.functions[i];
+            motion.axes[i] = p.axes[i];
+            motion.usesArgument[i] = p.argument[i] == 0;
+        }
+        auto* custom = new SpatialFunctionMobilizer(parent.updMatterSubsystem(), std::move(motion));
+        return {SimTK::MobilizedBody::Custom(parent, custom, p.X_PF, body, p.X_BM), "SpatialFunction", custom};
+    }
+    // Simbody 3.7's FunctionBased leaves constant rotations out of its hinge
+    // matrix H: with a constant non-zero rotation before a varying one, its
+    // angular velocity uses the unturned axis and disagrees with its own X_FM
+    // (tests/engine/mobilizer_test.cpp shows it). Leading constant rotations C
+    // are therefore moved into F: X_FM = T(p) C0 R' = C0 T(C0^T p) R', so F' = F C0
+    // and the translation axes turn by C0^T. Trailing constants do not enter H; one
+    // between varying rotations is refused.
+    int lead = 0;
+    SimTK::Rotation C0;
+    while (lead < 3 && p.argument[lead] < 0) C0 = C0 * SimTK::Rotation(p.functions[lead]->value(0.0), p.axes[lead]), ++lead;
+    int lastVarying = lead;
+    for (int k = lead; k < 3; ++k)
+        if (p.argument[k] >= 0) lastVarying = k;
+    for (int k = lead; k < lastVarying; ++k)
+        if (p.argument[k] < 0 && p.functions[k]->value(0.0) != 0.0)
+            throw std::invalid_argument("a constant non-zero rotation between varying rotations is not supported "
+                                        "for joints of several coordinates; fold it into the joint frames");
+    std::vector<const SimTK::Function*> functions;
+    std::vector<std::vector<int>> coordIndices;
+    std::vector<SimTK::Vec3> axes;
+    for (int i = 0; i < 6; ++i) {
+        const bool constant = p.argument[i] < 0;
+        const bool folded = i < lead;
+        functions.push_back(new FunctionAdapter(folded ? std::shared_ptr<const ScalarFunction>(makeConstant(0.0))
+                                                       : p.functions[i],
+                                                constant ? 0 : 1));
+        coordIndices.push_back(constant ? std::vector<int>{} : std::vector<int>{p.argument[i]});
+        axes.push_back(i >= 3 ? ~C0 * SimTK::Vec3(p.axes[i]) : SimTK::Vec3(p.axes[i]));
+    }
+    return {SimTK::MobilizedBody::FunctionBased(parent, p.X_PF * SimTK::Transform(C0), body, p.X_BM, p.numCoordinates,
+                                                functions, coordIndices, axes),
+            "FunctionBased"};
+}
+
+}  // namespace sinew

@@ -1,0 +1,376 @@
+#include "model/model.h"
+
+#include <cmath>
+#include <deque>
+#include <set>
+
+#include "model/joint_adapters.h"
+#include "model/model_impl.h"
+#include "model/spatial_function_mobilizer.h"
+#include "spec/model_error.h"
+#include "spec/validate.h"
+
+namespace sinew {
+
+double toDisplayUnits(MotionType m, double si) { return m == MotionType::Rotational ? si * (180.0 / M_PI) : si; }
+double fromDisplayUnits(MotionType m, double v) { return m == MotionType::Rotational ? v * (M_PI / 180.0) : v; }
+const char* displayUnit(MotionType m) { return m == MotionType::Rotational ? "deg" : "m"; }
+
+namespace {
+
+std::string quoted(const char* kind, const std::string& name) { return std::string(kind) + " '" + name + "'"; }
+
+struct Coupling {
+    std::string independent;
+    std::shared_ptr<const ScalarFunction> function;
+};
+
+// A joint function after folding couplings: a dependent coordinate d = g(c) is
+// replaced by its independent c, and f(d) by f(g(c)) (chain rule in compose()).
+// This keeps moment arms exact: r = -dL/dc includes dd/dc.
+struct Resolved {
+    std::string coordinate;  // independent coordinate, "" for a constant
+    std::shared_ptr<const ScalarFunction> function;
+    bool identity = false;
+};
+
+Resolved resolve(const TransformAxisSpec& a, const std::map<std::string, Coupling>& couplings) {
+    Resolved r;
+    std::shared_ptr<const ScalarFunction> f = makeFunction(a.function);
+    if (a.coordinate.empty() || f->isConstant()) {
+        r.function = makeConstant(f->value(0.0));
+        return r;
+    }
+    auto it = couplings.find(a.coordinate);
+    if (it == couplings.end()) {
+        r.coordinate = a.coordinate;
+        r.function = f;
+        r.identity = isIdentity(a.function);
+        return r;
+    }
+    r.coordinate = it->second.independent;
+    r.function = compose(f, it->second.function);
+    return r;
+}
+
+// Rotation axes that are constant need an axis only to satisfy the mobilizer;
+// a zero-length one would not normalize.
+SimTK::UnitVec3 unitAxis(const Vec3d& a, int k) {
+    const SimTK::Vec3 v = toVec3(a);
+    if (v.norm() > 0) return SimTK::UnitVec3(v);
+    return SimTK::UnitVec3(SimTK::CoordinateAxis(k % 3));
+}
+
+SimTK::Body::Rigid makeBody(const SegmentSpec& s) {
+    const SimTK::Vec3 com = toVec3(s.massCenter);
+    const auto& I = s.inertia;
+    try {
+        // The file gives inertia about the mass center; Simbody wants it about the body origin.
+        const SimTK::Inertia aboutCom(SimTK::Vec3(I[0], I[1], I[2]), SimTK::Vec3(I[3], I[4], I[5]));
+        return SimTK::Body::Rigid(SimTK::MassProperties(s.mass, com, aboutCom.shiftFromMassCenter(com, s.mass)));
+    } catch (const std::exception&) {
+        throw ModelError(s.where, quoted("segment", s.name),
+                         "inertia is not physical: principal moments must be >= 0 and satisfy the triangle "
+                         "inequality (Ixx + Iyy >= Izz, ...)");
+    }
+}
+
+}  // namespace
+
+SimTK::MobilizedBodyIndex Model::Impl::placement(const std::string& segment) const {
+    if (segment == "ground") return SimTK::GroundIndex;
+    return segments.at(segment).body;
+}
+
+Model::Model(ModelSpec specIn) : impl_(std::make_unique<Impl>()) {
+    Impl& m = *impl_;
+    m.spec = std::move(specIn);
+    const ModelSpec& spec = m.spec;
+    validateModelSpec(spec);
+
+    std::map<std::string, Coupling> couplings;
+    for (const auto& c : spec.couplings) couplings[c.dependent] = {c.independent, makeFunction(c.function)};
+
+    // Build joints from ground outwards, in file order where the tree allows.
+    std::vector<const JointSpec*> order;
+    {
+        std::set<std::string> placed{"ground"};
+        std::vector<bool> done(spec.joints.size(), false);
+        bool progress = true;
+        while (progress) {
+            progress = false;
+            for (size_t i = 0; i < spec.joints.size(); ++i) {
+                if (done[i] || !placed.count(spec.joints[i].parent)) continue;
+                done[i] = true;
+                placed.insert(spec.joints[i].child);
+                order.push_back(&spec.joints[i]);
+                progress = true;
+            }
+        }
+    }
+    std::set<std::string> parents;
+    for (const auto& j : spec.joints) parents.insert(j.parent);
+    std::vector<std::pair<SpatialFunctionMobilizer*, SimTK::MobilizedBodyIndex>> customMobilizers;
+
+    for (const JointSpec* jp : order) {
+        const JointSpec& j = *jp;
+        const std::string element = quoted("joint", j.name);
+        const SegmentSpec& child = *spec.findSegment(j.child);
+
+        // Coordinates of this joint that are independent, and where the
+        // dependent ones come from.
+        std::vector<const CoordinateSpec*> independents;
+        std::set<std::string> drivers;
+        bool anyDependent = false;
+        for (const auto& c : j.coordinates) {
+            auto it = couplings.find(c.name);
+            if (it == couplings.end()) {
+                independents.push_back(&c);
+            } else {
+                anyDependent = true;
+                drivers.insert(it->second.independent);
+            }
+        }
+        std::set<std::string> own;
+        for (const auto* c : independents) own.insert(c->name);
+        bool external = false;
+        for (const auto& d : drivers) external |= !own.count(d);
+
+        std::array<Resolved, 6> axes;
+        for (int k = 0; k < 6; ++k) axes[k] = resolve(j.transform[k], couplings);
+
+        if (anyDependent && external) {
+            // The segment's pose follows a coordinate of another joint. Sinew keeps
+            // it as a driven frame on its parent instead of a Simbody body with a
+            // CoordinateCouplerConstraint: the pose is then an explicit function of
+            // the independent coordinate, so moment arms stay exact (one chain rule,
+            // no constraint projection) and dynamics carries no extra constraint.
+            // That is only sound for a massless leaf, which the patella is.
+            if (!independents.empty() || drivers.size() != 1)
+                throw ModelError(j.where, element,
+                                 "its coordinates follow other joints' coordinates; Sinew supports this only when "
+                                 "every coordinate of the joint follows one and the same coordinate");
+            if (parents.count(j.child))
+                throw ModelError(j.where, element,
+                                 "segment '" + j.child + "' follows coupled coordinates, so it must be a leaf, "
+                                 "but other joints hang from it");
+            if (child.mass != 0.0)
+                throw ModelError(child.where, quoted("segment", child.name),
+                                 "follows coupled coordinates, so it must be massless (mass 0), got " +
+                                     std::to_string(child.mass) + " kg");
+            DrivenFrame f;
+            f.segment = j.child;
+            f.host = m.placement(j.parent);
+            if (j.parent != "ground" && m.segments.at(j.parent).drivenFrame >= 0)
+                throw ModelError(j.where, element, "the parent of a driven segment cannot itself be driven");
+            f.X_HF = toTransform(j.frameInParent);
+            f.X_SM = toTransform(j.frameInChild);
+            for (int k = 0; k < 6; ++k) {
+                f.motion.functions[k] = axes[k].function;
+                f.motion.usesArgument[k] = !axes[k].coordinate.empty();
+                f.motion.axes[k] = unitAxis(j.transform[k].axis, k);
+            }
+            m.segments[j.child] = {f.host, static_cast<int>(m.drivenFrames.size())};
+            m.drivenFrames.push_back(std::move(f));
+            m.mobilizerKind[j.name] = "driven frame";
+            continue;
+        }
+
+        JointPlan plan;
+        plan.name = j.name;
+        plan.X_PF = toTransform(j.frameInParent);
+        plan.X_BM = toTransform(j.frameInChild);
+        plan.numCoordinates = static_cast<int>(independents.size());
+        for (int k = 0; k < 6; ++k) {
+            plan.functions[k] = axes[k].function;
+            plan.identity[k] = axes[k].identity;
+            plan.axes[k] = unitAxis(j.transform[k].axis, k);
+            for (int i = 0; i < plan.numCoordinates; ++i)
+                if (independents[i]->name == axes[k].coordinate) plan.argument[k] = i;
+        }
+        SimTK::MobilizedBody& parent = m.matter.updMobilizedBody(m.placement(j.parent));
+        AddedMobilizer added;
+        try {
+            added = addMobilizer(parent, makeBody(child), plan);
+        } catch (const std::invalid_argument& e) {
+            throw ModelError(j.where, element, e.what());
+        }
+        m.mobilizerKind[j.name] = added.kind;
+        if (added.custom) customMobilizers.push_back({added.custom, added.mobod.getMobilizedBodyIndex()});
+        const SimTK::MobilizedBody& mobod = added.mobod;
+        m.segments[j.child] = {mobod.getMobilizedBodyIndex(), -1};
+        for (const auto* c : independents) {
+            ModelCoordinate mc{c->name, c->motion, c->defaultValue, c->rangeMin, c->rangeMax,
+                               c->clamped, c->locked, j.name};
+            m.coordinateByName[c->name] = static_cast<int>(m.coordinates.size());
+            m.coordinates.push_back(mc);
+        }
+    }
+
+    // Driven frames: bind each to its driving independent coordinate.
+    for (auto& f : m.drivenFrames) {
+        const JointSpec* joint = nullptr;
+        for (const auto& j : spec.joints)
+            if (j.child == f.segment) joint = &j;
+        const std::string driver = couplings.at(joint->coordinates.front().name).independent;
+        auto it = m.coordinateByName.find(driver);
+        if (it == m.coordinateByName.end())
+            throw ModelError(joint->where, quoted("joint", joint->name),
+                             "its coordinates follow '" + driver + "', which is not an independent coordinate");
+        f.coordinate = it->second;
+    }
+
+    m.system.realizeTopology();
+    m.defaultState = m.system.getDefaultState();
+    for (auto& [custom, b] : customMobilizers) {
+        const SimTK::MobilizedBody& mb = m.matter.getMobilizedBody(b);
+        custom->bindStateIndices(mb.getFirstQIndex(m.defaultState), mb.getFirstUIndex(m.defaultState));
+    }
+
+    // Map coordinates to Simbody q and u. Every mobilizer used has u = dq/dt
+    // and one q per coordinate, in the order the joint lists them.
+    m.qIndex.resize(m.coordinates.size());
+    m.uIndex.resize(m.coordinates.size());
+    {
+        std::map<std::string, int> local;
+        for (int c = 0; c < static_cast<int>(m.coordinates.size()); ++c) {
+            const std::string& joint = m.coordinates[c].joint;
+            const int i = local[joint]++;
+            const JointSpec* js = nullptr;
+            for (const auto& j : spec.joints)
+                if (j.name == joint) js = &j;
+            const SimTK::MobilizedBody& mb = m.matter.getMobilizedBody(m.segments.at(js->child).body);
+            m.coordinateBody.push_back(mb.getMobilizedBodyIndex());
+            m.coordinateMobility.push_back(i);
+            m.qIndex[c] = SimTK::QIndex(mb.getFirstQIndex(m.defaultState) + i);
+            m.uIndex[c] = SimTK::UIndex(mb.getFirstUIndex(m.defaultState) + i);
+        }
+    }
+    for (size_t c = 0; c < m.coordinates.size(); ++c)
+        m.defaultState.updQ()[m.qIndex[c]] = m.coordinates[c].defaultValue;
+    m.system.realize(m.defaultState, SimTK::Stage::Position);
+
+    // dependsOn[b][c]: coordinate c's mobilizer is b or one of b's ancestors.
+    const int nb = m.matter.getNumBodies();
+    if (m.coordinates.size() > 64)
+        throw ModelError(SourceLocation{spec.sourceFile, 0}, "", "more than 64 independent coordinates are not supported");
+    m.dependsOn.assign(nb, 0);
+    for (int b = 1; b < nb; ++b) {
+        for (size_t c = 0; c < m.coordinates.size(); ++c) {
+            const int u = m.uIndex[c];
+            for (SimTK::MobilizedBodyIndex a(b); a != SimTK::GroundIndex;
+                 a = m.matter.getMobilizedBody(a).getParentMobilizedBody().getMobilizedBodyIndex()) {
+                const SimTK::MobilizedBody& mb = m.matter.getMobilizedBody(a);
+                const int u0 = mb.getFirstUIndex(m.defaultState);
+                if (u >= u0 && u < u0 + mb.getNumU(m.defaultState)) {
+                    m.dependsOn[b] |= uint64_t(1) << c;
+                    break;
+                }
+            }
+        }
+    }
+
+    compileMusculotendonPaths(m);
+}
+
+Model::~Model() = default;
+
+const ModelSpec& Model::spec() const { return impl_->spec; }
+const std::vector<ModelCoordinate>& Model::coordinates() const { return impl_->coordinates; }
+
+int Model::findCoordinate(const std::string& name) const {
+    auto it = impl_->coordinateByName.find(name);
+    return it == impl_->coordinateByName.end() ? -1 : it->second;
+}
+
+int Model::coordinateIndex(const std::string& name) const {
+    const int c = findCoordinate(name);
+    if (c >= 0) return c;
+    std::string known;
+    for (const auto& mc : impl_->coordinates) known += (known.empty() ? "" : ", ") + mc.name;
+    const bool dependent = impl_->spec.findCoordinate(name) != nullptr;
+    throw ModelError(SourceLocation{impl_->spec.sourceFile, 0}, quoted("coordinate", name),
+                     dependent ? "is a dependent (coupled) coordinate; give its independent coordinate instead"
+                               : "no such independent coordinate (known: " + known + ")");
+}
+
+int Model::numMuscles() const { return static_cast<int>(impl_->paths.size()); }
+const std::string& Model::muscleName(int i) const { return impl_->paths.at(i).muscle; }
+
+int Model::findMuscle(const std::string& name) const {
+    auto it = impl_->muscleByName.find(name);
+    return it == impl_->muscleByName.end() ? -1 : it->second;
+}
+
+std::vector<int> Model::selectMuscles(const std::string& list) const {
+    std::vector<char> chosen(numMuscles(), 0);
+    size_t start = 0;
+    while (start <= list.size()) {
+        size_t comma = list.find(',', start);
+        if (comma == std::string::npos) comma = list.size();
+        std::string item = list.substr(start, comma - start);
+        while (!item.empty() && item.front() == ' ') item.erase(item.begin());
+        while (!item.empty() && item.back() == ' ') item.pop_back();
+        start = comma + 1;
+        if (item.empty()) continue;
+        if (item == "all") {
+            std::fill(chosen.begin(), chosen.end(), 1);
+        } else if (item.rfind("group:", 0) == 0) {
+            const std::string g = item.substr(6);
+            const MuscleGroupSpec* group = nullptr;
+            for (const auto& gs : impl_->spec.groups)
+                if (gs.name == g) group = &gs;
+            if (!group) {
+                std::string known;
+                for (const auto& gs : impl_->spec.groups) known += (known.empty() ? "" : ", ") + gs.name;
+                throw ModelError(SourceLocation{}, quoted("group", g),
+                                 "no such muscle group (known: " + (known.empty() ? "none" : known) + ")");
+            }
+            for (const auto& mn : group->muscles) chosen[findMuscle(mn)] = 1;
+        } else {
+            const int i = findMuscle(item);
+            if (i < 0) throw ModelError(SourceLocation{}, quoted("muscle", item), "no such muscle in the model");
+            chosen[i] = 1;
+        }
+    }
+    std::vector<int> out;
+    for (int i = 0; i < numMuscles(); ++i)
+        if (chosen[i]) out.push_back(i);
+    if (out.empty()) throw ModelError(SourceLocation{}, "", "the muscle selection '" + list + "' is empty");
+    return out;
+}
+
+std::vector<double> Model::defaultPose() const {
+    std::vector<double> q;
+    for (const auto& c : impl_->coordinates) q.push_back(c.defaultValue);
+    return q;
+}
+
+void Model::checkPose(const std::vector<double>& q) const {
+    const auto& cs = impl_->coordinates;
+    if (q.size() != cs.size())
+        throw ModelError(SourceLocation{}, "", "a pose needs " + std::to_string(cs.size()) + " coordinate values");
+    for (size_t i = 0; i < cs.size(); ++i) {
+        const auto& c = cs[i];
+        const double v = toDisplayUnits(c.motion, q[i]);
+        if (!std::isfinite(q[i]))
+            throw ModelError(SourceLocation{}, quoted("coordinate", c.name), "value is not finite");
+        // A tolerance of 1e-9 (rad or m) absorbs the rounding of degree grids.
+        if (c.clamped && (q[i] < c.rangeMin - 1e-9 || q[i] > c.rangeMax + 1e-9)) {
+            char buf[200];
+            std::snprintf(buf, sizeof buf, "unreachable pose: %.6g %s is outside the range [%.6g, %.6g] %s", v,
+                          displayUnit(c.motion), toDisplayUnits(c.motion, c.rangeMin),
+                          toDisplayUnits(c.motion, c.rangeMax), displayUnit(c.motion));
+            throw ModelError(SourceLocation{}, quoted("coordinate", c.name), buf);
+        }
+    }
+}
+
+const std::vector<int>& Model::spannedCoordinates(int muscle) const { return impl_->spanned.at(muscle); }
+
+std::string Model::mobilizerKind(const std::string& joint) const {
+    auto it = impl_->mobilizerKind.find(joint);
+    return it == impl_->mobilizerKind.end() ? "" : it->second;
+}
+
+}  // namespace sinew

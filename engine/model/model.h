@@ -1,0 +1,79 @@
+// Model: a ModelSpec built into a Simbody system, immutable after construction.
+//
+// Everything that changes per evaluation (pose, caches) lives in a workspace
+// with its own SimTK::State (engine/path/geometry_workspace.h), so one Model can
+// be evaluated by many threads at once. Simbody stays behind Model::Impl.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "spec/model_spec.h"
+
+namespace sinew {
+
+/// An independent (generalized) coordinate of the built model: one Simbody q.
+struct ModelCoordinate {
+    std::string name;
+    MotionType motion = MotionType::Rotational;
+    double defaultValue = 0.0;     ///< rad or m
+    double rangeMin = 0.0, rangeMax = 0.0;  ///< rad or m
+    bool clamped = true;
+    bool locked = false;
+    std::string joint;
+};
+
+class Model {
+public:
+    /// Validates and builds. Throws ModelError naming the element on anything
+    /// the builder cannot represent.
+    explicit Model(ModelSpec spec);
+    ~Model();
+    Model(const Model&) = delete;
+    Model& operator=(const Model&) = delete;
+
+    const ModelSpec& spec() const;
+
+    /// Independent coordinates, in Simbody q order. Dependent (coupled)
+    /// coordinates are not among them: they are functions of these.
+    const std::vector<ModelCoordinate>& coordinates() const;
+    /// Index into coordinates(), or -1 if `name` is not an independent coordinate.
+    int findCoordinate(const std::string& name) const;
+    /// Index of the coordinate; throws ModelError if unknown or dependent.
+    int coordinateIndex(const std::string& name) const;
+
+    int numMuscles() const;
+    const std::string& muscleName(int muscle) const;
+    int findMuscle(const std::string& name) const;
+    /// Resolves a comma-separated list of muscle names, `group:NAME` and `all`,
+    /// without duplicates, in model order. Throws ModelError for unknown names.
+    std::vector<int> selectMuscles(const std::string& list) const;
+
+    /// Default value of every independent coordinate.
+    std::vector<double> defaultPose() const;
+    /// Throws ModelError if a clamped coordinate of `pose` lies outside its range
+    /// or a value is not finite ("unreachable pose").
+    void checkPose(const std::vector<double>& pose) const;
+
+    /// For each muscle, the coordinates whose moment arm is structurally non-zero.
+    const std::vector<int>& spannedCoordinates(int muscle) const;
+
+    /// How a joint was mapped: "Weld", "Pin", "Gimbal", "SpatialFunction",
+    /// "FunctionBased" or "driven frame".
+    std::string mobilizerKind(const std::string& joint) const;
+
+    struct Impl;
+    const Impl& impl() const { return *impl_; }
+
+private:
+    std::unique_ptr<Impl> impl_;
+};
+
+/// Converts a value of a coordinate to the unit people read (degrees for
+/// rotational coordinates, metres otherwise) and back.
+double toDisplayUnits(MotionType motion, double si);
+double fromDisplayUnits(MotionType motion, double display);
+const char* displayUnit(MotionType motion);
+
+}  // namespace sinew

@@ -1,0 +1,74 @@
+#include "path/musculotendon_path.h"
+
+#include "model/model_impl.h"
+#include "spec/model_error.h"
+
+namespace sinew {
+
+namespace {
+// OpenSim's ConditionalPathPoint::isActive widens the range by this much.
+constexpr double kConditionalTolerance = 1e-5;
+
+int independentCoordinate(const Model::Impl& m, const std::string& name, const SourceLocation& where,
+                          const std::string& element) {
+    auto it = m.coordinateByName.find(name);
+    if (it == m.coordinateByName.end())
+        throw ModelError(where, element,
+                         "coordinate '" + name + "' is dependent (coupled); conditional and moving points must "
+                         "name an independent coordinate");
+    return it->second;
+}
+}  // namespace
+
+void compileMusculotendonPaths(Model::Impl& m) {
+    const int nc = static_cast<int>(m.coordinates.size());
+    for (const MuscleSpec& ms : m.spec.muscles) {
+        MusculotendonPath path;
+        path.muscle = ms.name;
+        for (const PathPointSpec& ps : ms.path) {
+            const std::string element = "muscle '" + ms.name + "' point '" + ps.name + "'";
+            const SegmentPlacement& place = m.segments.at(ps.segment);
+            CompiledPathPoint p;
+            p.body = place.body;
+            p.station = toVec3(ps.location);
+            if (place.drivenFrame >= 0) {
+                p.kind = CompiledPathPoint::Kind::Driven;
+                p.drivenFrame = place.drivenFrame;
+                p.locationCoordinate = m.drivenFrames[place.drivenFrame].coordinate;
+            }
+            if (ps.kind == PathPointKind::Conditional) {
+                p.activeCoordinate = independentCoordinate(m, ps.coordinate, ps.where, element);
+                p.activeMin = ps.rangeMin - kConditionalTolerance;
+                p.activeMax = ps.rangeMax + kConditionalTolerance;
+            } else if (ps.kind == PathPointKind::Moving) {
+                if (place.drivenFrame >= 0)
+                    throw ModelError(ps.where, element,
+                                     "a moving point on a driven segment ('" + ps.segment + "') is not supported");
+                p.kind = CompiledPathPoint::Kind::Moving;
+                p.locationCoordinate = independentCoordinate(m, ps.coordinate, ps.where, element);
+                const ModelCoordinate& c = m.coordinates[p.locationCoordinate];
+                p.clampMin = c.rangeMin;
+                p.clampMax = c.rangeMax;
+                for (int k = 0; k < 3; ++k) p.moving[k] = makeFunction(ps.moving[k]);
+            }
+            path.points.push_back(std::move(p));
+        }
+
+        // A muscle spans coordinate c when c moves some of its points relative to
+        // others: otherwise the whole path moves rigidly and dL/dc is exactly 0.
+        std::vector<int> spanned;
+        for (int c = 0; c < nc; ++c) {
+            bool moved = false, still = false, own = false;
+            for (const auto& p : path.points) {
+                ((m.dependsOn[p.body] >> c) & 1 ? moved : still) = true;
+                own |= p.locationCoordinate == c;
+            }
+            if ((moved && still) || own) spanned.push_back(c);
+        }
+        m.muscleByName[ms.name] = static_cast<int>(m.paths.size());
+        m.paths.push_back(std::move(path));
+        m.spanned.push_back(std::move(spanned));
+    }
+}
+
+}  // namespace sinew

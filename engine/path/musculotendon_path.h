@@ -1,0 +1,35 @@
+// A musculotendon path compiled for evaluation: each point bound to the
+// Simbody body that carries it, with what makes it conditional or moving.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "math/scalar_function.h"
+#include "model/simbody.h"
+
+namespace sinew {
+
+/// One path point, ready to evaluate.
+struct CompiledPathPoint {
+    enum class Kind { Fixed, Moving, Driven };
+    Kind kind = Kind::Fixed;
+    SimTK::MobilizedBodyIndex body;      ///< the Simbody body that carries it
+    SimTK::Vec3 station{0};              ///< Fixed: location in body; Driven: location in the driven segment
+    int drivenFrame = -1;                ///< Driven: index of the DrivenFrame
+    int locationCoordinate = -1;         ///< Moving/Driven: coordinate the location depends on
+    std::array<std::shared_ptr<const ScalarFunction>, 3> moving;  ///< Moving: x, y, z (m)
+    double clampMin = 0, clampMax = 0;   ///< Moving: the coordinate's range
+    // Conditional ("wrapping point", Delp 1990): active while
+    // activeMin <= q[activeCoordinate] <= activeMax (range widened by 1e-5, OpenSim).
+    int activeCoordinate = -1;
+    double activeMin = 0, activeMax = 0;
+};
+
+struct MusculotendonPath {
+    std::string muscle;
+    std::vector<CompiledPathPoint> points;
+};
+
+}  // namespace sinew

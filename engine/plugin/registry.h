@@ -1,0 +1,123 @@
+// The plugin registry: named factories of four kinds.
+//
+// A plugin is a shared library with one entry point,
+//   extern "C" void sinew_register_plugin(sinew::PluginRegistry& registry);
+// (declare it with SINEW_PLUGIN_ENTRY), which calls registry.add(...) for each
+// thing it provides. Names are unique within a kind; empty or duplicate names
+// are refused with a PluginError. Model files and command lines name plugins by
+// string; there is no central list.
+#pragma once
+
+#include <functional>
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "spec/model_spec.h"
+
+namespace sinew {
+
+class Table;
+
+class PluginError : public std::runtime_error {
+public:
+    using std::runtime_error::runtime_error;
+};
+
+/// Reads (and optionally writes) a model file format, chosen by file extension.
+class ModelImporter {
+public:
+    virtual ~ModelImporter() = default;
+    /// Parses and validates; throws ModelError naming file and line on bad input.
+    virtual ModelSpec read(const std::string& path) const = 0;
+    /// True if write() is implemented.
+    virtual bool canWrite() const { return false; }
+    /// Writes `spec` to `path` atomically (temporary file, then rename).
+    virtual void write(const ModelSpec& spec, const std::string& path) const;
+};
+
+/// Writes a Table to a file (CSV, STO, ...), chosen by extension or name.
+class TableWriter {
+public:
+    virtual ~TableWriter() = default;
+    /// Writes atomically: a temporary file in the same folder, then rename.
+    virtual void write(const Table& table, const std::string& path) const = 0;
+};
+
+/// A muscle model (force from length and activation). Defined by the muscle issue;
+/// registered here so that model files can name it.
+class MuscleModelFactory {
+public:
+    virtual ~MuscleModelFactory() = default;
+    virtual std::string description() const = 0;
+};
+
+/// An analysis that can be run by name from the command line.
+class AnalysisFactory {
+public:
+    virtual ~AnalysisFactory() = default;
+    virtual std::string description() const = 0;
+};
+
+enum class PluginKind { ModelImporter, MuscleModel, Analysis, Writer };
+const char* toString(PluginKind kind);
+
+struct PluginEntry {
+    std::string name;
+    PluginKind kind = PluginKind::ModelImporter;
+    std::string description;
+    std::vector<std::string> extensions;  ///< ModelImporter and Writer: ".yaml", ".csv" (lower case)
+    std::string library;                   ///< shared library it came from ("" if built in)
+    std::shared_ptr<ModelImporter> importer;
+    std::shared_ptr<TableWriter> writer;
+    std::shared_ptr<MuscleModelFactory> muscleModel;
+    std::shared_ptr<AnalysisFactory> analysis;
+};
+
+class PluginRegistry {
+public:
+    /// The process-wide registry.
+    static PluginRegistry& instance();
+
+    /// Adds an entry; throws PluginError on an empty name, a duplicate (kind, name),
+    /// or a missing factory for its kind.
+    void add(PluginEntry entry);
+
+    const std::vector<PluginEntry>& entries() const { return entries_; }
+    const PluginEntry* find(PluginKind kind, const std::string& name) const;
+    /// The importer for this file's extension; throws PluginError naming the known ones.
+    const ModelImporter& importerFor(const std::string& path) const;
+    /// The writer for this file's extension; throws PluginError naming the known ones.
+    const TableWriter& writerFor(const std::string& path) const;
+
+    /// Loads every plugin library (lib*.so) found in `folders`, skipping those
+    /// already loaded. Throws PluginError if a library cannot be opened or has no
+    /// entry point. Returns the number of libraries loaded.
+    int loadFrom(const std::vector<std::string>& folders);
+
+    /// The default search path: the build's plugin folder (next to the executable,
+    /// ../lib/sinew/plugins), then each folder of SINEW_PLUGIN_PATH, then `extra`.
+    static std::vector<std::string> searchPath(const std::vector<std::string>& extra = {});
+
+    /// Name of the library currently being registered (set by loadFrom).
+    std::string loadingLibrary;
+
+private:
+    std::vector<PluginEntry> entries_;
+    std::vector<std::string> loaded_;
+};
+
+/// Loads the plugins from searchPath(extra) once per process (later calls with
+/// new folders load those too).
+void loadDefaultPlugins(const std::vector<std::string>& extra = {});
+
+/// Reads a model with the importer its extension selects (plugins must be loaded).
+/// A folder means its model.yaml.
+ModelSpec readModelFile(const std::string& path);
+/// Writes a model with the importer its extension selects.
+void writeModelFile(const ModelSpec& spec, const std::string& path);
+
+}  // namespace sinew
+
+#define SINEW_PLUGIN_ENTRY extern "C" __attribute__((visibility("default"))) void sinew_register_plugin(sinew::PluginRegistry& registry)

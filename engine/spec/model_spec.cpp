@@ -1,0 +1,81 @@
+#include "spec/model_spec.h"
+
+namespace sinew {
+
+FunctionSpec FunctionSpec::constant(double v) {
+    FunctionSpec f;
+    f.kind = FunctionKind::Constant;
+    f.value = v;
+    return f;
+}
+
+FunctionSpec FunctionSpec::linear(double slope, double intercept) {
+    FunctionSpec f;
+    f.kind = FunctionKind::Linear;
+    f.slope = slope;
+    f.intercept = intercept;
+    return f;
+}
+
+FunctionSpec FunctionSpec::spline(std::vector<double> x, std::vector<double> y) {
+    FunctionSpec f;
+    f.kind = FunctionKind::Spline;
+    f.x = std::move(x);
+    f.y = std::move(y);
+    return f;
+}
+
+FunctionSpec FunctionSpec::multiplier(double scale, FunctionSpec inner) {
+    FunctionSpec f;
+    f.kind = FunctionKind::Multiplier;
+    f.scale = scale;
+    f.inner.push_back(std::move(inner));
+    return f;
+}
+
+double MuscleSpec::parameter(const std::string& key, double fallback) const {
+    auto it = parameters.find(key);
+    return it == parameters.end() ? fallback : it->second;
+}
+
+const SegmentSpec* ModelSpec::findSegment(const std::string& n) const {
+    for (const auto& s : segments)
+        if (s.name == n) return &s;
+    return nullptr;
+}
+
+const MuscleSpec* ModelSpec::findMuscle(const std::string& n) const {
+    for (const auto& m : muscles)
+        if (m.name == n) return &m;
+    return nullptr;
+}
+
+const CoordinateSpec* ModelSpec::findCoordinate(const std::string& n) const {
+    for (const auto& j : joints)
+        for (const auto& c : j.coordinates)
+            if (c.name == n) return &c;
+    return nullptr;
+}
+
+const std::vector<MuscleParameterInfo>& knownMuscleParameters() {
+    // Zajac 1989 generic Hill model scaling, plus the dynamics constants a later
+    // muscle-model plugin reads. Names follow OpenSim where it has one.
+    static const std::vector<MuscleParameterInfo> params = {
+        {"max_isometric_force", ParameterDimension::Force, true, "peak isometric force F0 (N)"},
+        {"optimal_fiber_length", ParameterDimension::Length, true, "optimal fiber length l0 (m)"},
+        {"tendon_slack_length", ParameterDimension::Length, true, "tendon slack length lTs (m)"},
+        {"pennation_angle", ParameterDimension::Angle, false, "pennation angle at optimal fiber length (rad; degrees in files)"},
+        {"max_contraction_velocity", ParameterDimension::PerTime, true, "maximum contraction velocity (optimal fiber lengths per second)"},
+        {"activation_time_constant", ParameterDimension::Time, true, "activation time constant (s)"},
+        {"deactivation_time_constant", ParameterDimension::Time, true, "deactivation time constant (s)"},
+    };
+    return params;
+}
+
+const MuscleParameterInfo* findMuscleParameter(const std::string& n) {
+    for (const auto& p : knownMuscleParameters())
+        if (n == p.name) return &p;
+    return nullptr;
+}
+
+}  // namespace sinew

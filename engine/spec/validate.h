@@ -1,0 +1,20 @@
+// The one place that knows what a valid ModelSpec is.
+#pragma once
+
+#include "spec/model_spec.h"
+
+namespace sinew {
+
+/// Checks every rule of docs/model-format.md that can be checked on plain data:
+/// names (non-empty, unique, references resolve), the joint tree (each segment
+/// the child of exactly one joint, no cycle, everything reaches ground),
+/// functions, coordinate ranges, couplings, muscle parameters and paths,
+/// landmarks and groups.
+///
+/// Every problem is collected in one pass, located by the element's `where`
+/// (MuscleSpec::parameterWhere for parameters), then all are thrown together.
+/// Angles in messages are shown in degrees, since that is what files hold.
+/// @throws ModelError listing every problem found.
+void validateModelSpec(const ModelSpec& spec);
+
+}  // namespace sinew

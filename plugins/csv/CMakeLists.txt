@@ -1,0 +1,1 @@
+sinew_add_plugin(csv register.cpp csv_writer.cpp)

@@ -1,0 +1,453 @@
+// Reads the elements of docs/model-format.md into a ModelSpec. Each element
+// keeps going after a bad field, so that one load reports every problem of the
+// file; then validateModelSpec adds what needs the whole model (references,
+// the joint tree), and both are reported together in line order.
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <optional>
+#include <set>
+#include <vector>
+
+#include "file_units.h"
+#include "spec/validate.h"
+#include "yaml_model.h"
+#include "yaml_values.h"
+
+namespace sinew::yamlmodel {
+namespace {
+
+const char* const kAxisNames[6] = {"rotation1", "rotation2", "rotation3",
+                                   "translation1", "translation2", "translation3"};
+
+std::string label(const std::string& kind, const std::string& name, size_t index) {
+    return name.empty() ? kind + " #" + std::to_string(index + 1) : kind + " '" + name + "'";
+}
+
+// The fields of a list item that is a named element ("joint 'knee'").
+Fields elementFields(Problems& problems, const Value& v, const std::string& kind, size_t index,
+                     const std::vector<std::string>& allowed) {
+    return Fields(problems, ownElement(v), label(kind, peekText(v.node, "name"), index), allowed);
+}
+
+// Omitted rotation axes take the first of x, y, z independent of the axes
+// already set, so that the three rotations always span space.
+void completeRotationAxes(std::array<TransformAxisSpec, 6>& transform, const std::array<bool, 3>& given) {
+    std::vector<Vec3d> basis;  // orthonormal, spanning the axes set so far
+    auto addToBasis = [&](const Vec3d& a) {
+        Vec3d r = a;
+        for (const auto& b : basis) {
+            const double d = r[0] * b[0] + r[1] * b[1] + r[2] * b[2];
+            for (int i = 0; i < 3; ++i) r[i] -= d * b[i];
+        }
+        const double n = std::sqrt(r[0] * r[0] + r[1] * r[1] + r[2] * r[2]);
+        const double size = std::sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2]);
+        if (!std::isfinite(n) || !(n > 1e-9 * size)) return false;
+        basis.push_back({r[0] / n, r[1] / n, r[2] / n});
+        return true;
+    };
+    for (size_t k = 0; k < 3; ++k)
+        if (given[k]) addToBasis(transform[k].axis);
+    for (size_t k = 0; k < 3; ++k) {
+        if (given[k]) continue;
+        for (const Vec3d& e : {Vec3d{1, 0, 0}, Vec3d{0, 1, 0}, Vec3d{0, 0, 1}})
+            if (basis.size() >= 3 || addToBasis(e)) {
+                transform[k].axis = e;
+                break;
+            }
+    }
+}
+
+class ModelReader {
+public:
+    explicit ModelReader(Problems& problems) : problems_(problems) {}
+
+    ModelSpec read(const YAML::Node& root);
+    /// False when the file could not be read as a model at all, so that validating it would only add noise.
+    bool complete() const { return complete_; }
+
+private:
+    bool checkVersion(const YAML::Node& root);
+    void readUnits(const Value& v);
+    SegmentSpec readSegment(const Value& v, size_t index);
+    JointSpec readJoint(const Value& v, size_t index);
+    CoordinateSpec readCoordinate(const Value& v, size_t index);
+    void readFrame(const Value& v, const std::string& element, FrameSpec& frame);
+    void readTransform(const Value* v, const std::string& element, JointSpec& joint);
+    CouplingSpec readCoupling(const Value& v, size_t index, const ModelSpec& spec);
+    NamedCurveSpec readCurve(const Value& v, size_t index);
+    MuscleSpec readMuscle(const Value& v, size_t index, const ModelSpec& spec);
+    PathPointSpec readPathPoint(const Value& v, const std::string& muscle, size_t index, const ModelSpec& spec);
+    LandmarkSpec readLandmark(const Value& v, size_t index);
+    MuscleGroupSpec readGroup(const Value& v, size_t index);
+
+    Problems& problems_;
+    double angleFactor_ = kRadiansPerDegree;
+    bool complete_ = false;
+};
+
+ModelSpec ModelReader::read(const YAML::Node& root) {
+    ModelSpec spec;
+    spec.sourceFile = problems_.file();
+    if (root.IsNull()) {
+        problems_.add(YAML::Mark() /* line 1 */, "", "the file is empty; a model starts with 'sinew_model: 1'");
+        return spec;
+    }
+    if (!checkVersion(root)) return spec;
+    const Fields f(problems_, Value{root, root.Mark(), "", root.Mark()}, "",
+                   {"sinew_model", "name", "credits", "units", "gravity", "segments", "joints", "couplings", "curves",
+                    "muscles", "landmarks", "groups"});
+    if (!f.ok()) return spec;
+    if (!f.find("sinew_model"))
+        problems_.add(YAML::Mark() /* line 1 */, "", "missing required key 'sinew_model' (the format version: 1)");
+    complete_ = true;
+
+    if (const Value* units = f.find("units")) readUnits(*units);
+    f.required("name", spec.name);
+    f.optional("credits", spec.credits);
+    f.optional("gravity", spec.gravity);
+
+    auto each = [&](const char* key, bool isRequired, auto&& readOne) {
+        const Value* list = isRequired ? f.require(key) : f.find(key);
+        if (!list) return;
+        size_t i = 0;
+        for (const Value& item : items(problems_, *list, "")) readOne(item, i++);
+    };
+    each("segments", true, [&](const Value& v, size_t i) { spec.segments.push_back(readSegment(v, i)); });
+    each("joints", true, [&](const Value& v, size_t i) { spec.joints.push_back(readJoint(v, i)); });
+    // Couplings and moving points need every coordinate's motion to convert their functions.
+    each("couplings", false, [&](const Value& v, size_t i) { spec.couplings.push_back(readCoupling(v, i, spec)); });
+    each("curves", false, [&](const Value& v, size_t i) { spec.curves.push_back(readCurve(v, i)); });
+    each("muscles", false, [&](const Value& v, size_t i) { spec.muscles.push_back(readMuscle(v, i, spec)); });
+    each("landmarks", false, [&](const Value& v, size_t i) { spec.landmarks.push_back(readLandmark(v, i)); });
+    each("groups", false, [&](const Value& v, size_t i) { spec.groups.push_back(readGroup(v, i)); });
+
+    // A curve reference carries the named function, so that nothing after the
+    // reader needs to look it up; an unknown one is left to validation.
+    for (auto& m : spec.muscles)
+        for (auto& [key, curve] : m.curves) {
+            if (curve.ref.empty()) continue;
+            for (const auto& named : spec.curves)
+                if (named.name == curve.ref) {
+                    curve.function = named.function;
+                    break;
+                }
+        }
+    return spec;
+}
+
+// Another version's keys would each be reported as unknown; say only this.
+bool ModelReader::checkVersion(const YAML::Node& root) {
+    if (!root.IsMap()) return true;  // reported by the top-level Fields
+    for (auto it = root.begin(); it != root.end(); ++it) {
+        const YAML::Node key = it->first, value = it->second;
+        if (!key.IsScalar() || key.Scalar() != "sinew_model") continue;
+        double version = 0;
+        if (!parse(problems_, {value, value.IsNull() ? key.Mark() : value.Mark(), "sinew_model", key.Mark()}, "",
+                   version))
+            return false;
+        if (version != 1) {
+            problems_.add(value.Mark(), "",
+                          "sinew_model: unsupported format version " + value.Scalar() + " (this Sinew reads 1)");
+            return false;
+        }
+    }
+    return true;
+}
+
+void ModelReader::readUnits(const Value& v) {
+    const Fields f(problems_, ownElement(v), "units", {"angle", "length", "mass", "force", "time"});
+    if (const Value* angle = f.find("angle")) {
+        std::string s;
+        if (parse(problems_, *angle, "units", s)) {
+            if (s == "degrees")
+                angleFactor_ = kRadiansPerDegree;
+            else if (s == "radians")
+                angleFactor_ = 1.0;
+            else
+                problems_.add(angle->mark, "units", "angle: expected degrees or radians, got '" + s + "'");
+        }
+    }
+    const std::pair<const char*, const char*> fixed[] = {
+        {"length", "meters"}, {"mass", "kilograms"}, {"force", "newtons"}, {"time", "seconds"}};
+    for (const auto& [key, only] : fixed)
+        if (const Value* u = f.find(key)) {
+            std::string s;
+            if (parse(problems_, *u, "units", s) && s != only)
+                problems_.add(u->mark, "units",
+                              std::string(key) + ": only " + only + " is supported, got '" + s + "'");
+        }
+}
+
+SegmentSpec ModelReader::readSegment(const Value& v, size_t index) {
+    SegmentSpec s;
+    s.where = problems_.loc(v.mark);
+    const Fields f =
+        elementFields(problems_, v, "segment", index, {"name", "mass", "mass_center", "inertia", "meshes"});
+    if (!f.ok()) return s;
+    f.required("name", s.name);
+    f.optional("mass", s.mass);
+    f.optional("mass_center", s.massCenter);
+    f.optional("inertia", s.inertia);
+    f.optional("meshes", s.meshes);
+    return s;
+}
+
+JointSpec ModelReader::readJoint(const Value& v, size_t index) {
+    JointSpec j;
+    j.where = problems_.loc(v.mark);
+    for (auto& t : j.transform) t.where = j.where;
+    const Fields f = elementFields(
+        problems_, v, "joint", index,
+        {"name", "parent", "child", "frame_in_parent", "frame_in_child", "coordinates", "spatial_transform"});
+    if (!f.ok()) return j;
+    f.required("name", j.name);
+    f.required("parent", j.parent);
+    f.required("child", j.child);
+    if (const Value* frame = f.find("frame_in_parent")) readFrame(*frame, f.element(), j.frameInParent);
+    if (const Value* frame = f.find("frame_in_child")) readFrame(*frame, f.element(), j.frameInChild);
+    if (const Value* list = f.find("coordinates")) {
+        size_t i = 0;
+        for (const Value& c : items(problems_, *list, f.element())) j.coordinates.push_back(readCoordinate(c, i++));
+    }
+    readTransform(f.find("spatial_transform"), f.element(), j);
+    return j;
+}
+
+void ModelReader::readFrame(const Value& v, const std::string& element, FrameSpec& frame) {
+    const Fields f(problems_, v, element, {"translation", "orientation"});
+    f.optional("translation", frame.translation);
+    f.optional("orientation", frame.orientation, angleScale(true, angleFactor_));
+}
+
+CoordinateSpec ModelReader::readCoordinate(const Value& v, size_t index) {
+    CoordinateSpec c;
+    c.where = problems_.loc(v.mark);
+    const Fields f = elementFields(problems_, v, "coordinate", index,
+                                   {"name", "motion", "default", "range", "clamped", "locked"});
+    if (!f.ok()) return c;
+    f.required("name", c.name);
+    if (const Value* motion = f.require("motion")) {
+        std::string s;
+        if (parse(problems_, *motion, f.element(), s)) {
+            if (s == "rotational")
+                c.motion = MotionType::Rotational;
+            else if (s == "translational")
+                c.motion = MotionType::Translational;
+            else
+                problems_.add(motion->mark, f.element(),
+                              "motion: expected rotational or translational, got '" + s + "'");
+        }
+    }
+    const Scale scale = coordinateScale(c.motion, angleFactor_);
+    f.optional("default", c.defaultValue, scale);
+    std::array<double, 2> range{c.rangeMin, c.rangeMax};
+    f.required("range", range, scale);
+    c.rangeMin = range[0];
+    c.rangeMax = range[1];
+    f.optional("clamped", c.clamped);
+    f.optional("locked", c.locked);
+    return c;
+}
+
+void ModelReader::readTransform(const Value* v, const std::string& element, JointSpec& joint) {
+    std::array<const Value*, 6> entries{};
+    std::optional<Fields> f;
+    if (v) {
+        f.emplace(problems_, ownElement(*v), element, std::vector<std::string>(kAxisNames, kAxisNames + 6));
+        for (size_t k = 0; k < 6; ++k) entries[k] = f->find(kAxisNames[k]);
+    }
+    std::array<bool, 3> rotationGiven{false, false, false};
+    for (size_t k = 0; k < 6; ++k) {
+        TransformAxisSpec& t = joint.transform[k];
+        if (k >= 3) t.axis = Vec3d{k == 3 ? 1.0 : 0.0, k == 4 ? 1.0 : 0.0, k == 5 ? 1.0 : 0.0};
+        if (v) t.where = problems_.loc(v->keyMark);
+        const Value* function = nullptr;
+        if (entries[k]) {
+            t.where = problems_.loc(entries[k]->keyMark);
+            const Fields e(problems_, *entries[k], element, {"axis", "coordinate", "function"});
+            if (const Value* axis = e.find("axis")) {
+                parse(problems_, *axis, element, t.axis);
+                if (k < 3) rotationGiven[k] = true;
+            }
+            e.optional("coordinate", t.coordinate);
+            function = e.find("function");
+            // After the coordinate: its motion decides the units of the function's argument.
+            if (function)
+                parse(problems_, *function, element, t.function, transformAxisScales(joint, k, angleFactor_));
+        }
+        if (!function) {
+            t.function = t.coordinate.empty() ? FunctionSpec::constant(0) : FunctionSpec::identity();
+            t.function.where = t.where;
+        }
+    }
+    completeRotationAxes(joint.transform, rotationGiven);
+}
+
+CouplingSpec ModelReader::readCoupling(const Value& v, size_t index, const ModelSpec& spec) {
+    CouplingSpec c;
+    c.where = problems_.loc(v.mark);
+    const Fields f =
+        elementFields(problems_, v, "coupling", index, {"name", "dependent", "independent", "function"});
+    if (!f.ok()) return c;
+    f.required("name", c.name);
+    f.required("dependent", c.dependent);
+    f.required("independent", c.independent);
+    f.required("function", c.function, couplingScales(spec, c, angleFactor_));
+    return c;
+}
+
+NamedCurveSpec ModelReader::readCurve(const Value& v, size_t index) {
+    NamedCurveSpec c;
+    c.where = problems_.loc(v.mark);
+    const Fields f = elementFields(problems_, v, "curve", index, {"name", "function"});
+    if (!f.ok()) return c;
+    f.required("name", c.name);
+    f.required("function", c.function, functionScales(false, false, angleFactor_));
+    return c;
+}
+
+MuscleSpec ModelReader::readMuscle(const Value& v, size_t index, const ModelSpec& spec) {
+    MuscleSpec m;
+    m.where = problems_.loc(v.mark);
+    std::vector<std::string> allowed = {"name", "model", "curves", "path"};
+    for (const auto& p : knownMuscleParameters()) allowed.push_back(p.name);
+    const Fields f = elementFields(problems_, v, "muscle", index, allowed);
+    if (!f.ok()) return m;
+    f.required("name", m.name);
+    f.optional("model", m.model);
+    for (const auto& p : knownMuscleParameters()) {
+        const Value* value = f.find(p.name);
+        if (!value) continue;
+        double x = 0;
+        // A bad value is kept as NaN rather than dropped: validation would
+        // otherwise also call a required parameter missing.
+        if (!parse(problems_, *value, f.element(), x,
+                   angleScale(p.dimension == ParameterDimension::Angle, angleFactor_)))
+            x = std::numeric_limits<double>::quiet_NaN();
+        m.parameters[p.name] = x;
+        m.parameterWhere[p.name] = problems_.loc(value->mark);
+    }
+    if (const Value* curves = f.find("curves")) {
+        const Fields c(problems_, *curves, f.element(), {});
+        for (const auto& [key, value] : c.entries()) {
+            MuscleCurveSpec& curve = m.curves[key];
+            curve.function.where = problems_.loc(value.mark);
+            if (value.node.IsScalar())
+                parse(problems_, value, f.element(), curve.ref);
+            else if (value.node.IsMap())
+                parse(problems_, value, f.element(), curve.function, functionScales(false, false, angleFactor_));
+            else
+                problems_.add(value.mark, f.element(),
+                              value.path + ": expected a curve name or a function, got " + describe(value.node));
+        }
+    }
+    if (const Value* path = f.require("path")) {
+        size_t i = 0;
+        for (const Value& p : items(problems_, *path, f.element()))
+            m.path.push_back(readPathPoint(p, f.element(), i++, spec));
+    }
+    return m;
+}
+
+PathPointSpec ModelReader::readPathPoint(const Value& v, const std::string& muscle, size_t index,
+                                         const ModelSpec& spec) {
+    PathPointSpec p;
+    p.where = problems_.loc(v.mark);
+    const Fields f(problems_, ownElement(v), muscle + " " + label("point", peekText(v.node, "name"), index),
+                   {"name", "segment", "location", "active_when", "moving"});
+    if (!f.ok()) return p;
+    f.required("name", p.name);
+    f.required("segment", p.segment);
+    const Value* activeWhen = f.find("active_when");
+    const Value* moving = f.find("moving");
+    if (activeWhen && moving)
+        problems_.add(v.mark, f.element(), "a point is either conditional (active_when) or moving, not both");
+
+    if (moving) {
+        p.kind = PathPointKind::Moving;
+        if (const Value* location = f.find("location"))
+            problems_.add(location->mark, f.element(), "location: a moving point has none; moving.x, .y, .z give it");
+        const Fields m(problems_, *moving, f.element(), {"coordinate", "x", "y", "z"});
+        m.required("coordinate", p.coordinate);
+        const FunctionScales scales = movingPointScales(spec, p, angleFactor_);
+        const char* axes[3] = {"x", "y", "z"};
+        for (size_t k = 0; k < 3; ++k) m.required(axes[k], p.moving[k], scales);
+        return p;
+    }
+    f.required("location", p.location);
+    if (activeWhen) {
+        p.kind = PathPointKind::Conditional;
+        const Fields a(problems_, *activeWhen, f.element(), {"coordinate", "range"});
+        a.required("coordinate", p.coordinate);
+        std::array<double, 2> range{0, 0};
+        a.required("range", range, coordinateScale(spec.findCoordinate(p.coordinate), angleFactor_));
+        p.rangeMin = range[0];
+        p.rangeMax = range[1];
+    }
+    return p;
+}
+
+LandmarkSpec ModelReader::readLandmark(const Value& v, size_t index) {
+    LandmarkSpec l;
+    l.where = problems_.loc(v.mark);
+    const Fields f = elementFields(problems_, v, "landmark", index, {"name", "segment", "location"});
+    if (!f.ok()) return l;
+    f.required("name", l.name);
+    f.required("segment", l.segment);
+    f.required("location", l.location);
+    return l;
+}
+
+MuscleGroupSpec ModelReader::readGroup(const Value& v, size_t index) {
+    MuscleGroupSpec g;
+    g.where = problems_.loc(v.mark);
+    const Fields f = elementFields(problems_, v, "group", index, {"name", "muscles"});
+    if (!f.ok()) return g;
+    f.required("name", g.name);
+    f.required("muscles", g.muscles);
+    return g;
+}
+
+// A reader problem often leaves a default behind (an empty name, a NaN), and
+// validation would repeat it on the same line; keep only the reader's words.
+void addValidationProblems(std::vector<Diagnostic>& problems, const std::vector<Diagnostic>& validation) {
+    std::set<int> lines;
+    for (const auto& p : problems) lines.insert(p.where.line);
+    for (const auto& d : validation)
+        if (d.where.line == 0 || !lines.count(d.where.line)) problems.push_back(d);
+}
+
+}  // namespace
+
+ModelSpec readModel(const std::string& path) {
+    std::vector<Diagnostic> found;
+    Problems problems(path, found);
+    ModelSpec spec;
+    bool complete = false;
+    try {
+        const YAML::Node root = YAML::LoadFile(path);
+        ModelReader reader(problems);
+        spec = reader.read(root);
+        complete = reader.complete();
+    } catch (const YAML::BadFile&) {
+        found.push_back({{path, 0}, "", "cannot open model file"});
+    } catch (const YAML::Exception& e) {  // ParserException, and yaml-cpp's nesting limit
+        problems.add(e.mark, "", "malformed YAML: " + e.msg);
+    }
+    if (complete) {
+        try {
+            validateModelSpec(spec);
+        } catch (const ModelError& e) {
+            addValidationProblems(found, e.diagnostics());
+        }
+    }
+    if (!found.empty()) {
+        std::stable_sort(found.begin(), found.end(),
+                         [](const Diagnostic& a, const Diagnostic& b) { return a.where.line < b.where.line; });
+        throw ModelError(std::move(found));
+    }
+    return spec;
+}
+
+}  // namespace sinew::yamlmodel

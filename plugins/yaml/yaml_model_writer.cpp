@@ -1,0 +1,326 @@
+// Writes a ModelSpec as docs/model-format.md text. Every field is written, in
+// a fixed order and layout, so that save -> load -> save is byte-identical;
+// numbers are exact (numbers.h), so that load -> save -> load changes nothing.
+#include <array>
+#include <cctype>
+#include <ostream>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "file_units.h"
+#include "numbers.h"
+#include "yaml_model.h"
+
+namespace sinew::yamlmodel {
+namespace {
+
+constexpr size_t kWidth = 100;  // a map that fits on one line this wide is written in flow style
+const char* const kAxisNames[6] = {"rotation1", "rotation2", "rotation3",
+                                   "translation1", "translation2", "translation3"};
+
+/// A value to write: finished text (a scalar or a flow list of scalars), a map, or a list of maps.
+struct Out {
+    enum Kind { Text, Map, List } kind = Text;
+    std::string text;
+    std::vector<std::pair<std::string, Out>> entries;
+    std::vector<Out> items;
+    bool block = false;  ///< a map always one key per line (the big elements: segments, joints, ...)
+
+    static Out scalar(std::string s) { return Out{Text, std::move(s), {}, {}, false}; }
+    static Out map(bool block = false) { return Out{Map, {}, {}, {}, block}; }
+    static Out list() { return Out{List, {}, {}, {}, false}; }
+    Out& add(std::string key, Out value) {
+        entries.emplace_back(std::move(key), std::move(value));
+        return *this;
+    }
+};
+
+bool isYamlWord(const std::string& s) {
+    std::string lower;
+    for (char c : s) lower += static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    for (const char* w : {"true", "false", "yes", "no", "on", "off", "y", "n", "null"})
+        if (lower == w) return true;
+    return false;
+}
+
+// Names are written bare when no YAML reader could take them for anything
+// but text; everything else is double-quoted.
+std::string text(const std::string& s) {
+    bool plain = !s.empty() && (std::isalnum(static_cast<unsigned char>(s[0])) || s[0] == '_');
+    for (char c : s)
+        plain = plain && (std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' || c == '.' || c == '/');
+    double unused = 0;
+    if (plain && !isYamlWord(s) && !parseNumber(s, unused)) return s;
+    std::string q = "\"";
+    for (char c : s) {
+        const auto u = static_cast<unsigned char>(c);
+        if (c == '"' || c == '\\') {
+            q += '\\';
+            q += c;
+        } else if (c == '\n') {
+            q += "\\n";
+        } else if (c == '\t') {
+            q += "\\t";
+        } else if (u < 0x20 || u == 0x7f) {
+            const char* hex = "0123456789ABCDEF";
+            q += "\\x";
+            q += hex[u >> 4];
+            q += hex[u & 15];
+        } else {
+            q += c;
+        }
+    }
+    return q + "\"";
+}
+
+Out name(const std::string& s) { return Out::scalar(text(s)); }
+Out number(double v, Scale scale = {}) { return Out::scalar(formatInFileUnits(v, scale)); }
+Out boolean(bool b) { return Out::scalar(b ? "true" : "false"); }
+
+template <class Numbers>
+Out numbers(const Numbers& values, Scale scale = {}) {
+    std::string s = "[";
+    for (double v : values) s += (s.size() > 1 ? ", " : "") + formatInFileUnits(v, scale);
+    return Out::scalar(s + "]");
+}
+
+Out names(const std::vector<std::string>& values) {
+    std::string s = "[";
+    for (const auto& v : values) s += (s.size() > 1 ? ", " : "") + text(v);
+    return Out::scalar(s + "]");
+}
+
+Out function(const FunctionSpec& f, const FunctionScales& scales) {
+    Out m = Out::map();
+    switch (f.kind) {
+        case FunctionKind::Constant:
+            m.add("type", Out::scalar("constant")).add("value", number(f.value, scales.y));
+            break;
+        case FunctionKind::Linear:
+            m.add("type", Out::scalar("linear"))
+                .add("slope", number(f.slope, scales.slope))
+                .add("intercept", number(f.intercept, scales.y));
+            break;
+        case FunctionKind::Spline:
+            m.add("type", Out::scalar("spline")).add("x", numbers(f.x, scales.x)).add("y", numbers(f.y, scales.y));
+            break;
+        case FunctionKind::Multiplier:
+            m.add("type", Out::scalar("multiplier")).add("scale", number(f.scale));
+            // Without exactly one inner function a multiplier is invalid; write
+            // what there is, for the reader to report.
+            for (const auto& inner : f.inner) m.add("function", function(inner, scales));
+            break;
+    }
+    return m;
+}
+
+Out segment(const SegmentSpec& s) {
+    Out m = Out::map(true);
+    m.add("name", name(s.name))
+        .add("mass", number(s.mass))
+        .add("mass_center", numbers(s.massCenter))
+        .add("inertia", numbers(s.inertia))
+        .add("meshes", names(s.meshes));
+    return m;
+}
+
+Out frame(const FrameSpec& f) {
+    Out m = Out::map();
+    m.add("translation", numbers(f.translation))
+        .add("orientation", numbers(f.orientation, angleScale(true, kRadiansPerDegree)));
+    return m;
+}
+
+Out coordinate(const CoordinateSpec& c) {
+    const Scale scale = coordinateScale(c.motion, kRadiansPerDegree);
+    Out m = Out::map();
+    m.add("name", name(c.name))
+        .add("motion", Out::scalar(c.motion == MotionType::Rotational ? "rotational" : "translational"))
+        .add("default", number(c.defaultValue, scale))
+        .add("range", numbers(std::array<double, 2>{c.rangeMin, c.rangeMax}, scale))
+        .add("clamped", boolean(c.clamped))
+        .add("locked", boolean(c.locked));
+    return m;
+}
+
+Out joint(const JointSpec& j) {
+    Out m = Out::map(true);
+    m.add("name", name(j.name))
+        .add("parent", name(j.parent))
+        .add("child", name(j.child))
+        .add("frame_in_parent", frame(j.frameInParent))
+        .add("frame_in_child", frame(j.frameInChild));
+    Out coordinates = Out::list();
+    for (const auto& c : j.coordinates) coordinates.items.push_back(coordinate(c));
+    m.add("coordinates", coordinates);
+    Out transform = Out::map(true);
+    for (size_t k = 0; k < 6; ++k) {
+        const TransformAxisSpec& t = j.transform[k];
+        Out axis = Out::map();
+        axis.add("axis", numbers(t.axis));
+        if (!t.coordinate.empty()) axis.add("coordinate", name(t.coordinate));
+        axis.add("function", function(t.function, transformAxisScales(j, k, kRadiansPerDegree)));
+        transform.add(kAxisNames[k], axis);
+    }
+    m.add("spatial_transform", transform);
+    return m;
+}
+
+Out coupling(const ModelSpec& spec, const CouplingSpec& c) {
+    Out m = Out::map(true);
+    m.add("name", name(c.name))
+        .add("dependent", name(c.dependent))
+        .add("independent", name(c.independent))
+        .add("function", function(c.function, couplingScales(spec, c, kRadiansPerDegree)));
+    return m;
+}
+
+Out curve(const NamedCurveSpec& c) {
+    Out m = Out::map(true);
+    m.add("name", name(c.name)).add("function", function(c.function, functionScales(false, false, kRadiansPerDegree)));
+    return m;
+}
+
+Out pathPoint(const ModelSpec& spec, const PathPointSpec& p) {
+    Out m = Out::map();
+    m.add("name", name(p.name)).add("segment", name(p.segment));
+    if (p.kind != PathPointKind::Moving) m.add("location", numbers(p.location));
+    if (p.kind == PathPointKind::Conditional) {
+        const Scale scale = coordinateScale(spec.findCoordinate(p.coordinate), kRadiansPerDegree);
+        Out when = Out::map();
+        when.add("coordinate", name(p.coordinate))
+            .add("range", numbers(std::array<double, 2>{p.rangeMin, p.rangeMax}, scale));
+        m.add("active_when", when);
+    } else if (p.kind == PathPointKind::Moving) {
+        const FunctionScales scales = movingPointScales(spec, p, kRadiansPerDegree);
+        Out moving = Out::map();
+        moving.add("coordinate", name(p.coordinate))
+            .add("x", function(p.moving[0], scales))
+            .add("y", function(p.moving[1], scales))
+            .add("z", function(p.moving[2], scales));
+        m.add("moving", moving);
+    }
+    return m;
+}
+
+Out muscle(const ModelSpec& spec, const MuscleSpec& mu) {
+    Out m = Out::map(true);
+    m.add("name", name(mu.name)).add("model", name(mu.model));
+    // Known parameters in their documented order; any others after them, so
+    // that a spec built in code is written whole (and the reader names them).
+    for (const auto& p : knownMuscleParameters()) {
+        const auto it = mu.parameters.find(p.name);
+        if (it != mu.parameters.end())
+            m.add(p.name, number(it->second, angleScale(p.dimension == ParameterDimension::Angle, kRadiansPerDegree)));
+    }
+    for (const auto& [key, value] : mu.parameters)
+        if (!findMuscleParameter(key)) m.add(text(key), number(value));
+    Out curves = Out::map();
+    for (const auto& [key, c] : mu.curves)
+        curves.add(text(key), c.ref.empty() ? function(c.function, functionScales(false, false, kRadiansPerDegree))
+                                            : name(c.ref));
+    m.add("curves", curves);
+    Out path = Out::list();
+    for (const auto& p : mu.path) path.items.push_back(pathPoint(spec, p));
+    m.add("path", path);
+    return m;
+}
+
+Out landmark(const LandmarkSpec& l) {
+    Out m = Out::map();
+    m.add("name", name(l.name)).add("segment", name(l.segment)).add("location", numbers(l.location));
+    return m;
+}
+
+Out group(const MuscleGroupSpec& g) {
+    Out m = Out::map();
+    m.add("name", name(g.name)).add("muscles", names(g.muscles));
+    return m;
+}
+
+template <class T, class Make>
+Out listOf(const std::vector<T>& elements, Make make) {
+    Out l = Out::list();
+    for (const auto& e : elements) l.items.push_back(make(e));
+    return l;
+}
+
+std::string flow(const Out& v) {
+    if (v.kind == Out::Text) return v.text;
+    std::string s = v.kind == Out::Map ? "{" : "[";
+    if (v.kind == Out::Map)
+        for (const auto& [key, value] : v.entries) s += (s.size() > 1 ? ", " : "") + key + ": " + flow(value);
+    else
+        for (const auto& item : v.items) s += (s.size() > 1 ? ", " : "") + flow(item);
+    return s + (v.kind == Out::Map ? "}" : "]");
+}
+
+class Emitter {
+public:
+    explicit Emitter(std::ostream& out) : out_(out) {}
+
+    /// Writes `v` at `indent`, after `prefix` ("key: " or "- ").
+    void emit(size_t indent, const std::string& prefix, const Out& v) {
+        const bool isEmpty = (v.kind == Out::Map && v.entries.empty()) || (v.kind == Out::List && v.items.empty());
+        if (v.kind == Out::Text || isEmpty ||
+            (v.kind == Out::Map && !v.block && indent + prefix.size() + flow(v).size() <= kWidth)) {
+            line(indent, prefix + flow(v));
+            return;
+        }
+        // Block style. Under "- " the first entry shares the dash's line.
+        const bool dash = prefix == "- ";
+        if (dash)
+            lead_ = std::string(indent, ' ') + prefix;
+        else
+            line(indent, prefix.substr(0, prefix.size() - 1));  // "key:" without the trailing space
+        const size_t inner = indent + 2;
+        if (v.kind == Out::Map)
+            for (const auto& [key, value] : v.entries) emit(inner, key + ": ", value);
+        else
+            for (const auto& item : v.items) emit(inner, "- ", item);
+    }
+
+    void comment(const std::string& s) { out_ << "# " << s << '\n'; }
+
+private:
+    void line(size_t indent, const std::string& s) {
+        out_ << (lead_.empty() ? std::string(indent, ' ') : lead_) << s << '\n';
+        lead_.clear();
+    }
+
+    std::ostream& out_;
+    std::string lead_;
+};
+
+}  // namespace
+
+void writeModel(const ModelSpec& spec, std::ostream& out) {
+    Out units = Out::map();
+    units.add("angle", Out::scalar("degrees"))
+        .add("length", Out::scalar("meters"))
+        .add("mass", Out::scalar("kilograms"))
+        .add("force", Out::scalar("newtons"))
+        .add("time", Out::scalar("seconds"));
+
+    Out root = Out::map(true);
+    root.add("sinew_model", Out::scalar("1"))
+        .add("name", name(spec.name))
+        .add("credits", name(spec.credits))
+        .add("units", units)
+        .add("gravity", numbers(spec.gravity))
+        .add("segments", listOf(spec.segments, segment))
+        .add("joints", listOf(spec.joints, joint))
+        .add("couplings", listOf(spec.couplings, [&](const CouplingSpec& c) { return coupling(spec, c); }))
+        .add("curves", listOf(spec.curves, curve))
+        .add("muscles", listOf(spec.muscles, [&](const MuscleSpec& m) { return muscle(spec, m); }))
+        .add("landmarks", listOf(spec.landmarks, landmark))
+        .add("groups", listOf(spec.groups, group));
+
+    Emitter e(out);
+    e.comment("Sinew model, format version 1 (docs/model-format.md).");
+    e.comment("Units: angles in degrees; lengths in meters, masses in kilograms, forces in newtons, times in seconds.");
+    for (const auto& [key, value] : root.entries) e.emit(0, key + ": ", value);
+}
+
+}  // namespace sinew::yamlmodel

@@ -1,0 +1,23 @@
+#include "support/plugins.h"
+
+#include <sys/stat.h>
+
+#include "plugin/registry.h"
+
+namespace sinew::test {
+
+void loadBuildPlugins() {
+    static bool loaded = false;
+    if (!loaded) PluginRegistry::instance().loadFrom({SINEW_PLUGIN_DIR});
+    loaded = true;
+}
+
+std::string shippedModel(const std::string& name) { return std::string(SINEW_MODELS_DIR) + "/" + name + "/model.yaml"; }
+
+bool referenceDir(const std::string& sub, std::string& dir) {
+    dir = std::string(SINEW_REFERENCE_DIR) + "/" + sub;
+    struct stat st;
+    return ::stat(dir.c_str(), &st) == 0 && S_ISDIR(st.st_mode);
+}
+
+}  // namespace sinew::test

@@ -1,0 +1,12 @@
+// Loads the build's plugins once per test process.
+#pragma once
+
+#include <string>
+
+namespace sinew::test {
+void loadBuildPlugins();
+/// models/<name>/model.yaml in the source tree.
+std::string shippedModel(const std::string& name);
+/// True and the folder if ../shared/reference/<sub> exists.
+bool referenceDir(const std::string& sub, std::string& dir);
+}  // namespace sinew::test

@@ -1,0 +1,123 @@
+// Geometry sweep on delp1990: lengths and every moment arm of all 43 muscles,
+// per pose. Reported as time per (pose x muscle): `per_pose_muscle`.
+//
+//   Jacobian/1thread     setPose (realize Position + one system Jacobian) and
+//                        43 x lengthAndMomentArms, one thread.
+//   SetPoseOnly          the per-pose part alone (what the muscles do not cost).
+//   Sweep/threads:N      sweepGeometry over 2048 poses on N threads (real time).
+//   FiniteDifference     the baseline: central differences of the length, two
+//                        realizations per coordinate, as a naive engine would.
+//
+// Freed memory is kept in the heap (mallopt), so that Sweep measures the engine
+// in steady state rather than the first-touch page faults of its 12 MB output
+// table, which cost ~40 ms per sweep in this sandbox (3 ms of real work).
+#include <benchmark/benchmark.h>
+
+#include <malloc.h>
+#include <random>
+
+#include "analysis/geometry_sweep.h"
+#include "model/model.h"
+#include "path/geometry_workspace.h"
+#include "plugin/registry.h"
+
+namespace {
+
+using namespace sinew;
+
+const Model& delp1990() {
+    static std::unique_ptr<Model> m = [] {
+        PluginRegistry::instance().loadFrom({SINEW_PLUGIN_DIR});
+        return std::make_unique<Model>(readModelFile(std::string(SINEW_MODELS_DIR) + "/delp1990/model.yaml"));
+    }();
+    return *m;
+}
+
+std::vector<std::vector<double>> randomPoses(const Model& m, int n) {
+    std::mt19937 rng(42);
+    std::vector<std::vector<double>> poses(n, m.defaultPose());
+    for (auto& q : poses)
+        for (size_t c = 0; c < q.size(); ++c)
+            q[c] = std::uniform_real_distribution<double>(m.coordinates()[c].rangeMin, m.coordinates()[c].rangeMax)(rng);
+    return poses;
+}
+
+void perPoseMuscle(benchmark::State& state, double pairsPerIteration) {
+    state.counters["per_pose_muscle"] =
+        benchmark::Counter(pairsPerIteration, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+}
+
+void BM_Jacobian(benchmark::State& state) {
+    const Model& m = delp1990();
+    GeometryWorkspace ws(m);
+    const auto poses = randomPoses(m, 256);
+    std::vector<double> arms(m.coordinates().size());
+    size_t i = 0;
+    for (auto _ : state) {
+        ws.setPose(poses[i++ % poses.size()]);
+        for (int k = 0; k < m.numMuscles(); ++k) benchmark::DoNotOptimize(ws.lengthAndMomentArms(k, arms.data()));
+    }
+    perPoseMuscle(state, m.numMuscles());
+}
+BENCHMARK(BM_Jacobian)->Name("Jacobian/1thread");
+
+void BM_SetPoseOnly(benchmark::State& state) {
+    const Model& m = delp1990();
+    GeometryWorkspace ws(m);
+    const auto poses = randomPoses(m, 256);
+    size_t i = 0;
+    for (auto _ : state) ws.setPose(poses[i++ % poses.size()]);
+    perPoseMuscle(state, m.numMuscles());
+}
+BENCHMARK(BM_SetPoseOnly)->Name("SetPoseOnly");
+
+void BM_Sweep(benchmark::State& state) {
+    const Model& m = delp1990();
+    PoseGrid grid = makePoseGrid(m, {"knee_angle_r=-120:0:1.875", "hip_flexion_r=-10:90:3.125"}, {});
+    std::vector<int> all(m.numMuscles());
+    for (int k = 0; k < m.numMuscles(); ++k) all[k] = k;
+    const int threads = static_cast<int>(state.range(0));
+    for (auto _ : state) benchmark::DoNotOptimize(sweepGeometry(m, grid, all, threads));
+    perPoseMuscle(state, static_cast<double>(grid.size()) * m.numMuscles());
+    state.counters["poses"] = static_cast<double>(grid.size());
+}
+BENCHMARK(BM_Sweep)->Name("Sweep/threads")->Arg(1)->Arg(hardwareThreads())->UseRealTime()->Unit(benchmark::kMillisecond);
+
+void BM_FiniteDifference(benchmark::State& state) {
+    const Model& m = delp1990();
+    GeometryWorkspace ws(m);
+    const auto poses = randomPoses(m, 256);
+    const double h = 1e-5;
+    const size_t nc = m.coordinates().size();
+    std::vector<double> arms(nc * m.numMuscles()), L(m.numMuscles());
+    size_t i = 0;
+    for (auto _ : state) {
+        const auto& q = poses[i++ % poses.size()];
+        ws.setPose(q);
+        for (int k = 0; k < m.numMuscles(); ++k) L[k] = ws.length(k);
+        for (size_t c = 0; c < nc; ++c) {
+            auto qp = q, qm = q;
+            qp[c] += h;
+            qm[c] -= h;
+            ws.setPose(qp);
+            for (int k = 0; k < m.numMuscles(); ++k) arms[k * nc + c] = ws.length(k);
+            ws.setPose(qm);
+            for (int k = 0; k < m.numMuscles(); ++k) arms[k * nc + c] = -(arms[k * nc + c] - ws.length(k)) / (2 * h);
+        }
+        benchmark::DoNotOptimize(arms.data());
+    }
+    perPoseMuscle(state, m.numMuscles());
+}
+BENCHMARK(BM_FiniteDifference)->Name("FiniteDifference/baseline");
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    mallopt(M_MMAP_THRESHOLD, 1 << 30);
+    mallopt(M_TRIM_THRESHOLD, 1 << 30);
+    benchmark::Initialize(&argc, argv);
+    if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+    benchmark::RunSpecifiedBenchmarks();
+    benchmark::Shutdown();
+    return 0;
+}

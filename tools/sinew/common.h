@@ -1,0 +1,23 @@
+// What every subcommand shares: loading a model, reporting errors.
+#pragma once
+
+#include <memory>
+#include <string>
+
+#include <CLI/CLI.hpp>
+
+namespace sinew {
+class Model;
+
+/// Exit codes: 0 success, 1 model or input error, 2 usage error.
+enum ExitCode { kExitOk = 0, kExitInputError = 1, kExitUsageError = 2 };
+
+/// Resolves, reads and builds a model (see resolveModelPath); warns on stderr
+/// about meshes that are not found.
+std::unique_ptr<Model> loadModel(const std::string& argument);
+
+/// Each subcommand registers itself and sets the function run when chosen.
+void addInfoCommand(CLI::App& app, std::function<int()>& run);
+void addSweepCommand(CLI::App& app, std::function<int()>& run);
+
+}  // namespace sinew
