@@ -27,7 +27,9 @@ void compileMusculotendonPaths(Model::Impl& m) {
         path.muscle = ms.name;
         for (const PathPointSpec& ps : ms.path) {
             const std::string element = "muscle '" + ms.name + "' point '" + ps.name + "'";
-            const SegmentPlacement& place = m.segments.at(ps.segment);
+            // A point may also sit on ground (a fixed pulley, an external anchor).
+            const SegmentPlacement place =
+                ps.segment == "ground" ? SegmentPlacement{SimTK::GroundIndex, -1} : m.segments.at(ps.segment);
             CompiledPathPoint p;
             p.body = place.body;
             p.station = toVec3(ps.location);

@@ -24,6 +24,27 @@ TEST(MomentArm, JacobianMatchesFiniteDifferencesOnCoupledKnee) {
     EXPECT_GT(r.nonZeroSpanned, 1000);  // the check is not vacuous
 }
 
+TEST(MomentArm, PathPointsOnGroundWork) {
+    // A cable from a fixed pulley on ground to the foot: every coordinate moves it.
+    ModelSpec spec = coupledKneeModel();
+    MuscleSpec cable = spec.muscles.front();
+    cable.name = "cable";
+    cable.path.resize(2);
+    cable.path[0] = {};
+    cable.path[0].name = "pulley";
+    cable.path[0].segment = "ground";
+    cable.path[0].location = {0.3, 0.5, 0.1};
+    cable.path[1] = {};
+    cable.path[1].name = "foot";
+    cable.path[1].segment = "foot";
+    cable.path[1].location = {0.1, 0.02, 0.0};
+    spec.muscles.push_back(cable);
+    Model model(spec);
+    EXPECT_EQ(model.spannedCoordinates(model.findMuscle("cable")).size(), 5u);
+    const MomentArmCheck r = checkMomentArms(model, 50, 11);
+    EXPECT_LE(r.maxError, 1e-7) << r.worst;
+}
+
 TEST(MomentArm, KneeTranslationTermMatters) {
     // The same muscles on a knee without translations: moment arms differ by
     // millimetres, so an engine that dropped the translation term would fail

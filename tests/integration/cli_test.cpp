@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <sstream>
 #include <sys/wait.h>
@@ -126,6 +127,28 @@ TEST(Cli, MissingMeshesAreAWarningAndTheGeometryPathFindsThem) {
     r = sinew("info delp1990", "SINEW_GEOMETRY_PATH=" + geometry);
     ASSERT_EQ(r.code, 0) << r.output;
     EXPECT_EQ(r.output.find("warning"), std::string::npos) << r.output;
+}
+
+TEST(Cli, PluginsAreFoundOnThePluginPathAndDuplicatesRefused) {
+    // A second copy of the csv plugin in an extra folder is found through both
+    // SINEW_PLUGIN_PATH and --plugin-path, and refused as a duplicate name.
+    const std::string dir = tempDir();
+    const std::string copy = "cp " + std::string(SINEW_PLUGIN_DIR) + "/libsinew_csv.so " + dir + "/libsinew_csv_copy.so";
+    ASSERT_EQ(std::system(copy.c_str()), 0);
+    CommandResult r = sinew("info delp1990", "SINEW_PLUGIN_PATH=" + dir);
+    EXPECT_EQ(r.code, 1);
+    EXPECT_NE(r.output.find("duplicate writer plugin name 'csv' (in " + dir + "/libsinew_csv_copy.so)"),
+              std::string::npos)
+        << r.output;
+    r = sinew("--plugin-path " + dir + " info delp1990");
+    EXPECT_EQ(r.code, 1);
+    EXPECT_NE(r.output.find("duplicate writer plugin name 'csv'"), std::string::npos) << r.output;
+    // A library without the entry point is refused by name.
+    std::ofstream(dir + "/libnot_a_plugin.so") << "not an ELF file";
+    std::remove((dir + "/libsinew_csv_copy.so").c_str());
+    r = sinew("--plugin-path " + dir + " info delp1990");
+    EXPECT_EQ(r.code, 1);
+    EXPECT_NE(r.output.find("cannot load plugin " + dir + "/libnot_a_plugin.so"), std::string::npos) << r.output;
 }
 
 TEST(Cli, InfoListsTheModel) {
