@@ -15,12 +15,10 @@ Table sweepGeometry(const Model& model, const PoseGrid& grid, const std::vector<
     const auto& coords = model.coordinates();
     const size_t nc = coords.size();
     Table t;
-    const int poseCol = t.addNumberColumn("pose");
-    const int firstCoord = poseCol + 1;
+    t.addNumberColumn("pose");
     for (const auto& c : coords) t.addNumberColumn(c.name);
     const int muscleCol = t.addTextColumn("muscle");
-    const int lengthCol = t.addNumberColumn("mt_length");
-    const int firstArm = lengthCol + 1;
+    t.addNumberColumn("mt_length");
     for (const auto& c : coords) t.addNumberColumn("moment_arm:" + c.name);
 
     const size_t nPoses = grid.size();
@@ -34,18 +32,19 @@ Table sweepGeometry(const Model& model, const PoseGrid& grid, const std::vector<
     if (threads <= 0) threads = hardwareThreads();
     threads = static_cast<int>(std::min<size_t>(threads, std::max<size_t>(1, nPoses)));
 
+    // Number cells of a row, in order: pose, the coordinates, mt_length, the moment arms.
     auto work = [&](size_t begin, size_t end) {
         GeometryWorkspace ws(model);
-        std::vector<double> q, arms(nc);
+        std::vector<double> q, display(nc);
         for (size_t p = begin; p < end; ++p) {
             grid.pose(p, q);
             ws.setPose(q);
+            for (size_t c = 0; c < nc; ++c) display[c] = toDisplayUnits(coords[c].motion, q[c]);
             for (size_t k = 0; k < nm; ++k) {
-                const size_t row = p * nm + k;
-                t.set(row, poseCol, static_cast<double>(p));
-                for (size_t c = 0; c < nc; ++c) t.set(row, firstCoord + c, toDisplayUnits(coords[c].motion, q[c]));
-                t.set(row, lengthCol, ws.lengthAndMomentArms(muscles[k], arms.data()));
-                for (size_t c = 0; c < nc; ++c) t.set(row, firstArm + c, arms[c]);
+                double* row = t.numbersOfRow(p * nm + k);
+                row[0] = static_cast<double>(p);
+                std::copy(display.begin(), display.end(), row + 1);
+                row[1 + nc] = ws.lengthAndMomentArms(muscles[k], row + 2 + nc);
             }
         }
     };

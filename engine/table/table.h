@@ -33,6 +33,9 @@ public:
     void set(size_t row, size_t col, double v) { numbers_[row * numberColumns_ + columns_[col].slot] = v; }
     void set(size_t row, size_t col, std::string s) { text_[columns_[col].slot][row] = std::move(s); }
     double number(size_t row, size_t col) const { return numbers_[row * numberColumns_ + columns_[col].slot]; }
+    /// The number cells of a row, contiguous, in column order with text columns
+    /// skipped (for analyses that fill a whole row at once).
+    double* numbersOfRow(size_t row) { return &numbers_[row * numberColumns_]; }
     const std::string& text(size_t row, size_t col) const { return text_[columns_[col].slot][row]; }
 
 private:
