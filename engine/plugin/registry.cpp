@@ -38,7 +38,7 @@ void PluginRegistry::add(PluginEntry e) {
         throw PluginError(std::string("duplicate ") + toString(e.kind) + " plugin name '" + e.name + "'" +
                           (loadingLibrary.empty() ? "" : " (in " + loadingLibrary + ")"));
     const bool hasFactory = (e.kind == PluginKind::ModelImporter && e.importer) ||
-                            (e.kind == PluginKind::Writer && e.writer) ||
+                            (e.kind == PluginKind::Writer && (e.writer || e.plotter)) ||
                             (e.kind == PluginKind::MuscleModel && e.muscleModel) ||
                             (e.kind == PluginKind::Analysis && e.analysis);
     if (!hasFactory)
@@ -65,11 +65,13 @@ std::string lowerExtension(const std::string& path) {
     return ext;
 }
 
+// `plots`: among Writer entries, look only at plot writers (true) or table writers (false).
 const PluginEntry* byExtension(const std::vector<PluginEntry>& entries, PluginKind kind,
-                               const std::string& path, std::string& known) {
+                               const std::string& path, std::string& known, bool plots = false) {
     const std::string ext = lowerExtension(path);
     for (const auto& e : entries) {
         if (e.kind != kind) continue;
+        if (kind == PluginKind::Writer && (plots ? !e.plotter : !e.writer)) continue;
         for (const auto& x : e.extensions) {
             known += (known.empty() ? "" : ", ") + x;
             if (x == ext) return &e;
@@ -95,6 +97,22 @@ const TableWriter& PluginRegistry::writerFor(const std::string& path) const {
     std::string known;
     if (const auto* e = byExtension(entries_, PluginKind::Writer, path, known)) return *e->writer;
     throw PluginError("no writer for '" + path + "' (known extensions: " +
+                      (known.empty() ? "none; were the plugins loaded?" : known) + ")");
+}
+
+const PlotWriter& PluginRegistry::plotterFor(const std::string& path) const {
+    std::string known;
+    if (const auto* e = byExtension(entries_, PluginKind::Writer, path, known, true)) return *e->plotter;
+    throw PluginError("no plot writer for '" + path + "' (known extensions: " +
+                      (known.empty() ? "none; were the plugins loaded?" : known) + ")");
+}
+
+const MuscleModelFactory& PluginRegistry::muscleModel(const std::string& name) const {
+    if (const auto* e = find(PluginKind::MuscleModel, name)) return *e->muscleModel;
+    std::string known;
+    for (const auto& e : entries_)
+        if (e.kind == PluginKind::MuscleModel) known += (known.empty() ? "" : ", ") + e.name;
+    throw PluginError("no muscle model named '" + name + "' (known: " +
                       (known.empty() ? "none; were the plugins loaded?" : known) + ")");
 }
 

@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "muscle/muscle_model.h"
 #include "spec/model_spec.h"
 
 namespace sinew {
@@ -45,12 +46,24 @@ public:
     virtual void write(const Table& table, const std::string& path) const = 0;
 };
 
-/// A muscle model (force from length and activation). Defined by the muscle issue;
-/// registered here so that model files can name it.
-class MuscleModelFactory {
+/// What to draw: one curve of `yColumn` against `xColumn` per distinct value
+/// of `seriesColumn` (e.g. per muscle), plus their sum when `total` is set.
+/// Rows with the same series value are in x order.
+struct PlotRequest {
+    std::string title;
+    std::string xColumn, yColumn;
+    std::string seriesColumn;      ///< text column, or "" for a single curve
+    std::string xLabel, yLabel;    ///< with units, e.g. "ankle_angle_r (deg)"
+    bool total = false;            ///< also draw the sum over series at each x
+    std::string totalLabel = "total";
+};
+
+/// Draws a Table as a picture (.svg, .png), chosen by extension.
+class PlotWriter {
 public:
-    virtual ~MuscleModelFactory() = default;
-    virtual std::string description() const = 0;
+    virtual ~PlotWriter() = default;
+    /// Writes atomically; throws PluginError (or std::runtime_error) naming the file on failure.
+    virtual void plot(const Table& table, const PlotRequest& request, const std::string& path) const = 0;
 };
 
 /// An analysis that can be run by name from the command line.
@@ -70,7 +83,8 @@ struct PluginEntry {
     std::vector<std::string> extensions;  ///< ModelImporter and Writer: ".yaml", ".csv" (lower case)
     std::string library;                   ///< shared library it came from ("" if built in)
     std::shared_ptr<ModelImporter> importer;
-    std::shared_ptr<TableWriter> writer;
+    std::shared_ptr<TableWriter> writer;   ///< Writer kind: a table writer, or
+    std::shared_ptr<PlotWriter> plotter;   ///< Writer kind: a plot writer
     std::shared_ptr<MuscleModelFactory> muscleModel;
     std::shared_ptr<AnalysisFactory> analysis;
 };
@@ -90,6 +104,10 @@ public:
     const ModelImporter& importerFor(const std::string& path) const;
     /// The writer for this file's extension; throws PluginError naming the known ones.
     const TableWriter& writerFor(const std::string& path) const;
+    /// The plot writer for this file's extension (.svg, .png); throws PluginError naming the known ones.
+    const PlotWriter& plotterFor(const std::string& path) const;
+    /// The muscle model registered under `name`; throws PluginError naming the known ones.
+    const MuscleModelFactory& muscleModel(const std::string& name) const;
 
     /// Loads every plugin library (lib*.so) found in `folders`, skipping those
     /// already loaded. Throws PluginError if a library cannot be opened or has no

@@ -138,6 +138,7 @@ struct MuscleCurveSpec {
 struct MuscleSpec {
     std::string name;
     std::string model = "zajac";        ///< muscle-model plugin name
+    bool rigidTendon = false;           ///< use the model's rigid-tendon variant (lT = lTs)
     std::map<std::string, double> parameters;
     std::map<std::string, MuscleCurveSpec> curves;  ///< e.g. "active_force_length"
     std::vector<PathPointSpec> path;

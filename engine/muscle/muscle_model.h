@@ -1,0 +1,53 @@
+// The muscle-model interface: force from musculotendon length and activation.
+//
+// A muscle model knows curves and equilibrium, not geometry; a path knows
+// geometry, not force; the force element (musculotendon_force.h) joins them.
+// Implementations live in plugins (plugins/zajac) and are created by name
+// through the registry (PluginKind::MuscleModel).
+#pragma once
+
+#include <memory>
+#include <string>
+
+#include "spec/model_spec.h"
+
+namespace sinew {
+
+/// The state of a musculotendon actuator in static (isometric) equilibrium.
+/// Forces are in N, lengths in m, angles in rad.
+struct MuscleEquilibrium {
+    double fiberLength = 0.0;            ///< lM
+    double normalizedFiberLength = 0.0;  ///< lM / l0
+    double pennationAngle = 0.0;         ///< alpha, from l sin(alpha) = l0 sin(alpha0)
+    double tendonLength = 0.0;           ///< lT = lMT - lM cos(alpha)
+    double activeFiberForce = 0.0;       ///< a * fl(lM/l0) * F0, along the fiber
+    double passiveFiberForce = 0.0;      ///< fp(lM/l0) * F0, along the fiber
+    double tendonForce = 0.0;            ///< along the tendon (the musculotendon force)
+    double residual = 0.0;               ///< tendon force - fiber force * cos(alpha) at the solution (N)
+};
+
+/// One muscle's force model, built once per muscle from its MuscleSpec.
+/// Immutable and thread-safe: equilibrium() is const and keeps no state.
+class MuscleModel {
+public:
+    virtual ~MuscleModel() = default;
+    /// Isometric equilibrium at musculotendon length `lMT` (m) and activation
+    /// `a` in [0, 1]. Never throws for a finite lMT > 0: a slack tendon gives
+    /// zero force. Throws std::invalid_argument for a non-finite lMT or a outside [0, 1].
+    virtual MuscleEquilibrium equilibrium(double lMT, double a) const = 0;
+    /// True if this instance treats the tendon as rigid (lT = lTs).
+    virtual bool rigidTendon() const = 0;
+};
+
+/// Creates MuscleModels; registered by a plugin under the model name that
+/// MuscleSpec::model refers to ("zajac").
+class MuscleModelFactory {
+public:
+    virtual ~MuscleModelFactory() = default;
+    virtual std::string description() const = 0;
+    /// @param rigidTendon  force the rigid-tendon variant (else the muscle's own choice)
+    /// Throws ModelError (naming the muscle) if the muscle's parameters or curves do not suit this model.
+    virtual std::unique_ptr<MuscleModel> create(const MuscleSpec& muscle, bool rigidTendon) const = 0;
+};
+
+}  // namespace sinew
