@@ -2,8 +2,10 @@
 // musculotendon length and moment arms of chosen muscles over a grid of poses.
 #pragma once
 
+#include <string>
 #include <vector>
 
+#include "analysis/parallel.h"
 #include "analysis/pose_grid.h"
 #include "table/table.h"
 
@@ -17,7 +19,14 @@ class Model;
 /// `threads` <= 0 means all hardware threads. Results do not depend on it.
 Table sweepGeometry(const Model& model, const PoseGrid& grid, const std::vector<int>& muscles, int threads = 1);
 
-/// The number of hardware threads (at least 1).
-int hardwareThreads();
+/// The sweep table layout shared by the sweeps: the geometry columns above,
+/// then `extraColumns` (numbers), with every row allocated and the muscle
+/// names filled in. Number cells of a row are, in order: pose, the
+/// coordinates, mt_length, the moment arms, the extra columns.
+Table makeSweepTable(const Model& model, const PoseGrid& grid, const std::vector<int>& muscles,
+                     const std::vector<std::string>& extraColumns);
+
+/// Writes pose number `p` and its coordinate values (display units) into a row.
+void fillPoseCells(const Model& model, size_t p, const std::vector<double>& pose, double* row);
 
 }  // namespace sinew

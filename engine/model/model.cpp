@@ -7,6 +7,9 @@
 #include "model/joint_adapters.h"
 #include "model/model_impl.h"
 #include "model/spatial_function_mobilizer.h"
+#include "muscle/muscle_model.h"
+#include "muscle/musculotendon_force.h"
+#include "plugin/registry.h"
 #include "spec/model_error.h"
 #include "spec/validate.h"
 
@@ -82,7 +85,7 @@ SimTK::MobilizedBodyIndex Model::Impl::placement(const std::string& segment) con
     return segments.at(segment).body;
 }
 
-Model::Model(ModelSpec specIn) : impl_(std::make_unique<Impl>()) {
+Model::Model(ModelSpec specIn, ModelOptions options) : impl_(std::make_unique<Impl>()) {
     Impl& m = *impl_;
     m.spec = std::move(specIn);
     const ModelSpec& spec = m.spec;
@@ -218,6 +221,24 @@ Model::Model(ModelSpec specIn) : impl_(std::make_unique<Impl>()) {
             throw ModelError(joint->where, quoted("joint", joint->name),
                              "its coordinates follow '" + driver + "', which is not an independent coordinate");
         f.coordinate = it->second;
+    }
+
+    if (options.muscleForces) {
+        // Paths are bound after topology (they need state indices); the force
+        // elements only read them when evaluated.
+        for (size_t i = 0; i < spec.muscles.size(); ++i) {
+            const MuscleSpec& ms = spec.muscles[i];
+            const MuscleModelFactory* factory = nullptr;
+            try {
+                factory = &PluginRegistry::instance().muscleModel(ms.model);
+            } catch (const PluginError& e) {
+                throw ModelError(ms.where, quoted("muscle", ms.name), e.what());
+            }
+            m.muscleModels.push_back(factory->create(ms, options.rigidTendon || ms.rigidTendon));
+            auto* force = new MusculotendonForce(m, static_cast<int>(i), *m.muscleModels.back(), m.forces);
+            m.muscleForces.push_back(force);
+            m.muscleForceIndex.push_back(SimTK::Force::Custom(m.forces, force).getForceIndex());
+        }
     }
 
     m.system.realizeTopology();
@@ -367,6 +388,13 @@ void Model::checkPose(const std::vector<double>& q) const {
 }
 
 const std::vector<int>& Model::spannedCoordinates(int muscle) const { return impl_->spanned.at(muscle); }
+
+bool Model::hasMuscleForces() const { return !impl_->muscleModels.empty() || impl_->spec.muscles.empty(); }
+
+const MuscleModel& Model::muscleModel(int muscle) const {
+    if (impl_->muscleModels.empty()) throw std::logic_error("Model built without ModelOptions::muscleForces");
+    return *impl_->muscleModels.at(muscle);
+}
 
 std::string Model::mobilizerKind(const std::string& joint) const {
     auto it = impl_->mobilizerKind.find(joint);

@@ -24,11 +24,21 @@ struct ModelCoordinate {
     std::string joint;
 };
 
+class MuscleModel;
+
+struct ModelOptions {
+    /// Create each muscle's force model (through the registry: the muscle-model
+    /// plugins must be loaded) and add it to the system as a force element.
+    bool muscleForces = false;
+    /// Use every muscle's rigid-tendon variant.
+    bool rigidTendon = false;
+};
+
 class Model {
 public:
     /// Validates and builds. Throws ModelError naming the element on anything
     /// the builder cannot represent.
-    explicit Model(ModelSpec spec);
+    explicit Model(ModelSpec spec, ModelOptions options = {});
     ~Model();
     Model(const Model&) = delete;
     Model& operator=(const Model&) = delete;
@@ -58,6 +68,11 @@ public:
 
     /// For each muscle, the coordinates whose moment arm is structurally non-zero.
     const std::vector<int>& spannedCoordinates(int muscle) const;
+
+    /// True if built with ModelOptions::muscleForces.
+    bool hasMuscleForces() const;
+    /// The force model of a muscle; throws std::logic_error without muscleForces.
+    const MuscleModel& muscleModel(int muscle) const;
 
     /// How a joint was mapped: "Weld", "Pin", "Gimbal", "SpatialFunction",
     /// "FunctionBased" or "driven frame".

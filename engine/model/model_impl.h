@@ -11,6 +11,9 @@
 
 namespace sinew {
 
+class MuscleModel;
+class MusculotendonForce;
+
 /// A segment without a Simbody body of its own: its pose on a host body is a
 /// known function of one independent coordinate (the patella, whose four
 /// tibiopatellar coordinates follow the knee angle through coupler splines).
@@ -51,6 +54,10 @@ struct Model::Impl {
     std::vector<std::vector<int>> spanned;    ///< per muscle
     std::map<std::string, int> muscleByName;
     std::map<std::string, std::string> mobilizerKind;  ///< per joint
+
+    std::vector<std::unique_ptr<MuscleModel>> muscleModels;  ///< per muscle, with ModelOptions::muscleForces
+    std::vector<const MusculotendonForce*> muscleForces;     ///< owned by the force subsystem
+    std::vector<SimTK::ForceIndex> muscleForceIndex;
 
     /// Resolves the host body and the location in it of a point on `segment`
     /// (for tests and drawing); `ds` is its derivative along the driving coordinate.

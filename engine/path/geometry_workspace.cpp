@@ -3,30 +3,12 @@
 #include <algorithm>
 #include <cmath>
 
-#include "model/model_impl.h"
+#include "path/path_points.h"
 
 namespace sinew {
 
-namespace {
 using SimTK::Mat33;
 using SimTK::Vec3;
-
-// A driven segment's frame S in its host H at the current pose, with the
-// derivative along its driving coordinate: s_H = A p_S + b, ds_H/dq = dA p_S + db.
-struct DrivenPose {
-    Mat33 A, dA;
-    Vec3 b, db;
-};
-
-// One active path point at the current pose.
-struct PointState {
-    int body;
-    Vec3 p_G;   // location in ground
-    Vec3 r_G;   // from the body origin to the point, in ground
-    Vec3 ds_G;  // derivative of the point's own location along `coordinate`, in ground
-    int coordinate;
-};
-}  // namespace
 
 struct GeometryWorkspace::Impl {
     const Model& model;
@@ -43,7 +25,8 @@ struct GeometryWorkspace::Impl {
     std::vector<Mat33> R_GB;
     std::vector<Vec3> p_GB;
     std::vector<DrivenPose> driven;
-    mutable std::vector<PointState> points;
+    mutable std::vector<ActivePoint> points;
+    mutable std::vector<Vec3> g;
     mutable std::vector<double> dLdq;
 
     Impl(const Model& mdl) : model(mdl), m(mdl.impl()), state(mdl.impl().defaultState) {
@@ -78,59 +61,14 @@ struct GeometryWorkspace::Impl {
                 screw[c * 6 + 3 + k] = v0[k];
             }
         }
-        for (size_t f = 0; f < driven.size(); ++f) {
-            const DrivenFrame& df = m.drivenFrames[f];
-            SimTK::Transform X_FM;
-            Mat33 dR;
-            Vec3 dt;
-            df.motion.transformAndDerivative(pose[df.coordinate], X_FM, dR, dt);
-            // s_H = R_HF (R_FM (R_MS p + p_MS) + t) + p_HF, with X_MS = X_SM^-1.
-            const SimTK::Transform X_MS = ~df.X_SM;
-            const Mat33 R_HF = df.X_HF.R().asMat33();
-            const Mat33 R_MS = X_MS.R().asMat33();
-            DrivenPose& dp = driven[f];
-            dp.A = R_HF * X_FM.R().asMat33() * R_MS;
-            dp.b = R_HF * (X_FM.R() * X_MS.p() + X_FM.p()) + df.X_HF.p();
-            dp.dA = R_HF * dR * R_MS;
-            dp.db = R_HF * (dR * X_MS.p() + dt);
-        }
+        for (size_t f = 0; f < driven.size(); ++f)
+            driven[f] = calcDrivenPose(m.drivenFrames[f], pose[m.drivenFrames[f].coordinate]);
     }
 
-    // Fills `points` with the active points of a muscle.
     void evaluatePoints(int muscle) const {
-        points.clear();
-        for (const CompiledPathPoint& cp : m.paths[muscle].points) {
-            if (cp.activeCoordinate >= 0) {
-                const double q = pose[cp.activeCoordinate];
-                if (q < cp.activeMin || q > cp.activeMax) continue;
-            }
-            Vec3 s = cp.station, ds(0);
-            if (cp.kind == CompiledPathPoint::Kind::Moving) {
-                // OpenSim's MovingPathPoint clamps the coordinate to its range first.
-                const double q = pose[cp.locationCoordinate];
-                const double qc = std::min(std::max(q, cp.clampMin), cp.clampMax);
-                const bool inside = q >= cp.clampMin && q <= cp.clampMax;
-                for (int k = 0; k < 3; ++k) {
-                    s[k] = cp.moving[k]->value(qc);
-                    ds[k] = inside ? cp.moving[k]->derivative(qc, 1) : 0.0;
-                }
-            } else if (cp.kind == CompiledPathPoint::Kind::Driven) {
-                const DrivenPose& dp = driven[cp.drivenFrame];
-                s = dp.A * cp.station + dp.b;
-                ds = dp.dA * cp.station + dp.db;
-            }
-            const int b = cp.body;
-            PointState ps;
-            ps.body = b;
-            ps.r_G = R_GB[b] * s;
-            ps.p_G = p_GB[b] + ps.r_G;
-            ps.ds_G = R_GB[b] * ds;
-            ps.coordinate = cp.locationCoordinate;
-            points.push_back(ps);
-        }
+        collectActivePoints(m.paths[muscle], PoseView{pose.data(), R_GB.data(), p_GB.data(), driven.data()}, points);
     }
 };
-
 GeometryWorkspace::GeometryWorkspace(const Model& model) : impl_(std::make_unique<Impl>(model)) {}
 GeometryWorkspace::~GeometryWorkspace() = default;
 
@@ -159,23 +97,13 @@ double GeometryWorkspace::lengthAndMomentArms(int muscle, double* momentArms) co
     std::fill(momentArms, momentArms + nc, 0.0);
     for (int c : spanned) w.dLdq[c] = 0.0;
 
-    // dL/dq_c = sum_i g_i . dp_i/dq_c with g_i = e_{i-1} - e_i, the sum of the unit
-    // vectors of the two segments at point i (zero-length segments contribute 0).
-    // With dp/dq_c = v_c + w_c x p: g . dp/dq_c = g.v_c + (p x g).w_c.
-    const int n = static_cast<int>(pts.size());
-    double L = 0.0;
-    Vec3 ePrev(0);
-    for (int i = 0; i < n; ++i) {
-        Vec3 e(0);
-        if (i + 1 < n) {
-            const Vec3 d = pts[i + 1].p_G - pts[i].p_G;
-            const double len = d.norm();
-            L += len;
-            if (len > 0) e = d / len;
-        }
-        const Vec3 g = ePrev - e;
-        ePrev = e;
-        const PointState& p = pts[i];
+    // dL/dq_c = sum_i g_i . dp_i/dq_c (g_i from pathLengthAndDirections). With
+    // dp/dq_c = v_c + w_c x p for a point moved by c: g . dp/dq_c = g.v_c + (p x g).w_c;
+    // plus g . ds/dq_c for a point whose own location depends on c.
+    const double L = pathLengthAndDirections(pts, w.g);
+    for (size_t i = 0; i < pts.size(); ++i) {
+        const Vec3& g = w.g[i];
+        const ActivePoint& p = pts[i];
         const Vec3 moment = p.p_G % g;
         const uint64_t depends = w.m.dependsOn[p.body];
         for (int c : spanned) {

@@ -44,6 +44,8 @@ public:
     virtual ~TableWriter() = default;
     /// Writes atomically: a temporary file in the same folder, then rename.
     virtual void write(const Table& table, const std::string& path) const = 0;
+    /// True if `path` names a family of files rather than one (the .sto writer).
+    virtual bool writesSeveralFiles() const { return false; }
 };
 
 /// What to draw: one curve of `yColumn` against `xColumn` per distinct value

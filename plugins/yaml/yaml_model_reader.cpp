@@ -310,12 +310,13 @@ NamedCurveSpec ModelReader::readCurve(const Value& v, size_t index) {
 MuscleSpec ModelReader::readMuscle(const Value& v, size_t index, const ModelSpec& spec) {
     MuscleSpec m;
     m.where = problems_.loc(v.mark);
-    std::vector<std::string> allowed = {"name", "model", "curves", "path"};
+    std::vector<std::string> allowed = {"name", "model", "rigid_tendon", "curves", "path"};
     for (const auto& p : knownMuscleParameters()) allowed.push_back(p.name);
     const Fields f = elementFields(problems_, v, "muscle", index, allowed);
     if (!f.ok()) return m;
     f.required("name", m.name);
     f.optional("model", m.model);
+    f.optional("rigid_tendon", m.rigidTendon);
     for (const auto& p : knownMuscleParameters()) {
         const Value* value = f.find(p.name);
         if (!value) continue;

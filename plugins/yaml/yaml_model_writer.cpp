@@ -206,7 +206,7 @@ Out pathPoint(const ModelSpec& spec, const PathPointSpec& p) {
 
 Out muscle(const ModelSpec& spec, const MuscleSpec& mu) {
     Out m = Out::map(true);
-    m.add("name", name(mu.name)).add("model", name(mu.model));
+    m.add("name", name(mu.name)).add("model", name(mu.model)).add("rigid_tendon", boolean(mu.rigidTendon));
     // Known parameters in their documented order; any others after them, so
     // that a spec built in code is written whole (and the reader names them).
     for (const auto& p : knownMuscleParameters()) {

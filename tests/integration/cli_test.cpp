@@ -3,7 +3,9 @@
 #include <gtest/gtest.h>
 
 #include <cstdio>
+#include <cmath>
 #include <cstdlib>
+#include <vector>
 #include <fstream>
 #include <sstream>
 #include <sys/wait.h>
@@ -54,7 +56,10 @@ TEST(Cli, SweepWritesTheDocumentedColumns) {
               "pose,hip_flexion_r,hip_adduction_r,hip_rotation_r,knee_angle_r,ankle_angle_r,subtalar_angle_r,"
               "mtp_angle_r,muscle,mt_length,moment_arm:hip_flexion_r,moment_arm:hip_adduction_r,"
               "moment_arm:hip_rotation_r,moment_arm:knee_angle_r,moment_arm:ankle_angle_r,"
-              "moment_arm:subtalar_angle_r,moment_arm:mtp_angle_r");
+              "moment_arm:subtalar_angle_r,moment_arm:mtp_angle_r,fiber_length,normalized_fiber_length,"
+              "pennation_angle,tendon_length,active_fiber_force,passive_fiber_force,tendon_force,"
+              "moment:hip_flexion_r,moment:hip_adduction_r,moment:hip_rotation_r,moment:knee_angle_r,"
+              "moment:ankle_angle_r,moment:subtalar_angle_r,moment:mtp_angle_r");
     std::string line;
     int rows = 0;
     std::string first;
@@ -66,6 +71,97 @@ TEST(Cli, SweepWritesTheDocumentedColumns) {
     EXPECT_EQ(rows, 5 * 8);
     EXPECT_EQ(first.rfind("0,20,0,0,-120,0,0,0,semimem_r,", 0), 0u) << first;  // model order
     EXPECT_NE(r.output.find("wrote 40 rows"), std::string::npos) << r.output;
+}
+
+// Reads a CSV of numbers (text cells as NaN) into rows, with the header.
+std::vector<std::vector<double>> readCsv(const std::string& path, std::vector<std::string>& header) {
+    std::istringstream in(slurp(path));
+    std::string line;
+    std::vector<std::vector<double>> rows;
+    header.clear();
+    auto split = [](const std::string& l) {
+        std::vector<std::string> cells;
+        std::stringstream ss(l);
+        std::string c;
+        while (std::getline(ss, c, ',')) cells.push_back(c);
+        return cells;
+    };
+    if (std::getline(in, line)) header = split(line);
+    while (std::getline(in, line)) {
+        std::vector<double> row;
+        for (const auto& c : split(line)) {
+            char* end = nullptr;
+            const double v = std::strtod(c.c_str(), &end);
+            row.push_back(end && *end == '\0' && !c.empty() ? v : std::nan(""));
+        }
+        rows.push_back(row);
+    }
+    return rows;
+}
+
+int columnOf(const std::vector<std::string>& header, const std::string& name) {
+    for (size_t i = 0; i < header.size(); ++i)
+        if (header[i] == name) return static_cast<int>(i);
+    return -1;
+}
+
+TEST(Cli, TotalsAreSumsAndActiveIsTotalMinusPassive) {
+    const std::string dir = tempDir();
+    const CommandResult r = sinew("sweep delp1990 --vary ankle_angle_r=-30:20:10 --muscles group:plantarflexors "
+                                  "--activation 0.8 --out " + dir + "/m.csv --totals " + dir + "/t.csv");
+    ASSERT_EQ(r.code, 0) << r.output;
+    EXPECT_NE(r.output.find("active_moment:ankle_angle_r"), std::string::npos) << r.output;
+    std::vector<std::string> mh, th;
+    const auto m = readCsv(dir + "/m.csv", mh);
+    const auto t = readCsv(dir + "/t.csv", th);
+    ASSERT_EQ(t.size(), 6u);
+    ASSERT_EQ(m.size(), 6u * 3u);
+    const int mm = columnOf(mh, "moment:ankle_angle_r"), tm = columnOf(th, "moment:ankle_angle_r");
+    const int ta = columnOf(th, "active_moment:ankle_angle_r"), tp = columnOf(th, "passive_moment:ankle_angle_r");
+    ASSERT_GE(mm, 0);
+    ASSERT_GE(tm, 0);
+    for (size_t p = 0; p < t.size(); ++p) {
+        double sum = 0;
+        for (size_t k = 0; k < 3; ++k) sum += m[p * 3 + k][mm];
+        EXPECT_NEAR(t[p][tm], sum, 1e-6 * (1 + std::abs(sum)));
+        EXPECT_NEAR(t[p][ta] + t[p][tp], t[p][tm], 1e-6 * (1 + std::abs(sum)));
+        EXPECT_LT(t[p][tm], 0.0);  // plantarflexors: negative about ankle_angle_r
+    }
+    // The passive moment does not depend on activation: a = 0 gives only it.
+    const CommandResult r0 = sinew("sweep delp1990 --vary ankle_angle_r=-30:20:10 --muscles group:plantarflexors "
+                                   "--activation 0 --out " + dir + "/m0.csv --totals " + dir + "/t0.csv");
+    ASSERT_EQ(r0.code, 0) << r0.output;
+    const auto t0 = readCsv(dir + "/t0.csv", th);
+    for (size_t p = 0; p < t.size(); ++p) {
+        EXPECT_NEAR(t0[p][tp], t[p][tp], 1e-9 * (1 + std::abs(t[p][tp])));
+        EXPECT_NEAR(t0[p][ta], 0.0, 1e-9);
+    }
+}
+
+TEST(Cli, ActivationOutsideZeroOneIsRefused) {
+    const std::string dir = tempDir();
+    const CommandResult r = sinew("sweep delp1990 --activation 1.5 --out " + dir + "/x.csv");
+    EXPECT_EQ(r.code, 1);
+    EXPECT_NE(r.output.find("--activation must lie in [0, 1]"), std::string::npos) << r.output;
+    EXPECT_FALSE(exists(dir + "/x.csv"));
+}
+
+TEST(Cli, StoAndPlotOutputs) {
+    const std::string dir = tempDir();
+    CommandResult r = sinew("sweep delp1990 --vary knee_angle_r=-120:0:10 --muscles rect_fem_r,vas_int_r --out " +
+                            dir + "/knee.sto");
+    ASSERT_EQ(r.code, 0) << r.output;
+    for (const char* q : {"Length", "FiberLength", "TendonForce", "MomentArm_knee_angle_r", "Moment_knee_angle_r"})
+        EXPECT_TRUE(exists(dir + "/knee_" + q + ".sto")) << q;
+    if (std::system("command -v gnuplot > /dev/null 2>&1") != 0) GTEST_SKIP() << "gnuplot is not installed";
+    r = sinew("sweep delp1990 --vary ankle_angle_r=-30:20:5 --muscles group:plantarflexors --plot " + dir +
+              "/a.png --y moment:ankle_angle_r --plot-total --out " + dir + "/a.csv");
+    ASSERT_EQ(r.code, 0) << r.output;
+    EXPECT_GT(slurp(dir + "/a.png").size(), 1000u);
+    r = sinew("sweep delp1990 --vary ankle_angle_r=-30:20:5 --vary knee_angle_r=-90,0 --plot " + dir +
+              "/b.png --y tendon_force --out " + dir + "/b.csv");
+    EXPECT_EQ(r.code, 1);
+    EXPECT_NE(r.output.find("exactly one varied coordinate"), std::string::npos) << r.output;
 }
 
 TEST(Cli, PrintsAPivotTable) {
@@ -122,6 +218,8 @@ TEST(Cli, MissingMeshesAreAWarningAndTheGeometryPathFindsThem) {
     CommandResult r = sinew("info delp1990");
     ASSERT_EQ(r.code, 0) << r.output;
     EXPECT_NE(r.output.find("warning: 10 mesh file(s) not found"), std::string::npos) << r.output;
+    // A sweep needs no meshes, so it does not warn about them.
+    EXPECT_EQ(sinew("sweep delp1990 --muscles soleus_r --out " + tempDir() + "/s.csv").output.find("mesh"), std::string::npos);
     const std::string geometry = std::string(SINEW_REFERENCE_DIR) + "/geometry";
     if (!exists(geometry + "/femur_r.vtp")) GTEST_SKIP() << "../shared/reference/geometry is absent";
     r = sinew("info delp1990", "SINEW_GEOMETRY_PATH=" + geometry);

@@ -1,3 +1,16 @@
 sinew_add_test(yaml_model_test unit yaml_model_test.cpp)
 # The test loads the plugin at run time, so it must be built first.
 add_dependencies(yaml_model_test sinew_plugin_yaml)
+
+# The sto and plot writers (plugins/sto, plugins/plot), loaded at run time; only
+# when their plugin targets exist (plugins/CMakeLists.txt adds their folders).
+if(TARGET sinew_plugin_sto)
+  sinew_add_test(sto_writer_test unit sto_writer_test.cpp ../support/plugins.cpp)
+  add_dependencies(sto_writer_test sinew_plugin_sto)
+endif()
+if(TARGET sinew_plugin_plot)
+  sinew_add_test(plot_writer_test unit plot_writer_test.cpp ../support/plugins.cpp)
+  add_dependencies(plot_writer_test sinew_plugin_plot)
+endif()
+sinew_add_test(zajac_test unit zajac_test.cpp ../support/plugins.cpp)
+add_dependencies(zajac_test sinew_plugin_zajac sinew_plugin_yaml)

@@ -95,6 +95,7 @@ muscles:
       - {name: p2, segment: thigh, location: [0.035, -0.39, 0], active_when: {coordinate: knee_angle, range: [-120, -80]}}
       - {name: p3, segment: patella, location: [0.01, 0.04, 0]}
   - name: ham
+    rigid_tendon: true
     max_isometric_force: 800
     optimal_fiber_length: 0.11
     tendon_slack_length: 0.35
@@ -313,6 +314,7 @@ void same(const MuscleCurveSpec& a, const MuscleCurveSpec& b, const std::string&
 void same(const MuscleSpec& a, const MuscleSpec& b, const std::string& w) {
     same(a.name, b.name, w + ".name");
     same(a.model, b.model, w + ".model");
+    same(a.rigidTendon, b.rigidTendon, w + ".rigidTendon");
     same(a.parameters, b.parameters, w + ".parameters");
     same(a.curves, b.curves, w + ".curves");
     same(a.path, b.path, w + ".path");
@@ -396,6 +398,8 @@ TEST_F(yaml_model, ReadsSIValuesWithDegreesConverted) {
     EXPECT_EQ(quad.parameters.at("pennation_angle"), 5 * kDeg);
     EXPECT_EQ(quad.parameters.at("max_isometric_force"), 1000.0);
     EXPECT_EQ(quad.parameterWhere.at("tendon_slack_length").line, lineOf(kLeg, "tendon_slack_length: 0.3"));
+    EXPECT_FALSE(quad.rigidTendon);  // rigid_tendon defaults to false
+    EXPECT_TRUE(spec.muscles.at(1).rigidTendon);
     EXPECT_EQ(quad.curves.at("active_force_length").ref, "active_fl");
     EXPECT_EQ(quad.curves.at("active_force_length").function.x, (std::vector<double>{0.4, 1, 1.6}));
     EXPECT_TRUE(quad.curves.at("passive_force_length").ref.empty());
@@ -605,6 +609,7 @@ TEST_F(yaml_model, WrongTypesAreErrorsNotCrashes) {
         {"{name: shank, mass: 3,", "{name: shank, mass: [3],"},
         {"mass_center: [0, -0.17, 0]}", "mass_center: [0, -0.17]}"},
         {"clamped: false}", "clamped: no}"},
+        {"    rigid_tendon: true\n", "    rigid_tendon: 1\n"},
         {"    parent: ground\n", "    parent: [ground]\n"},
         {"meshes: [thigh.vtp]", "meshes: thigh.vtp"},
         {"function: {type: spline, x: [0.4, 1, 1.6], y: [0, 1, 0]}", "function: 3"},
@@ -616,6 +621,7 @@ TEST_F(yaml_model, WrongTypesAreErrorsNotCrashes) {
                               "mass: expected a number, got a list",
                               "mass_center: expected a list of 3 numbers, got 2 items",
                               "clamped: expected true or false, got 'no'",
+                              "rigid_tendon: expected true or false, got '1'",
                               "parent: expected text, got a list",
                               "meshes: expected a list of names, got 'thigh.vtp'",
                               "function: expected a map, got '3'",
@@ -761,6 +767,8 @@ TEST_F(yaml_model, RoundTripIsExact) {
     EXPECT_NE(text.find("range: [-120, 0]"), std::string::npos) << text;
     EXPECT_NE(text.find("mass_center: [0, -0.2, 0]"), std::string::npos) << text;
     EXPECT_NE(text.find("pennation_angle: 5\n"), std::string::npos) << text;
+    EXPECT_NE(text.find("rigid_tendon: true\n"), std::string::npos) << text;
+    EXPECT_NE(text.find("rigid_tendon: false\n"), std::string::npos) << text;
     EXPECT_NE(text.find("translation3: {axis: [0, 0, 1], function: {type: constant, value: 0}}"), std::string::npos)
         << text;
 }

@@ -5,6 +5,8 @@
 //                        43 x lengthAndMomentArms, one thread.
 //   SetPoseOnly          the per-pose part alone (what the muscles do not cost).
 //   Sweep/threads:N      sweepGeometry over 2048 poses on N threads (real time).
+//   MuscleSweep/threads:N  sweepMuscles over the same grid: equilibrium forces,
+//                        moments and the totals of all 43 muscles (real time).
 //   FiniteDifference     the baseline: central differences of the length, two
 //                        realizations per coordinate, as a naive engine would.
 //
@@ -17,6 +19,7 @@
 #include <random>
 
 #include "analysis/geometry_sweep.h"
+#include "analysis/muscle_sweep.h"
 #include "model/model.h"
 #include "path/geometry_workspace.h"
 #include "plugin/registry.h"
@@ -28,9 +31,20 @@ using namespace sinew;
 const Model& delp1990() {
     static std::unique_ptr<Model> m = [] {
         PluginRegistry::instance().loadFrom({SINEW_PLUGIN_DIR});
-        return std::make_unique<Model>(readModelFile(std::string(SINEW_MODELS_DIR) + "/delp1990/model.yaml"));
+        return std::make_unique<Model>(readModelFile(std::string(SINEW_MODELS_DIR) + "/delp1990/model.yaml"),
+                                       ModelOptions{true, false});
     }();
     return *m;
+}
+
+PoseGrid benchmarkGrid(const Model& m) {
+    return makePoseGrid(m, {"knee_angle_r=-120:0:1.875", "hip_flexion_r=-10:90:3.125"}, {});
+}
+
+std::vector<int> allMuscles(const Model& m) {
+    std::vector<int> all(m.numMuscles());
+    for (int k = 0; k < m.numMuscles(); ++k) all[k] = k;
+    return all;
 }
 
 std::vector<std::vector<double>> randomPoses(const Model& m, int n) {
@@ -73,15 +87,32 @@ BENCHMARK(BM_SetPoseOnly)->Name("SetPoseOnly");
 
 void BM_Sweep(benchmark::State& state) {
     const Model& m = delp1990();
-    PoseGrid grid = makePoseGrid(m, {"knee_angle_r=-120:0:1.875", "hip_flexion_r=-10:90:3.125"}, {});
-    std::vector<int> all(m.numMuscles());
-    for (int k = 0; k < m.numMuscles(); ++k) all[k] = k;
+    const PoseGrid grid = benchmarkGrid(m);
+    const std::vector<int> all = allMuscles(m);
     const int threads = static_cast<int>(state.range(0));
     for (auto _ : state) benchmark::DoNotOptimize(sweepGeometry(m, grid, all, threads));
     perPoseMuscle(state, static_cast<double>(grid.size()) * m.numMuscles());
     state.counters["poses"] = static_cast<double>(grid.size());
 }
 BENCHMARK(BM_Sweep)->Name("Sweep/threads")->Arg(1)->Arg(hardwareThreads())->UseRealTime()->Unit(benchmark::kMillisecond);
+
+void BM_MuscleSweep(benchmark::State& state) {
+    const Model& m = delp1990();
+    const PoseGrid grid = benchmarkGrid(m);
+    const std::vector<int> all = allMuscles(m);
+    MuscleSweepOptions options;
+    options.activation = 1.0;
+    options.totals = true;
+    options.threads = static_cast<int>(state.range(0));
+    for (auto _ : state) benchmark::DoNotOptimize(sweepMuscles(m, grid, all, options));
+    perPoseMuscle(state, static_cast<double>(grid.size()) * m.numMuscles());
+}
+BENCHMARK(BM_MuscleSweep)
+    ->Name("MuscleSweep/threads")
+    ->Arg(1)
+    ->Arg(hardwareThreads())
+    ->UseRealTime()
+    ->Unit(benchmark::kMillisecond);
 
 void BM_FiniteDifference(benchmark::State& state) {
     const Model& m = delp1990();

@@ -6,15 +6,17 @@
 
 #include <CLI/CLI.hpp>
 
+#include "model/model.h"
+
 namespace sinew {
-class Model;
 
 /// Exit codes: 0 success, 1 model or input error, 2 usage error.
 enum ExitCode { kExitOk = 0, kExitInputError = 1, kExitUsageError = 2 };
 
-/// Resolves, reads and builds a model (see resolveModelPath); warns on stderr
-/// about meshes that are not found.
-std::unique_ptr<Model> loadModel(const std::string& argument);
+/// Resolves, reads and builds a model (see resolveModelPath). With
+/// `needMeshes` (commands that show or list them), warns on stderr about
+/// meshes that are not found.
+std::unique_ptr<Model> loadModel(const std::string& argument, ModelOptions options = {}, bool needMeshes = false);
 
 /// Each subcommand registers itself and sets the function run when chosen.
 void addInfoCommand(CLI::App& app, std::function<int()>& run);

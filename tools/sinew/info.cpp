@@ -16,7 +16,7 @@ struct InfoOptions {
 double deg(double rad) { return rad * 180.0 / M_PI; }
 
 int runInfo(const InfoOptions& o) {
-    const auto model = loadModel(o.model);
+    const auto model = loadModel(o.model, ModelOptions{}, true);
     const ModelSpec& s = model->spec();
     std::printf("model %s (%s)\n", s.name.c_str(), s.sourceFile.c_str());
     if (!s.credits.empty()) std::printf("  %s\n", s.credits.c_str());

@@ -1,8 +1,12 @@
-// sinew sweep MODEL --vary ... --out FILE.csv: lengths and moment arms over a grid of poses.
+// sinew sweep MODEL --vary ... --out FILE: lengths, moment arms, isometric
+// muscle forces and moments over a grid of poses; totals, plots.
+#include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <iostream>
+#include <unistd.h>
 
-#include "analysis/geometry_sweep.h"
+#include "analysis/muscle_sweep.h"
 #include "common.h"
 #include "model/model.h"
 #include "plugin/registry.h"
@@ -15,10 +19,32 @@ struct SweepOptions {
     std::string model;
     std::vector<std::string> vary, set;
     std::string muscles = "all";
-    std::string out;
-    std::string print;
+    std::string out, totals, print;
+    std::string plot, plotX, plotY;
+    bool plotTotal = false;
+    bool rigidTendon = false;
+    double activation = 1.0;
     int threads = 0;
 };
+
+// Unit of an output column, for labels.
+std::string unitOf(const Model& model, const std::string& column) {
+    auto coordinateUnit = [&](const std::string& name) {
+        const int c = model.findCoordinate(name);
+        return c >= 0 ? std::string(displayUnit(model.coordinates()[c].motion)) : std::string();
+    };
+    if (column.rfind("moment_arm:", 0) == 0) return "m";
+    if (column.find("moment:") != std::string::npos) return "N m";
+    if (column == "mt_length" || column == "fiber_length" || column == "tendon_length") return "m";
+    if (column == "pennation_angle") return "deg";
+    if (column.size() > 6 && column.compare(column.size() - 6, 6, "_force") == 0) return "N";
+    return coordinateUnit(column);
+}
+
+std::string labelOf(const Model& model, const std::string& column) {
+    const std::string u = unitOf(model, column);
+    return u.empty() ? column : column + " (" + u + ")";
+}
 
 // A short table for people: one line per pose, one column per muscle, of one
 // output column (lengths and moment arms about rotations in mm).
@@ -27,14 +53,11 @@ void printPivot(const Model& model, const PoseGrid& grid, const std::vector<int>
     const int col = t.findColumn(column);
     if (col < 0 || t.column(col).isText)
         throw ModelError(SourceLocation{}, "", "--print: no numeric column '" + column + "' in the sweep output");
-    const bool mm = column == "mt_length" || (column.rfind("moment_arm:", 0) == 0 &&
-                                              model.coordinates()[model.coordinateIndex(column.substr(11))].motion ==
-                                                  MotionType::Rotational);
-    std::printf("%s%s\n", column.c_str(), mm ? " (mm)" : "");
-    for (const auto& a : grid.axes) {
-        const auto& c = model.coordinates()[a.coordinate];
-        std::printf("%10.10s", (c.name).c_str());
-    }
+    const bool mm = unitOf(model, column) == "m" &&
+                    (column.rfind("moment_arm:", 0) != 0 ||
+                     model.coordinates()[model.coordinateIndex(column.substr(11))].motion == MotionType::Rotational);
+    std::printf("%s%s\n", column.c_str(), mm ? " (mm)" : unitOf(model, column).empty() ? "" : (" (" + unitOf(model, column) + ")").c_str());
+    for (const auto& a : grid.axes) std::printf("%10.10s", model.coordinates()[a.coordinate].name.c_str());
     for (int m : muscles) std::printf(" %10.10s", model.muscleName(m).c_str());
     std::printf("\n");
     const size_t nm = muscles.size();
@@ -45,35 +68,131 @@ void printPivot(const Model& model, const PoseGrid& grid, const std::vector<int>
     }
 }
 
+// For each coordinate whose total moments are not all zero: the peak of each
+// total and the pose where it occurs.
+void printTotalsSummary(const Model& model, const PoseGrid& grid, const Table& totals) {
+    std::printf("peak total moments over %zu poses (N m):\n", grid.size());
+    for (const auto& c : model.coordinates()) {
+        for (const char* kind : {"moment:", "active_moment:", "passive_moment:"}) {
+            const int col = totals.findColumn(kind + c.name);
+            size_t best = 0;
+            for (size_t r = 1; r < totals.numRows(); ++r)
+                if (std::abs(totals.number(r, col)) > std::abs(totals.number(best, col))) best = r;
+            if (totals.numRows() == 0 || totals.number(best, col) == 0.0) continue;
+            std::printf("  %-36s %9.2f at", (kind + c.name).c_str(), totals.number(best, col));
+            for (const auto& a : grid.axes) {
+                const auto& ac = model.coordinates()[a.coordinate];
+                std::printf(" %s = %.4g %s", ac.name.c_str(), totals.number(best, 1 + a.coordinate),
+                            displayUnit(ac.motion));
+            }
+            std::printf("\n");
+        }
+    }
+}
+
+// A progress bar on stderr, only on a terminal and only once a sweep has
+// taken more than a second.
+ProgressCallback progressBar() {
+    if (!::isatty(2)) return {};
+    const auto start = std::chrono::steady_clock::now();
+    auto shown = std::make_shared<bool>(false);
+    return [start, shown](size_t done, size_t total) {
+        if (!*shown && std::chrono::steady_clock::now() - start < std::chrono::seconds(1)) return;
+        *shown = true;
+        const int width = 40, filled = total ? static_cast<int>(width * done / total) : width;
+        std::fprintf(stderr, "\r[%s%s] %3d%% (%zu/%zu poses)", std::string(filled, '=').c_str(),
+                     std::string(width - filled, ' ').c_str(), total ? static_cast<int>(100 * done / total) : 100,
+                     done, total);
+        if (done == total) std::fprintf(stderr, "\n");
+        std::fflush(stderr);
+    };
+}
+
 int runSweep(const SweepOptions& o) {
-    const auto model = loadModel(o.model);
+    if (!(o.activation >= 0.0 && o.activation <= 1.0))
+        throw ModelError(SourceLocation{}, "", "--activation must lie in [0, 1], got " + std::to_string(o.activation));
+    const auto model = loadModel(o.model, ModelOptions{true, o.rigidTendon});
     const PoseGrid grid = makePoseGrid(*model, o.vary, o.set);
     const std::vector<int> muscles = model->selectMuscles(o.muscles);
-    const TableWriter& writer = PluginRegistry::instance().writerFor(o.out);
-    const Table table = sweepGeometry(*model, grid, muscles, o.threads);
-    if (!o.print.empty()) printPivot(*model, grid, muscles, table, o.print);
-    writer.write(table, o.out);
-    std::printf("wrote %zu rows (%zu poses x %zu muscles) to %s\n", table.numRows(), grid.size(), muscles.size(),
-                o.out.c_str());
+    const auto& registry = PluginRegistry::instance();
+    // Find every writer before computing, so that a bad file name fails fast.
+    const TableWriter& writer = registry.writerFor(o.out);
+    const TableWriter* totalsWriter = o.totals.empty() ? nullptr : &registry.writerFor(o.totals);
+    const PlotWriter* plotter = o.plot.empty() ? nullptr : &registry.plotterFor(o.plot);
+    PlotRequest plot;
+    if (plotter) {
+        if (o.plotY.empty()) throw ModelError(SourceLocation{}, "", "--plot needs --y QUANTITY (an output column)");
+        std::string x = o.plotX;
+        if (x.empty() && grid.axes.size() == 1) x = model->coordinates()[grid.axes[0].coordinate].name;
+        if (grid.axes.size() != 1 || model->findCoordinate(x) != grid.axes[0].coordinate)
+            throw ModelError(SourceLocation{}, "", "--plot needs exactly one varied coordinate, given as --x");
+        plot.title = model->spec().name + ": " + o.plotY + " at activation " + std::to_string(o.activation).substr(0, 4);
+        plot.xColumn = x;
+        plot.yColumn = o.plotY;
+        plot.seriesColumn = "muscle";
+        plot.xLabel = labelOf(*model, x);
+        plot.yLabel = labelOf(*model, o.plotY);
+        plot.total = o.plotTotal;
+    }
+
+    MuscleSweepOptions options;
+    options.activation = o.activation;
+    options.totals = totalsWriter != nullptr;
+    options.threads = o.threads;
+    options.progress = progressBar();
+    const MuscleSweep result = sweepMuscles(*model, grid, muscles, options);
+    if (plotter && result.muscles.findColumn(o.plotY) < 0)
+        throw ModelError(SourceLocation{}, "", "--y: no column '" + o.plotY + "' in the sweep output");
+
+    if (!o.print.empty()) printPivot(*model, grid, muscles, result.muscles, o.print);
+    writer.write(result.muscles, o.out);
+    std::printf("wrote %zu rows (%zu poses x %zu muscles) to %s%s\n", result.muscles.numRows(), grid.size(),
+                muscles.size(), o.out.c_str(), writer.writesSeveralFiles() ? " (one file per quantity: NAME_<Quantity>.sto)" : "");
+    if (totalsWriter) {
+        totalsWriter->write(result.totals, o.totals);
+        std::printf("wrote totals over %zu muscles to %s\n", muscles.size(), o.totals.c_str());
+        printTotalsSummary(*model, grid, result.totals);
+    }
+    if (plotter) {
+        plotter->plot(result.muscles, plot, o.plot);
+        std::printf("wrote plot to %s\n", o.plot.c_str());
+    }
     return kExitOk;
 }
 }  // namespace
 
 void addSweepCommand(CLI::App& app, std::function<int()>& run) {
     auto o = std::make_shared<SweepOptions>();
-    CLI::App* cmd = app.add_subcommand("sweep", "Musculotendon lengths and moment arms over a grid of poses");
+    CLI::App* cmd = app.add_subcommand(
+        "sweep", "Musculotendon lengths, moment arms, isometric forces and moments over a grid of poses");
     cmd->footer(
-        "Rotational coordinates are given in degrees. Output columns: pose, each coordinate,\n"
-        "muscle, mt_length (m), moment_arm:<coord> (m) for every independent coordinate.\n\n"
-        "Example:\n"
+        "Rotational coordinates are given in degrees. Output columns: pose, each coordinate, muscle,\n"
+        "mt_length (m), moment_arm:<coord> (m), fiber_length (m), normalized_fiber_length,\n"
+        "pennation_angle (deg), tendon_length (m), active_fiber_force, passive_fiber_force,\n"
+        "tendon_force (N), moment:<coord> (N m). Totals (--totals): moment, active_moment and\n"
+        "passive_moment per coordinate, summed over the muscles (active = at a minus at 0).\n\n"
+        "Examples:\n"
         "  sinew sweep delp1990 --vary knee_angle_r=-120:0:5 --set hip_flexion_r=30 \\\n"
-        "        --muscles group:knee_extensors,semimem_r --out knee.csv");
+        "        --muscles group:knee_extensors,semimem_r --out knee.csv\n"
+        "  sinew sweep delp1990 --vary ankle_angle_r=-30:20:1 --muscles group:plantarflexors \\\n"
+        "        --totals totals.csv --plot ankle.png --y moment:ankle_angle_r --plot-total --out ankle.csv");
     cmd->add_option("MODEL", o->model, "model file, folder with model.yaml, or shipped model name")->required();
     cmd->add_option("--vary", o->vary, "COORD=FROM:TO:STEP (or COORD=V1,V2,...); repeat for a grid")
         ->type_name("COORD=FROM:TO:STEP");
     cmd->add_option("--set", o->set, "COORD=VALUE for a coordinate held fixed")->type_name("COORD=VALUE");
     cmd->add_option("--muscles", o->muscles, "comma-separated names, group:NAME, or all")->type_name("LIST");
-    cmd->add_option("--out", o->out, "output file (.csv)")->required()->type_name("FILE");
+    cmd->add_option("--activation", o->activation, "activation of every muscle, in [0, 1] (default 1)")
+        ->type_name("A");
+    cmd->add_flag("--rigid-tendon", o->rigidTendon, "use every muscle's rigid-tendon variant");
+    cmd->add_option("--out", o->out, "output file (.csv, or .sto for OpenSim's MuscleAnalysis files)")
+        ->required()
+        ->type_name("FILE");
+    cmd->add_option("--totals", o->totals, "also write per-pose totals over the muscles (.csv)")->type_name("FILE");
+    cmd->add_option("--plot", o->plot, "also draw --y against --x, one curve per muscle (.svg or .png)")
+        ->type_name("FILE");
+    cmd->add_option("--x", o->plotX, "the plot's x: the varied coordinate (default: the only one)")->type_name("COORD");
+    cmd->add_option("--y", o->plotY, "the plot's y: an output column, e.g. moment:ankle_angle_r")->type_name("QUANTITY");
+    cmd->add_flag("--plot-total", o->plotTotal, "also draw the sum over the muscles");
     cmd->add_option("--threads", o->threads, "worker threads (0: all cores)")->check(CLI::NonNegativeNumber);
     cmd->add_option("--print", o->print, "also print one output column as a table, e.g. moment_arm:knee_angle_r")
         ->type_name("COLUMN");

@@ -1,0 +1,4 @@
+# Zajac 1989 Hill-type musculotendon model, registered as the muscle model "zajac".
+sinew_add_plugin(zajac
+  register.cpp
+  zajac_muscle.cpp)

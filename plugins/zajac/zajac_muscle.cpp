@@ -1,0 +1,287 @@
+#include "zajac_muscle.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <stdexcept>
+#include <vector>
+
+#include "spec/model_error.h"
+
+namespace sinew::zajac {
+
+const char* const kActiveForceLength = "active_force_length";
+const char* const kPassiveForceLength = "passive_force_length";
+const char* const kTendonForceLength = "tendon_force_length";
+
+namespace {
+
+// The default curves: the BothLegs curve set, shared by 46 muscles of BothLegs.osim
+// (Delp et al. 1990 parameters, Schutte 1993 curves), copied from
+// shared/reference/delp1990/curves.json -> bothlegs_model_curves.curve_sets[0]
+// (opensim-org/opensim-core @ 0435b081dc383498e217f92ca63bb97616145c14,
+// Applications/Analyze/tests/resources/BothLegs.osim). SimmSplines; x is lM/l0
+// for the fiber curves and tendon strain for the tendon curve; y is force/F0.
+const std::vector<double> kActiveX = {-5.0,   0.0,     0.401,   0.402,   0.4035,  0.52725, 0.62875, 0.71875, 0.86125,
+                                      1.045,  1.2175,  1.43875, 1.61875, 1.62,    1.621,   2.2,     5.0};
+const std::vector<double> kActiveY = {0.0,      0.0,  0.0,      0.0, 0.0, 0.226667, 0.636667, 0.856667, 0.95,
+                                      0.993333, 0.77, 0.246667, 0.0, 0.0, 0.0,      0.0,      0.0};
+const std::vector<double> kPassiveX = {-5.0, 0.998, 0.999, 1.0, 1.1, 1.2, 1.3, 1.4, 1.5, 1.6, 1.601, 1.602, 5.0};
+const std::vector<double> kPassiveY = {0.0, 0.0, 0.0, 0.0, 0.035, 0.12, 0.26, 0.55, 1.17, 2.0, 2.0, 2.0, 2.0};
+const std::vector<double> kTendonX = {-10.0,  -0.002, -0.001, 0.0,    0.00131, 0.00281, 0.00431, 0.00581, 0.00731,
+                                      0.00881, 0.0103, 0.0118, 0.0123, 9.2,     9.201,   9.202,   20.0};
+const std::vector<double> kTendonY = {0.0,   0.0,   0.0,   0.0,   0.0108, 0.0257, 0.0435, 0.0652, 0.0915,
+                                      0.123, 0.161, 0.208, 0.227, 345.0,  345.0,  345.0,  345.0};
+
+std::string num(double v) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%g", v);
+    return buf;
+}
+
+const SourceLocation& either(const SourceLocation& a, const SourceLocation& b) { return a.file.empty() ? b : a; }
+
+// makeFunction() assumes a valid spec; muscles built in code have not been through
+// validateModelSpec, so check what it would.
+std::string functionProblem(const FunctionSpec& f) {
+    switch (f.kind) {
+        case FunctionKind::Constant:
+            return std::isfinite(f.value) ? "" : "value must be finite";
+        case FunctionKind::Linear:
+            return std::isfinite(f.slope) && std::isfinite(f.intercept) ? "" : "slope and intercept must be finite";
+        case FunctionKind::Spline:
+            if (f.x.size() < 2 || f.x.size() != f.y.size())
+                return "a spline needs >= 2 knots and as many y as x, got " + std::to_string(f.x.size()) + " x and " +
+                       std::to_string(f.y.size()) + " y";
+            for (size_t i = 0; i < f.x.size(); ++i) {
+                if (!std::isfinite(f.x[i]) || !std::isfinite(f.y[i])) return "spline knots must be finite";
+                if (i > 0 && !(f.x[i] > f.x[i - 1])) return "spline x must be strictly increasing";
+            }
+            return "";
+        case FunctionKind::Multiplier:
+            if (f.inner.size() != 1) return "a multiplier needs exactly one inner function";
+            if (!std::isfinite(f.scale)) return "scale must be finite";
+            return functionProblem(f.inner[0]);
+    }
+    return "unknown function kind";
+}
+
+// Brent's zeroin (Forsythe, Malcolm & Moler 1977, ch. 7; Brent 1973): a root of g in
+// [a, b] given g(a), g(b) of opposite signs. Inverse quadratic / secant steps kept
+// inside the bracket, bisection when they do not shrink it fast enough, so it
+// always converges. Returns the end of the final bracket with the smaller |g|.
+template <class G>
+double zeroin(const G& g, double a, double b, double ga, double gb, double tol) {
+    const double eps = std::numeric_limits<double>::epsilon();
+    double c = a, gc = ga, d = b - a, e = d;
+    for (int iteration = 0; iteration < 200; ++iteration) {
+        if ((gb > 0 && gc > 0) || (gb < 0 && gc < 0)) {
+            c = a;
+            gc = ga;
+            d = e = b - a;
+        }
+        if (std::fabs(gc) < std::fabs(gb)) {
+            a = b, b = c, c = a;
+            ga = gb, gb = gc, gc = ga;
+        }
+        const double tol1 = 2 * eps * std::fabs(b) + 0.5 * tol;
+        const double xm = 0.5 * (c - b);
+        if (std::fabs(xm) <= tol1 || gb == 0) return b;
+        if (std::fabs(e) >= tol1 && std::fabs(ga) > std::fabs(gb)) {
+            const double s = gb / ga;
+            double p, q;
+            if (a == c) {
+                p = 2 * xm * s;
+                q = 1 - s;
+            } else {
+                const double qa = ga / gc, r = gb / gc;
+                p = s * (2 * xm * qa * (qa - r) - (b - a) * (r - 1));
+                q = (qa - 1) * (r - 1) * (s - 1);
+            }
+            if (p > 0) q = -q;
+            else p = -p;
+            if (2 * p < std::min(3 * xm * q - std::fabs(tol1 * q), std::fabs(e * q))) {
+                e = d;
+                d = p / q;
+            } else {
+                d = xm;
+                e = d;
+            }
+        } else {
+            d = xm;
+            e = d;
+        }
+        a = b;
+        ga = gb;
+        b += std::fabs(d) > tol1 ? d : (xm > 0 ? tol1 : -tol1);
+        gb = g(b);
+    }
+    return std::fabs(gb) <= std::fabs(gc) ? b : c;
+}
+
+}  // namespace
+
+FunctionSpec defaultCurve(const std::string& name) {
+    if (name == kActiveForceLength) return FunctionSpec::spline(kActiveX, kActiveY);
+    if (name == kPassiveForceLength) return FunctionSpec::spline(kPassiveX, kPassiveY);
+    if (name == kTendonForceLength) return FunctionSpec::spline(kTendonX, kTendonY);
+    throw std::invalid_argument("zajac: no curve named '" + name + "'");
+}
+
+ZajacMuscle::ZajacMuscle(const MuscleSpec& muscle, bool rigidTendon)
+    : name_(muscle.name), rigid_(rigidTendon || muscle.rigidTendon) {
+    const std::string element = "muscle '" + muscle.name + "'";
+    DiagnosticList problems;
+    auto where = [&](const std::string& key) -> const SourceLocation& {
+        const auto it = muscle.parameterWhere.find(key);
+        return it == muscle.parameterWhere.end() ? muscle.where : either(it->second, muscle.where);
+    };
+    auto positive = [&](const char* key, double& out) {
+        const auto it = muscle.parameters.find(key);
+        if (it == muscle.parameters.end()) {
+            problems.add(muscle.where, element, std::string("missing parameter ") + key + " (the zajac model needs it)");
+        } else if (!std::isfinite(it->second) || !(it->second > 0)) {
+            problems.add(where(key), element, std::string(key) + " must be > 0, got " + num(it->second));
+        } else {
+            out = it->second;
+        }
+    };
+    positive("max_isometric_force", p_.maxIsometricForce);
+    positive("optimal_fiber_length", p_.optimalFiberLength);
+    positive("tendon_slack_length", p_.tendonSlackLength);
+    const double alpha0 = muscle.parameter("pennation_angle", 0.0);
+    // cos(alpha0) carries fiber force onto the tendon; at 90 degrees none is transmitted.
+    if (!std::isfinite(alpha0) || alpha0 < 0 || alpha0 >= M_PI / 2)
+        problems.add(where("pennation_angle"), element,
+                     "pennation_angle must be in [0, 90) degrees, got " + num(alpha0 * (180.0 / M_PI)) + " degrees");
+    else
+        p_.pennationAngle = alpha0;
+
+    FunctionSpec active = defaultCurve(kActiveForceLength), passive = defaultCurve(kPassiveForceLength),
+                 tendon = defaultCurve(kTendonForceLength);
+    for (const auto& [key, curve] : muscle.curves) {
+        const SourceLocation& at = either(curve.function.where, muscle.where);
+        FunctionSpec* target = key == kActiveForceLength    ? &active
+                               : key == kPassiveForceLength ? &passive
+                               : key == kTendonForceLength  ? &tendon
+                                                            : nullptr;
+        if (!target) {
+            problems.add(at, element,
+                         "unknown curve '" + key + "' for muscle model zajac (expected one of: " + kActiveForceLength +
+                             ", " + kPassiveForceLength + ", " + kTendonForceLength + ")");
+            continue;
+        }
+        const std::string problem = functionProblem(curve.function);
+        if (!problem.empty()) problems.add(at, element, "curve '" + key + "': " + problem);
+        else *target = curve.function;
+    }
+    problems.throwIfAny();
+
+    width_ = p_.optimalFiberLength * std::sin(p_.pennationAngle);
+    active_ = makeFunction(active);
+    passive_ = makeFunction(passive);
+    tendon_ = makeFunction(tendon);
+}
+
+MuscleEquilibrium ZajacMuscle::stateAt(double x, double u, double a) const {
+    // Zajac 1989 (Fig. 2): constant muscle width, lM sin(alpha) = l0 sin(alpha0), so
+    // the fiber is the hypotenuse over its projection x on the tendon line.
+    MuscleEquilibrium e;
+    e.fiberLength = std::sqrt(x * x + width_ * width_);
+    e.normalizedFiberLength = e.fiberLength / p_.optimalFiberLength;
+    e.pennationAngle = std::atan2(width_, x);  // 90 degrees at x = 0, finite for every x >= 0
+    const double cosAlpha = e.fiberLength > 0 ? x / e.fiberLength : 1.0;
+    e.tendonLength = p_.tendonSlackLength + u;
+    // Curves cannot push: spline undershoot below 0 (down to -7e-4 for the default
+    // active curve) counts as 0, and a tendon shorter than its slack length carries
+    // nothing, as in OpenSim's Schutte1993Muscle.
+    const double n = e.normalizedFiberLength;
+    e.activeFiberForce = a * std::max(0.0, active_->value(n)) * p_.maxIsometricForce;
+    e.passiveFiberForce = std::max(0.0, passive_->value(n)) * p_.maxIsometricForce;
+    const double alongTendon = (e.activeFiberForce + e.passiveFiberForce) * cosAlpha;
+    if (rigid_) {
+        e.tendonForce = alongTendon;
+    } else {
+        const double strain = u / p_.tendonSlackLength;
+        e.tendonForce = strain > 0 ? std::max(0.0, tendon_->value(strain)) * p_.maxIsometricForce : 0.0;
+    }
+    e.residual = e.tendonForce - alongTendon;
+    return e;
+}
+
+double ZajacMuscle::imbalance(double u, double lMT, double a) const {
+    return stateAt(lMT - p_.tendonSlackLength - u, u, a).residual;
+}
+
+MuscleEquilibrium ZajacMuscle::slack(double lMT, double a) const {
+    // The path is no longer than the slack tendon: no force. Fibers at their
+    // shortest, perpendicular to the tendon (lM = l0 sin(alpha0), alpha = 90 deg;
+    // lM = 0 for alpha0 = 0), the tendon taking the whole path: the limit of the
+    // taut solution as lMT -> lTs, and OpenSim's Schutte1993 choice.
+    MuscleEquilibrium e = stateAt(0.0, lMT - p_.tendonSlackLength, a);
+    const double alongTendon = e.tendonForce - e.residual;
+    e.tendonForce = 0.0;
+    e.residual = -alongTendon;
+    return e;
+}
+
+MuscleEquilibrium ZajacMuscle::equilibrium(double lMT, double a) const {
+    if (!std::isfinite(lMT) || lMT < 0)
+        throw std::invalid_argument("muscle '" + name_ + "': musculotendon length must be finite and >= 0, got " +
+                                    num(lMT) + " m");
+    if (!(a >= 0 && a <= 1))
+        throw std::invalid_argument("muscle '" + name_ + "': activation must be in [0, 1], got " + num(a));
+
+    const double l0 = p_.optimalFiberLength;
+    const double span = lMT - p_.tendonSlackLength;  // fiber projection with the tendon at slack length
+    if (!(span > 0)) return slack(lMT, a);
+    if (rigid_) return stateAt(span, 0.0, a);
+
+    // Unknown: the tendon stretch u = lT - lTs in [0, span], i.e. the fiber projection
+    // x = span - u in [0, span]. The imbalance g(u) = F0 ft - F0 (a fl + fp) cos(alpha)
+    // is <= 0 at u = 0 (tendon at slack, fiber force >= 0) and, for curves with no
+    // force at zero fiber length, >= 0 at u = span (x = 0: alpha = 90 deg, or lM = 0),
+    // so a root is bracketed. The tendon is never shorter than its slack length:
+    // where the fiber force is zero at u = 0, u = 0 is the answer (see README).
+    const auto g = [&](double u) { return imbalance(u, lMT, a); };
+    // Start where OpenSim's iteration does, lM = l0 (x = l0 cos(alpha0)), and take the
+    // first sign change in the direction the imbalance points: tendon pulling harder
+    // (g > 0) -> shorter tendon, fiber pulling harder -> longer tendon.
+    const double u0 = std::clamp(span - l0 * std::cos(p_.pennationAngle), 0.0, span);
+    double uPrev = u0, gPrev = g(u0);
+    if (gPrev == 0) return stateAt(span - u0, u0, a);
+    const double direction = gPrev < 0 ? 1.0 : -1.0;
+    const double end = direction > 0 ? span : 0.0;
+    // Steps of 0.05 l0 through the physiological range (|x - x0| <= 1 l0), then doubling:
+    // two roots closer than a step can be passed over together.
+    double step = 0.05 * l0;
+    const double tol = 1e-15 * l0;
+    for (int k = 0; uPrev != end; ++k) {
+        const double u = direction > 0 ? std::min(uPrev + step, end) : std::max(uPrev - step, end);
+        const double gu = g(u);
+        if (gu == 0) return stateAt(span - u, u, a);
+        if ((gu > 0) != (gPrev > 0)) {
+            const double root = zeroin(g, uPrev, u, gPrev, gu, tol);
+            return stateAt(span - root, root, a);
+        }
+        uPrev = u;
+        gPrev = gu;
+        if (k >= 20) step *= 2;
+    }
+    // No sign change: curves whose fiber force at zero length exceeds the tendon's.
+    // Return the end with the smaller imbalance; `residual` says how far off it is.
+    const MuscleEquilibrium atStart = stateAt(span - u0, u0, a), atEnd = stateAt(span - end, end, a);
+    return std::fabs(atEnd.residual) < std::fabs(atStart.residual) ? atEnd : atStart;
+}
+
+std::string ZajacFactory::description() const {
+    return "Zajac 1989 Hill-type musculotendon, constant-width pennation, isometric equilibrium "
+           "(default curves: Delp 1990 / Schutte 1993 BothLegs set)";
+}
+
+std::unique_ptr<MuscleModel> ZajacFactory::create(const MuscleSpec& muscle, bool rigidTendon) const {
+    return std::make_unique<ZajacMuscle>(muscle, rigidTendon);
+}
+
+}  // namespace sinew::zajac

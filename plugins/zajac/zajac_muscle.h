@@ -1,0 +1,61 @@
+// Zajac's (1989) generic Hill-type musculotendon model: the "zajac" muscle model.
+//
+// Scaled by F0, l0, alpha0 and lTs; three normalized curves (active and passive
+// force-length of the fiber, force-strain of the tendon); constant-width
+// pennation; isometric equilibrium solved for the fiber length. Equations,
+// solver and the rules for slack tendons and several roots: README.md.
+#pragma once
+
+#include <memory>
+#include <string>
+
+#include "math/scalar_function.h"
+#include "muscle/muscle_model.h"
+
+namespace sinew::zajac {
+
+/// The curve names a muscle's `curves` map may hold.
+extern const char* const kActiveForceLength;   ///< fl(lM / l0), force / F0
+extern const char* const kPassiveForceLength;  ///< fp(lM / l0), force / F0
+extern const char* const kTendonForceLength;   ///< ft((lT - lTs) / lTs), force / F0
+
+/// The default curves (BothLegs / Schutte 1993 set), as FunctionSpecs.
+FunctionSpec defaultCurve(const std::string& name);
+
+class ZajacMuscle final : public MuscleModel {
+public:
+    struct Parameters {
+        double maxIsometricForce = 0;    ///< F0 (N)
+        double optimalFiberLength = 0;   ///< l0 (m)
+        double tendonSlackLength = 0;    ///< lTs (m)
+        double pennationAngle = 0;       ///< alpha0 at l0 (rad)
+    };
+
+    /// Checks parameters and curves; throws ModelError naming the muscle.
+    ZajacMuscle(const MuscleSpec& muscle, bool rigidTendon);
+
+    MuscleEquilibrium equilibrium(double lMT, double a) const override;
+    bool rigidTendon() const override { return rigid_; }
+
+private:
+    // Everything at fiber projection x = lM cos(alpha) on the tendon line and
+    // tendon stretch u = lT - lTs (both m).
+    MuscleEquilibrium stateAt(double x, double u, double a) const;
+    // Tendon force minus fiber force along the tendon (N) at tendon stretch u = lT - lTs.
+    double imbalance(double u, double lMT, double a) const;
+    MuscleEquilibrium slack(double lMT, double a) const;
+
+    std::string name_;
+    Parameters p_;
+    double width_ = 0;  // l0 sin(alpha0): the constant muscle width (m)
+    bool rigid_ = false;
+    std::shared_ptr<const ScalarFunction> active_, passive_, tendon_;
+};
+
+class ZajacFactory final : public MuscleModelFactory {
+public:
+    std::string description() const override;
+    std::unique_ptr<MuscleModel> create(const MuscleSpec& muscle, bool rigidTendon) const override;
+};
+
+}  // namespace sinew::zajac
