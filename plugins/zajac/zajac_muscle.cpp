@@ -184,34 +184,45 @@ ZajacMuscle::ZajacMuscle(const MuscleSpec& muscle, bool rigidTendon)
     tendon_ = makeFunction(tendon);
 }
 
-MuscleEquilibrium ZajacMuscle::stateAt(double x, double u, double a) const {
+ZajacMuscle::Forces ZajacMuscle::forcesAt(double x, double u, double a) const {
     // Zajac 1989 (Fig. 2): constant muscle width, lM sin(alpha) = l0 sin(alpha0), so
     // the fiber is the hypotenuse over its projection x on the tendon line.
-    MuscleEquilibrium e;
-    e.fiberLength = std::sqrt(x * x + width_ * width_);
-    e.normalizedFiberLength = e.fiberLength / p_.optimalFiberLength;
-    e.pennationAngle = std::atan2(width_, x);  // 90 degrees at x = 0, finite for every x >= 0
-    const double cosAlpha = e.fiberLength > 0 ? x / e.fiberLength : 1.0;
-    e.tendonLength = p_.tendonSlackLength + u;
+    Forces f;
+    f.fiberLength = std::sqrt(x * x + width_ * width_);
+    f.cosAlpha = f.fiberLength > 0 ? x / f.fiberLength : 1.0;
     // Curves cannot push: spline undershoot below 0 (down to -7e-4 for the default
     // active curve) counts as 0, and a tendon shorter than its slack length carries
     // nothing, as in OpenSim's Schutte1993Muscle.
-    const double n = e.normalizedFiberLength;
-    e.activeFiberForce = a * std::max(0.0, active_->value(n)) * p_.maxIsometricForce;
-    e.passiveFiberForce = std::max(0.0, passive_->value(n)) * p_.maxIsometricForce;
-    const double alongTendon = (e.activeFiberForce + e.passiveFiberForce) * cosAlpha;
+    const double n = f.fiberLength / p_.optimalFiberLength;
+    f.active = a * std::max(0.0, active_->value(n)) * p_.maxIsometricForce;
+    f.passive = std::max(0.0, passive_->value(n)) * p_.maxIsometricForce;
+    const double alongTendon = (f.active + f.passive) * f.cosAlpha;
     if (rigid_) {
-        e.tendonForce = alongTendon;
+        f.tendon = alongTendon;
     } else {
         const double strain = u / p_.tendonSlackLength;
-        e.tendonForce = strain > 0 ? std::max(0.0, tendon_->value(strain)) * p_.maxIsometricForce : 0.0;
+        f.tendon = strain > 0 ? std::max(0.0, tendon_->value(strain)) * p_.maxIsometricForce : 0.0;
     }
-    e.residual = e.tendonForce - alongTendon;
+    f.residual = f.tendon - alongTendon;
+    return f;
+}
+
+MuscleEquilibrium ZajacMuscle::stateAt(double x, double u, double a) const {
+    const Forces f = forcesAt(x, u, a);
+    MuscleEquilibrium e;
+    e.fiberLength = f.fiberLength;
+    e.normalizedFiberLength = f.fiberLength / p_.optimalFiberLength;
+    e.pennationAngle = std::atan2(width_, x);  // 90 degrees at x = 0, finite for every x >= 0
+    e.tendonLength = p_.tendonSlackLength + u;
+    e.activeFiberForce = f.active;
+    e.passiveFiberForce = f.passive;
+    e.tendonForce = f.tendon;
+    e.residual = f.residual;
     return e;
 }
 
 double ZajacMuscle::imbalance(double u, double lMT, double a) const {
-    return stateAt(lMT - p_.tendonSlackLength - u, u, a).residual;
+    return forcesAt(lMT - p_.tendonSlackLength - u, u, a).residual;
 }
 
 MuscleEquilibrium ZajacMuscle::slack(double lMT, double a) const {

@@ -38,8 +38,13 @@ public:
     bool rigidTendon() const override { return rigid_; }
 
 private:
-    // Everything at fiber projection x = lM cos(alpha) on the tendon line and
-    // tendon stretch u = lT - lTs (both m).
+    // Forces (N) at fiber projection x = lM cos(alpha) on the tendon line and
+    // tendon stretch u = lT - lTs (both m): the solver's inner loop, no angles.
+    struct Forces {
+        double fiberLength, cosAlpha, active, passive, tendon, residual;
+    };
+    Forces forcesAt(double x, double u, double a) const;
+    // Everything at x and u, the pennation angle included.
     MuscleEquilibrium stateAt(double x, double u, double a) const;
     // Tendon force minus fiber force along the tendon (N) at tendon stretch u = lT - lTs.
     double imbalance(double u, double lMT, double a) const;

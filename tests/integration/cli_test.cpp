@@ -164,6 +164,63 @@ TEST(Cli, StoAndPlotOutputs) {
     EXPECT_NE(r.output.find("exactly one varied coordinate"), std::string::npos) << r.output;
 }
 
+// Reads an OpenSim .sto: header lines up to endheader, then a tab-separated
+// column header and rows of numbers.
+std::vector<std::vector<double>> readSto(const std::string& path, std::vector<std::string>& header) {
+    std::istringstream in(slurp(path));
+    std::string line;
+    while (std::getline(in, line) && line != "endheader") {
+    }
+    std::vector<std::vector<double>> rows;
+    header.clear();
+    if (std::getline(in, line)) {
+        std::stringstream ss(line);
+        std::string c;
+        while (ss >> c) header.push_back(c);
+    }
+    while (std::getline(in, line)) {
+        std::stringstream ss(line);
+        std::vector<double> row;
+        double v;
+        while (ss >> v) row.push_back(v);
+        if (!row.empty()) rows.push_back(row);
+    }
+    return rows;
+}
+
+TEST(Cli, StoFilesParseBackAndMatchTheCsvNumbers) {
+    const std::string dir = tempDir();
+    const std::string sweep = "sweep delp1990 --vary knee_angle_r=-120:0:15 --muscles rect_fem_r,vas_int_r,semimem_r ";
+    ASSERT_EQ(sinew(sweep + "--out " + dir + "/k.csv").code, 0);
+    ASSERT_EQ(sinew(sweep + "--out " + dir + "/k.sto").code, 0);
+    std::vector<std::string> ch;
+    const auto csv = readCsv(dir + "/k.csv", ch);
+    const std::vector<std::pair<std::string, std::string>> quantities = {
+        {"mt_length", "Length"}, {"tendon_force", "TendonForce"}, {"fiber_length", "FiberLength"},
+        {"moment_arm:knee_angle_r", "MomentArm_knee_angle_r"}, {"moment:knee_angle_r", "Moment_knee_angle_r"}};
+    int compared = 0;
+    for (const auto& [column, quantity] : quantities) {
+        std::vector<std::string> sh;
+        const auto sto = readSto(dir + "/k_" + quantity + ".sto", sh);
+        ASSERT_EQ(sto.size(), 9u) << quantity;  // -120 .. 0 by 15 (the range ends at -120.0003)
+        ASSERT_EQ(sh.size(), 4u) << quantity;
+        EXPECT_EQ(sh[0], "knee_angle_r");
+        const int col = columnOf(ch, column), knee = columnOf(ch, "knee_angle_r");
+        for (size_t p = 0; p < sto.size(); ++p) {
+            for (int k = 0; k < 3; ++k) {
+                const auto& row = csv[p * 3 + k];
+                // Rows come in model order: semimem_r, rect_fem_r, vas_int_r.
+                const int m = columnOf(sh, k == 0 ? "semimem_r" : k == 1 ? "rect_fem_r" : "vas_int_r");
+                ASSERT_GT(m, 0);
+                EXPECT_NEAR(sto[p][0], row[knee], 1e-9 * (1 + std::abs(row[knee])));
+                EXPECT_NEAR(sto[p][m], row[col], 1e-9 * (1 + std::abs(row[col]))) << quantity << " pose " << p;
+                ++compared;
+            }
+        }
+    }
+    EXPECT_EQ(compared, 5 * 9 * 3);
+}
+
 TEST(Cli, PrintsAPivotTable) {
     const std::string out = tempDir() + "/k.csv";
     const CommandResult r = sinew("sweep delp1990 --vary knee_angle_r=-90:0:45 --muscles vas_int_r --print "

@@ -5,8 +5,9 @@
 //                        43 x lengthAndMomentArms, one thread.
 //   SetPoseOnly          the per-pose part alone (what the muscles do not cost).
 //   Sweep/threads:N      sweepGeometry over 2048 poses on N threads (real time).
-//   MuscleSweep/threads:N  sweepMuscles over the same grid: equilibrium forces,
-//                        moments and the totals of all 43 muscles (real time).
+//   MuscleSweep/threads/totals  sweepMuscles over the same grid: equilibrium
+//                        forces and moments of all 43 muscles, with (1) and
+//                        without (0) the totals, which add a passive equilibrium.
 //   FiniteDifference     the baseline: central differences of the length, two
 //                        realizations per coordinate, as a naive engine would.
 //
@@ -102,15 +103,17 @@ void BM_MuscleSweep(benchmark::State& state) {
     const std::vector<int> all = allMuscles(m);
     MuscleSweepOptions options;
     options.activation = 1.0;
-    options.totals = true;
+    options.totals = state.range(1) != 0;  // totals add the passive (a = 0) equilibrium of every muscle
     options.threads = static_cast<int>(state.range(0));
     for (auto _ : state) benchmark::DoNotOptimize(sweepMuscles(m, grid, all, options));
     perPoseMuscle(state, static_cast<double>(grid.size()) * m.numMuscles());
 }
 BENCHMARK(BM_MuscleSweep)
-    ->Name("MuscleSweep/threads")
-    ->Arg(1)
-    ->Arg(hardwareThreads())
+    ->Name("MuscleSweep/threads/totals")
+    ->Args({1, 1})
+    ->Args({hardwareThreads(), 1})
+    ->Args({1, 0})
+    ->Args({hardwareThreads(), 0})
     ->UseRealTime()
     ->Unit(benchmark::kMillisecond);
 
