@@ -4,4 +4,5 @@ sinew_add_test(moment_arm_test unit moment_arm_test.cpp test_models.cpp ../suppo
 sinew_add_test(pose_grid_test unit pose_grid_test.cpp test_models.cpp)
 sinew_add_test(plugin_registry_test unit plugin_registry_test.cpp)
 sinew_add_test(mobilizer_test unit mobilizer_test.cpp)
-sinew_add_test(musculotendon_force_test unit musculotendon_force_test.cpp test_models.cpp)
+sinew_add_test(musculotendon_force_test unit musculotendon_force_test.cpp test_models.cpp ../support/plugins.cpp)
+add_dependencies(musculotendon_force_test sinew_plugin_yaml sinew_plugin_zajac)

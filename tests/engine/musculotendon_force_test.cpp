@@ -5,6 +5,7 @@
 // for the Zajac plugin so the check covers the force element alone.
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <random>
 
 #include "model/model_impl.h"
@@ -13,6 +14,7 @@
 #include "path/geometry_workspace.h"
 #include "spec/model_error.h"
 #include "plugin/registry.h"
+#include "support/plugins.h"
 #include "test_models.h"
 
 namespace sinew::test {
@@ -43,18 +45,16 @@ void registerSpring() {
     PluginRegistry::instance().add(e);
 }
 
-TEST(MusculotendonForce, GeneralizedForcesAreMomentArmsTimesTendonForce) {
-    registerSpring();
-    ModelSpec spec = coupledKneeModel();
-    for (auto& m : spec.muscles) m.model = "test_spring";
-    Model model(spec, ModelOptions{true, false});
+// Max relative difference between the force elements' generalized forces and
+// T x r, over random poses and activations; and the largest moment compared.
+std::pair<double, double> compareGeneralizedForces(const Model& model, int trials, uint32_t seed) {
     const Model::Impl& m = model.impl();
     GeometryWorkspace ws(model);
-    std::mt19937 rng(5);
+    std::mt19937 rng(seed);
     const size_t nc = model.coordinates().size();
     std::vector<double> arms(nc);
     double worst = 0, largest = 0;
-    for (int trial = 0; trial < 50; ++trial) {
+    for (int trial = 0; trial < trials; ++trial) {
         std::vector<double> q(nc);
         for (size_t c = 0; c < nc; ++c)
             q[c] = std::uniform_real_distribution<double>(model.coordinates()[c].rangeMin,
@@ -74,7 +74,7 @@ TEST(MusculotendonForce, GeneralizedForcesAreMomentArmsTimesTendonForce) {
             m.matter.multiplyBySystemJacobianTranspose(s, bodyForces, generalized);
             generalized += mobility;
             const double L = ws.lengthAndMomentArms(k, arms.data());
-            const double T = Spring().equilibrium(L, a).tendonForce;
+            const double T = model.muscleModel(k).equilibrium(L, a).tendonForce;
             EXPECT_DOUBLE_EQ(m.muscleForces[k]->calcTendonForce(s), T);
             for (size_t c = 0; c < nc; ++c) {
                 const double expected = T * arms[c];
@@ -84,8 +84,26 @@ TEST(MusculotendonForce, GeneralizedForcesAreMomentArmsTimesTendonForce) {
             }
         }
     }
+    return {worst, largest};
+}
+
+TEST(MusculotendonForce, GeneralizedForcesAreMomentArmsTimesTendonForce) {
+    registerSpring();
+    ModelSpec spec = coupledKneeModel();
+    for (auto& m : spec.muscles) m.model = "test_spring";
+    Model model(spec, ModelOptions{true, false});
+    const auto [worst, largest] = compareGeneralizedForces(model, 50, 5);
     EXPECT_LT(worst, 1e-9);
     EXPECT_GT(largest, 10.0);  // moments of tens of N m were compared
+}
+
+TEST(MusculotendonForce, Delp1990WithZajacMuscles) {
+    loadBuildPlugins();
+    Model model(readModelFile(shippedModel("delp1990")), ModelOptions{true, false});
+    const auto [worst, largest] = compareGeneralizedForces(model, 30, 1990);
+    std::printf("delp1990: max relative |J^T F - T r| = %.3g, largest moment %.1f N m\n", worst, largest);
+    EXPECT_LT(worst, 1e-9);
+    EXPECT_GT(largest, 50.0);
 }
 
 TEST(MusculotendonForce, ActivationLivesInTheState) {
