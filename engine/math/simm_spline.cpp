@@ -4,6 +4,10 @@ namespace sinew {
 
 SimmSpline::SimmSpline(std::vector<double> xs, std::vector<double> ys) : x_(std::move(xs)), y_(std::move(ys)) {
     const int n = static_cast<int>(x_.size());
+    if (n >= 1) {
+        inner0_ = x_.front() + 1e-7;  // OpenSim's TINY_NUMBER, see piece()
+        inner1_ = x_.back() - 1e-7;
+    }
     b_.assign(n, 0.0);
     c_.assign(n, 0.0);
     d_.assign(n, 0.0);
@@ -89,6 +93,14 @@ double SimmSpline::value(double xv) const {
     const int k = piece(xv);
     if (k < 0) return y_[0] - (x_[0] - xv) * b_[0];
     if (k >= n) return y_[n - 1] + (xv - x_[n - 1]) * b_[n - 1];
+    const double dx = xv - x_[k];
+    return y_[k] + dx * (b_[k] + dx * (c_[k] + dx * d_[k]));
+}
+
+double SimmSpline::valueAndHint(double xv, int& hint) const {
+    const int k = piece(xv);
+    if (k < 0 || k + 1 >= static_cast<int>(x_.size())) return value(xv);
+    hint = k;
     const double dx = xv - x_[k];
     return y_[k] + dx * (b_[k] + dx * (c_[k] + dx * d_[k]));
 }

@@ -20,6 +20,19 @@ public:
     SimmSpline(std::vector<double> x, std::vector<double> y);
 
     double value(double x) const;
+    /// The same value, first trying piece `hint` (updated to the piece used):
+    /// for callers that evaluate many nearby x, such as an equilibrium solver.
+    /// Start with hint = -1. Inside the knots and away from OpenSim's end
+    /// snapping, piece `hint` is the one piece() would choose whenever
+    /// x[hint] <= x < x[hint + 1] (at an exact knot both neighbours give the
+    /// knot's value).
+    double value(double x, int& hint) const {
+        if (hint >= 0 && x >= x_[hint] && x < x_[hint + 1] && x >= inner0_ && x <= inner1_) {
+            const double dx = x - x_[hint];
+            return y_[hint] + dx * (b_[hint] + dx * (c_[hint] + dx * d_[hint]));
+        }
+        return valueAndHint(x, hint);
+    }
     double firstDerivative(double x) const;
     double secondDerivative(double x) const;
     double thirdDerivative(double x) const;
@@ -35,7 +48,10 @@ private:
     /// The piece that holds x, as OpenSim picks it (-1 left of the knots, n right of them).
     int piece(double x) const;
 
+    double valueAndHint(double x, int& hint) const;
+
     std::vector<double> x_, y_, b_, c_, d_;
+    double inner0_ = 0, inner1_ = 0;  ///< x0 + 1e-7 and xn - 1e-7: where no end snapping applies
 };
 
 }  // namespace sinew

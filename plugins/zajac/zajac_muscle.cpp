@@ -179,12 +179,20 @@ ZajacMuscle::ZajacMuscle(const MuscleSpec& muscle, bool rigidTendon)
     problems.throwIfAny();
 
     width_ = p_.optimalFiberLength * std::sin(p_.pennationAngle);
-    active_ = makeFunction(active);
-    passive_ = makeFunction(passive);
-    tendon_ = makeFunction(tendon);
+    inverseOptimalFiberLength_ = 1.0 / p_.optimalFiberLength;
+    optimalProjection_ = p_.optimalFiberLength * std::cos(p_.pennationAngle);
+    inverseTendonSlackLength_ = 1.0 / p_.tendonSlackLength;
+    active_ = Curve(active);
+    passive_ = Curve(passive);
+    tendon_ = Curve(tendon);
 }
 
-ZajacMuscle::Forces ZajacMuscle::forcesAt(double x, double u, double a) const {
+Curve::Curve(const FunctionSpec& f) {
+    if (f.kind == FunctionKind::Spline) spline_ = std::make_shared<SimmSpline>(f.x, f.y);
+    else function_ = makeFunction(f);
+}
+
+ZajacMuscle::Forces ZajacMuscle::forcesAt(double x, double u, double a, CurveHints& hints) const {
     // Zajac 1989 (Fig. 2): constant muscle width, lM sin(alpha) = l0 sin(alpha0), so
     // the fiber is the hypotenuse over its projection x on the tendon line.
     Forces f;
@@ -193,22 +201,23 @@ ZajacMuscle::Forces ZajacMuscle::forcesAt(double x, double u, double a) const {
     // Curves cannot push: spline undershoot below 0 (down to -7e-4 for the default
     // active curve) counts as 0, and a tendon shorter than its slack length carries
     // nothing, as in OpenSim's Schutte1993Muscle.
-    const double n = f.fiberLength / p_.optimalFiberLength;
-    f.active = a * std::max(0.0, active_->value(n)) * p_.maxIsometricForce;
-    f.passive = std::max(0.0, passive_->value(n)) * p_.maxIsometricForce;
+    const double n = f.fiberLength * inverseOptimalFiberLength_;
+    f.active = a * std::max(0.0, active_.value(n, hints.active)) * p_.maxIsometricForce;
+    f.passive = std::max(0.0, passive_.value(n, hints.passive)) * p_.maxIsometricForce;
     const double alongTendon = (f.active + f.passive) * f.cosAlpha;
     if (rigid_) {
         f.tendon = alongTendon;
     } else {
-        const double strain = u / p_.tendonSlackLength;
-        f.tendon = strain > 0 ? std::max(0.0, tendon_->value(strain)) * p_.maxIsometricForce : 0.0;
+        const double strain = u * inverseTendonSlackLength_;
+        f.tendon = strain > 0 ? std::max(0.0, tendon_.value(strain, hints.tendon)) * p_.maxIsometricForce : 0.0;
     }
     f.residual = f.tendon - alongTendon;
     return f;
 }
 
 MuscleEquilibrium ZajacMuscle::stateAt(double x, double u, double a) const {
-    const Forces f = forcesAt(x, u, a);
+    CurveHints hints;
+    const Forces f = forcesAt(x, u, a, hints);
     MuscleEquilibrium e;
     e.fiberLength = f.fiberLength;
     e.normalizedFiberLength = f.fiberLength / p_.optimalFiberLength;
@@ -221,8 +230,8 @@ MuscleEquilibrium ZajacMuscle::stateAt(double x, double u, double a) const {
     return e;
 }
 
-double ZajacMuscle::imbalance(double u, double lMT, double a) const {
-    return forcesAt(lMT - p_.tendonSlackLength - u, u, a).residual;
+double ZajacMuscle::imbalance(double u, double lMT, double a, CurveHints& hints) const {
+    return forcesAt(lMT - p_.tendonSlackLength - u, u, a, hints).residual;
 }
 
 MuscleEquilibrium ZajacMuscle::slack(double lMT, double a) const {
@@ -255,11 +264,12 @@ MuscleEquilibrium ZajacMuscle::equilibrium(double lMT, double a) const {
     // force at zero fiber length, >= 0 at u = span (x = 0: alpha = 90 deg, or lM = 0),
     // so a root is bracketed. The tendon is never shorter than its slack length:
     // where the fiber force is zero at u = 0, u = 0 is the answer (see README).
-    const auto g = [&](double u) { return imbalance(u, lMT, a); };
+    CurveHints hints;
+    const auto g = [&](double u) { return imbalance(u, lMT, a, hints); };
     // Start where OpenSim's iteration does, lM = l0 (x = l0 cos(alpha0)), and take the
     // first sign change in the direction the imbalance points: tendon pulling harder
     // (g > 0) -> shorter tendon, fiber pulling harder -> longer tendon.
-    const double u0 = std::clamp(span - l0 * std::cos(p_.pennationAngle), 0.0, span);
+    const double u0 = std::clamp(span - optimalProjection_, 0.0, span);
     double uPrev = u0, gPrev = g(u0);
     if (gPrev == 0) return stateAt(span - u0, u0, a);
     const double direction = gPrev < 0 ? 1.0 : -1.0;

@@ -10,6 +10,7 @@
 #include <string>
 
 #include "math/scalar_function.h"
+#include "math/simm_spline.h"
 #include "muscle/muscle_model.h"
 
 namespace sinew::zajac {
@@ -21,6 +22,25 @@ extern const char* const kTendonForceLength;   ///< ft((lT - lTs) / lTs), force 
 
 /// The default curves (BothLegs / Schutte 1993 set), as FunctionSpecs.
 FunctionSpec defaultCurve(const std::string& name);
+
+// A normalized curve: a spline is evaluated as SimmSpline directly, with a
+// piece hint (an equilibrium solve evaluates it many times at nearby x), any
+// other function through ScalarFunction.
+class Curve {
+public:
+    Curve() = default;
+    explicit Curve(const FunctionSpec& f);
+    double value(double x, int& hint) const { return spline_ ? spline_->value(x, hint) : function_->value(x); }
+
+private:
+    std::shared_ptr<const SimmSpline> spline_;
+    std::shared_ptr<const ScalarFunction> function_;
+};
+
+/// Piece hints for the three curves, local to one equilibrium solve.
+struct CurveHints {
+    int active = -1, passive = -1, tendon = -1;
+};
 
 class ZajacMuscle final : public MuscleModel {
 public:
@@ -43,18 +63,20 @@ private:
     struct Forces {
         double fiberLength, cosAlpha, active, passive, tendon, residual;
     };
-    Forces forcesAt(double x, double u, double a) const;
+    Forces forcesAt(double x, double u, double a, CurveHints& hints) const;
     // Everything at x and u, the pennation angle included.
     MuscleEquilibrium stateAt(double x, double u, double a) const;
     // Tendon force minus fiber force along the tendon (N) at tendon stretch u = lT - lTs.
-    double imbalance(double u, double lMT, double a) const;
+    double imbalance(double u, double lMT, double a, CurveHints& hints) const;
     MuscleEquilibrium slack(double lMT, double a) const;
 
     std::string name_;
     Parameters p_;
     double width_ = 0;  // l0 sin(alpha0): the constant muscle width (m)
+    double inverseOptimalFiberLength_ = 0, inverseTendonSlackLength_ = 0;  // 1/l0, 1/lTs: the solver's loop multiplies
+    double optimalProjection_ = 0;  // l0 cos(alpha0): the solver's start, lM = l0
     bool rigid_ = false;
-    std::shared_ptr<const ScalarFunction> active_, passive_, tendon_;
+    Curve active_, passive_, tendon_;
 };
 
 class ZajacFactory final : public MuscleModelFactory {
