@@ -58,6 +58,23 @@ struct PlotRequest {
     std::string xLabel, yLabel;    ///< with units, e.g. "ankle_angle_r (deg)"
     bool total = false;            ///< also draw the sum over series at each x
     std::string totalLabel = "total";
+
+    /// Bar charts instead of curves, for tables of one row per item (muscle):
+    /// one bar per row, in row order, labelled below by the text of
+    /// `categoryColumn`. One panel per entry of `barPanels`, stacked top to
+    /// bottom, each with its own y axis; with none, a single panel of
+    /// yColumn / yLabel. xColumn, seriesColumn and total are then ignored.
+    bool bars = false;
+    std::string categoryColumn;
+    struct BarPanel {
+        std::string column;        ///< number column drawn as bars
+        std::string label;         ///< its y-axis label, with units
+    };
+    std::vector<BarPanel> barPanels;
+    /// Bars: rows whose number in this column is non-zero are drawn in grey and
+    /// the legend names them `flagLabel` (e.g. "peak at the end of the range"),
+    /// the others `otherLabel`.
+    std::string flagColumn, flagLabel, otherLabel = "others";
 };
 
 /// Draws a Table as a picture (.svg, .png), chosen by extension.

@@ -892,7 +892,7 @@ muscles:
       - {name: ext_hal_r-P6, segment: toes_r, location: [0.0298, 0.0041, -0.0245]}
       - {name: ext_hal_r-P7, segment: toes_r, location: [0.0563, 0.0034, -0.0186]}
 
-# Landmarks at existing BothLegs path points (see README.md).
+# Landmarks for surgery plans, at BothLegs path points or read off the bone meshes (see README.md).
 landmarks:
   - {name: calcaneal_tuberosity_r, segment: calcn_r, location: [0.0044, 0.031, -0.0053]}
   - {name: navicular_tuberosity_r, segment: calcn_r, location: [0.0772, 0.0159, -0.0281]}
@@ -900,6 +900,10 @@ landmarks:
   - {name: dorsum_midfoot_r, segment: calcn_r, location: [0.0922, 0.0388, -0.0001]}
   - {name: tibial_tuberosity_r, segment: tibia_r, location: [0.039, -0.0822, 0.0]}
   - {name: ischial_tuberosity_r, segment: pelvis, location: [-0.1244, -0.1001, 0.0666]}
+  - {name: sartorius_insertion_r, segment: tibia_r, location: [0.0243, -0.084, -0.0252]}
+  - {name: extensor_retinaculum_r, segment: tibia_r, location: [0.0289, -0.4007, 0.0072]}
+  - {name: interosseous_window_r, segment: tibia_r, location: [-0.004, -0.36, 0.0212]}
+  - {name: third_metatarsal_base_dorsum_r, segment: calcn_r, location: [0.1033, 0.0321, 0.0072]}
 
 # Muscle groups by primary action (see README.md).
 groups:

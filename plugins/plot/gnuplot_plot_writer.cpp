@@ -140,6 +140,142 @@ bool nonEmptyFile(const std::string& p) {
     return ::stat(p.c_str(), &st) == 0 && S_ISREG(st.st_mode) && st.st_size > 0;
 }
 
+// The terminal for the extension, `width` x `height` pixels, drawing to `temp`.
+// noenhanced everywhere: muscle and coordinate names have underscores that
+// enhanced text would turn into subscripts.
+std::string terminal(const std::string& ext, int width, int height, const std::string& temp) {
+    std::ostringstream g;
+    const std::string size = std::to_string(width) + "," + std::to_string(height);
+    if (ext == ".svg") {
+        g << "set terminal svg size " << size
+          << " fixed noenhanced font \"sans-serif,12\" linewidth 1 background \"#ffffff\"\n";
+    } else {
+        g << "if (strstrt(GPVAL_TERMINALS, \"pngcairo\") > 0) {\n"
+             "  set terminal pngcairo size " << size << " noenhanced font \"sans-serif,11\" linewidth 1 background \"#ffffff\"\n"
+             "} else {\n"
+             "  set terminal png size " << size << " noenhanced\n"
+             "}\n";
+    }
+    g << "set output " << quoted(temp) << "\n";
+    return g.str();
+}
+
+// Runs the script and renames `temp` to `path`, or removes `temp` and throws
+// with gnuplot's messages.
+void drawAndRename(const std::string& script, const std::string& temp, const std::string& path,
+                   const std::string& where) {
+    const char* env = std::getenv("SINEW_GNUPLOT");
+    const std::string program = env && *env ? env : "gnuplot";
+    RunResult run;
+    try {
+        run = runGnuplot(program, script);
+    } catch (const std::exception& e) {
+        throw PluginError(where + e.what());
+    }
+    std::string problem;
+    if (run.spawnError != 0)
+        problem = "cannot run " + program + " (" + std::strerror(run.spawnError) +
+                  "); install gnuplot (Debian: gnuplot-nox) or set SINEW_GNUPLOT to its path";
+    else if (!WIFEXITED(run.status) || WEXITSTATUS(run.status) != 0)
+        problem = program + (WIFEXITED(run.status) ? " exited with status " + std::to_string(WEXITSTATUS(run.status))
+                                                   : " was killed by signal " + std::to_string(WTERMSIG(run.status)));
+    else if (!nonEmptyFile(temp))
+        problem = program + " wrote no picture";
+    else if (std::rename(temp.c_str(), path.c_str()) != 0)
+        problem = "cannot rename " + temp + " to " + path + " (" + std::strerror(errno) + ")";
+    if (problem.empty()) return;
+    std::remove(temp.c_str());
+    while (!run.output.empty() && std::isspace(static_cast<unsigned char>(run.output.back()))) run.output.pop_back();
+    throw PluginError(where + problem + (run.output.empty() ? "" : ":\n" + run.output));
+}
+
+// A label inside a gnuplot data block: a double-quoted field, where gnuplot
+// knows no escapes, so quotes become apostrophes.
+std::string dataLabel(const std::string& s) {
+    std::string q = "\"";
+    for (char c : s) q += c == '"' ? '\'' : (c == '\n' || c == '\r' || c == '\t') ? ' ' : c;
+    return q + "\"";
+}
+
+// Bar charts (the 1990 paper's Figures 10 and 11): one bar per row, in row
+// order, one panel per column, stacked, each labelled below by the category
+// text rotated a quarter turn so that forty-odd muscle names stay legible.
+std::string barScript(const Table& t, const PlotRequest& req, const std::string& ext, const std::string& temp,
+                      const std::string& where) {
+    auto column = [&](const std::string& name, const char* role, bool text) {
+        const int c = t.findColumn(name);
+        if (c < 0)
+            throw PluginError(where + "no column '" + name + "' for " + role + " (columns: " + columnList(t) + ")");
+        if (t.column(c).isText != text)
+            throw PluginError(where + role + " column '" + name + "' holds " + (text ? "numbers, not text" : "text, not numbers"));
+        return static_cast<size_t>(c);
+    };
+    const size_t cCol = column(req.categoryColumn, "the bar labels", true);
+    std::vector<PlotRequest::BarPanel> panels = req.barPanels;
+    if (panels.empty()) panels.push_back({req.yColumn, req.yLabel});
+    std::vector<size_t> yCols;
+    for (const auto& p : panels) yCols.push_back(column(p.column, "bars", false));
+    const int fCol = req.flagColumn.empty() ? -1 : static_cast<int>(column(req.flagColumn, "the flag", false));
+    if (t.numRows() == 0) throw PluginError(where + "the table has no rows");
+
+    size_t longest = 1;
+    for (size_t r = 0; r < t.numRows(); ++r) longest = std::max(longest, t.text(r, cCol).size());
+    bool anyFlagged = false;
+    for (size_t r = 0; fCol >= 0 && r < t.numRows(); ++r) anyFlagged = anyFlagged || t.number(r, fCol) != 0.0;
+
+    // 22 px per bar holds a rotated 11 pt label; each panel gets room below for
+    // its labels (about 7 px per character) on top of a 300 px plot area.
+    const int n = static_cast<int>(t.numRows());
+    const int width = std::max(900, std::min(4000, 200 + 22 * n));
+    const int labelRoom = static_cast<int>(std::min<size_t>(longest, 40)) * 7 + 20;
+    const int panelHeight = 300 + labelRoom + 40;
+    const int height = std::min(4000, 60 + panelHeight * static_cast<int>(panels.size()));
+
+    std::ostringstream g;
+    g << terminal(ext, width, height, temp);
+    g << "$bars << EOD\n";
+    for (size_t r = 0; r < t.numRows(); ++r) {
+        g << r + 1;
+        for (size_t y : yCols) g << ' ' << number(t.number(r, y));
+        g << ' ' << (fCol >= 0 && t.number(r, fCol) != 0.0 ? 1 : 0) << ' ' << dataLabel(t.text(r, cCol)) << '\n';
+    }
+    g << "EOD\n";
+    const size_t flagField = yCols.size() + 2, labelField = yCols.size() + 3;
+    g << "set style fill solid 0.85 border rgb \"#333333\"\n"
+         "set boxwidth 0.7\n"
+         "set xrange [0.5:" << n << ".5]\n"
+         "set xtics rotate by 90 right scale 0 nomirror\n"
+         "set ytics nomirror\n"
+         "set grid ytics linetype 1 linecolor rgb \"#dddddd\" linewidth 1\n"
+         "set xzeroaxis linetype 1 linecolor rgb \"#333333\" linewidth 1\n"
+         "set border 3 linewidth 1\n"
+         "set offsets 0, 0, graph 0.08, graph 0.08\n"
+         // Above the plot area, so it never covers a bar.
+         "set key outside top right horizontal reverse Left noenhanced samplen 2 width 2 box linecolor rgb \"#bbbbbb\"\n";
+    // Margins in characters, so panels line up whatever their numbers.
+    g << "set lmargin 12\nset rmargin 3\n";
+    g << "set multiplot layout " << panels.size() << ",1"
+      << (req.title.empty() ? std::string() : " title " + quoted(req.title) + " font \",13\"") << "\n";
+    for (size_t i = 0; i < panels.size(); ++i) {
+        const std::string y = "$" + std::to_string(i + 2);
+        const std::string flag = "$" + std::to_string(flagField);
+        g << "set ylabel " << quoted(panels[i].label.empty() ? panels[i].column : panels[i].label) << "\n";
+        if (i == 1) g << "unset key\n";  // one legend, above the first panel, says it for all
+        // The labels come from a plot of their own, at y = 0 in the colour of the
+        // zero axis, so that a row with no number (NaN) keeps its label. The bars
+        // have one colour in every panel, so that the one legend holds for all.
+        g << "plot $bars using 1:(0):xtic(" << labelField << ") with dots linecolor rgb \"#333333\" notitle, \\\n"
+          << "     $bars using 1:(" << flag << " == 0 ? " << y << " : NaN) with boxes linecolor rgb \""
+          << kColours[0] << "\" " << (anyFlagged && i == 0 ? "title " + quoted(req.otherLabel) : std::string("notitle"));
+        if (anyFlagged)
+            g << ", \\\n     $bars using 1:(" << flag << " != 0 ? " << y << " : NaN) with boxes linecolor rgb \"#b0b0b0\" "
+              << (i == 0 ? "title " + quoted(req.flagLabel.empty() ? req.flagColumn : req.flagLabel) : std::string("notitle"));
+        g << "\n";
+    }
+    g << "unset multiplot\nunset output\n";
+    return g.str();
+}
+
 }  // namespace
 
 void GnuplotPlotWriter::plot(const Table& t, const PlotRequest& req, const std::string& path) const {
@@ -147,6 +283,11 @@ void GnuplotPlotWriter::plot(const Table& t, const PlotRequest& req, const std::
     const std::string ext = lowerExtension(path);
     if (ext != ".svg" && ext != ".png")
         throw PluginError(where + "the plot writer draws .svg and .png files, got '" + ext + "'");
+    if (req.bars) {
+        const std::string temp = path + ".tmp." + std::to_string(::getpid());
+        drawAndRename(barScript(t, req, ext, temp, where), temp, path, where);
+        return;
+    }
 
     auto numberColumn = [&](const std::string& name, const char* role) {
         const int c = t.findColumn(name);
@@ -192,18 +333,7 @@ void GnuplotPlotWriter::plot(const Table& t, const PlotRequest& req, const std::
 
     const std::string temp = path + ".tmp." + std::to_string(::getpid());
     std::ostringstream g;
-    // noenhanced everywhere: muscle and coordinate names have underscores that
-    // enhanced text would turn into subscripts.
-    if (ext == ".svg") {
-        g << "set terminal svg size 900,600 fixed noenhanced font \"sans-serif,12\" linewidth 1 background \"#ffffff\"\n";
-    } else {
-        g << "if (strstrt(GPVAL_TERMINALS, \"pngcairo\") > 0) {\n"
-             "  set terminal pngcairo size 900,600 noenhanced font \"sans-serif,11\" linewidth 1 background \"#ffffff\"\n"
-             "} else {\n"
-             "  set terminal png size 900,600 noenhanced\n"
-             "}\n";
-    }
-    g << "set output " << quoted(temp) << "\n";
+    g << terminal(ext, 900, 600, temp);
     if (!req.title.empty()) g << "set title " << quoted(req.title) << "\n";
     g << "set xlabel " << quoted(req.xLabel.empty() ? req.xColumn : req.xLabel) << "\n";
     g << "set ylabel " << quoted(req.yLabel.empty() ? req.yColumn : req.yLabel) << "\n";
@@ -240,29 +370,7 @@ void GnuplotPlotWriter::plot(const Table& t, const PlotRequest& req, const std::
           << " linewidth 4 linecolor rgb \"#000000\" dashtype solid title " << quoted(req.totalLabel);
     g << "\nunset output\n";
 
-    const char* env = std::getenv("SINEW_GNUPLOT");
-    const std::string program = env && *env ? env : "gnuplot";
-    RunResult run;
-    try {
-        run = runGnuplot(program, g.str());
-    } catch (const std::exception& e) {
-        throw PluginError(where + e.what());
-    }
-    std::string problem;
-    if (run.spawnError != 0)
-        problem = "cannot run " + program + " (" + std::strerror(run.spawnError) +
-                  "); install gnuplot (Debian: gnuplot-nox) or set SINEW_GNUPLOT to its path";
-    else if (!WIFEXITED(run.status) || WEXITSTATUS(run.status) != 0)
-        problem = program + (WIFEXITED(run.status) ? " exited with status " + std::to_string(WEXITSTATUS(run.status))
-                                                   : " was killed by signal " + std::to_string(WTERMSIG(run.status)));
-    else if (!nonEmptyFile(temp))
-        problem = program + " wrote no picture";
-    else if (std::rename(temp.c_str(), path.c_str()) != 0)
-        problem = "cannot rename " + temp + " to " + path + " (" + std::strerror(errno) + ")";
-    if (problem.empty()) return;
-    std::remove(temp.c_str());
-    while (!run.output.empty() && std::isspace(static_cast<unsigned char>(run.output.back()))) run.output.pop_back();
-    throw PluginError(where + problem + (run.output.empty() ? "" : ":\n" + run.output));
+    drawAndRename(g.str(), temp, path, where);
 }
 
 }  // namespace sinew

@@ -2,6 +2,8 @@
 // and no half-written files.
 #include <gtest/gtest.h>
 
+#include "support/command.h"
+
 #include <cstdio>
 #include <cmath>
 #include <cstdlib>
@@ -13,36 +15,11 @@
 
 namespace {
 
-struct CommandResult {
-    int code = -1;
-    std::string output;  // stdout and stderr
-};
-
-CommandResult sinew(const std::string& args, const std::string& environment = "") {
-    const std::string cmd = environment + " " + std::string(SINEW_BIN_DIR) + "/sinew " + args + " 2>&1";
-    CommandResult r;
-    FILE* p = ::popen(cmd.c_str(), "r");
-    char buf[4096];
-    size_t n;
-    while ((n = std::fread(buf, 1, sizeof buf, p)) > 0) r.output.append(buf, n);
-    const int status = ::pclose(p);
-    r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    return r;
-}
-
-std::string tempDir() {
-    char tmpl[] = "/tmp/sinew_cli_XXXXXX";
-    return ::mkdtemp(tmpl);
-}
-
-std::string slurp(const std::string& path) {
-    std::ifstream in(path);
-    std::stringstream s;
-    s << in.rdbuf();
-    return s.str();
-}
-
-bool exists(const std::string& path) { return ::access(path.c_str(), F_OK) == 0; }
+using sinew::test::CommandResult;
+using sinew::test::exists;
+using sinew::test::sinew;
+using sinew::test::slurp;
+using sinew::test::tempDir;
 
 TEST(Cli, SweepWritesTheDocumentedColumns) {
     const std::string out = tempDir() + "/knee.csv";
@@ -219,6 +196,52 @@ TEST(Cli, StoFilesParseBackAndMatchTheCsvNumbers) {
         }
     }
     EXPECT_EQ(compared, 5 * 9 * 3);
+}
+
+TEST(Cli, NoProgressBarWithoutATerminal) {
+    // The bar is drawn only when stderr is a terminal (and a sweep lasts more
+    // than a second), so logs and CI output stay clean.
+    const std::string dir = tempDir();
+    const CommandResult r = sinew("sweep delp1990 --vary knee_angle_r=-120:0:0.5 --vary hip_flexion_r=-10:90:1 "
+                                  "--muscles group:knee_extensors --threads 1 --out " + dir + "/p.csv");
+    ASSERT_EQ(r.code, 0) << r.output;
+    EXPECT_EQ(r.output.find("poses)"), std::string::npos) << r.output;
+}
+
+TEST(Cli, SurgeryWritesThePostOperativeModelSweepsAndComparison) {
+    const std::string dir = tempDir() + "/postop";
+    const std::string plan = std::string(SINEW_MODELS_DIR) + "/delp1990/surgeries/achilles-lengthening-tp-transfer.yaml";
+    const CommandResult r = sinew("surgery delp1990 " + plan + " --vary ankle_angle_r=-30:20:5 "
+                                  "--muscles group:plantarflexors,tib_post_r,tib_ant_r --out " + dir);
+    ASSERT_EQ(r.code, 0) << r.output;
+    for (const char* f : {"model.yaml", "pre.csv", "post.csv", "comparison.csv"}) EXPECT_TRUE(exists(dir + "/" + f)) << f;
+    EXPECT_NE(r.output.find("peak negative"), std::string::npos) << r.output;
+    std::vector<std::string> h;
+    const auto rows = readCsv(dir + "/comparison.csv", h);
+    ASSERT_EQ(rows.size(), 11u);
+    for (const char* c : {"pre_moment:ankle_angle_r", "post_moment:ankle_angle_r", "pre_active_moment:ankle_angle_r",
+                          "post_active_moment:ankle_angle_r", "pre_passive_moment:ankle_angle_r",
+                          "post_passive_moment:ankle_angle_r", "change_percent_moment:ankle_angle_r"})
+        EXPECT_GE(columnOf(h, c), 0) << c;
+    // The lengthened plantarflexors produce less plantarflexion at neutral.
+    const int pre = columnOf(h, "pre_moment:ankle_angle_r"), post = columnOf(h, "post_moment:ankle_angle_r");
+    const int ankle = columnOf(h, "ankle_angle_r");
+    for (const auto& row : rows)
+        if (std::abs(row[ankle]) < 1e-9) EXPECT_GT(row[post], row[pre]);
+    // The post-operative model is a model like any other.
+    const CommandResult again = sinew("sweep " + dir + "/model.yaml --muscles tib_post_r --out " + dir + "/tp.csv");
+    EXPECT_EQ(again.code, 0) << again.output;
+}
+
+TEST(Cli, ABadSurgeryPlanWritesNothing) {
+    const std::string dir = tempDir();
+    std::ofstream(dir + "/bad.yaml") << "sinew_surgery_plan: 1\nname: bad\noperations:\n"
+                                        "  - {op: lengthen_tendon, muscle: solues_r, amount: 1 cm}\n";
+    const CommandResult r = sinew("surgery delp1990 " + dir + "/bad.yaml --out " + dir + "/out");
+    EXPECT_EQ(r.code, 1);
+    EXPECT_NE(r.output.find("bad.yaml:4"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("solues_r"), std::string::npos) << r.output;
+    EXPECT_FALSE(exists(dir + "/out"));
 }
 
 TEST(Cli, PrintsAPivotTable) {

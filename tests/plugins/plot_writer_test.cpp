@@ -197,5 +197,84 @@ TEST_F(PlotWriterTest, MissingFolderThrowsWithGnuplotsMessage) {
     EXPECT_TRUE(files().empty());
 }
 
+// One row per muscle, as `sinew sensitivity` writes it: 43 made-up results of
+// both signs, a NaN, and some peaks flagged as sitting at the range's end.
+Table sensitivityRows(size_t n) {
+    Table t;
+    t.addTextColumn("muscle");
+    t.addNumberColumn("delta_theta0");
+    t.addNumberColumn("force_change_percent");
+    t.addNumberColumn("at_range_end");
+    t.appendRows(n);
+    for (size_t r = 0; r < n; ++r) {
+        t.set(r, 0, "muscle_number_" + std::to_string(r) + "_r");
+        t.set(r, 1, r == 7 ? NAN : (r % 4 == 0 ? -1.0 : 1.0) * (0.5 + 0.4 * double(r)));
+        t.set(r, 2, -0.3 * double(r % 9) - 0.05);
+        t.set(r, 3, r % 10 == 3 ? 1.0 : 0.0);
+    }
+    return t;
+}
+
+PlotRequest barRequest() {
+    PlotRequest r;
+    r.title = "delp1990: tendon_slack_length +5%";
+    r.bars = true;
+    r.categoryColumn = "muscle";
+    r.barPanels = {{"delta_theta0", "shift of the angle of peak force (deg)"},
+                   {"force_change_percent", "change of force at the old angle (%)"}};
+    r.flagColumn = "at_range_end";
+    r.flagLabel = "peak at the end of the range";
+    return r;
+}
+
+TEST_F(PlotWriterTest, BarChartsLabelEveryMuscle) {
+    const Table t = sensitivityRows(43);
+    plot(t, barRequest(), out_ / "bars.svg");
+    EXPECT_EQ(files(), std::vector<std::string>{"bars.svg"});
+    const std::string svg = slurp(out_ / "bars.svg");
+    for (size_t r = 0; r < t.numRows(); ++r) {
+        // Every label, the NaN row's too, and twice: below each panel.
+        const std::string name = t.text(r, 0) + "<";
+        const size_t first = svg.find(name);
+        ASSERT_NE(first, std::string::npos) << name;
+        EXPECT_NE(svg.find(name, first + 1), std::string::npos) << name;
+    }
+    for (const char* s : {"shift of the angle of peak force (deg)", "change of force at the old angle (%)",
+                          "peak at the end of the range", "delp1990: tendon_slack_length +5%"})
+        EXPECT_NE(svg.find(s), std::string::npos) << s;
+    // Wider than a line plot: 22 px per bar.
+    const size_t open = svg.find("<svg");
+    const std::string element = svg.substr(open, svg.find('>', open) - open);
+    EXPECT_NE(element.find("width=\"1146\""), std::string::npos) << element;
+
+    plot(t, barRequest(), out_ / "bars.png");  // for people to look at
+    EXPECT_GT(fs::file_size(out_ / "bars.png"), 1000u);
+}
+
+TEST_F(PlotWriterTest, SingleBarPanelWithoutFlags) {
+    PlotRequest r = barRequest();
+    r.barPanels.clear();
+    r.yColumn = "delta_theta0";
+    r.yLabel = "delta theta0 (deg)";
+    r.flagColumn.clear();
+    plot(sensitivityRows(5), r, out_ / "one.svg");
+    const std::string svg = slurp(out_ / "one.svg");
+    EXPECT_NE(svg.find("delta theta0 (deg)"), std::string::npos);
+    EXPECT_EQ(svg.find("peak at the end of the range"), std::string::npos);  // no legend without flags
+}
+
+TEST_F(PlotWriterTest, BadBarRequestsThrow) {
+    PlotRequest r = barRequest();
+    r.categoryColumn = "delta_theta0";
+    expectFailure(sensitivityRows(5), r, "bad.svg", "'delta_theta0' holds numbers, not text");
+    r = barRequest();
+    r.barPanels[1].column = "moment";
+    expectFailure(sensitivityRows(5), r, "bad.png", "no column 'moment'");
+    r = barRequest();
+    r.flagColumn = "muscle";
+    expectFailure(sensitivityRows(5), r, "bad.svg", "'muscle' holds text, not numbers");
+    expectFailure(sensitivityRows(0), barRequest(), "bad.svg", "no rows");
+}
+
 }  // namespace
 }  // namespace sinew

@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Generate Sinew's shipped Delp 1990 right-leg model from the reference JSON.
 
-    python3 tools/gen/delp1990_from_reference.py [--reference DIR] [--output FILE]
+    python3 tools/gen/delp1990_from_reference.py [--reference DIR] [--geometry DIR] [--output FILE]
 
 Inputs (defaults relative to the repository root, i.e. two levels above this file):
   --reference  the folder extracted from the two OpenSim models (default
@@ -9,11 +9,14 @@ Inputs (defaults relative to the repository root, i.e. two levels above this fil
                DIR/bothlegs/{bodies,joints,muscles,wrap_objects}.json  (BothLegs.osim:
                geometry, joints, patella couplers, paths, muscle parameters, curves)
                DIR/bodies.json                                          (gait2392: masses)
+  --geometry   the bone meshes (default ../shared/reference/geometry), used only to
+               check the landmarks read off them (MESH_LANDMARKS); skipped if absent
 Output:
   --output     models/delp1990/model.yaml (Sinew model format, docs/model-format.md)
 
 The script only renames and converts units: every number is copied from the
-reference files. Angles (radians there) become degrees with deg = rad*180/pi and
+reference files, except two landmarks read off the reference bone meshes
+(MESH_LANDMARKS, checked against the meshes when they are present). Angles (radians there) become degrees with deg = rad*180/pi and
 are written with Python's repr (shortest round-trip form); nothing is rounded.
 Lengths, masses and forces are unchanged. Before writing, the generated model is
 checked (counts, names, references) and every muscle group is checked against
@@ -35,6 +38,7 @@ import textwrap
 REPO_ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 DEFAULT_REFERENCE = os.path.join(os.path.dirname(REPO_ROOT), "shared", "reference", "delp1990")
 DEFAULT_OUTPUT = os.path.join(REPO_ROOT, "models", "delp1990", "model.yaml")
+DEFAULT_GEOMETRY = os.path.join(os.path.dirname(REPO_ROOT), "shared", "reference", "geometry")
 
 # Provenance, copied from the reference README ("Where the numbers come from").
 SOURCES = {
@@ -181,8 +185,9 @@ CHECK_POSES = [
     {"hip_flexion_r": 30.0, "knee_angle_r": -30.0, "ankle_angle_r": -10.0},
 ]
 
-# Landmarks for surgery plans, each at the location of an existing BothLegs path
-# point: (landmark, segment, BothLegs muscle, path point).
+# Landmarks for surgery plans (models/delp1990/surgeries/). Most are at the
+# location of an existing BothLegs path point: (landmark, segment, BothLegs
+# muscle, path point).
 LANDMARKS = [
     ("calcaneal_tuberosity_r", "calcn_r", "SOL", "SOL-P2"),      # Achilles insertion (= MEDGAS-P4, LATGAS-P4)
     ("navicular_tuberosity_r", "calcn_r", "TIBPOST", "TIBPOST-P4"),  # tibialis posterior insertion
@@ -190,6 +195,36 @@ LANDMARKS = [
     ("dorsum_midfoot_r", "calcn_r", "EXTDIG", "EXTDIG-P3"),      # dorsum over the middle/lateral cuneiforms
     ("tibial_tuberosity_r", "tibia_r", "LIGPAT", "LIGPAT-P1"),   # patellar ligament insertion
     ("ischial_tuberosity_r", "pelvis", "BIFEMLH", "BIFEMLH-P1"), # hamstring origin
+    # Sartorius insertion on the anteromedial tibia (pes anserinus), the target of a
+    # distal rectus femoris transfer.
+    ("sartorius_insertion_r", "tibia_r", "SAR", "SAR-P5"),
+    # Where the anterior-compartment tendons cross the front of the ankle under the
+    # superior extensor retinaculum, just lateral of the tibialis anterior (EXTDIG-P2;
+    # EXTHAL-P2, PERTERT-P2 and TIBANT-P2 are within 2.5 cm): the anterior route of a
+    # tibialis posterior transfer.
+    ("extensor_retinaculum_r", "tibia_r", "EXTDIG", "EXTDIG-P2"),
+]
+
+# Landmarks that no BothLegs path point marks, read off the bone meshes
+# (shared/reference/geometry, the BothLegs meshes in segment frames):
+# (landmark, segment, location in m rounded to 0.1 mm like the BothLegs points,
+# how it was found). check_mesh_landmarks() repeats each construction when the
+# meshes are present and fails if it no longer gives the stated location.
+MESH_LANDMARKS = [
+    # The window in the interosseous membrane through which a tibialis posterior
+    # transfer is passed to the front of the leg, about 5 cm above the ankle:
+    # the section y = -0.36 of tibia_r.vtp and fibula_r.vtp (5.5 cm above the
+    # distal end of the tibia mesh, y = -0.4153), halfway between the closest
+    # points of the tibia's lateral (interosseous) border and the fibula's medial
+    # border, which the membrane joins.
+    ("interosseous_window_r", "tibia_r", [-0.004, -0.36, 0.0212], "interosseous_window"),
+    # Dorsum of the base of the third metatarsal, the usual target of an anterior
+    # tibialis posterior transfer: in foot.vtp each of the 11 foot bones is a
+    # separate connected piece; the five metatarsals are the five that reach
+    # furthest forward; the third is the middle one from medial to lateral (by mean
+    # z). The landmark is its most dorsal vertex (largest y) within 6 mm of its
+    # proximal end (the base): (0.103282, 0.032093, 0.007235) in the mesh.
+    ("third_metatarsal_base_dorsum_r", "calcn_r", [0.1033, 0.0321, 0.0072], "third_metatarsal_base"),
 ]
 
 # ---------------------------------------------------------------------------
@@ -426,7 +461,107 @@ def convert_landmarks(bl_muscles):
         if SEGMENTS[p["body"]] != segment:
             fail(f"landmark {name}: {point_name} is on {p['body']}, not {segment}")
         landmarks.append({"name": name, "segment": segment, "location": list(p["location"])})
+    for name, segment, location, _ in MESH_LANDMARKS:
+        landmarks.append({"name": name, "segment": segment, "location": list(location)})
     return landmarks
+
+
+# ---------------------------------------------------------------------------
+# Landmarks from the bone meshes (MESH_LANDMARKS): the constructions, repeated
+# ---------------------------------------------------------------------------
+
+
+def read_vtp(path):
+    """Points (m, segment frame) and polygons of an ASCII VTK PolyData file."""
+    with open(path, encoding="utf-8") as f:
+        text = f.read()
+    arrays = re.findall(r"<DataArray([^>]*)>(.*?)</DataArray>", text, re.S)
+    points = connectivity = offsets = None
+    for attributes, body in arrays:
+        if 'NumberOfComponents="3"' in attributes and points is None:
+            v = [float(x) for x in body.split()]
+            points = [v[i:i + 3] for i in range(0, len(v), 3)]
+        elif 'Name="connectivity"' in attributes:
+            connectivity = [int(x) for x in body.split()]
+        elif 'Name="offsets"' in attributes:
+            offsets = [int(x) for x in body.split()]
+    if points is None or connectivity is None or offsets is None:
+        fail(f"{path}: expected ASCII points, connectivity and offsets")
+    polys, start = [], 0
+    for end in offsets:
+        polys.append(connectivity[start:end])
+        start = end
+    return points, polys
+
+
+def mesh_pieces(points, polys):
+    """The connected pieces of a mesh, as lists of point indices."""
+    parent = list(range(len(points)))
+
+    def root(a):
+        while parent[a] != a:
+            parent[a] = parent[parent[a]]
+            a = parent[a]
+        return a
+    for poly in polys:
+        for b in poly[1:]:
+            parent[root(b)] = root(poly[0])
+    pieces = {}
+    for i in range(len(points)):
+        pieces.setdefault(root(i), []).append(i)
+    return list(pieces.values())
+
+
+def mesh_section(points, polys, y):
+    """(x, z) where the mesh's edges cross the plane at height y."""
+    crossings, seen = [], set()
+    for poly in polys:
+        for a, b in zip(poly, poly[1:] + poly[:1]):
+            edge = (min(a, b), max(a, b))
+            if edge in seen:
+                continue
+            seen.add(edge)
+            pa, pb = points[a], points[b]
+            if (pa[1] - y) * (pb[1] - y) < 0:
+                t = (y - pa[1]) / (pb[1] - pa[1])
+                crossings.append((pa[0] + t * (pb[0] - pa[0]), pa[2] + t * (pb[2] - pa[2])))
+    return crossings
+
+
+def interosseous_window(geometry):
+    y = -0.36
+    tibia = mesh_section(*read_vtp(os.path.join(geometry, "tibia_r.vtp")), y)
+    fibula = mesh_section(*read_vtp(os.path.join(geometry, "fibula_r.vtp")), y)
+    _, t, f = min((math.dist(a, b), a, b) for a in tibia for b in fibula)
+    return [(t[0] + f[0]) / 2, y, (t[1] + f[1]) / 2]
+
+
+def third_metatarsal_base(geometry):
+    points, polys = read_vtp(os.path.join(geometry, "foot.vtp"))
+    # The metatarsals are the five pieces that reach furthest forward (largest x).
+    pieces = sorted(mesh_pieces(points, polys), key=lambda piece: max(points[i][0] for i in piece),
+                    reverse=True)
+    if len(pieces) != 11:
+        fail(f"foot.vtp: expected 11 bones (calcaneus, cuboid, navicular, 3 cuneiforms, "
+             f"5 metatarsals), found {len(pieces)} pieces")
+    metatarsals = pieces[:5]
+    metatarsals.sort(key=lambda piece: sum(points[i][2] for i in piece) / len(piece))  # medial (-z) first
+    third = [points[i] for i in metatarsals[2]]
+    proximal = min(p[0] for p in third)
+    return max((p for p in third if p[0] < proximal + 0.006), key=lambda p: p[1])
+
+
+def check_mesh_landmarks(geometry):
+    """Each MESH_LANDMARKS location must be what its construction gives, to the 0.1 mm rounding."""
+    if not os.path.isdir(geometry):
+        print(f"note: no bone meshes at {geometry}; skipped the mesh landmark check")
+        return
+    constructions = {"interosseous_window": interosseous_window,
+                     "third_metatarsal_base": third_metatarsal_base}
+    for name, _, location, construction in MESH_LANDMARKS:
+        found = constructions[construction](geometry)
+        if any(abs(a - b) > 0.5e-4 + 1e-12 for a, b in zip(found, location)):
+            fail(f"landmark {name}: the meshes give {found}, the table says {location}")
 
 
 def build_model(reference):
@@ -833,7 +968,8 @@ SECTION_COMMENTS = {
     "curves": "The one BothLegs (Schutte 1993) curve set shared by all 43 muscles: x is "
               "normalized fiber length (active, passive) or tendon strain (tendon); y is force/F0.",
     "muscles": "The 43 muscles of Delp 1990, gait2392 names and order, BothLegs parameters and paths.",
-    "landmarks": "Landmarks at existing BothLegs path points (see README.md).",
+    "landmarks": "Landmarks for surgery plans, at BothLegs path points or read off the bone meshes "
+                 "(see README.md).",
     "groups": "Muscle groups by primary action (see README.md).",
 }
 
@@ -893,12 +1029,15 @@ def main(argv=None):
     parser.add_argument("--reference", default=DEFAULT_REFERENCE,
                         help=f"reference folder (default {DEFAULT_REFERENCE})")
     parser.add_argument("--output", default=DEFAULT_OUTPUT, help=f"output file (default {DEFAULT_OUTPUT})")
+    parser.add_argument("--geometry", default=DEFAULT_GEOMETRY,
+                        help=f"bone meshes, to check the mesh landmarks (default {DEFAULT_GEOMETRY})")
     parser.add_argument("--moment-arms", action="store_true",
                         help="also print the group checks and a moment-arm table")
     args = parser.parse_args(argv)
     try:
         model = build_model(args.reference)
         check_structure(model)
+        check_mesh_landmarks(args.geometry)
         if args.moment_arms:
             print("group checks (moment arm at each check pose):")
         check_groups(model, verbose=args.moment_arms)

@@ -21,5 +21,7 @@ std::unique_ptr<Model> loadModel(const std::string& argument, ModelOptions optio
 /// Each subcommand registers itself and sets the function run when chosen.
 void addInfoCommand(CLI::App& app, std::function<int()>& run);
 void addSweepCommand(CLI::App& app, std::function<int()>& run);
+void addSensitivityCommand(CLI::App& app, std::function<int()>& run);
+void addSurgeryCommand(CLI::App& app, std::function<int()>& run);
 
 }  // namespace sinew

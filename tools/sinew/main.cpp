@@ -17,6 +17,8 @@ int main(int argc, char** argv) {
     std::function<int()> run;
     addInfoCommand(app, run);
     addSweepCommand(app, run);
+    addSensitivityCommand(app, run);
+    addSurgeryCommand(app, run);
 
     try {
         app.parse(argc, argv);
