@@ -1,6 +1,7 @@
 #include "zajac_muscle.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -87,7 +88,8 @@ double zeroin(const G& g, double a, double b, double ga, double gb, double tol) 
         }
         const double tol1 = 2 * eps * std::fabs(b) + 0.5 * tol;
         const double xm = 0.5 * (c - b);
-        if (std::fabs(xm) <= tol1 || gb == 0) return b;
+        // |g| <= 1e-10 N is 1e4 times inside the 1e-6 N the equilibrium must meet.
+        if (std::fabs(xm) <= tol1 || std::fabs(gb) <= 1e-10) return b;
         if (std::fabs(e) >= tol1 && std::fabs(ga) > std::fabs(gb)) {
             const double s = gb / ga;
             double p, q;
@@ -129,8 +131,13 @@ FunctionSpec defaultCurve(const std::string& name) {
     throw std::invalid_argument("zajac: no curve named '" + name + "'");
 }
 
+namespace {
+std::atomic<size_t> nextMuscleId{0};
+}
+
 ZajacMuscle::ZajacMuscle(const MuscleSpec& muscle, bool rigidTendon)
     : name_(muscle.name), rigid_(rigidTendon || muscle.rigidTendon) {
+    id_ = nextMuscleId++;
     const std::string element = "muscle '" + muscle.name + "'";
     DiagnosticList problems;
     auto where = [&](const std::string& key) -> const SourceLocation& {
@@ -230,6 +237,12 @@ MuscleEquilibrium ZajacMuscle::stateAt(double x, double u, double a) const {
     return e;
 }
 
+CurveHints& ZajacMuscle::threadHints() const {
+    thread_local std::vector<CurveHints> hints;
+    if (id_ >= hints.size()) hints.resize(id_ + 1);
+    return hints[id_];
+}
+
 double ZajacMuscle::imbalance(double u, double lMT, double a, CurveHints& hints) const {
     return forcesAt(lMT - p_.tendonSlackLength - u, u, a, hints).residual;
 }
@@ -264,7 +277,10 @@ MuscleEquilibrium ZajacMuscle::equilibrium(double lMT, double a) const {
     // force at zero fiber length, >= 0 at u = span (x = 0: alpha = 90 deg, or lM = 0),
     // so a root is bracketed. The tendon is never shorter than its slack length:
     // where the fiber force is zero at u = 0, u = 0 is the answer (see README).
-    CurveHints hints;
+    // Piece hints kept per thread and muscle across solves: a sweep solves the
+    // same muscle at neighbouring lengths, so its curves' pieces repeat. A hint
+    // only says which piece to try first, never changes a value.
+    CurveHints& hints = threadHints();
     const auto g = [&](double u) { return imbalance(u, lMT, a, hints); };
     // Start where OpenSim's iteration does, lM = l0 (x = l0 cos(alpha0)), and take the
     // first sign change in the direction the imbalance points: tendon pulling harder

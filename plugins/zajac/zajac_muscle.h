@@ -69,6 +69,7 @@ private:
     // Tendon force minus fiber force along the tendon (N) at tendon stretch u = lT - lTs.
     double imbalance(double u, double lMT, double a, CurveHints& hints) const;
     MuscleEquilibrium slack(double lMT, double a) const;
+    CurveHints& threadHints() const;
 
     std::string name_;
     Parameters p_;
@@ -76,6 +77,7 @@ private:
     double inverseOptimalFiberLength_ = 0, inverseTendonSlackLength_ = 0;  // 1/l0, 1/lTs: the solver's loop multiplies
     double optimalProjection_ = 0;  // l0 cos(alpha0): the solver's start, lM = l0
     bool rigid_ = false;
+    size_t id_ = 0;  // index of this muscle's hints in each thread's table
     Curve active_, passive_, tendon_;
 };
 

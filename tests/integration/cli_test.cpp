@@ -216,6 +216,8 @@ TEST(Cli, SurgeryWritesThePostOperativeModelSweepsAndComparison) {
     ASSERT_EQ(r.code, 0) << r.output;
     for (const char* f : {"model.yaml", "pre.csv", "post.csv", "comparison.csv"}) EXPECT_TRUE(exists(dir + "/" + f)) << f;
     EXPECT_NE(r.output.find("peak negative"), std::string::npos) << r.output;
+    // Delp 1990 Figure 9: pre and post moments on one axis (drawn by gnuplot).
+    if (std::system("command -v gnuplot > /dev/null 2>&1") == 0) EXPECT_GT(slurp(dir + "/moments.png").size(), 1000u);
     std::vector<std::string> h;
     const auto rows = readCsv(dir + "/comparison.csv", h);
     ASSERT_EQ(rows.size(), 11u);
