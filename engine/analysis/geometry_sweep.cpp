@@ -38,13 +38,14 @@ Table sweepGeometry(const Model& model, const PoseGrid& grid, const std::vector<
     // Workers fill disjoint rows, so no locks are needed.
     auto work = [&](size_t begin, size_t end, std::atomic<size_t>& done) {
         GeometryWorkspace ws(model);
-        std::vector<double> q;
+        std::vector<double> q, poseCells(1 + nc);
         for (size_t p = begin; p < end; ++p) {
             grid.pose(p, q);
             ws.setPose(q);
+            fillPoseCells(model, p, q, poseCells.data());
             for (size_t k = 0; k < nm; ++k) {
                 double* row = t.numbersOfRow(p * nm + k);
-                fillPoseCells(model, p, q, row);
+                std::copy(poseCells.begin(), poseCells.end(), row);
                 row[1 + nc] = ws.lengthAndMomentArms(muscles[k], row + 2 + nc);
             }
             ++done;

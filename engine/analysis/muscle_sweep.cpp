@@ -1,5 +1,6 @@
 #include "analysis/muscle_sweep.h"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -39,15 +40,16 @@ MuscleSweep sweepMuscles(const Model& model, const PoseGrid& grid, const std::ve
 
     auto work = [&](size_t begin, size_t end, std::atomic<size_t>& done) {
         GeometryWorkspace ws(model);
-        std::vector<double> q;
+        std::vector<double> q, poseCells(1 + nc);
         for (size_t p = begin; p < end; ++p) {
             grid.pose(p, q);
             ws.setPose(q);
+            fillPoseCells(model, p, q, poseCells.data());
             double* total = options.totals ? out.totals.numbersOfRow(p) : nullptr;
-            if (total) fillPoseCells(model, p, q, total);
+            if (total) std::copy(poseCells.begin(), poseCells.end(), total);
             for (size_t k = 0; k < nm; ++k) {
                 double* row = out.muscles.numbersOfRow(p * nm + k);
-                fillPoseCells(model, p, q, row);
+                std::copy(poseCells.begin(), poseCells.end(), row);
                 double* arms = row + 2 + nc;
                 const double lMT = ws.lengthAndMomentArms(muscles[k], arms);
                 row[1 + nc] = lMT;

@@ -203,7 +203,7 @@ ZajacMuscle::Forces ZajacMuscle::forcesAt(double x, double u, double a, CurveHin
     // Zajac 1989 (Fig. 2): constant muscle width, lM sin(alpha) = l0 sin(alpha0), so
     // the fiber is the hypotenuse over its projection x on the tendon line.
     Forces f;
-    f.fiberLength = std::sqrt(x * x + width_ * width_);
+    f.fiberLength = width_ == 0.0 ? x : std::sqrt(x * x + width_ * width_);  // x >= 0
     f.cosAlpha = f.fiberLength > 0 ? x / f.fiberLength : 1.0;
     // Curves cannot push: spline undershoot below 0 (down to -7e-4 for the default
     // active curve) counts as 0, and a tendon shorter than its slack length carries
@@ -224,7 +224,10 @@ ZajacMuscle::Forces ZajacMuscle::forcesAt(double x, double u, double a, CurveHin
 
 MuscleEquilibrium ZajacMuscle::stateAt(double x, double u, double a) const {
     CurveHints hints;
-    const Forces f = forcesAt(x, u, a, hints);
+    return fromForces(x, u, forcesAt(x, u, a, hints));
+}
+
+MuscleEquilibrium ZajacMuscle::fromForces(double x, double u, const Forces& f) const {
     MuscleEquilibrium e;
     e.fiberLength = f.fiberLength;
     e.normalizedFiberLength = f.fiberLength / p_.optimalFiberLength;
@@ -281,13 +284,24 @@ MuscleEquilibrium ZajacMuscle::equilibrium(double lMT, double a) const {
     // same muscle at neighbouring lengths, so its curves' pieces repeat. A hint
     // only says which piece to try first, never changes a value.
     CurveHints& hints = threadHints();
-    const auto g = [&](double u) { return imbalance(u, lMT, a, hints); };
+    // The forces at the last u evaluated: the root is usually the last point the
+    // root finder tried, so the answer need not be evaluated again.
+    Forces last{};
+    double lastU = std::nan("");
+    const auto g = [&](double u) {
+        last = forcesAt(span - u, u, a, hints);
+        lastU = u;
+        return last.residual;
+    };
+    const auto at = [&](double u) {
+        return fromForces(span - u, u, u == lastU ? last : forcesAt(span - u, u, a, hints));
+    };
     // Start where OpenSim's iteration does, lM = l0 (x = l0 cos(alpha0)), and take the
     // first sign change in the direction the imbalance points: tendon pulling harder
     // (g > 0) -> shorter tendon, fiber pulling harder -> longer tendon.
     const double u0 = std::clamp(span - optimalProjection_, 0.0, span);
     double uPrev = u0, gPrev = g(u0);
-    if (gPrev == 0) return stateAt(span - u0, u0, a);
+    if (gPrev == 0) return at(u0);
     const double direction = gPrev < 0 ? 1.0 : -1.0;
     const double end = direction > 0 ? span : 0.0;
     // Steps of 0.05 l0 through the physiological range (|x - x0| <= 1 l0), then doubling:
@@ -297,10 +311,10 @@ MuscleEquilibrium ZajacMuscle::equilibrium(double lMT, double a) const {
     for (int k = 0; uPrev != end; ++k) {
         const double u = direction > 0 ? std::min(uPrev + step, end) : std::max(uPrev - step, end);
         const double gu = g(u);
-        if (gu == 0) return stateAt(span - u, u, a);
+        if (gu == 0) return at(u);
         if ((gu > 0) != (gPrev > 0)) {
             const double root = zeroin(g, uPrev, u, gPrev, gu, tol);
-            return stateAt(span - root, root, a);
+            return at(root);
         }
         uPrev = u;
         gPrev = gu;

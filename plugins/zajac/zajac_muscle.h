@@ -66,6 +66,7 @@ private:
     Forces forcesAt(double x, double u, double a, CurveHints& hints) const;
     // Everything at x and u, the pennation angle included.
     MuscleEquilibrium stateAt(double x, double u, double a) const;
+    MuscleEquilibrium fromForces(double x, double u, const Forces& f) const;
     // Tendon force minus fiber force along the tendon (N) at tendon stretch u = lT - lTs.
     double imbalance(double u, double lMT, double a, CurveHints& hints) const;
     MuscleEquilibrium slack(double lMT, double a) const;
