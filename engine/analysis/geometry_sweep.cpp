@@ -5,6 +5,7 @@
 #include "analysis/parallel.h"
 #include "model/model.h"
 #include "path/geometry_workspace.h"
+#include "spec/model_error.h"
 
 namespace sinew {
 
@@ -19,6 +20,10 @@ Table makeSweepTable(const Model& model, const PoseGrid& grid, const std::vector
     for (const auto& c : coords) t.addNumberColumn("moment_arm:" + c.name);
     for (const auto& name : extraColumns) t.addNumberColumn(name);
     const size_t nm = muscles.size();
+    if (grid.size() > kMaxSweepRows / std::max<size_t>(1, nm))
+        throw ModelError(SourceLocation{}, "",
+                         "the sweep would have " + std::to_string(grid.size()) + " poses x " + std::to_string(nm) +
+                             " muscles; the limit is " + std::to_string(kMaxSweepRows) + " rows");
     t.appendRows(grid.size() * nm);
     for (size_t p = 0; p < grid.size(); ++p)
         for (size_t k = 0; k < nm; ++k) t.set(p * nm + k, muscleCol, model.muscleName(muscles[k]));

@@ -1,6 +1,7 @@
 #include "analysis/pose_grid.h"
 
 #include <cmath>
+#include <cstdio>
 #include <stdexcept>
 
 #include "model/model.h"
@@ -10,7 +11,7 @@ namespace sinew {
 
 size_t PoseGrid::size() const {
     size_t n = 1;
-    for (const auto& a : axes) n *= a.values.size();
+    for (const auto& a : axes) n *= a.values.size();  // bounded by makePoseGrid
     return n;
 }
 
@@ -102,6 +103,17 @@ PoseGrid makePoseGrid(const Model& model, const std::vector<std::string>& vary, 
         }
         for (double v : display) axis.values.push_back(fromDisplayUnits(coords[c].motion, v));
         grid.axes.push_back(std::move(axis));
+    }
+    // The grid's size, checked before anything is allocated for it (a product
+    // of axes can overflow size_t).
+    double poses = 1;
+    for (const auto& a : grid.axes) poses *= static_cast<double>(a.values.size());
+    if (poses > static_cast<double>(kMaxPoses))
+    {
+        char buf[160];
+        std::snprintf(buf, sizeof buf, "the grid has %.4g poses; the limit is %zu: use fewer or coarser --vary axes",
+                      poses, kMaxPoses);
+        throw ModelError(SourceLocation{}, "", buf);
     }
     // Every pose of the grid must be reachable: check the extremes of each axis.
     std::vector<double> q = grid.base;

@@ -9,6 +9,12 @@ namespace sinew {
 
 class Model;
 
+/// The most poses a grid may have (makePoseGrid refuses more).
+constexpr size_t kMaxPoses = 100000000;
+
+/// The most rows a sweep table may have (poses x muscles): about 10 GB.
+constexpr size_t kMaxSweepRows = 50000000;
+
 struct PoseGrid {
     struct Axis {
         int coordinate = -1;          ///< index into Model::coordinates()

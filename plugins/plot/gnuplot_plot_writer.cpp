@@ -99,7 +99,9 @@ RunResult runGnuplot(const std::string& program, const std::string& script) {
     posix_spawn_file_actions_t actions;
     posix_spawn_file_actions_init(&actions);
     posix_spawn_file_actions_adddup2(&actions, sv[1], 0);
-    posix_spawn_file_actions_adddup2(&actions, log, 1);
+    // gnuplot's messages are on stderr; stdout can carry picture bytes (when
+    // `set output` fails it draws there), so it goes nowhere.
+    posix_spawn_file_actions_addopen(&actions, 1, "/dev/null", O_WRONLY, 0);
     posix_spawn_file_actions_adddup2(&actions, log, 2);
     // -d: ignore ~/.gnuplot and the system init file, so every plot looks the same.
     std::string arg0 = program, arg1 = "-d";

@@ -1,6 +1,7 @@
 #include "zajac_muscle.h"
 
 #include <algorithm>
+#include <array>
 #include <atomic>
 #include <cmath>
 #include <cstdio>
@@ -241,9 +242,19 @@ MuscleEquilibrium ZajacMuscle::fromForces(double x, double u, const Forces& f) c
 }
 
 CurveHints& ZajacMuscle::threadHints() const {
-    thread_local std::vector<CurveHints> hints;
-    if (id_ >= hints.size()) hints.resize(id_ + 1);
-    return hints[id_];
+    // A small direct-mapped table per thread, tagged by muscle id: bounded
+    // memory however many models a process builds.
+    struct Slot {
+        size_t id = static_cast<size_t>(-1);
+        CurveHints hints;
+    };
+    thread_local std::array<Slot, 256> table;
+    Slot& slot = table[id_ % table.size()];
+    if (slot.id != id_) {
+        slot.id = id_;
+        slot.hints = CurveHints{};
+    }
+    return slot.hints;
 }
 
 double ZajacMuscle::imbalance(double u, double lMT, double a, CurveHints& hints) const {

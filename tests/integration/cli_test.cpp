@@ -246,6 +246,59 @@ TEST(Cli, ABadSurgeryPlanWritesNothing) {
     EXPECT_FALSE(exists(dir + "/out"));
 }
 
+TEST(Cli, OversizedGridsAndThreadCountsAreHandled) {
+    const std::string dir = tempDir();
+    // Four axes of 65536 values would wrap a size_t product to 0.
+    CommandResult r = sinew("sweep delp1990 --vary hip_flexion_r=0:32.7675:0.0005 --vary hip_adduction_r=-50:-17.2325:0.0005 "
+                            "--vary knee_angle_r=-100:-67.2325:0.0005 --vary ankle_angle_r=-30:2.7675:0.0005 "
+                            "--muscles soleus_r --out " + dir + "/z.csv");
+    EXPECT_EQ(r.code, 1);
+    EXPECT_NE(r.output.find("poses; the limit is"), std::string::npos) << r.output;
+    EXPECT_FALSE(exists(dir + "/z.csv"));
+    r = sinew("sweep delp1990 --vary knee_angle_r=-120:0:0.001 --vary hip_flexion_r=-10:90:0.001 --out " + dir + "/y.csv");
+    EXPECT_EQ(r.code, 1);
+    EXPECT_NE(r.output.find("the limit is"), std::string::npos) << r.output;
+    // Far more threads than cores: capped, not a crash.
+    r = sinew("sweep delp1990 --vary knee_angle_r=-120:0:1 --muscles soleus_r --threads 200000 --out " + dir + "/t.csv");
+    EXPECT_EQ(r.code, 0) << r.output;
+}
+
+TEST(Cli, NoOutputIsWrittenWhenAnotherOutputCannotBe) {
+    const std::string dir = tempDir();
+    const std::string sweep = "sweep delp1990 --vary ankle_angle_r=-30:20:10 --muscles soleus_r ";
+    CommandResult r = sinew(sweep + "--out " + dir + "/a.csv --totals " + dir + "/missing/t.csv");
+    EXPECT_EQ(r.code, 1);
+    EXPECT_NE(r.output.find("its folder does not exist"), std::string::npos) << r.output;
+    EXPECT_FALSE(exists(dir + "/a.csv"));
+    r = sinew(sweep + "--out " + dir + "/b.csv --plot " + dir + "/missing/p.png --y tendon_force");
+    EXPECT_EQ(r.code, 1);
+    EXPECT_FALSE(exists(dir + "/b.csv"));
+    r = sinew(sweep + "--out " + dir + "/c.csv --totals " + dir + "/c.csv");
+    EXPECT_EQ(r.code, 1);
+    EXPECT_NE(r.output.find("the same file is given for two outputs"), std::string::npos) << r.output;
+    // The model file itself is never an output.
+    std::ofstream(dir + "/m.yaml") << slurp(std::string(SINEW_MODELS_DIR) + "/delp1990/model.yaml");
+    r = sinew("sweep " + dir + "/m.yaml --muscles soleus_r --out " + dir + "/m.yaml");
+    EXPECT_EQ(r.code, 1);
+    EXPECT_NE(r.output.find("it is one of the inputs"), std::string::npos) << r.output;
+    const std::string plan = std::string(SINEW_MODELS_DIR) + "/delp1990/surgeries/hamstring-lengthening.yaml";
+    r = sinew("surgery delp1990 " + plan + " --out " + dir + "/missing/postop");
+    EXPECT_EQ(r.code, 1);
+    EXPECT_FALSE(exists(dir + "/missing"));
+}
+
+TEST(Cli, SurgerySummaryOfOnePoseListsItOnce) {
+    const std::string dir = tempDir();
+    const std::string plan = std::string(SINEW_MODELS_DIR) + "/delp1990/surgeries/hamstring-lengthening.yaml";
+    const CommandResult r = sinew("surgery delp1990 " + plan + " --vary knee_angle_r=-30 --muscles group:knee_flexors --out " +
+                                  dir + "/po");
+    ASSERT_EQ(r.code, 0) << r.output;
+    size_t lines = 0;
+    for (size_t at = r.output.find("  at knee_angle_r"); at != std::string::npos; at = r.output.find("  at knee_angle_r", at + 1))
+        ++lines;
+    EXPECT_EQ(lines, 3u) << r.output;  // moment, active and passive moment, once each
+}
+
 TEST(Cli, PrintsAPivotTable) {
     const std::string out = tempDir() + "/k.csv";
     const CommandResult r = sinew("sweep delp1990 --vary knee_angle_r=-90:0:45 --muscles vas_int_r --print "

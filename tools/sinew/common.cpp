@@ -1,6 +1,11 @@
 #include "common.h"
 
+#include <cstdlib>
 #include <iostream>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include "spec/model_error.h"
 
 #include "model/model.h"
 #include "plugin/registry.h"
@@ -19,6 +24,45 @@ std::unique_ptr<Model> loadModel(const std::string& argument, ModelOptions optio
                   << "); put them in the model's geometry/ folder or set SINEW_GEOMETRY_PATH\n";
     }
     return std::make_unique<Model>(std::move(spec), options);
+}
+
+namespace {
+// The absolute path a file would have: its folder resolved, its name kept.
+std::string canonicalFile(const std::string& path) {
+    const size_t slash = path.find_last_of('/');
+    const std::string dir = slash == std::string::npos ? "." : (slash == 0 ? "/" : path.substr(0, slash));
+    const std::string name = slash == std::string::npos ? path : path.substr(slash + 1);
+    char* real = ::realpath(dir.c_str(), nullptr);
+    if (!real) return "";
+    std::string out = std::string(real) + "/" + name;
+    std::free(real);
+    return out;
+}
+}  // namespace
+
+void checkOutputPaths(const std::vector<std::string>& outputs, const std::vector<std::string>& inputs) {
+    std::vector<std::string> seen;
+    for (const auto& in : inputs)
+        if (!in.empty()) seen.push_back(canonicalFile(in));
+    const size_t numInputs = seen.size();
+    for (const auto& out : outputs) {
+        if (out.empty()) continue;
+        const std::string file = canonicalFile(out);
+        struct stat st;
+        if (file.empty())
+            throw ModelError(SourceLocation{out, 0}, "", "cannot write: its folder does not exist");
+        const std::string dir = file.substr(0, file.find_last_of('/'));
+        if (::access(dir.empty() ? "/" : dir.c_str(), W_OK) != 0)
+            throw ModelError(SourceLocation{out, 0}, "", "cannot write: its folder is not writable");
+        if (::stat(file.c_str(), &st) == 0 && S_ISDIR(st.st_mode))
+            throw ModelError(SourceLocation{out, 0}, "", "cannot write: it is a folder");
+        for (size_t i = 0; i < seen.size(); ++i)
+            if (seen[i] == file)
+                throw ModelError(SourceLocation{out, 0}, "",
+                                 i < numInputs ? "cannot write: it is one of the inputs"
+                                               : "cannot write: the same file is given for two outputs");
+        seen.push_back(file);
+    }
 }
 
 }  // namespace sinew

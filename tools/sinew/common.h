@@ -18,6 +18,12 @@ enum ExitCode { kExitOk = 0, kExitInputError = 1, kExitUsageError = 2 };
 /// meshes that are not found.
 std::unique_ptr<Model> loadModel(const std::string& argument, ModelOptions options = {}, bool needMeshes = false);
 
+/// Refuses, before any work is done, outputs that cannot be written: a folder
+/// that does not exist or is not writable, a path that is a folder, two outputs
+/// that are the same file, or an output that is one of the inputs. Empty paths
+/// are skipped. Throws ModelError naming the path.
+void checkOutputPaths(const std::vector<std::string>& outputs, const std::vector<std::string>& inputs = {});
+
 /// Each subcommand registers itself and sets the function run when chosen.
 void addInfoCommand(CLI::App& app, std::function<int()>& run);
 void addSweepCommand(CLI::App& app, std::function<int()>& run);

@@ -9,6 +9,7 @@
 #include "analysis/pose_grid.h"
 #include "analysis/sensitivity.h"
 #include "common.h"
+#include "util/model_path.h"
 #include "model/model.h"
 #include "plugin/registry.h"
 #include "spec/model_error.h"
@@ -59,6 +60,7 @@ int runSensitivity(const SensitivityCliOptions& o) {
         options.customRange = true;
         parseRange(o.range, options.rangeFrom, options.rangeTo);
     }
+    checkOutputPaths({o.out, o.plot}, {resolveModelPath(o.model)});
     const auto model = loadModel(o.model, ModelOptions{true, o.rigidTendon});
     options.muscles = model->selectMuscles(o.muscles);
     options.coordinate = o.coordinate;

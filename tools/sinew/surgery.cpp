@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdio>
 #include <sys/stat.h>
+#include <unistd.h>
 
 #include "analysis/muscle_sweep.h"
 #include "common.h"
@@ -108,17 +109,23 @@ void printSummary(const Model& model, const PoseGrid& grid, const Table& pre, co
     const int x = grid.axes[0].coordinate;
     const auto& cx = model.coordinates()[x];
     const char* u = displayUnit(cx.motion);
-    std::vector<size_t> rows = {0, pre.numRows() - 1};
-    for (size_t r = 0; r < pre.numRows(); ++r)
-        if (std::abs(pre.number(r, 1 + x)) < 1e-9 && r != 0 && r + 1 != pre.numRows()) rows.insert(rows.begin() + 1, r);
+    // The first pose, the pose at 0 and the last pose, each once.
+    std::vector<size_t> rows = {0};
+    for (size_t r = 1; r + 1 < pre.numRows(); ++r)
+        if (std::abs(pre.number(r, 1 + x)) < 1e-9) rows.push_back(r);
+    if (pre.numRows() > 1) rows.push_back(pre.numRows() - 1);
     for (const char* k : {"moment", "active_moment", "passive_moment"}) {
         const std::string name = std::string(k) + ":" + cx.name;
         const int a = pre.findColumn(name), b = post.findColumn(name);
         std::printf("%s (N m)\n", name.c_str());
-        for (size_t r : rows)
-            std::printf("  at %s = %7.2f %s: %9.2f -> %9.2f (change %+.2f N m, %+.1f%% of |pre|)\n", cx.name.c_str(),
+        for (size_t r : rows) {
+            const double change = percentChange(pre.number(r, a), post.number(r, b));
+            char percent[32] = "n/a";
+            if (!std::isnan(change)) std::snprintf(percent, sizeof percent, "%+.1f%%", change);
+            std::printf("  at %s = %7.2f %s: %9.2f -> %9.2f (change %+.2f N m, %s of |pre|)\n", cx.name.c_str(),
                         pre.number(r, 1 + x), u, pre.number(r, a), post.number(r, b),
-                        post.number(r, b) - pre.number(r, a), percentChange(pre.number(r, a), post.number(r, b)));
+                        post.number(r, b) - pre.number(r, a), percent);
+        }
         for (int sign : {-1, 1}) {
             size_t pa = 0, pb = 0;
             for (size_t r = 0; r < pre.numRows(); ++r) {
@@ -136,6 +143,19 @@ void printSummary(const Model& model, const PoseGrid& grid, const Table& pre, co
 
 int runSurgery(const SurgeryOptions& o) {
     const std::string modelFile = resolveModelPath(o.model);
+    // The folder may exist (its files are replaced) but must not hold the inputs.
+    struct stat outStat;
+    if (::stat(o.out.c_str(), &outStat) == 0 && !S_ISDIR(outStat.st_mode))
+        throw ModelError(SourceLocation{o.out, 0}, "", "--out must be a folder, and this is a file");
+    const size_t slash = o.out.find_last_of('/');
+    const std::string parent = slash == std::string::npos ? "." : slash == 0 ? "/" : o.out.substr(0, slash);
+    if (::access(parent.c_str(), W_OK) != 0)
+        throw ModelError(SourceLocation{o.out, 0}, "", "cannot create the output folder: " + parent +
+                                                           " does not exist or is not writable");
+    if (::stat(o.out.c_str(), &outStat) == 0)
+        checkOutputPaths({o.out + "/model.yaml", o.out + "/pre.csv", o.out + "/post.csv", o.out + "/comparison.csv",
+                          o.out + "/moments.png"},
+                         {modelFile, o.plan});
     const ModelSpec preSpec = readModelFile(modelFile);
     const SurgeryPlan plan = readSurgeryPlan(o.plan);
     ModelSpec postSpec = applySurgeryPlan(preSpec, plan);

@@ -11,6 +11,7 @@
 #include "model/model.h"
 #include "plugin/registry.h"
 #include "spec/model_error.h"
+#include "util/model_path.h"
 
 namespace sinew {
 
@@ -33,8 +34,15 @@ std::string unitOf(const Model& model, const std::string& column) {
         const int c = model.findCoordinate(name);
         return c >= 0 ? std::string(displayUnit(model.coordinates()[c].motion)) : std::string();
     };
-    if (column.rfind("moment_arm:", 0) == 0) return "m";
-    if (column.find("moment:") != std::string::npos) return "N m";
+    // About a translational coordinate a moment arm is dimensionless and a
+    // "moment" is a force.
+    const auto about = [&](const std::string& prefix) {
+        const int c = model.findCoordinate(column.substr(column.find(':') + 1));
+        return column.find(prefix) != std::string::npos && c >= 0 &&
+               model.coordinates()[c].motion == MotionType::Translational;
+    };
+    if (column.rfind("moment_arm:", 0) == 0) return about("moment_arm:") ? "" : "m";
+    if (column.find("moment:") != std::string::npos) return about("moment:") ? "N" : "N m";
     if (column == "mt_length" || column == "fiber_length" || column == "tendon_length") return "m";
     if (column == "pennation_angle") return "deg";
     if (column.size() > 6 && column.compare(column.size() - 6, 6, "_force") == 0) return "N";
@@ -111,6 +119,7 @@ ProgressCallback progressBar() {
 int runSweep(const SweepOptions& o) {
     if (!(o.activation >= 0.0 && o.activation <= 1.0))
         throw ModelError(SourceLocation{}, "", "--activation must lie in [0, 1], got " + std::to_string(o.activation));
+    checkOutputPaths({o.out, o.totals, o.plot}, {resolveModelPath(o.model)});
     const auto model = loadModel(o.model, ModelOptions{true, o.rigidTendon});
     const PoseGrid grid = makePoseGrid(*model, o.vary, o.set);
     const std::vector<int> muscles = model->selectMuscles(o.muscles);
