@@ -36,27 +36,34 @@ void fillPoseCells(const Model& model, size_t p, const std::vector<double>& q, d
     for (size_t c = 0; c < coords.size(); ++c) row[1 + c] = toDisplayUnits(coords[c].motion, q[c]);
 }
 
+void forEachPose(const Model& model, const PoseGrid& grid, int threads, const ProgressCallback& progress,
+                 const PoseVisitor& visit) {
+    auto work = [&](size_t begin, size_t end, std::atomic<size_t>& done) {
+        GeometryWorkspace ws(model);
+        std::vector<double> q, poseCells(1 + model.coordinates().size());
+        for (size_t p = begin; p < end; ++p) {
+            grid.pose(p, q);
+            ws.setPose(q);
+            fillPoseCells(model, p, q, poseCells.data());
+            visit(p, ws, poseCells);
+            ++done;
+        }
+    };
+    parallelFor(grid.size(), threads, work, progress);
+}
+
 Table sweepGeometry(const Model& model, const PoseGrid& grid, const std::vector<int>& muscles, int threads) {
     const size_t nc = model.coordinates().size();
     const size_t nm = muscles.size();
     Table t = makeSweepTable(model, grid, muscles, {});
     // Workers fill disjoint rows, so no locks are needed.
-    auto work = [&](size_t begin, size_t end, std::atomic<size_t>& done) {
-        GeometryWorkspace ws(model);
-        std::vector<double> q, poseCells(1 + nc);
-        for (size_t p = begin; p < end; ++p) {
-            grid.pose(p, q);
-            ws.setPose(q);
-            fillPoseCells(model, p, q, poseCells.data());
-            for (size_t k = 0; k < nm; ++k) {
-                double* row = t.numbersOfRow(p * nm + k);
-                std::copy(poseCells.begin(), poseCells.end(), row);
-                row[1 + nc] = ws.lengthAndMomentArms(muscles[k], row + 2 + nc);
-            }
-            ++done;
+    forEachPose(model, grid, threads, {}, [&](size_t p, const GeometryWorkspace& ws, const std::vector<double>& cells) {
+        for (size_t k = 0; k < nm; ++k) {
+            double* row = t.numbersOfRow(p * nm + k);
+            std::copy(cells.begin(), cells.end(), row);
+            row[1 + nc] = ws.lengthAndMomentArms(muscles[k], row + 2 + nc);
         }
-    };
-    parallelFor(grid.size(), threads, work);
+    });
     return t;
 }
 

@@ -2,6 +2,7 @@
 // musculotendon length and moment arms of chosen muscles over a grid of poses.
 #pragma once
 
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -12,6 +13,7 @@
 namespace sinew {
 
 class Model;
+class GeometryWorkspace;
 
 /// One row per (pose, muscle), poses outermost, with the columns
 ///   pose, <every independent coordinate> (deg or m), muscle, mt_length (m),
@@ -28,5 +30,12 @@ Table makeSweepTable(const Model& model, const PoseGrid& grid, const std::vector
 
 /// Writes pose number `p` and its coordinate values (display units) into a row.
 void fillPoseCells(const Model& model, size_t p, const std::vector<double>& pose, double* row);
+
+/// The loop every sweep shares: on `threads` threads (parallelFor), each with
+/// its own GeometryWorkspace, sets each pose of the grid and calls
+/// visit(p, workspace, poseCells), poseCells holding fillPoseCells' 1 + nc cells.
+using PoseVisitor = std::function<void(size_t p, const GeometryWorkspace& ws, const std::vector<double>& poseCells)>;
+void forEachPose(const Model& model, const PoseGrid& grid, int threads, const ProgressCallback& progress,
+                 const PoseVisitor& visit);
 
 }  // namespace sinew

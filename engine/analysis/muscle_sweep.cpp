@@ -38,13 +38,9 @@ MuscleSweep sweepMuscles(const Model& model, const PoseGrid& grid, const std::ve
         out.totals.appendRows(grid.size());
     }
 
-    auto work = [&](size_t begin, size_t end, std::atomic<size_t>& done) {
-        GeometryWorkspace ws(model);
-        std::vector<double> q, poseCells(1 + nc);
-        for (size_t p = begin; p < end; ++p) {
-            grid.pose(p, q);
-            ws.setPose(q);
-            fillPoseCells(model, p, q, poseCells.data());
+    // Workers fill disjoint rows (and their own poses' totals), so no locks are needed.
+    forEachPose(model, grid, options.threads, options.progress,
+                [&](size_t p, const GeometryWorkspace& ws, const std::vector<double>& poseCells) {
             double* total = options.totals ? out.totals.numbersOfRow(p) : nullptr;
             if (total) std::copy(poseCells.begin(), poseCells.end(), total);
             for (size_t k = 0; k < nm; ++k) {
@@ -76,10 +72,7 @@ MuscleSweep sweepMuscles(const Model& model, const PoseGrid& grid, const std::ve
                     }
                 }
             }
-            ++done;
-        }
-    };
-    parallelFor(grid.size(), options.threads, work, options.progress);
+        });
     return out;
 }
 
