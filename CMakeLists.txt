@@ -31,6 +31,7 @@ find_package(Simbody 3.7 CONFIG REQUIRED)
 find_package(yaml-cpp REQUIRED)
 find_package(CLI11 CONFIG REQUIRED)
 find_package(Threads REQUIRED)
+find_package(thread_pool CONFIG REQUIRED)  # Debian libthread-pool-dev: the sweeps' worker pool
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)

@@ -2,9 +2,11 @@
 
 #include <algorithm>
 #include <chrono>
-#include <exception>
+#include <future>
 #include <thread>
 #include <vector>
+
+#include <thread_pool/thread_pool.hpp>
 
 namespace sinew {
 
@@ -22,40 +24,40 @@ void parallelFor(size_t count, int threads,
         work(0, count, done);
         return;
     }
-    std::vector<std::thread> pool;
-    std::vector<std::exception_ptr> errors(threads);
-    std::atomic<int> running{threads};
+    // One contiguous block per worker of Debian's thread_pool (libthread-pool-dev):
+    // a block needs one Simbody State, which is costly to copy, so finer tasks
+    // would not pay. The calling thread reports progress meanwhile.
     const size_t chunk = (count + threads - 1) / threads;
-    std::exception_ptr failure;
-    try {
+    std::vector<std::future<void>> blocks;
+    {
+        thread_pool::ThreadPool pool(static_cast<size_t>(threads));
         for (int i = 0; i < threads; ++i) {
             const size_t b = std::min(count, i * chunk), e = std::min(count, b + chunk);
-            pool.emplace_back([&, i, b, e] {
-                try {
-                    if (b < e) work(b, e, done);
-                } catch (...) {
-                    errors[i] = std::current_exception();
-                }
-                --running;
+            if (b < e) blocks.push_back(pool.Submit([&work, &done, b, e] { work(b, e, done); }));
+        }
+        const auto finished = [&] {
+            return std::all_of(blocks.begin(), blocks.end(), [](const std::future<void>& f) {
+                return f.wait_for(std::chrono::seconds(0)) == std::future_status::ready;
             });
-        }
+        };
         if (progress) {
-            while (running > 0) {
+            try {
+                while (!finished()) {
+                    progress(done.load(), count);
+                    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+                }
                 progress(done.load(), count);
-                std::this_thread::sleep_for(std::chrono::milliseconds(100));
+            } catch (...) {
+                // A failing progress report: let the blocks finish (the pool joins
+                // its workers when it goes out of scope), then pass the error on.
+                for (auto& f : blocks) f.wait();
+                throw;
             }
-            progress(done.load(), count);
         }
-    } catch (...) {
-        // A thread that could not start, or a failing progress report: stop
-        // cleanly, joining every thread that did start.
-        failure = std::current_exception();
-        running = 0;
+        for (auto& f : blocks) f.wait();
     }
-    for (auto& t : pool) t.join();
-    if (failure) std::rethrow_exception(failure);
-    for (auto& e : errors)
-        if (e) std::rethrow_exception(e);
+    // Every block has stopped: rethrow the first failure, in block order.
+    for (auto& f : blocks) f.get();
 }
 
 }  // namespace sinew

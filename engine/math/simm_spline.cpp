@@ -4,6 +4,7 @@ namespace sinew {
 
 SimmSpline::SimmSpline(std::vector<double> xs, std::vector<double> ys) : x_(std::move(xs)), y_(std::move(ys)) {
     const int n = static_cast<int>(x_.size());
+    last_ = n - 1;
     if (n >= 1) {
         inner0_ = x_.front() + 1e-7;  // OpenSim's TINY_NUMBER, see piece()
         inner1_ = x_.back() - 1e-7;

@@ -27,11 +27,24 @@ public:
     /// x[hint] <= x < x[hint + 1] (at an exact knot both neighbours give the
     /// knot's value).
     double value(double x, int& hint) const {
-        if (hint >= 0 && x >= x_[hint] && x < x_[hint + 1] && x >= inner0_ && x <= inner1_) {
-            const double dx = x - x_[hint];
-            return y_[hint] + dx * (b_[hint] + dx * (c_[hint] + dx * d_[hint]));
+        const int k = nearPiece(x, hint);
+        if (k < 0) return valueAndHint(x, hint);
+        hint = k;
+        const double dx = x - x_[k];
+        return y_[k] + dx * (b_[k] + dx * (c_[k] + dx * d_[k]));
+    }
+    /// The same, also giving the first derivative in `slope`: what a Newton
+    /// step needs, from the same piece at little extra cost.
+    double value(double x, int& hint, double& slope) const {
+        const int k = nearPiece(x, hint);
+        if (k < 0) {
+            slope = firstDerivative(x);
+            return valueAndHint(x, hint);
         }
-        return valueAndHint(x, hint);
+        hint = k;
+        const double dx = x - x_[k];
+        slope = b_[k] + dx * (2.0 * c_[k] + 3.0 * dx * d_[k]);
+        return y_[k] + dx * (b_[k] + dx * (c_[k] + dx * d_[k]));
     }
     double firstDerivative(double x) const;
     double secondDerivative(double x) const;
@@ -50,7 +63,19 @@ private:
 
     double valueAndHint(double x, int& hint) const;
 
+    /// Piece `hint` or a neighbour if x lies in it, away from the end snapping;
+    /// -1 otherwise. A solver's next x is usually in the same piece or the next
+    /// one over (its steps are shorter than the knot spacing), so this saves
+    /// most of the bisections of piece().
+    int nearPiece(double x, int hint) const {
+        if (hint < 0 || !(x >= inner0_ && x <= inner1_)) return -1;
+        if (x < x_[hint]) return hint > 0 && x >= x_[hint - 1] ? hint - 1 : -1;
+        if (x >= x_[hint + 1]) return hint + 2 <= last_ && x < x_[hint + 2] ? hint + 1 : -1;
+        return hint;
+    }
+
     std::vector<double> x_, y_, b_, c_, d_;
+    int last_ = 0;                    ///< index of the last knot
     double inner0_ = 0, inner1_ = 0;  ///< x0 + 1e-7 and xn - 1e-7: where no end snapping applies
 };
 

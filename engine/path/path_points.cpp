@@ -48,7 +48,7 @@ void collectActivePoints(const MusculotendonPath& path, const PoseView& v, std::
         p.body = b;
         p.station = s;
         p.p_G = v.p_GB[b] + v.R_GB[b] * s;
-        p.ds_G = v.R_GB[b] * ds;
+        p.ds_G = cp.kind == CompiledPathPoint::Kind::Fixed ? SimTK::Vec3(0) : v.R_GB[b] * ds;
         p.coordinate = cp.locationCoordinate;
         out.push_back(p);
     }

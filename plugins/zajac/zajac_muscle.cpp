@@ -69,58 +69,35 @@ std::string functionProblem(const FunctionSpec& f) {
     return "unknown function kind";
 }
 
-// Brent's zeroin (Forsythe, Malcolm & Moler 1977, ch. 7; Brent 1973): a root of g in
-// [a, b] given g(a), g(b) of opposite signs. Inverse quadratic / secant steps kept
-// inside the bracket, bisection when they do not shrink it fast enough, so it
-// always converges. Returns the end of the final bracket with the smaller |g|.
-template <class G>
-double zeroin(const G& g, double a, double b, double ga, double gb, double tol) {
-    const double eps = std::numeric_limits<double>::epsilon();
-    double c = a, gc = ga, d = b - a, e = d;
-    for (int iteration = 0; iteration < 200; ++iteration) {
-        if ((gb > 0 && gc > 0) || (gb < 0 && gc < 0)) {
-            c = a;
-            gc = ga;
-            d = e = b - a;
-        }
-        if (std::fabs(gc) < std::fabs(gb)) {
-            a = b, b = c, c = a;
-            ga = gb, gb = gc, gc = ga;
-        }
-        const double tol1 = 2 * eps * std::fabs(b) + 0.5 * tol;
-        const double xm = 0.5 * (c - b);
-        // |g| <= 1e-10 N is 1e4 times inside the 1e-6 N the equilibrium must meet.
-        if (std::fabs(xm) <= tol1 || std::fabs(gb) <= 1e-10) return b;
-        if (std::fabs(e) >= tol1 && std::fabs(ga) > std::fabs(gb)) {
-            const double s = gb / ga;
-            double p, q;
-            if (a == c) {
-                p = 2 * xm * s;
-                q = 1 - s;
-            } else {
-                const double qa = ga / gc, r = gb / gc;
-                p = s * (2 * xm * qa * (qa - r) - (b - a) * (r - 1));
-                q = (qa - 1) * (r - 1) * (s - 1);
-            }
-            if (p > 0) q = -q;
-            else p = -p;
-            if (2 * p < std::min(3 * xm * q - std::fabs(tol1 * q), std::fabs(e * q))) {
-                e = d;
-                d = p / q;
-            } else {
-                d = xm;
-                e = d;
-            }
-        } else {
-            d = xm;
-            e = d;
-        }
-        a = b;
-        ga = gb;
-        b += std::fabs(d) > tol1 ? d : (xm > 0 ? tol1 : -tol1);
-        gb = g(b);
+// A root of g in the bracket [a, b], g(a) and g(b) of opposite signs: Newton steps
+// from the secant point, each kept inside the shrinking bracket and replaced by
+// bisection when it would leave it or fails to halve the previous step (a
+// safeguarded Newton, as rtsafe in Press et al., Numerical Recipes, 3rd ed., 9.4).
+// Within one scan step the curves are cubic splines, so g is smooth there and
+// Newton converges quadratically. `gs(u, slope)` returns g and sets dg/du. Stops
+// at |g| <= 1e-10 N (1e4 times inside the 1e-6 N the equilibrium must meet) or
+// a step below `tol`; returns the point with the smallest |g| seen.
+template <class GS>
+double safeNewton(const GS& gs, double a, double b, double ga, double gb, double tol) {
+    double best = std::fabs(ga) < std::fabs(gb) ? a : b, gBest = std::min(std::fabs(ga), std::fabs(gb));
+    double u = b - gb * (b - a) / (gb - ga);
+    if (!(u > std::min(a, b) && u < std::max(a, b))) u = 0.5 * (a + b);
+    double lastStep = std::fabs(b - a);
+    for (int iteration = 0; iteration < 100; ++iteration) {
+        double slope = 0.0;
+        const double gu = gs(u, slope);
+        if (std::fabs(gu) < gBest) best = u, gBest = std::fabs(gu);
+        if (std::fabs(gu) <= 1e-10) return u;
+        if ((gu > 0) == (ga > 0)) a = u, ga = gu;
+        else b = u, gb = gu;
+        double next = u - gu / slope;
+        if (!(next > std::min(a, b) && next < std::max(a, b)) || std::fabs(next - u) > 0.5 * lastStep)
+            next = 0.5 * (a + b);
+        lastStep = std::fabs(next - u);
+        if (lastStep <= tol || std::fabs(b - a) <= tol) return best;
+        u = next;
     }
-    return std::fabs(gb) <= std::fabs(gc) ? b : c;
+    return best;
 }
 
 }  // namespace
@@ -200,7 +177,7 @@ Curve::Curve(const FunctionSpec& f) {
     else function_ = makeFunction(f);
 }
 
-ZajacMuscle::Forces ZajacMuscle::forcesAt(double x, double u, double a, CurveHints& hints) const {
+ZajacMuscle::Forces ZajacMuscle::forcesAt(double x, double u, double a, CurveHints& hints, double* slope) const {
     // Zajac 1989 (Fig. 2): constant muscle width, lM sin(alpha) = l0 sin(alpha0), so
     // the fiber is the hypotenuse over its projection x on the tendon line.
     Forces f;
@@ -210,21 +187,40 @@ ZajacMuscle::Forces ZajacMuscle::forcesAt(double x, double u, double a, CurveHin
     // active curve) counts as 0, and a tendon shorter than its slack length carries
     // nothing, as in OpenSim's Schutte1993Muscle.
     const double n = f.fiberLength * inverseOptimalFiberLength_;
-    f.active = a * std::max(0.0, active_.value(n, hints.active)) * p_.maxIsometricForce;
-    f.passive = std::max(0.0, passive_.value(n, hints.passive)) * p_.maxIsometricForce;
-    const double alongTendon = (f.active + f.passive) * f.cosAlpha;
-    if (rigid_) {
-        f.tendon = alongTendon;
+    const double F0 = p_.maxIsometricForce;
+    const double strain = u * inverseTendonSlackLength_;
+    double fl, fp, ft = 0.0, dfl = 0.0, dfp = 0.0, dft = 0.0;
+    if (slope) {
+        fl = active_.value(n, hints.active, dfl);
+        fp = passive_.value(n, hints.passive, dfp);
+        if (!rigid_ && strain > 0) ft = tendon_.value(strain, hints.tendon, dft);
     } else {
-        const double strain = u * inverseTendonSlackLength_;
-        f.tendon = strain > 0 ? std::max(0.0, tendon_.value(strain, hints.tendon)) * p_.maxIsometricForce : 0.0;
+        fl = active_.value(n, hints.active);
+        fp = passive_.value(n, hints.passive);
+        if (!rigid_ && strain > 0) ft = tendon_.value(strain, hints.tendon);
     }
+    if (!(fl > 0)) fl = dfl = 0.0;
+    if (!(fp > 0)) fp = dfp = 0.0;
+    if (!(ft > 0)) ft = dft = 0.0;
+    f.active = a * fl * F0;
+    f.passive = fp * F0;
+    const double alongTendon = (f.active + f.passive) * f.cosAlpha;
+    f.tendon = rigid_ ? alongTendon : ft * F0;
     f.residual = f.tendon - alongTendon;
+    if (slope) {
+        // x = span - u at a fixed path: dlM/du = -cos(alpha), dn/du = -cos(alpha)/l0,
+        // d cos(alpha)/du = -w^2/lM^3 (constant width).
+        const double dn = -f.cosAlpha * inverseOptimalFiberLength_;
+        const double lM = f.fiberLength;
+        const double dcos = lM > 0 ? -width_ * width_ / (lM * lM * lM) : 0.0;
+        const double dAlong = (a * dfl + dfp) * F0 * dn * f.cosAlpha + (f.active + f.passive) * dcos;
+        *slope = dft * F0 * inverseTendonSlackLength_ - dAlong;
+    }
     return f;
 }
 
 MuscleEquilibrium ZajacMuscle::stateAt(double x, double u, double a) const {
-    CurveHints hints;
+    CurveHints hints = kNoHints;
     return fromForces(x, u, forcesAt(x, u, a, hints));
 }
 
@@ -242,17 +238,18 @@ MuscleEquilibrium ZajacMuscle::fromForces(double x, double u, const Forces& f) c
 }
 
 CurveHints& ZajacMuscle::threadHints() const {
-    // A small direct-mapped table per thread, tagged by muscle id: bounded
-    // memory however many models a process builds.
+    // A small direct-mapped table per thread, tagged by muscle id + 1 (0: empty):
+    // bounded memory however many models a process builds. Zero-initialised,
+    // so it needs no per-access initialisation guard.
     struct Slot {
-        size_t id = static_cast<size_t>(-1);
+        size_t tag;
         CurveHints hints;
     };
-    thread_local std::array<Slot, 256> table;
-    Slot& slot = table[id_ % table.size()];
-    if (slot.id != id_) {
-        slot.id = id_;
-        slot.hints = CurveHints{};
+    thread_local Slot table[256];
+    Slot& slot = table[id_ % 256];
+    if (slot.tag != id_ + 1) {
+        slot.tag = id_ + 1;
+        slot.hints = kNoHints;
     }
     return slot.hints;
 }
@@ -304,6 +301,11 @@ MuscleEquilibrium ZajacMuscle::equilibrium(double lMT, double a) const {
         lastU = u;
         return last.residual;
     };
+    const auto gs = [&](double u, double& slope) {
+        last = forcesAt(span - u, u, a, hints, &slope);
+        lastU = u;
+        return last.residual;
+    };
     const auto at = [&](double u) {
         return fromForces(span - u, u, u == lastU ? last : forcesAt(span - u, u, a, hints));
     };
@@ -324,7 +326,7 @@ MuscleEquilibrium ZajacMuscle::equilibrium(double lMT, double a) const {
         const double gu = g(u);
         if (gu == 0) return at(u);
         if ((gu > 0) != (gPrev > 0)) {
-            const double root = zeroin(g, uPrev, u, gPrev, gu, tol);
+            const double root = safeNewton(gs, uPrev, u, gPrev, gu, tol);
             return at(root);
         }
         uPrev = u;

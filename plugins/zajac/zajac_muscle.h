@@ -31,16 +31,24 @@ public:
     Curve() = default;
     explicit Curve(const FunctionSpec& f);
     double value(double x, int& hint) const { return spline_ ? spline_->value(x, hint) : function_->value(x); }
+    /// The value, and its derivative in `slope`.
+    double value(double x, int& hint, double& slope) const {
+        if (spline_) return spline_->value(x, hint, slope);
+        slope = function_->derivative(x, 1);
+        return function_->value(x);
+    }
 
 private:
     std::shared_ptr<const SimmSpline> spline_;
     std::shared_ptr<const ScalarFunction> function_;
 };
 
-/// Piece hints for the three curves, local to one equilibrium solve.
+/// The spline piece each curve used last (-1: none). Trivial, so a per-thread
+/// table of them is constant-initialised (no TLS guard); start from kNoHints.
 struct CurveHints {
-    int active = -1, passive = -1, tendon = -1;
+    int active, passive, tendon;
 };
+constexpr CurveHints kNoHints{-1, -1, -1};
 
 class ZajacMuscle final : public MuscleModel {
 public:
@@ -63,7 +71,8 @@ private:
     struct Forces {
         double fiberLength, cosAlpha, active, passive, tendon, residual;
     };
-    Forces forcesAt(double x, double u, double a, CurveHints& hints) const;
+    // With `slope`, also d(residual)/du at fixed path length (N/m), for Newton steps.
+    Forces forcesAt(double x, double u, double a, CurveHints& hints, double* slope = nullptr) const;
     // Everything at x and u, the pennation angle included.
     MuscleEquilibrium stateAt(double x, double u, double a) const;
     MuscleEquilibrium fromForces(double x, double u, const Forces& f) const;

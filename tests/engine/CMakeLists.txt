@@ -1,7 +1,7 @@
 sinew_add_test(simm_spline_test unit simm_spline_test.cpp)
 target_link_libraries(simm_spline_test PRIVATE Eigen3::Eigen)
 sinew_add_test(moment_arm_test unit moment_arm_test.cpp test_models.cpp ../support/moment_arm_check.cpp)
-sinew_add_test(pose_grid_test unit pose_grid_test.cpp test_models.cpp)
+sinew_add_test(pose_grid_test unit pose_grid_test.cpp parallel_test.cpp test_models.cpp)
 sinew_add_test(plugin_registry_test unit plugin_registry_test.cpp)
 sinew_add_test(mobilizer_test unit mobilizer_test.cpp)
 sinew_add_test(musculotendon_force_test unit musculotendon_force_test.cpp test_models.cpp ../support/plugins.cpp)

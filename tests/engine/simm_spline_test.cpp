@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
+#include <algorithm>
 #include <cmath>
 #include <random>
 
@@ -154,6 +155,26 @@ TEST(SimmSpline, ExtrapolatesLinearlyWithTheEndSlopes) {
         EXPECT_NEAR(s.value(xn + t), kKneeY.back() + slopeN * t, 1e-12);
         EXPECT_NEAR(s.firstDerivative(x0 - t), slope0, 1e-10);
         EXPECT_EQ(s.secondDerivative(xn + t), 0.0);
+    }
+}
+
+TEST(SimmSpline, HintedValueAndSlopeEqualTheUnhintedOnes) {
+    // A walk with short and long strides, both ways, through and past the knots:
+    // the hint (same piece, a neighbour or a miss) must never change the answer.
+    SimmSpline s(kKneeX, kKneeY);
+    const double x0 = kKneeX.front(), xn = kKneeX.back(), span = xn - x0;
+    int hint = -1, hintWithSlope = -1;
+    unsigned seed = 12345;
+    double x = x0;
+    for (int i = 0; i < 5000; ++i) {
+        seed = seed * 1103515245u + 12345u;
+        const double r = static_cast<double>((seed >> 8) & 0xffff) / 65535.0 - 0.5;  // [-0.5, 0.5]
+        x += (i % 7 == 0 ? 0.8 : 0.05) * span * r;
+        x = std::min(std::max(x, x0 - 0.1 * span), xn + 0.1 * span);
+        double slope = 0.0;
+        ASSERT_EQ(s.value(x, hint), s.value(x)) << x;
+        ASSERT_EQ(s.value(x, hintWithSlope, slope), s.value(x)) << x;
+        ASSERT_NEAR(slope, s.firstDerivative(x), 1e-12 * (1 + std::fabs(slope))) << x;
     }
 }
 
