@@ -9,6 +9,9 @@
 #include <string>
 #include <vector>
 
+#include <map>
+
+#include "math/scalar_function.h"
 #include "spec/model_spec.h"
 
 namespace sinew {
@@ -32,6 +35,15 @@ struct ModelOptions {
     bool muscleForces = false;
     /// Use every muscle's rigid-tendon variant.
     bool rigidTendon = false;
+    /// Build for forward dynamics (implies muscleForces; engine/model/dynamics_elements.h):
+    /// gravity, each muscle's activation and (compliant tendon) fiber length as
+    /// continuous states driven by `excitations`, the passive joint structures of
+    /// ModelSpec::dynamics, and an event at each conditional path point's range ends.
+    bool dynamics = false;
+    /// Excitation u(t) in [0, 1] per muscle index; absent or null: 0.
+    std::vector<std::shared_ptr<const ScalarFunction>> excitations;
+    /// Independent coordinates driven as q(t) (rad or m), by name, with dynamics.
+    std::map<std::string, std::shared_ptr<const ScalarFunction>> prescribed;
 };
 
 class Model {

@@ -26,6 +26,18 @@ struct MuscleEquilibrium {
     double residual = 0.0;               ///< tendon force - fiber force * cos(alpha) at the solution (N)
 };
 
+/// A musculotendon actuator in motion (forward dynamics). Forces in N, lengths
+/// in m, velocities in m/s, angles in rad.
+struct MuscleDynamics {
+    double fiberLength = 0.0;
+    double fiberVelocity = 0.0;          ///< dlM/dt, lengthening > 0
+    double pennationAngle = 0.0;
+    double tendonLength = 0.0;
+    double activeFiberForce = 0.0;       ///< a * fl * fv * F0, along the fiber
+    double passiveFiberForce = 0.0;      ///< (fp + damping) * F0, along the fiber
+    double tendonForce = 0.0;
+};
+
 /// One muscle's force model, built once per muscle from its MuscleSpec.
 /// Immutable and thread-safe: equilibrium() is const and keeps no state.
 class MuscleModel {
@@ -37,6 +49,20 @@ public:
     virtual MuscleEquilibrium equilibrium(double lMT, double a) const = 0;
     /// True if this instance treats the tendon as rigid (lT = lTs).
     virtual bool rigidTendon() const = 0;
+
+    // Forward dynamics. A model that cannot move says so: supportsDynamics()
+    // false, and the three calls below throw std::logic_error.
+    virtual bool supportsDynamics() const { return false; }
+    /// da/dt (1/s) at excitation u and activation a, both in [0, 1].
+    virtual double activationRate(double excitation, double activation) const;
+    /// Compliant tendon: the fiber velocity that balances tendon and fiber force
+    /// at path length lMT, fiber length lM (the state) and activation a.
+    virtual MuscleDynamics fiberDynamics(double lMT, double lM, double a) const;
+    /// Rigid tendon: the forces at path length lMT, lengthening speed vMT (m/s), activation a.
+    virtual MuscleDynamics rigidTendonDynamics(double lMT, double vMT, double a) const;
+    /// The shortest fiber length the state may take (m): fiberDynamics() does
+    /// not let the fiber shorten below it.
+    virtual double minimumFiberLength() const { return 0.0; }
 };
 
 /// Creates MuscleModels; registered by a plugin under the model name that

@@ -1,15 +1,20 @@
 #include "muscle/musculotendon_force.h"
 
+#include <algorithm>
+
+#include "math/scalar_function.h"
 #include "muscle/muscle_model.h"
 #include "path/path_points.h"
 
 namespace sinew {
 
 namespace {
-// The path's active points at a state; scratch reused per thread, since
-// Simbody may evaluate forces on several states at once.
-double activePointsAt(const Model::Impl& m, int muscle, const SimTK::State& s, std::vector<ActivePoint>& points,
-                      std::vector<SimTK::Vec3>& g) {
+// Scratch reused per thread, since Simbody may evaluate forces on several states at once.
+thread_local std::vector<ActivePoint> points;
+thread_local std::vector<SimTK::Vec3> directions;
+
+// The path's active points at a state, and its length.
+double activePointsAt(const Model::Impl& m, int muscle, const SimTK::State& s) {
     thread_local std::vector<double> q;
     thread_local std::vector<SimTK::Mat33> R;
     thread_local std::vector<SimTK::Vec3> p;
@@ -28,49 +33,112 @@ double activePointsAt(const Model::Impl& m, int muscle, const SimTK::State& s, s
     for (size_t f = 0; f < driven.size(); ++f)
         driven[f] = calcDrivenPose(m.drivenFrames[f], q[m.drivenFrames[f].coordinate]);
     collectActivePoints(m.paths[muscle], PoseView{q.data(), R.data(), p.data(), driven.data()}, points);
-    return pathLengthAndDirections(points, g);
+    return pathLengthAndDirections(points, directions);
 }
 }  // namespace
 
 MusculotendonForce::MusculotendonForce(const Model::Impl& model, int muscle, const MuscleModel& muscleModel,
-                                       const SimTK::GeneralForceSubsystem& forces)
-    : model_(model), muscle_(muscle), muscleModel_(muscleModel), forces_(forces) {}
+                                       const SimTK::GeneralForceSubsystem& forces, bool dynamics,
+                                       std::shared_ptr<const ScalarFunction> excitation)
+    : model_(model), muscle_(muscle), muscleModel_(muscleModel), forces_(forces), dynamics_(dynamics),
+      rigidTendon_(muscleModel.rigidTendon()), excitation_(std::move(excitation)) {}
 
 void MusculotendonForce::realizeTopology(SimTK::State& state) const {
-    activation_ = forces_.allocateDiscreteVariable(state, SimTK::Stage::Dynamics, new SimTK::Value<double>(1.0));
+    if (!dynamics_) {
+        activation_ = forces_.allocateDiscreteVariable(state, SimTK::Stage::Dynamics, new SimTK::Value<double>(1.0));
+        return;
+    }
+    activationZ_ = forces_.allocateZ(state, SimTK::Vector(1, 0.0));
+    if (!rigidTendon_) {
+        fiberZ_ = forces_.allocateZ(state, SimTK::Vector(1, muscleModel_.minimumFiberLength()));
+        fiberVelocity_ = forces_.allocateCacheEntry(state, SimTK::Stage::Dynamics, new SimTK::Value<double>(0.0));
+    }
 }
 
 void MusculotendonForce::setActivation(SimTK::State& state, double a) const {
-    SimTK::Value<double>::updDowncast(forces_.updDiscreteVariable(state, activation_)) = a;
+    if (dynamics_) forces_.updZ(state)[activationZ_] = a;
+    else SimTK::Value<double>::updDowncast(forces_.updDiscreteVariable(state, activation_)) = a;
 }
 
 double MusculotendonForce::getActivation(const SimTK::State& state) const {
+    if (dynamics_) return forces_.getZ(state)[activationZ_];
     return SimTK::Value<double>::downcast(forces_.getDiscreteVariable(state, activation_));
 }
 
+void MusculotendonForce::setFiberLength(SimTK::State& state, double lM) const {
+    forces_.updZ(state)[fiberZ_] = lM;
+}
+
+double MusculotendonForce::getFiberLength(const SimTK::State& state) const { return forces_.getZ(state)[fiberZ_]; }
+
+double MusculotendonForce::getExcitation(const SimTK::State& state) const {
+    return excitation_ ? std::clamp(excitation_->value(state.getTime()), 0.0, 1.0) : 0.0;
+}
+
+double MusculotendonForce::pathAt(const SimTK::State& state, double* speed) const {
+    const double L = activePointsAt(model_, muscle_, state);
+    if (speed) {
+        // dL/dt = sum_i g_i . v_i: each point's velocity is its body's at the
+        // station plus its own motion along its coordinate (u = dq/dt).
+        double v = 0.0;
+        for (size_t i = 0; i < points.size(); ++i) {
+            const ActivePoint& pt = points[i];
+            SimTK::Vec3 vi = model_.matter.getMobilizedBody(SimTK::MobilizedBodyIndex(pt.body))
+                                 .findStationVelocityInGround(state, pt.station);
+            if (pt.coordinate >= 0) vi += pt.ds_G * state.getU()[model_.uIndex[pt.coordinate]];
+            v += SimTK::dot(directions[i], vi);
+        }
+        *speed = v;
+    }
+    return L;
+}
+
+double MusculotendonForce::calcLength(const SimTK::State& state) const { return pathAt(state, nullptr); }
+
+MuscleDynamics MusculotendonForce::calcDynamics(const SimTK::State& state) const {
+    // Activation is a state the integrator moves; the muscle sees it within [0, 1].
+    const double a = std::clamp(getActivation(state), 0.0, 1.0);
+    if (rigidTendon_) {
+        double vMT = 0.0;
+        const double L = pathAt(state, &vMT);
+        return muscleModel_.rigidTendonDynamics(L, vMT, a);
+    }
+    return muscleModel_.fiberDynamics(pathAt(state, nullptr), getFiberLength(state), a);
+}
+
 double MusculotendonForce::calcTendonForce(const SimTK::State& state) const {
-    thread_local std::vector<ActivePoint> points;
-    thread_local std::vector<SimTK::Vec3> g;
-    const double L = activePointsAt(model_, muscle_, state, points, g);
-    return muscleModel_.equilibrium(L, getActivation(state)).tendonForce;
+    if (dynamics_) return calcDynamics(state).tendonForce;
+    return muscleModel_.equilibrium(pathAt(state, nullptr), getActivation(state)).tendonForce;
 }
 
 void MusculotendonForce::calcForce(const SimTK::State& state, SimTK::Vector_<SimTK::SpatialVec>& bodyForces,
                                    SimTK::Vector_<SimTK::Vec3>&, SimTK::Vector& mobilityForces) const {
-    thread_local std::vector<ActivePoint> points;
-    thread_local std::vector<SimTK::Vec3> g;
-    const double L = activePointsAt(model_, muscle_, state, points, g);
-    const double T = muscleModel_.equilibrium(L, getActivation(state)).tendonForce;
+    double T = 0.0;
+    if (dynamics_) {
+        const MuscleDynamics d = calcDynamics(state);  // leaves the path in `points`
+        T = d.tendonForce;
+        if (!rigidTendon_)
+            SimTK::Value<double>::updDowncast(forces_.updCacheEntry(state, fiberVelocity_)) = d.fiberVelocity;
+    } else {
+        T = muscleModel_.equilibrium(pathAt(state, nullptr), getActivation(state)).tendonForce;
+    }
     if (T == 0.0) return;
     for (size_t i = 0; i < points.size(); ++i) {
         const ActivePoint& pt = points[i];
-        const SimTK::Vec3 f = -T * g[i];
+        const SimTK::Vec3 f = -T * directions[i];
         model_.matter.getMobilizedBody(SimTK::MobilizedBodyIndex(pt.body))
             .applyForceToBodyPoint(state, pt.station, f, bodyForces);
         // The point also moves on its body with its coordinate: that work is a
         // generalized force on the coordinate itself (u = dq/dt).
         if (pt.coordinate >= 0) mobilityForces[model_.uIndex[pt.coordinate]] += SimTK::dot(f, pt.ds_G);
     }
+}
+
+void MusculotendonForce::realizeAcceleration(const SimTK::State& state) const {
+    if (!dynamics_) return;
+    SimTK::Vector& zdot = forces_.updZDot(state);
+    zdot[activationZ_] = muscleModel_.activationRate(getExcitation(state), getActivation(state));
+    if (!rigidTendon_) zdot[fiberZ_] = SimTK::Value<double>::downcast(forces_.getCacheEntry(state, fiberVelocity_));
 }
 
 }  // namespace sinew

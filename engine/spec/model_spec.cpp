@@ -68,6 +68,8 @@ const std::vector<MuscleParameterInfo>& knownMuscleParameters() {
         {"max_contraction_velocity", ParameterDimension::PerTime, true, "maximum contraction velocity (optimal fiber lengths per second)"},
         {"activation_time_constant", ParameterDimension::Time, true, "activation time constant (s)"},
         {"deactivation_time_constant", ParameterDimension::Time, true, "deactivation time constant (s)"},
+        {"fiber_damping", ParameterDimension::Dimensionless, true,
+         "fiber damping (Millard 2013): force/F0 per unit of fiber velocity / (max_contraction_velocity * l0)"},
     };
     return params;
 }

@@ -167,6 +167,19 @@ struct NamedCurveSpec {
     SourceLocation where;
 };
 
+/// Passive joint structures for forward dynamics, applied to every rotational
+/// independent coordinate with a clamped range. Beyond the range end q_max by
+/// d = q - q_max > 0 the moment is -K (exp(d / theta) - 1), and symmetrically
+/// below q_min: an exponential spring that starts at zero moment and stiffness
+/// K / theta at the range end (as OpenSim's CoordinateLimitForce, with
+/// Anderson & Pandy's exponential form). Damping -c dq/dt acts everywhere.
+struct DynamicsSpec {
+    double jointLimitStiffness = 1.0;                         ///< K (N m)
+    double jointLimitTransition = 5.0 * 3.141592653589793 / 180.0;  ///< theta (rad)
+    double jointDamping = 0.0;                                ///< c (N m s / rad)
+    SourceLocation where;
+};
+
 struct ModelSpec {
     std::string name;
     std::string credits;
@@ -179,6 +192,7 @@ struct ModelSpec {
     std::vector<MuscleSpec> muscles;
     std::vector<LandmarkSpec> landmarks;
     std::vector<MuscleGroupSpec> groups;
+    DynamicsSpec dynamics;
 
     const SegmentSpec* findSegment(const std::string& name) const;
     const MuscleSpec* findMuscle(const std::string& name) const;

@@ -135,9 +135,23 @@ public:
         for (const auto& m : spec.muscles) muscles_.insert(m.name);
     }
 
+    void checkDynamics() {
+        const DynamicsSpec& d = spec_.dynamics;
+        const SourceLocation at = d.where.file.empty() ? SourceLocation{spec_.sourceFile, d.where.line} : d.where;
+        auto check = [&](double v, bool positive, const char* key) {
+            if (!std::isfinite(v) || v < 0 || (positive && v == 0))
+                out_.add(at, "dynamics", std::string(key) + (positive ? " must be > 0" : " must be >= 0") +
+                                             ", got " + num(v));
+        };
+        check(d.jointLimitStiffness, false, "joint_limit_stiffness");
+        check(d.jointLimitTransition, true, "joint_limit_transition");
+        check(d.jointDamping, false, "joint_damping");
+    }
+
     void run() {
         if (!allFinite(spec_.gravity))
             out_.add({spec_.sourceFile, 0}, "gravity", "must be finite, got " + listText(spec_.gravity));
+        checkDynamics();
         checkSegments();
         checkJoints();
         checkTree();

@@ -22,6 +22,7 @@ name: delp1990_right_leg
 credits: "Delp, S.L., Loan, J.P., Hoy, M.G., Zajac, F.E., Topp, E.L., Rosen, J.M.: An interactive graphics-based model of the lower extremity to study orthopaedic surgical procedures. IEEE Trans. Biomed. Eng. 37:757-767, 1990. Geometry, paths and muscle parameters from OpenSim BothLegs.osim; masses and inertias from OpenSim gait2392 (Anderson and Pandy 1999)."
 units: {angle: degrees, length: meters, mass: kilograms, force: newtons, time: seconds}
 gravity: [0.0, -9.80665, 0.0]
+dynamics: {joint_limit_stiffness: 1.0, joint_limit_transition: 5.0, joint_damping: 0.0}
 
 # Segments: BothLegs bodies and meshes; mass properties from gait2392 (the patella has none: it is
 # massless and moved by the couplings).

@@ -69,6 +69,7 @@ public:
 private:
     bool checkVersion(const YAML::Node& root);
     void readUnits(const Value& v);
+    void readDynamics(const Value& v, DynamicsSpec& d);
     SegmentSpec readSegment(const Value& v, size_t index);
     JointSpec readJoint(const Value& v, size_t index);
     CoordinateSpec readCoordinate(const Value& v, size_t index);
@@ -96,7 +97,7 @@ ModelSpec ModelReader::read(const YAML::Node& root) {
     if (!checkVersion(root)) return spec;
     const Fields f(problems_, Value{root, root.Mark(), "", root.Mark()}, "",
                    {"sinew_model", "name", "credits", "units", "gravity", "segments", "joints", "couplings", "curves",
-                    "muscles", "landmarks", "groups"});
+                    "muscles", "landmarks", "groups", "dynamics"});
     if (!f.ok()) return spec;
     if (!f.find("sinew_model"))
         problems_.add(YAML::Mark() /* line 1 */, "", "missing required key 'sinew_model' (the format version: 1)");
@@ -106,6 +107,7 @@ ModelSpec ModelReader::read(const YAML::Node& root) {
     f.required("name", spec.name);
     f.optional("credits", spec.credits);
     f.optional("gravity", spec.gravity);
+    if (const Value* dynamics = f.find("dynamics")) readDynamics(*dynamics, spec.dynamics);
 
     auto each = [&](const char* key, bool isRequired, auto&& readOne) {
         const Value* list = isRequired ? f.require(key) : f.find(key);
@@ -177,6 +179,17 @@ void ModelReader::readUnits(const Value& v) {
                 problems_.add(u->mark, "units",
                               std::string(key) + ": only " + only + " is supported, got '" + s + "'");
         }
+}
+
+// Joint stiffness K in N m, transition in file angles, damping in N m s per file angle.
+void ModelReader::readDynamics(const Value& v, DynamicsSpec& d) {
+    d.where = problems_.loc(v.mark);
+    const Fields f(problems_, ownElement(v), "dynamics",
+                   {"joint_limit_stiffness", "joint_limit_transition", "joint_damping"});
+    if (!f.ok()) return;
+    f.optional("joint_limit_stiffness", d.jointLimitStiffness);
+    f.optional("joint_limit_transition", d.jointLimitTransition, angleScale(true, angleFactor_));
+    f.optional("joint_damping", d.jointDamping, Scale{angleFactor_, true});
 }
 
 SegmentSpec ModelReader::readSegment(const Value& v, size_t index) {

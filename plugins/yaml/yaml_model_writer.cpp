@@ -309,6 +309,11 @@ void writeModel(const ModelSpec& spec, std::ostream& out) {
         .add("credits", name(spec.credits))
         .add("units", units)
         .add("gravity", numbers(spec.gravity))
+        .add("dynamics", Out::map()
+                             .add("joint_limit_stiffness", number(spec.dynamics.jointLimitStiffness))
+                             .add("joint_limit_transition",
+                                  number(spec.dynamics.jointLimitTransition, Scale{kRadiansPerDegree, false}))
+                             .add("joint_damping", number(spec.dynamics.jointDamping, Scale{kRadiansPerDegree, true})))
         .add("segments", listOf(spec.segments, segment))
         .add("joints", listOf(spec.joints, joint))
         .add("couplings", listOf(spec.couplings, [&](const CouplingSpec& c) { return coupling(spec, c); }))

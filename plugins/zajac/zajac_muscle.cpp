@@ -16,6 +16,7 @@ namespace sinew::zajac {
 const char* const kActiveForceLength = "active_force_length";
 const char* const kPassiveForceLength = "passive_force_length";
 const char* const kTendonForceLength = "tendon_force_length";
+const char* const kForceVelocity = "force_velocity";
 
 namespace {
 
@@ -35,6 +36,20 @@ const std::vector<double> kTendonX = {-10.0,  -0.002, -0.001, 0.0,    0.00131, 0
                                       0.00881, 0.0103, 0.0118, 0.0123, 9.2,     9.201,   9.202,   20.0};
 const std::vector<double> kTendonY = {0.0,   0.0,   0.0,   0.0,   0.0108, 0.0257, 0.0435, 0.0652, 0.0915,
                                       0.123, 0.161, 0.208, 0.227, 345.0,  345.0,  345.0,  345.0};
+
+// Force-velocity: the curve compiled into OpenSim's Delp1990Muscle_Deprecated
+// (shared/reference/delp1990/curves.json -> class_defaults; same commit). x is the
+// fiber velocity in units of vmax l0 (the class's vf * time_scale / l0 with
+// time_scale 0.1 s and vmax 10 l0/s), shortening negative; y is force / (a fl F0).
+const std::vector<double> kVelocityX = {-1.001, -1.0,  -0.95, -0.9, -0.85, -0.8, -0.75, -0.7, -0.65, -0.6, -0.55,
+                                        -0.5,   -0.45, -0.4,  -0.35, -0.3, -0.25, -0.2, -0.15, -0.1, -0.05, 0.0,
+                                        0.05,   0.1,   0.15,  0.2,   0.25, 0.3,   0.35, 0.4,   0.45, 0.5,   0.55,
+                                        0.6,    0.65,  0.7,   0.75,  0.8,  0.85,  0.9,  0.95,  1.0};
+const std::vector<double> kVelocityY = {
+    0.0,      0.0,      0.010417, 0.021739, 0.034091, 0.047619, 0.0625,   0.078947, 0.097222, 0.117647, 0.140625,
+    0.166667, 0.196429, 0.230769, 0.270833, 0.318182, 0.375,    0.444444, 0.53125,  0.642857, 0.791667, 1.0,
+    1.482014, 1.601571, 1.655791, 1.686739, 1.706751, 1.720753, 1.731099, 1.739055, 1.745365, 1.75049,  1.754736,
+    1.758312, 1.761364, 1.763999, 1.766298, 1.768321, 1.770115, 1.771717, 1.773155, 1.774455};
 
 std::string num(double v) {
     char buf[32];
@@ -106,6 +121,7 @@ FunctionSpec defaultCurve(const std::string& name) {
     if (name == kActiveForceLength) return FunctionSpec::spline(kActiveX, kActiveY);
     if (name == kPassiveForceLength) return FunctionSpec::spline(kPassiveX, kPassiveY);
     if (name == kTendonForceLength) return FunctionSpec::spline(kTendonX, kTendonY);
+    if (name == kForceVelocity) return FunctionSpec::spline(kVelocityX, kVelocityY);
     throw std::invalid_argument("zajac: no curve named '" + name + "'");
 }
 
@@ -144,25 +160,42 @@ ZajacMuscle::ZajacMuscle(const MuscleSpec& muscle, bool rigidTendon)
         p_.pennationAngle = alpha0;
 
     FunctionSpec active = defaultCurve(kActiveForceLength), passive = defaultCurve(kPassiveForceLength),
-                 tendon = defaultCurve(kTendonForceLength);
+                 tendon = defaultCurve(kTendonForceLength), velocity = defaultCurve(kForceVelocity);
     for (const auto& [key, curve] : muscle.curves) {
         const SourceLocation& at = either(curve.function.where, muscle.where);
         FunctionSpec* target = key == kActiveForceLength    ? &active
                                : key == kPassiveForceLength ? &passive
                                : key == kTendonForceLength  ? &tendon
+                               : key == kForceVelocity      ? &velocity
                                                             : nullptr;
         if (!target) {
             problems.add(at, element,
                          "unknown curve '" + key + "' for muscle model zajac (expected one of: " + kActiveForceLength +
-                             ", " + kPassiveForceLength + ", " + kTendonForceLength + ")");
+                             ", " + kPassiveForceLength + ", " + kTendonForceLength + ", " + kForceVelocity + ")");
             continue;
         }
         const std::string problem = functionProblem(curve.function);
         if (!problem.empty()) problems.add(at, element, "curve '" + key + "': " + problem);
         else *target = curve.function;
     }
+    // Dynamics constants: Zajac 1989 / OpenSim defaults where the file is silent.
+    auto positiveOr = [&](const char* key, double fallback) {
+        const double v = muscle.parameter(key, fallback);
+        if (!std::isfinite(v) || !(v > 0))
+            problems.add(where(key), element, std::string(key) + " must be > 0, got " + num(v));
+        return v;
+    };
+    activationTime_ = positiveOr("activation_time_constant", 0.01);
+    deactivationTime_ = positiveOr("deactivation_time_constant", 0.04);
+    const double vmax = positiveOr("max_contraction_velocity", 10.0);
+    damping_ = positiveOr("fiber_damping", 0.1);
     problems.throwIfAny();
 
+    maxVelocity_ = vmax * p_.optimalFiberLength;
+    // The fiber may not pennate beyond acos(0.1) = 84.3 deg (Millard et al. 2013's
+    // limit), nor shorten below 1% of l0, so cos(alpha) never reaches 0.
+    minimumFiberLength_ = std::max(0.01 * p_.optimalFiberLength,
+                                   p_.optimalFiberLength * std::sin(p_.pennationAngle) / std::sqrt(1.0 - 0.01));
     width_ = p_.optimalFiberLength * std::sin(p_.pennationAngle);
     inverseOptimalFiberLength_ = 1.0 / p_.optimalFiberLength;
     optimalProjection_ = p_.optimalFiberLength * std::cos(p_.pennationAngle);
@@ -170,6 +203,7 @@ ZajacMuscle::ZajacMuscle(const MuscleSpec& muscle, bool rigidTendon)
     active_ = Curve(active);
     passive_ = Curve(passive);
     tendon_ = Curve(tendon);
+    forceVelocity_ = Curve(velocity);
 }
 
 Curve::Curve(const FunctionSpec& f) {

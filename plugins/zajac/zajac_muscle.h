@@ -19,8 +19,10 @@ namespace sinew::zajac {
 extern const char* const kActiveForceLength;   ///< fl(lM / l0), force / F0
 extern const char* const kPassiveForceLength;  ///< fp(lM / l0), force / F0
 extern const char* const kTendonForceLength;   ///< ft((lT - lTs) / lTs), force / F0
+extern const char* const kForceVelocity;       ///< fv(vM / (vmax l0)), force / (a fl F0); dynamics only
 
-/// The default curves (BothLegs / Schutte 1993 set), as FunctionSpecs.
+/// The default curves (BothLegs / Schutte 1993 set; force-velocity: the
+/// Delp1990Muscle default), as FunctionSpecs.
 FunctionSpec defaultCurve(const std::string& name);
 
 // A normalized curve: a spline is evaluated as SimmSpline directly, with a
@@ -65,6 +67,13 @@ public:
     MuscleEquilibrium equilibrium(double lMT, double a) const override;
     bool rigidTendon() const override { return rigid_; }
 
+    // Forward dynamics (zajac_dynamics.cpp).
+    bool supportsDynamics() const override { return true; }
+    double activationRate(double excitation, double activation) const override;
+    MuscleDynamics fiberDynamics(double lMT, double lM, double a) const override;
+    MuscleDynamics rigidTendonDynamics(double lMT, double vMT, double a) const override;
+    double minimumFiberLength() const override { return minimumFiberLength_; }
+
 private:
     // Forces (N) at fiber projection x = lM cos(alpha) on the tendon line and
     // tendon stretch u = lT - lTs (both m): the solver's inner loop, no angles.
@@ -88,7 +97,15 @@ private:
     double optimalProjection_ = 0;  // l0 cos(alpha0): the solver's start, lM = l0
     bool rigid_ = false;
     size_t id_ = 0;  // index of this muscle's hints in each thread's table
-    Curve active_, passive_, tendon_;
+    Curve active_, passive_, tendon_, forceVelocity_;
+    // Dynamics: activation and deactivation time constants (s), maximum
+    // contraction velocity (m/s, = vmax * l0), fiber damping (force/F0 per unit
+    // normalized velocity), shortest fiber length (m).
+    double activationTime_ = 0.01, deactivationTime_ = 0.04, maxVelocity_ = 0, damping_ = 0.1;
+    double minimumFiberLength_ = 0;
+    // Normalized fiber velocity v/(vmax l0) balancing fiber and tendon: solves
+    // a fl fv(v) + damping v = target (monotone in v).
+    double balancingVelocity(double afl, double target) const;
 };
 
 class ZajacFactory final : public MuscleModelFactory {

@@ -29,6 +29,7 @@ name: tiny_leg
 credits: "made up: for tests"
 units: {angle: degrees, length: meters, mass: kilograms, force: newtons, time: seconds}
 gravity: [0, -9.81, 0]
+dynamics: {joint_limit_stiffness: 2, joint_limit_transition: 10, joint_damping: 0.05}
 segments:
   - {name: thigh, mass: 5, mass_center: [0, -0.2, 0], inertia: [0.1, 0.02, 0.1, 0, 0, 0], meshes: [thigh.vtp]}
   - {name: shank, mass: 3, mass_center: [0, -0.17, 0]}
@@ -332,6 +333,9 @@ void same(const ModelSpec& a, const ModelSpec& b) {
     same(a.name, b.name, "name");
     same(a.credits, b.credits, "credits");
     same(a.gravity, b.gravity, "gravity");
+    same(a.dynamics.jointLimitStiffness, b.dynamics.jointLimitStiffness, "dynamics.joint_limit_stiffness");
+    same(a.dynamics.jointLimitTransition, b.dynamics.jointLimitTransition, "dynamics.joint_limit_transition");
+    same(a.dynamics.jointDamping, b.dynamics.jointDamping, "dynamics.joint_damping");
     same(a.segments, b.segments, "segments");
     same(a.joints, b.joints, "joints");
     same(a.couplings, b.couplings, "couplings");
@@ -350,6 +354,9 @@ TEST_F(yaml_model, ReadsSIValuesWithDegreesConverted) {
     EXPECT_EQ(spec.name, "tiny_leg");
     EXPECT_EQ(spec.credits, "made up: for tests");
     EXPECT_EQ(spec.gravity[1], -9.81);
+    EXPECT_EQ(spec.dynamics.jointLimitStiffness, 2.0);
+    EXPECT_NEAR(spec.dynamics.jointLimitTransition, 10.0 * M_PI / 180.0, 1e-15);
+    EXPECT_NEAR(spec.dynamics.jointDamping, 0.05 * 180.0 / M_PI, 1e-13);  // N m s per degree -> per radian
     ASSERT_EQ(spec.segments.size(), 3u);
     EXPECT_EQ(spec.segments[0].inertia[1], 0.02);
     EXPECT_EQ(spec.segments[0].meshes, std::vector<std::string>{"thigh.vtp"});
@@ -594,6 +601,13 @@ TEST_F(yaml_model, UnknownKey) {
     const int line = lineOf(nested, "slop: 0.0002");
     expectProblem(error, line, "coupling 'patella_ty_con': function: unknown key 'slop' (expected one of: type, slope, intercept)");
     expectProblem(error, line, "coupling 'patella_ty_con': function: missing required key 'slope'");
+}
+
+TEST_F(yaml_model, BadDynamicsValuesNameTheKeyAndLine) {
+    const std::string text = edited(kLeg, "joint_limit_transition: 10", "joint_limit_transition: -10");
+    expectOnlyProblem(text, "dynamics:", "dynamics: joint_limit_transition must be > 0");
+    const std::string unknown = edited(kLeg, "joint_damping: 0.05", "joint_dampng: 0.05");
+    expectOnlyProblem(unknown, "dynamics:", "dynamics: unknown key 'joint_dampng'");
 }
 
 TEST_F(yaml_model, DuplicateKey) {

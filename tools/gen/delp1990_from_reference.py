@@ -595,6 +595,9 @@ def build_model(reference):
         "units": {"angle": "degrees", "length": "meters", "mass": "kilograms",
                   "force": "newtons", "time": "seconds"},
         "gravity": [0.0, -9.80665, 0.0],
+        # Passive joint structures for forward dynamics (docs/model-format.md):
+        # exponential limit springs K (N m), transition (degrees), damping (N m s/degree).
+        "dynamics": {"joint_limit_stiffness": 1.0, "joint_limit_transition": 5.0, "joint_damping": 0.0},
         "segments": segments,
         "joints": joints,
         "couplings": couplings,
