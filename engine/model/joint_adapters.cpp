@@ -39,17 +39,30 @@ SimTK::Vec3 constantTranslation(const JointPlan& p) {
     return t;
 }
 
-// The rotation axis driven by the joint's single coordinate, if the joint is a
-// pure revolute: one rotation is identity(q), the other five functions constant.
-int pinAxis(const JointPlan& p) {
+// The function index k in [from, to) if the joint has one coordinate and is a
+// pure revolute (rotations 0..2) or slider (translations 3..5): function k =
+// identity(q), the other five constant.
+int soleIdentityAxis(const JointPlan& p, int from, int to) {
     if (p.numCoordinates != 1) return -1;
     int axis = -1;
     for (int k = 0; k < 6; ++k) {
         if (p.argument[k] < 0 || p.functions[k]->isConstant()) continue;
-        if (k >= 3 || !p.identity[k] || axis >= 0) return -1;
+        if (k < from || k >= to || !p.identity[k] || axis >= 0) return -1;
         axis = k;
     }
     return axis;
+}
+
+// C = [a1 a2 a3] when its columns are orthonormal and right-handed.
+bool orthonormalFrame(const SimTK::UnitVec3& a1, const SimTK::UnitVec3& a2, const SimTK::UnitVec3& a3,
+                      SimTK::Rotation& C) {
+    SimTK::Mat33 m;
+    m.col(0) = SimTK::Vec3(a1);
+    m.col(1) = SimTK::Vec3(a2);
+    m.col(2) = SimTK::Vec3(a3);
+    if ((~m * m - SimTK::Mat33(1)).norm() > 1e-12 || SimTK::det(m) < 0) return false;
+    C = SimTK::Rotation(m, true);
+    return true;
 }
 
 // The rotation C = [a1 a2 a3] if the joint is three identity rotations about
@@ -63,11 +76,35 @@ bool gimbalFrame(const JointPlan& p, SimTK::Rotation& C) {
         if (p.argument[k] != k || !p.identity[k]) return false;
     for (int k = 3; k < 6; ++k)
         if (p.argument[k] >= 0 && !p.functions[k]->isConstant()) return false;
-    SimTK::Mat33 m;
-    for (int k = 0; k < 3; ++k) m.col(k) = SimTK::Vec3(p.axes[k]);
-    if ((~m * m - SimTK::Mat33(1)).norm() > 1e-12 || SimTK::det(m) < 0) return false;
-    C = SimTK::Rotation(m, true);
-    return true;
+    return orthonormalFrame(p.axes[0], p.axes[1], p.axes[2], C);
+}
+
+bool isZero(const JointPlan& p, int k) { return p.argument[k] < 0 && p.functions[k]->value(0.0) == 0.0; }
+
+// Six identity functions, coordinates in order, the translation axes equal to
+// the rotation axes C = [a1 a2 a3]: X_FM = T(C t) C Rx Ry Rz C^T, which is
+// Simbody's Bushing (translate in F, then body-fixed 1-2-3; u = dq/dt) on
+// frames turned by C. URDF floating joints and floating bases are this.
+bool bushingFrame(const JointPlan& p, SimTK::Rotation& C) {
+    if (p.numCoordinates != 6) return false;
+    for (int k = 0; k < 6; ++k)
+        if (p.argument[k] != k || !p.identity[k]) return false;
+    for (int k = 0; k < 3; ++k)
+        if ((SimTK::Vec3(p.axes[k]) - SimTK::Vec3(p.axes[k + 3])).norm() > 1e-12) return false;
+    return orthonormalFrame(p.axes[0], p.axes[1], p.axes[2], C);
+}
+
+// rotation1 = identity(q0) about n, translation1 = identity(q1) along e1,
+// translation2 = identity(q2) along e2, everything else constant 0, with
+// C = [e1 e2 n] orthonormal: X_FM = T(q1 e1 + q2 e2) R_n(q0), Simbody's Planar
+// (z rotation, x-y translation in F; q = angle, x, y) on frames turned by C.
+bool planarFrame(const JointPlan& p, SimTK::Rotation& C) {
+    if (p.numCoordinates != 3) return false;
+    if (p.argument[0] != 0 || !p.identity[0] || p.argument[3] != 1 || !p.identity[3] || p.argument[4] != 2 ||
+        !p.identity[4])
+        return false;
+    if (!isZero(p, 1) || !isZero(p, 2) || !isZero(p, 5)) return false;
+    return orthonormalFrame(p.axes[3], p.axes[4], p.axes[0], C);
 }
 
 }  // namespace
@@ -77,7 +114,7 @@ AddedMobilizer addMobilizer(SimTK::MobilizedBody& parent, const SimTK::Body& bod
         const SimTK::Transform X_FM(constantRotations(p, 0, 3), constantTranslation(p));
         return {SimTK::MobilizedBody::Weld(parent, p.X_PF * X_FM, body, p.X_BM), "Weld"};
     }
-    const int k = p.specialize ? pinAxis(p) : -1;
+    const int k = p.specialize ? soleIdentityAxis(p, 0, 3) : -1;
     if (k >= 0) {
         // X_FM = T(t) C_b R_axis(q) C_a with R_axis(q) = A Rz(q) A^T, A taking z to
         // the axis; Simbody's Pin turns about z, so the constant parts move into
@@ -88,7 +125,25 @@ AddedMobilizer addMobilizer(SimTK::MobilizedBody& parent, const SimTK::Body& bod
         const SimTK::Transform X_BMpin = p.X_BM * SimTK::Transform(~constantRotations(p, k + 1, 3) * A);
         return {SimTK::MobilizedBody::Pin(parent, X_PFpin, body, X_BMpin), "Pin"};
     }
+    const int t = p.specialize ? soleIdentityAxis(p, 3, 6) : -1;
+    if (t >= 0) {
+        // As for the pin, with Simbody's Slider translating along x:
+        // X_FM = T(t0 + q a) C with C the constant rotations, so
+        // X_PF' = X_PF T(t0) A and X_BM' = X_BM C^T A, A taking x to a.
+        const SimTK::Rotation A(p.axes[t], SimTK::XAxis);
+        const SimTK::Transform X_PFslide = p.X_PF * SimTK::Transform(A, constantTranslation(p));
+        const SimTK::Transform X_BMslide = p.X_BM * SimTK::Transform(~constantRotations(p, 0, 3) * A);
+        return {SimTK::MobilizedBody::Slider(parent, X_PFslide, body, X_BMslide), "Slider"};
+    }
     SimTK::Rotation C;
+    if (p.specialize && bushingFrame(p, C)) {
+        return {SimTK::MobilizedBody::Bushing(parent, p.X_PF * SimTK::Transform(C), body, p.X_BM * SimTK::Transform(C)),
+                "Bushing"};
+    }
+    if (p.specialize && planarFrame(p, C)) {
+        return {SimTK::MobilizedBody::Planar(parent, p.X_PF * SimTK::Transform(C), body, p.X_BM * SimTK::Transform(C)),
+                "Planar"};
+    }
     if (p.specialize && gimbalFrame(p, C)) {
         return {SimTK::MobilizedBody::Gimbal(parent, p.X_PF * SimTK::Transform(C, constantTranslation(p)), body,
                                              p.X_BM * SimTK::Transform(C)),

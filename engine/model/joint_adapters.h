@@ -1,10 +1,13 @@
 // Each joint becomes one Simbody mobilizer through a small adapter:
 //   no coordinates, constant functions          -> Weld
 //   one rotation = identity(q), rest constant    -> Pin on an aligned frame (exact)
+//   one translation = identity(q), rest constant -> Slider on an aligned frame (exact)
+//   six identity functions, translations along the rotation axes -> Bushing (free joint)
+//   rotation + two translations in its plane     -> Planar on an aligned frame (exact)
 //   three identity rotations, orthonormal axes   -> Gimbal on an aligned frame (exact)
 //   any other one-coordinate joint               -> SpatialFunctionMobilizer (the knee)
 //   anything else                                -> FunctionBased (six functions)
-// Pin, Gimbal and FunctionBased all have u = dq/dt, which the moment-arm code relies on.
+// Every one of them has u = dq/dt, which the moment-arm code relies on.
 #pragma once
 
 #include "model/joint_kinematics.h"
@@ -28,7 +31,7 @@ class SpatialFunctionMobilizer;
 
 struct AddedMobilizer {
     SimTK::MobilizedBody mobod;
-    std::string kind;                            ///< "Weld", "Pin", "Gimbal", "SpatialFunction", "FunctionBased"
+    std::string kind;                            ///< "Weld", "Pin", "Slider", "Bushing", "Planar", "Gimbal", "SpatialFunction", "FunctionBased"
     SpatialFunctionMobilizer* custom = nullptr;  ///< owned by Simbody; bind its state indices after topology
 };
 

@@ -26,6 +26,7 @@ std::string quoted(const char* kind, const std::string& name) { return std::stri
 struct Coupling {
     std::string independent;
     std::shared_ptr<const ScalarFunction> function;
+    bool identity = false;  // dependent = independent exactly
 };
 
 // A joint function after folding couplings: a dependent coordinate d = g(c) is
@@ -53,6 +54,7 @@ Resolved resolve(const TransformAxisSpec& a, const std::map<std::string, Couplin
     }
     r.coordinate = it->second.independent;
     r.function = compose(f, it->second.function);
+    r.identity = isIdentity(a.function) && it->second.identity;
     return r;
 }
 
@@ -80,6 +82,18 @@ SimTK::Body::Rigid makeBody(const SegmentSpec& s) {
 
 }  // namespace
 
+void Model::Impl::setCoordinateValues(SimTK::State& state, const std::vector<double>& pose) const {
+    SimTK::Vector& q = state.updQ();
+    for (size_t c = 0; c < pose.size(); ++c) q[qIndex[c]] = pose[c];
+    for (const auto& fm : followers) q[fm.q] = pose[fm.coordinate];
+}
+
+std::vector<double> Model::Impl::defaultPose() const {
+    std::vector<double> q;
+    for (const auto& c : coordinates) q.push_back(c.defaultValue);
+    return q;
+}
+
 SimTK::MobilizedBodyIndex Model::Impl::placement(const std::string& segment) const {
     if (segment == "ground") return SimTK::GroundIndex;
     return segments.at(segment).body;
@@ -92,7 +106,8 @@ Model::Model(ModelSpec specIn, ModelOptions options) : impl_(std::make_unique<Im
     validateModelSpec(spec);
 
     std::map<std::string, Coupling> couplings;
-    for (const auto& c : spec.couplings) couplings[c.dependent] = {c.independent, makeFunction(c.function)};
+    for (const auto& c : spec.couplings)
+        couplings[c.dependent] = {c.independent, makeFunction(c.function), isIdentity(c.function)};
 
     // Build joints from ground outwards, in file order where the tree allows.
     std::vector<const JointSpec*> order;
@@ -114,6 +129,7 @@ Model::Model(ModelSpec specIn, ModelOptions options) : impl_(std::make_unique<Im
     std::set<std::string> parents;
     for (const auto& j : spec.joints) parents.insert(j.parent);
     std::vector<std::pair<SpatialFunctionMobilizer*, SimTK::MobilizedBodyIndex>> customMobilizers;
+    std::vector<std::string> followerDrivers;  // per follower, its independent coordinate's name
 
     for (const JointSpec* jp : order) {
         const JointSpec& j = *jp;
@@ -142,25 +158,17 @@ Model::Model(ModelSpec specIn, ModelOptions options) : impl_(std::make_unique<Im
         std::array<Resolved, 6> axes;
         for (int k = 0; k < 6; ++k) axes[k] = resolve(j.transform[k], couplings);
 
-        if (anyDependent && external) {
-            // The segment's pose follows a coordinate of another joint. Sinew keeps
-            // it as a driven frame on its parent instead of a Simbody body with a
-            // CoordinateCouplerConstraint: the pose is then an explicit function of
-            // the independent coordinate, so moment arms stay exact (one chain rule,
-            // no constraint projection) and dynamics carries no extra constraint.
-            // That is only sound for a massless leaf, which the patella is.
-            if (!independents.empty() || drivers.size() != 1)
-                throw ModelError(j.where, element,
-                                 "its coordinates follow other joints' coordinates; Sinew supports this only when "
-                                 "every coordinate of the joint follows one and the same coordinate");
-            if (parents.count(j.child))
-                throw ModelError(j.where, element,
-                                 "segment '" + j.child + "' follows coupled coordinates, so it must be a leaf, "
-                                 "but other joints hang from it");
-            if (child.mass != 0.0)
-                throw ModelError(child.where, quoted("segment", child.name),
-                                 "follows coupled coordinates, so it must be massless (mass 0), got " +
-                                     std::to_string(child.mass) + " kg");
+        // The joint's coordinates all follow one coordinate of another joint.
+        const bool coupledToOther = anyDependent && external;
+        if (coupledToOther && (!independents.empty() || drivers.size() != 1))
+            throw ModelError(j.where, element,
+                             "its coordinates follow other joints' coordinates; Sinew supports this only when "
+                             "every coordinate of the joint follows one and the same coordinate");
+        if (coupledToOther && child.mass == 0.0 && !parents.count(j.child)) {
+            // A massless leaf (the Delp 1990 patella) becomes a driven frame on its
+            // parent: no Simbody body, its pose an explicit function of the
+            // independent coordinate, so moment arms stay exact with one chain rule
+            // and dynamics carries no extra constraint.
             DrivenFrame f;
             f.segment = j.child;
             f.host = m.placement(j.parent);
@@ -178,18 +186,26 @@ Model::Model(ModelSpec specIn, ModelOptions options) : impl_(std::make_unique<Im
             m.mobilizerKind[j.name] = "driven frame";
             continue;
         }
+        // Otherwise (a body with mass or children: URDF mimic joints, a patella
+        // with mass) the joint gets its own one-coordinate mobilizer whose
+        // functions already hold the coupling f(g(q)), so that its q is a copy
+        // of the independent coordinate; see the followers below.
+        if (coupledToOther && j.parent != "ground" && m.segments.at(j.parent).drivenFrame >= 0)
+            throw ModelError(j.where, element, "its parent '" + j.parent + "' is a driven frame (a massless leaf)");
+        const std::string driver = coupledToOther ? *drivers.begin() : std::string();
 
         JointPlan plan;
         plan.name = j.name;
         plan.X_PF = toTransform(j.frameInParent);
         plan.X_BM = toTransform(j.frameInChild);
-        plan.numCoordinates = static_cast<int>(independents.size());
+        plan.numCoordinates = coupledToOther ? 1 : static_cast<int>(independents.size());
         for (int k = 0; k < 6; ++k) {
             plan.functions[k] = axes[k].function;
             plan.identity[k] = axes[k].identity;
             plan.axes[k] = unitAxis(j.transform[k].axis, k);
-            for (int i = 0; i < plan.numCoordinates; ++i)
-                if (independents[i]->name == axes[k].coordinate) plan.argument[k] = i;
+            if (coupledToOther && !axes[k].coordinate.empty()) plan.argument[k] = 0;
+            for (size_t i = 0; i < independents.size(); ++i)
+                if (independents[i]->name == axes[k].coordinate) plan.argument[k] = static_cast<int>(i);
         }
         SimTK::MobilizedBody& parent = m.matter.updMobilizedBody(m.placement(j.parent));
         AddedMobilizer added;
@@ -198,16 +214,47 @@ Model::Model(ModelSpec specIn, ModelOptions options) : impl_(std::make_unique<Im
         } catch (const std::invalid_argument& e) {
             throw ModelError(j.where, element, e.what());
         }
-        m.mobilizerKind[j.name] = added.kind;
+        m.mobilizerKind[j.name] = coupledToOther ? added.kind + " (follows " + driver + ")" : added.kind;
         if (added.custom) customMobilizers.push_back({added.custom, added.mobod.getMobilizedBodyIndex()});
         const SimTK::MobilizedBody& mobod = added.mobod;
         m.segments[j.child] = {mobod.getMobilizedBodyIndex(), -1};
-        for (const auto* c : independents) {
+        if (coupledToOther) {
+            FollowerMobility fm;
+            fm.body = mobod.getMobilizedBodyIndex();
+            fm.joint = j.name;
+            followerDrivers.push_back(driver);
+            m.followers.push_back(fm);
+        }
+        for (size_t i = 0; i < independents.size(); ++i) {
+            const CoordinateSpec* c = independents[i];
             ModelCoordinate mc{c->name, c->motion, c->defaultValue, c->rangeMin, c->rangeMax,
                                c->clamped, c->locked, j.name};
             m.coordinateByName[c->name] = static_cast<int>(m.coordinates.size());
             m.coordinates.push_back(mc);
+            m.coordinateBody.push_back(mobod.getMobilizedBodyIndex());
+            m.coordinateMobility.push_back(static_cast<int>(i));
         }
+    }
+
+    // Followers: bind each to its independent coordinate, and keep the two
+    // equal in dynamics with q_follower - q_independent = 0 (a holonomic
+    // CoordinateCoupler; the coupling function itself is in the mobilizer).
+    for (size_t i = 0; i < m.followers.size(); ++i) {
+        FollowerMobility& fm = m.followers[i];
+        auto it = m.coordinateByName.find(followerDrivers[i]);
+        const JointSpec* joint = nullptr;
+        for (const auto& j : spec.joints)
+            if (j.name == fm.joint) joint = &j;
+        if (it == m.coordinateByName.end())
+            throw ModelError(joint->where, quoted("joint", joint->name),
+                             "its coordinates follow '" + followerDrivers[i] + "', which is not an independent coordinate");
+        fm.coordinate = it->second;
+        SimTK::Vector difference(3);
+        difference[0] = 1.0, difference[1] = -1.0, difference[2] = 0.0;
+        SimTK::Array_<SimTK::MobilizedBodyIndex> bodies{fm.body, m.coordinateBody[fm.coordinate]};
+        SimTK::Array_<SimTK::MobilizerQIndex> qs{SimTK::MobilizerQIndex(0),
+                                                SimTK::MobilizerQIndex(m.coordinateMobility[fm.coordinate])};
+        SimTK::Constraint::CoordinateCoupler(m.matter, new SimTK::Function::Linear(difference), bodies, qs);
     }
 
     // Driven frames: bind each to its driving independent coordinate.
@@ -252,42 +299,34 @@ Model::Model(ModelSpec specIn, ModelOptions options) : impl_(std::make_unique<Im
     // and one q per coordinate, in the order the joint lists them.
     m.qIndex.resize(m.coordinates.size());
     m.uIndex.resize(m.coordinates.size());
-    {
-        std::map<std::string, int> local;
-        for (int c = 0; c < static_cast<int>(m.coordinates.size()); ++c) {
-            const std::string& joint = m.coordinates[c].joint;
-            const int i = local[joint]++;
-            const JointSpec* js = nullptr;
-            for (const auto& j : spec.joints)
-                if (j.name == joint) js = &j;
-            const SimTK::MobilizedBody& mb = m.matter.getMobilizedBody(m.segments.at(js->child).body);
-            m.coordinateBody.push_back(mb.getMobilizedBodyIndex());
-            m.coordinateMobility.push_back(i);
-            m.qIndex[c] = SimTK::QIndex(mb.getFirstQIndex(m.defaultState) + i);
-            m.uIndex[c] = SimTK::UIndex(mb.getFirstUIndex(m.defaultState) + i);
-        }
+    for (size_t c = 0; c < m.coordinates.size(); ++c) {
+        const SimTK::MobilizedBody& mb = m.matter.getMobilizedBody(m.coordinateBody[c]);
+        m.qIndex[c] = SimTK::QIndex(mb.getFirstQIndex(m.defaultState) + m.coordinateMobility[c]);
+        m.uIndex[c] = SimTK::UIndex(mb.getFirstUIndex(m.defaultState) + m.coordinateMobility[c]);
     }
-    for (size_t c = 0; c < m.coordinates.size(); ++c)
-        m.defaultState.updQ()[m.qIndex[c]] = m.coordinates[c].defaultValue;
+    for (auto& fm : m.followers) {
+        const SimTK::MobilizedBody& mb = m.matter.getMobilizedBody(fm.body);
+        fm.q = mb.getFirstQIndex(m.defaultState);
+        fm.u = mb.getFirstUIndex(m.defaultState);
+    }
+    m.setCoordinateValues(m.defaultState, m.defaultPose());
     m.system.realize(m.defaultState, SimTK::Stage::Position);
 
     // dependsOn[b][c]: coordinate c's mobilizer is b or one of b's ancestors.
     const int nb = m.matter.getNumBodies();
     if (m.coordinates.size() > 64)
         throw ModelError(SourceLocation{spec.sourceFile, 0}, "", "more than 64 independent coordinates are not supported");
+    if (m.followers.size() > 64)
+        throw ModelError(SourceLocation{spec.sourceFile, 0}, "", "more than 64 coupled joints with mass are not supported");
     m.dependsOn.assign(nb, 0);
+    m.followersMoving.assign(nb, 0);
     for (int b = 1; b < nb; ++b) {
-        for (size_t c = 0; c < m.coordinates.size(); ++c) {
-            const int u = m.uIndex[c];
-            for (SimTK::MobilizedBodyIndex a(b); a != SimTK::GroundIndex;
-                 a = m.matter.getMobilizedBody(a).getParentMobilizedBody().getMobilizedBodyIndex()) {
-                const SimTK::MobilizedBody& mb = m.matter.getMobilizedBody(a);
-                const int u0 = mb.getFirstUIndex(m.defaultState);
-                if (u >= u0 && u < u0 + mb.getNumU(m.defaultState)) {
-                    m.dependsOn[b] |= uint64_t(1) << c;
-                    break;
-                }
-            }
+        for (SimTK::MobilizedBodyIndex a(b); a != SimTK::GroundIndex;
+             a = m.matter.getMobilizedBody(a).getParentMobilizedBody().getMobilizedBodyIndex()) {
+            for (size_t c = 0; c < m.coordinates.size(); ++c)
+                if (m.coordinateBody[c] == a) m.dependsOn[b] |= uint64_t(1) << c;
+            for (size_t f = 0; f < m.followers.size(); ++f)
+                if (m.followers[f].body == a) m.followersMoving[b] |= uint64_t(1) << f;
         }
     }
 
@@ -361,11 +400,7 @@ std::vector<int> Model::selectMuscles(const std::string& list) const {
     return out;
 }
 
-std::vector<double> Model::defaultPose() const {
-    std::vector<double> q;
-    for (const auto& c : impl_->coordinates) q.push_back(c.defaultValue);
-    return q;
-}
+std::vector<double> Model::defaultPose() const { return impl_->defaultPose(); }
 
 void Model::checkPose(const std::vector<double>& q) const {
     const auto& cs = impl_->coordinates;

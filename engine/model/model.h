@@ -75,7 +75,9 @@ public:
     const MuscleModel& muscleModel(int muscle) const;
 
     /// How a joint was mapped: "Weld", "Pin", "Gimbal", "SpatialFunction",
-    /// "FunctionBased" or "driven frame".
+    /// "FunctionBased", "Slider", "Bushing", "Planar", "driven frame", or a
+    /// kind followed by " (follows COORDINATE)" for a coupled joint with its own
+    /// body (docs/architecture.md, coupled coordinates).
     std::string mobilizerKind(const std::string& joint) const;
 
     struct Impl;

@@ -26,6 +26,20 @@ struct DrivenFrame {
     JointKinematics motion;         ///< X_FM as a function of the coordinate
 };
 
+/// A mobilizer whose single q copies an independent coordinate of another
+/// joint: a coupled joint whose segment has mass or children (URDF mimic
+/// joints, a patella with mass). Its functions already hold the coupling
+/// f(g(q_independent)), so q_follower = q_independent; poses set it explicitly
+/// and a CoordinateCoupler constraint keeps the two equal in dynamics. Its
+/// hinge column adds to the independent coordinate's (the chain rule with f').
+struct FollowerMobility {
+    SimTK::MobilizedBodyIndex body;
+    int coordinate = -1;            ///< the independent coordinate it copies
+    SimTK::QIndex q;
+    SimTK::UIndex u;
+    std::string joint;
+};
+
 /// Where a segment lives in the Simbody system.
 struct SegmentPlacement {
     SimTK::MobilizedBodyIndex body; ///< its own body, or the host of its driven frame
@@ -47,8 +61,11 @@ struct Model::Impl {
     std::map<std::string, int> coordinateByName;
     std::map<std::string, SegmentPlacement> segments;
     std::vector<DrivenFrame> drivenFrames;
-    /// Bit c of dependsOn[b]: body b moves when coordinate c changes.
+    std::vector<FollowerMobility> followers;
+    /// Bit c of dependsOn[b]: coordinate c's own mobilizer is body b's or an ancestor's.
     std::vector<uint64_t> dependsOn;
+    /// Bit f of followersMoving[b]: follower f's mobilizer is body b's or an ancestor's.
+    std::vector<uint64_t> followersMoving;
 
     std::vector<MusculotendonPath> paths;     ///< one per muscle, in spec order
     std::vector<std::vector<int>> spanned;    ///< per muscle
@@ -62,6 +79,9 @@ struct Model::Impl {
     /// Resolves the host body and the location in it of a point on `segment`
     /// (for tests and drawing); `ds` is its derivative along the driving coordinate.
     SimTK::MobilizedBodyIndex placement(const std::string& segment) const;
+    /// Writes a pose (independent coordinates) into `state`'s q, followers included.
+    void setCoordinateValues(SimTK::State& state, const std::vector<double>& pose) const;
+    std::vector<double> defaultPose() const;
 };
 
 /// Binds every muscle's path points to bodies and computes which coordinates

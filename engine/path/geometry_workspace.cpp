@@ -22,6 +22,10 @@ struct GeometryWorkspace::Impl {
     // Jacobian without its rigid shifts, taken from each mobilizer's hinge
     // column H (MobilizedBody::getHCol), so there is no nb x nu matrix to fill.
     std::vector<double> screw;  // [c*6 + k]: k 0-2 w_c, 3-5 v_c, in ground
+    // The same for each follower (model_impl.h), which moves with its
+    // coordinate at unit rate: the chain rule, with the coupling's derivative
+    // already inside the follower's H.
+    std::vector<double> followerScrew;
     std::vector<Mat33> R_GB;
     std::vector<Vec3> p_GB;
     std::vector<DrivenPose> driven;
@@ -33,6 +37,7 @@ struct GeometryWorkspace::Impl {
         pose = mdl.defaultPose();
         const int nb = m.matter.getNumBodies();
         screw.assign(m.coordinates.size() * 6, 0.0);
+        followerScrew.assign(m.followers.size() * 6, 0.0);
         R_GB.resize(nb);
         p_GB.resize(nb);
         driven.resize(m.drivenFrames.size());
@@ -41,8 +46,7 @@ struct GeometryWorkspace::Impl {
     }
 
     void update() {
-        SimTK::Vector& q = state.updQ();
-        for (size_t c = 0; c < pose.size(); ++c) q[m.qIndex[c]] = pose[c];
+        m.setCoordinateValues(state, pose);
         m.system.realize(state, SimTK::Stage::Position);
         const int nb = m.matter.getNumBodies();
         for (int b = 0; b < nb; ++b) {
@@ -50,19 +54,21 @@ struct GeometryWorkspace::Impl {
             R_GB[b] = X.R().asMat33();
             p_GB[b] = X.p();
         }
-        for (size_t c = 0; c < m.coordinates.size(); ++c) {
-            const SimTK::MobilizedBodyIndex b = m.coordinateBody[c];
-            // H_PB_G: velocity of B in its parent, at B's origin, expressed in ground.
-            const SimTK::SpatialVec H =
-                m.matter.getMobilizedBody(b).getHCol(state, SimTK::MobilizerUIndex(m.coordinateMobility[c]));
-            const Vec3 v0 = H[1] - H[0] % p_GB[b];
-            for (int k = 0; k < 3; ++k) {
-                screw[c * 6 + k] = H[0][k];
-                screw[c * 6 + 3 + k] = v0[k];
-            }
-        }
+        for (size_t c = 0; c < m.coordinates.size(); ++c)
+            storeHingeColumn(&screw[c * 6], m.coordinateBody[c], m.coordinateMobility[c]);
+        for (size_t f = 0; f < m.followers.size(); ++f) storeHingeColumn(&followerScrew[f * 6], m.followers[f].body, 0);
         for (size_t f = 0; f < driven.size(); ++f)
             driven[f] = calcDrivenPose(m.drivenFrames[f], pose[m.drivenFrames[f].coordinate]);
+    }
+
+    void storeHingeColumn(double* S, SimTK::MobilizedBodyIndex b, int mobility) {
+        // H_PB_G: velocity of B in its parent, at B's origin, expressed in ground.
+        const SimTK::SpatialVec H = m.matter.getMobilizedBody(b).getHCol(state, SimTK::MobilizerUIndex(mobility));
+        const Vec3 v0 = H[1] - H[0] % p_GB[b];
+        for (int k = 0; k < 3; ++k) {
+            S[k] = H[0][k];
+            S[3 + k] = v0[k];
+        }
     }
 
     void evaluatePoints(int muscle) const {
@@ -96,6 +102,7 @@ double GeometryWorkspace::lengthAndMomentArms(int muscle, double* momentArms) co
     const std::vector<int>& spanned = w.m.spanned[muscle];
     std::fill(momentArms, momentArms + nc, 0.0);
     for (int c : spanned) w.dLdq[c] = 0.0;
+    for (const auto& fm : w.m.followers) w.dLdq[fm.coordinate] = 0.0;
 
     // dL/dq_c = sum_i g_i . dp_i/dq_c (g_i from pathLengthAndDirections). With
     // dp/dq_c = v_c + w_c x p for a point moved by c: g . dp/dq_c = g.v_c + (p x g).w_c;
@@ -111,6 +118,12 @@ double GeometryWorkspace::lengthAndMomentArms(int muscle, double* momentArms) co
             const double* S = &w.screw[c * 6];
             w.dLdq[c] += moment[0] * S[0] + moment[1] * S[1] + moment[2] * S[2] + g[0] * S[3] + g[1] * S[4] +
                          g[2] * S[5];
+        }
+        for (uint64_t f = w.m.followersMoving[p.body]; f; f &= f - 1) {
+            const int i = __builtin_ctzll(f);
+            const double* S = &w.followerScrew[i * 6];
+            w.dLdq[w.m.followers[i].coordinate] += moment[0] * S[0] + moment[1] * S[1] + moment[2] * S[2] +
+                                                   g[0] * S[3] + g[1] * S[4] + g[2] * S[5];
         }
         if (p.coordinate >= 0) w.dLdq[p.coordinate] += SimTK::dot(g, p.ds_G);
     }

@@ -58,14 +58,21 @@ void compileMusculotendonPaths(Model::Impl& m) {
 
         // A muscle spans coordinate c when c moves some of its points relative to
         // others: otherwise the whole path moves rigidly and dL/dc is exactly 0.
+        // Each mobility of c is looked at alone: its own mobilizer and each
+        // follower of c (a follower below c's mobilizer moves points relative
+        // to others that c's mobilizer moves too).
+        auto splitsPath = [&](const std::vector<uint64_t>& movedBits, int bit) {
+            bool moved = false, still = false;
+            for (const auto& p : path.points) ((movedBits[p.body] >> bit) & 1 ? moved : still) = true;
+            return moved && still;
+        };
         std::vector<int> spanned;
         for (int c = 0; c < nc; ++c) {
-            bool moved = false, still = false, own = false;
-            for (const auto& p : path.points) {
-                ((m.dependsOn[p.body] >> c) & 1 ? moved : still) = true;
-                own |= p.locationCoordinate == c;
-            }
-            if ((moved && still) || own) spanned.push_back(c);
+            bool spans = splitsPath(m.dependsOn, c);
+            for (size_t f = 0; f < m.followers.size(); ++f)
+                spans = spans || (m.followers[f].coordinate == c && splitsPath(m.followersMoving, static_cast<int>(f)));
+            for (const auto& p : path.points) spans = spans || p.locationCoordinate == c;
+            if (spans) spanned.push_back(c);
         }
         m.muscleByName[ms.name] = static_cast<int>(m.paths.size());
         m.paths.push_back(std::move(path));

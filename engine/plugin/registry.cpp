@@ -1,6 +1,7 @@
 #include "plugin/registry.h"
 
 #include <algorithm>
+#include <iostream>
 #include <cstdlib>
 #include <dirent.h>
 #include <dlfcn.h>
@@ -19,6 +20,17 @@ const char* toString(PluginKind kind) {
         case PluginKind::Writer: return "writer";
     }
     return "?";
+}
+
+void ImportOptions::warn(const std::string& message) const {
+    if (warning)
+        warning(message);
+    else
+        std::cerr << "warning: " << message << '\n';
+}
+
+ModelSpec ModelImporter::readOverlay(const std::string& path, ModelSpec, const ImportOptions&) const {
+    throw PluginError("'" + path + "' cannot be a muscle overlay: its format has no overlays (use a .yaml file)");
 }
 
 void ModelImporter::write(const ModelSpec&, const std::string& path) const {
@@ -182,12 +194,18 @@ void loadDefaultPlugins(const std::vector<std::string>& extra) {
     PluginRegistry::instance().loadFrom(PluginRegistry::searchPath(extra));
 }
 
-ModelSpec readModelFile(const std::string& path) {
+ModelSpec readModelFile(const std::string& path, const ImportOptions& options) {
     std::string file = path;
     if (isDirectory(file)) file += "/model.yaml";
     if (::access(file.c_str(), R_OK) != 0)
         throw ModelError(SourceLocation{file, 0}, "", "cannot open model file (no such file or not readable)");
-    return PluginRegistry::instance().importerFor(file).read(file);
+    return PluginRegistry::instance().importerFor(file).read(file, options);
+}
+
+ModelSpec readMuscleOverlay(const std::string& overlay, ModelSpec base, const ImportOptions& options) {
+    if (::access(overlay.c_str(), R_OK) != 0)
+        throw ModelError(SourceLocation{overlay, 0}, "", "cannot open muscle overlay (no such file or not readable)");
+    return PluginRegistry::instance().importerFor(overlay).readOverlay(overlay, std::move(base), options);
 }
 
 void writeModelFile(const ModelSpec& spec, const std::string& path) {

@@ -26,12 +26,32 @@ public:
     using std::runtime_error::runtime_error;
 };
 
+/// What a user can ask of an import, the same for every format. Formats for
+/// which an option means nothing ignore it.
+struct ImportOptions {
+    /// Join the root segment to ground with a free (6-dof) joint instead of a
+    /// weld: for formats whose root has no joint to ground (URDF). `--floating-base`.
+    bool floatingBase = false;
+    /// Receives each warning of the import (a parser's own warnings, something
+    /// dropped). Empty: written to stderr as "warning: MESSAGE".
+    std::function<void(const std::string&)> warning;
+
+    void warn(const std::string& message) const;
+};
+
 /// Reads (and optionally writes) a model file format, chosen by file extension.
 class ModelImporter {
 public:
     virtual ~ModelImporter() = default;
     /// Parses and validates; throws ModelError naming file and line on bad input.
     virtual ModelSpec read(const std::string& path) const = 0;
+    /// The same with options; by default ignores them.
+    virtual ModelSpec read(const std::string& path, const ImportOptions& options) const { return read(path); }
+    /// Reads a file of model elements (muscles, curves, landmarks, groups) that
+    /// reference `base`'s segments and coordinates by name, adds them to `base`
+    /// and validates the result (a muscle overlay, docs/model-format.md).
+    /// By default throws PluginError: the format has no overlays.
+    virtual ModelSpec readOverlay(const std::string& path, ModelSpec base, const ImportOptions& options) const;
     /// True if write() is implemented.
     virtual bool canWrite() const { return false; }
     /// Writes `spec` to `path` atomically (temporary file, then rename).
@@ -151,7 +171,10 @@ void loadDefaultPlugins(const std::vector<std::string>& extra = {});
 
 /// Reads a model with the importer its extension selects (plugins must be loaded).
 /// A folder means its model.yaml.
-ModelSpec readModelFile(const std::string& path);
+ModelSpec readModelFile(const std::string& path, const ImportOptions& options = {});
+/// Adds the muscles (and curves, landmarks, groups) of an overlay file to
+/// `base`, with the importer the overlay's extension selects.
+ModelSpec readMuscleOverlay(const std::string& overlay, ModelSpec base, const ImportOptions& options = {});
 /// Writes a model with the importer its extension selects.
 void writeModelFile(const ModelSpec& spec, const std::string& path);
 

@@ -151,4 +151,35 @@ ModelSpec coupledKneeModel(bool kneeTranslates) {
     return s;
 }
 
+ModelSpec mimicArmModel() {
+    ModelSpec s;
+    s.name = "mimic_arm";
+    for (const char* n : {"base", "arm", "finger", "tip"}) s.segments.push_back(segment(n, 1.0));
+    JointSpec ground = joint("ground_base", "ground", "base", {0, 0, 0});
+    JointSpec shoulder = joint("shoulder", "base", "arm", {0, 0.1, 0});
+    shoulder.coordinates = {coordinate("shoulder", -90 * kDeg, 90 * kDeg)};
+    shoulder.transform[0] = axis({0, 0, 1}, "shoulder", FunctionSpec::identity());
+    // The finger has mass and a child, so it cannot be a driven frame.
+    JointSpec finger = joint("finger", "arm", "finger", {0.05, -0.3, 0.02});
+    finger.frameInParent.orientation = {0.3, -0.2, 0.1};
+    finger.coordinates = {coordinate("finger", -3, 3)};
+    finger.transform[0] = axis({0, 0, 1}, "finger", FunctionSpec::identity());
+    finger.transform[3] = axis({1, 0, 0}, "finger", FunctionSpec::linear(0.02, 0.0));
+    JointSpec wrist = joint("wrist", "finger", "tip", {0, -0.2, 0});
+    wrist.coordinates = {coordinate("wrist", -60 * kDeg, 60 * kDeg)};
+    wrist.transform[0] = axis({1, 0, 0}, "wrist", FunctionSpec::identity());
+    s.joints = {ground, shoulder, finger, wrist};
+    CouplingSpec c;
+    c.name = "finger_follows_shoulder";
+    c.dependent = "finger";
+    c.independent = "shoulder";
+    c.function = FunctionSpec::linear(-1.5, 0.25);
+    s.couplings = {c};
+    s.muscles = {muscle("over_finger", {point("o", "base", {0.04, 0.05, 0.01}), point("i", "finger", {0.03, -0.1, 0.0})}),
+                 muscle("arm_to_tip", {point("o", "arm", {-0.03, -0.1, 0.02}), point("i", "tip", {0.02, -0.05, 0.01})}),
+                 muscle("base_to_tip", {point("o", "base", {-0.05, 0.0, 0.0}), point("v", "finger", {-0.02, -0.05, 0.0}),
+                                        point("i", "tip", {0.0, -0.1, 0.03})})};
+    return s;
+}
+
 }  // namespace sinew::test

@@ -14,4 +14,11 @@ namespace sinew::test {
 /// `kneeTranslates` false replaces the knee splines by constants.
 ModelSpec coupledKneeModel(bool kneeTranslates = true);
 
+/// A base, an arm on a pin (shoulder), a finger with mass whose joint follows
+/// the shoulder (rotation -1.5 q + 0.25 and a translation 0.02 m/rad along it,
+/// through a coupling, like a URDF mimic joint), and a tip on its own pin
+/// (wrist) below the finger. Three muscles: one over the finger joint, one from
+/// the arm to the tip, and one from the base over the finger to the tip.
+ModelSpec mimicArmModel();
+
 }  // namespace sinew::test

@@ -14,3 +14,13 @@ if(TARGET sinew_plugin_plot)
 endif()
 sinew_add_test(zajac_test unit zajac_test.cpp ../support/plugins.cpp)
 add_dependencies(zajac_test sinew_plugin_zajac sinew_plugin_yaml)
+
+# The URDF importer (plugins/urdf); the kinematics test computes its own chain
+# with urdfdom and Eigen.
+if(TARGET sinew_plugin_urdf)
+  find_package(urdfdom REQUIRED)
+  sinew_add_test(urdf_kinematics_test validation urdf_kinematics_test.cpp ../support/plugins.cpp
+                 ../support/command.cpp ../support/urdf_files.cpp)
+  target_link_libraries(urdf_kinematics_test PRIVATE urdfdom::urdfdom_model Eigen3::Eigen)
+  add_dependencies(urdf_kinematics_test sinew_plugin_urdf)
+endif()

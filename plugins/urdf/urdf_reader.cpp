@@ -1,0 +1,353 @@
+// URDF -> ModelSpec. Every URDF joint frame is the child link's frame, so each
+// joint's frame_in_parent is its <origin> and frame_in_child the identity; the
+// motion is one identity function per degree of freedom, which the builder maps
+// onto Pin, Slider, Planar and Bushing mobilizers exactly.
+#include "urdf_reader.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <fstream>
+#include <functional>
+#include <set>
+#include <sstream>
+#include <sys/stat.h>
+
+#include <Eigen/Eigenvalues>
+#include <urdf_parser/urdf_parser.h>
+
+#include "spec/model_error.h"
+#include "spec/validate.h"
+#include "urdf_console.h"
+#include "urdf_document.h"
+#include "urdf_frames.h"
+
+namespace sinew::urdf {
+
+namespace {
+
+constexpr double kPi = 3.141592653589793;
+
+std::string quoted(const char* kind, const std::string& name) { return std::string(kind) + " '" + name + "'"; }
+
+FrameSpec toFrame(const ::urdf::Pose& pose) {
+    FrameSpec f;
+    f.translation = {pose.position.x, pose.position.y, pose.position.z};
+    const auto& r = pose.rotation;
+    f.orientation = bodyFixedXYZ(rotationFromQuaternion(r.x, r.y, r.z, r.w));
+    return f;
+}
+
+bool exists(const std::string& p) {
+    struct stat st;
+    return ::stat(p.c_str(), &st) == 0;
+}
+
+// package://NAME/REST is found as DIR/NAME/REST for a folder DIR of
+// ROS_PACKAGE_PATH; file://PATH is PATH. Anything else is kept as written, to be
+// looked for in the model's folders (util/model_path.h); so is a package that
+// is not found: missing meshes are warned about where they are needed, never
+// an error.
+std::string resolveMesh(const std::string& uri) {
+    const std::string package = "package://", fileScheme = "file://";
+    if (uri.compare(0, fileScheme.size(), fileScheme) == 0) return uri.substr(fileScheme.size());
+    if (uri.compare(0, package.size(), package) != 0) return uri;
+    const std::string rest = uri.substr(package.size());
+    if (const char* env = std::getenv("ROS_PACKAGE_PATH")) {
+        std::stringstream dirs(env);
+        std::string dir;
+        while (std::getline(dirs, dir, ':'))
+            if (!dir.empty() && exists(dir + "/" + rest)) return dir + "/" + rest;
+    }
+    return uri;
+}
+
+// Principal moments >= 0 and each <= the sum of the other two (Simbody refuses
+// anything else, and a body that breaks it has no physical mass distribution).
+bool physicalInertia(const std::array<double, 6>& I) {
+    Eigen::Matrix3d M;
+    M << I[0], I[3], I[4], I[3], I[1], I[5], I[4], I[5], I[2];
+    const Eigen::Vector3d p = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(M, Eigen::EigenvaluesOnly).eigenvalues();
+    const double tolerance = 1e-9 * std::max(1e-12, std::abs(p.sum()));
+    return p.minCoeff() >= -tolerance && p[0] + p[1] >= p[2] - tolerance;
+}
+
+class Converter {
+public:
+    Converter(const ::urdf::ModelInterface& model, const UrdfOutline& outline, const std::string& file,
+              const ImportOptions& options)
+        : model_(model), outline_(outline), file_(file), options_(options) {}
+
+    ModelSpec convert() {
+        ModelSpec spec;
+        spec.name = model_.getName();
+        spec.sourceFile = file_;
+        spec.credits = "imported from the URDF " + file_;
+        // URDF and ROS put z up (REP 103).
+        spec.gravity = {0, 0, -9.80665};
+        for (const auto& name : outline_.links) spec.segments.push_back(segment(*model_.getLink(name)));
+        spec.joints.push_back(rootJoint(model_.getRoot()->name));
+        for (const auto& name : outline_.joints) addJoint(*model_.getJoint(name), spec);
+        checkDynamics(spec);
+        problems_.throwIfAny();
+        return spec;
+    }
+
+private:
+    SegmentSpec segment(const ::urdf::Link& link) {
+        SegmentSpec s;
+        s.name = link.name;
+        s.where = outline_.link(file_, link.name);
+        if (const auto& in = link.inertial) {
+            // URDF gives the inertia about the mass centre in the inertial frame;
+            // Sinew wants it about the mass centre in link axes: R I R^T.
+            const auto& r = in->origin.rotation;
+            s.mass = in->mass;
+            s.massCenter = {in->origin.position.x, in->origin.position.y, in->origin.position.z};
+            s.inertia = rotateInertia(rotationFromQuaternion(r.x, r.y, r.z, r.w),
+                                      {in->ixx, in->iyy, in->izz, in->ixy, in->ixz, in->iyz});
+            const bool anyInertia = std::any_of(s.inertia.begin(), s.inertia.end(), [](double v) { return v != 0; });
+            if (s.mass == 0 && anyInertia) {
+                // Exporters write a placeholder inertia on frames they give no
+                // mass (the ODRI Bolt's feet); without mass it means nothing, and
+                // Simbody cannot hold it.
+                options_.warn(s.where.file + ":" + std::to_string(s.where.line) + ": link '" + link.name +
+                              "': has mass 0 and a non-zero inertia; the inertia is ignored");
+                s.inertia = {0, 0, 0, 0, 0, 0};
+            }
+            if (!physicalInertia(s.inertia))
+                problems_.add(s.where, quoted("link", link.name),
+                              "inertia is not physical: its principal moments must be >= 0 and each at most the sum "
+                              "of the other two (triangle inequality)");
+        }
+        for (const auto& visual : link.visual_array) {
+            if (!visual || !visual->geometry || visual->geometry->type != ::urdf::Geometry::MESH) continue;
+            s.meshes.push_back(resolveMesh(static_cast<const ::urdf::Mesh&>(*visual->geometry).filename));
+        }
+        return s;
+    }
+
+    static TransformAxisSpec axis(const Vec3d& a, const std::string& coordinate = "") {
+        TransformAxisSpec t;
+        t.axis = a;
+        t.coordinate = coordinate;
+        t.function = coordinate.empty() ? FunctionSpec::constant(0.0) : FunctionSpec::identity();
+        return t;
+    }
+
+    static CoordinateSpec coordinate(const std::string& name, MotionType motion, const SourceLocation& where,
+                                     bool clamped = false) {
+        CoordinateSpec c;
+        c.name = name;
+        c.motion = motion;
+        c.clamped = clamped;
+        c.where = where;
+        return c;
+    }
+
+    // Rotations about (a, b, c), then translations along them: the layout of a
+    // free joint that the builder maps onto a Bushing.
+    static void freeMotion(JointSpec& j, const std::string& prefix) {
+        const char* names[6] = {"_rx", "_ry", "_rz", "_tx", "_ty", "_tz"};
+        const Vec3d e[3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
+        for (int k = 0; k < 6; ++k) {
+            const MotionType m = k < 3 ? MotionType::Rotational : MotionType::Translational;
+            j.coordinates.push_back(coordinate(prefix + names[k], m, j.where));
+            j.transform[k] = axis(e[k % 3], prefix + names[k]);
+            j.transform[k].where = j.where;
+        }
+    }
+
+    JointSpec rootJoint(const std::string& root) {
+        JointSpec j;
+        j.name = "ground_" + root;
+        j.parent = "ground";
+        j.child = root;
+        j.where = outline_.link(file_, root);
+        if (options_.floatingBase) {
+            freeMotion(j, root);
+        } else {
+            const auto e = frameAlong({1, 0, 0});
+            for (int k = 0; k < 6; ++k) j.transform[k] = axis(e[k % 3]);
+        }
+        return j;
+    }
+
+    void addJoint(const ::urdf::Joint& uj, ModelSpec& spec) {
+        JointSpec j;
+        j.name = uj.name;
+        j.parent = uj.parent_link_name;
+        j.child = uj.child_link_name;
+        j.where = outline_.joint(file_, uj.name);
+        j.frameInParent = toFrame(uj.parent_to_joint_origin_transform);
+        const std::string element = quoted("joint", uj.name);
+        // urdfdom does not normalize the axis; a fixed joint carries (0, 0, 0).
+        const Vec3d a{uj.axis.x, uj.axis.y, uj.axis.z};
+        const bool zero = a[0] == 0 && a[1] == 0 && a[2] == 0;
+        const auto e = frameAlong(zero ? Vec3d{1, 0, 0} : a);
+        for (int k = 0; k < 6; ++k) j.transform[k] = axis(e[k % 3]);
+        const auto limits = uj.limits;
+        switch (uj.type) {
+            case ::urdf::Joint::REVOLUTE:
+            case ::urdf::Joint::CONTINUOUS: {
+                CoordinateSpec c = coordinate(uj.name, MotionType::Rotational, j.where, uj.type == ::urdf::Joint::REVOLUTE);
+                // A continuous joint turns without end: its <limit> (often
+                // lower = upper = 0, as exporters write it) is not a range.
+                if (uj.type == ::urdf::Joint::REVOLUTE && limits) setRange(c, limits->lower, limits->upper);
+                j.coordinates.push_back(c);
+                j.transform[0].coordinate = uj.name;
+                j.transform[0].function = FunctionSpec::identity();
+                break;
+            }
+            case ::urdf::Joint::PRISMATIC: {
+                CoordinateSpec c = coordinate(uj.name, MotionType::Translational, j.where, limits != nullptr);
+                if (limits) setRange(c, limits->lower, limits->upper);
+                j.coordinates.push_back(c);
+                j.transform[3].coordinate = uj.name;
+                j.transform[3].function = FunctionSpec::identity();
+                break;
+            }
+            case ::urdf::Joint::PLANAR: {
+                // Turning about the axis n and sliding in the plane of (b, c):
+                // rotation1 about n, translation1 along b, translation2 along c.
+                j.coordinates.push_back(coordinate(uj.name + "_angle", MotionType::Rotational, j.where));
+                j.coordinates.push_back(coordinate(uj.name + "_x", MotionType::Translational, j.where));
+                j.coordinates.push_back(coordinate(uj.name + "_y", MotionType::Translational, j.where));
+                j.transform[0] = axis(e[0], uj.name + "_angle");
+                j.transform[3] = axis(e[1], uj.name + "_x");
+                j.transform[4] = axis(e[2], uj.name + "_y");
+                j.transform[5] = axis(e[0]);
+                break;
+            }
+            case ::urdf::Joint::FLOATING: freeMotion(j, uj.name); break;
+            case ::urdf::Joint::FIXED: break;
+            default: problems_.add(j.where, element, "unknown joint type"); return;
+        }
+        for (auto& t : j.transform) t.where = j.where;
+        if (uj.mimic) addMimic(uj, j, spec);
+        spec.joints.push_back(std::move(j));
+    }
+
+    void setRange(CoordinateSpec& c, double lower, double upper) {
+        c.rangeMin = lower;
+        c.rangeMax = upper;
+        // Zero is the URDF's reference pose; when the range excludes it, start
+        // at the nearest bound.
+        c.defaultValue = std::min(std::max(0.0, lower), upper);
+    }
+
+    // q = multiplier * q_leader + offset, followed to a joint that mimics none.
+    void addMimic(const ::urdf::Joint& uj, const JointSpec& j, ModelSpec& spec) {
+        const std::string element = quoted("joint", uj.name);
+        if (j.coordinates.size() != 1) {
+            problems_.add(j.where, element, "a mimic joint must have one degree of freedom (revolute, continuous or prismatic)");
+            return;
+        }
+        double multiplier = uj.mimic->multiplier, offset = uj.mimic->offset;
+        std::string leader = uj.mimic->joint_name;
+        std::set<std::string> seen{uj.name};
+        while (true) {
+            const auto l = model_.getJoint(leader);
+            if (!l) {
+                problems_.add(j.where, element, "mimics joint '" + leader + "', which does not exist");
+                return;
+            }
+            if (seen.count(leader)) {
+                problems_.add(j.where, element, "its mimic chain comes back to joint '" + leader + "'");
+                return;
+            }
+            if (l->type != ::urdf::Joint::REVOLUTE && l->type != ::urdf::Joint::CONTINUOUS &&
+                l->type != ::urdf::Joint::PRISMATIC) {
+                problems_.add(j.where, element, "mimics joint '" + leader + "', which has not one degree of freedom");
+                return;
+            }
+            if (!l->mimic) break;
+            seen.insert(leader);
+            offset += multiplier * l->mimic->offset;
+            multiplier *= l->mimic->multiplier;
+            leader = l->mimic->joint_name;
+        }
+        CouplingSpec c;
+        c.name = uj.name + "_mimic";
+        c.dependent = uj.name;
+        c.independent = leader;
+        c.function = FunctionSpec::linear(multiplier, offset);
+        c.where = j.where;
+        spec.couplings.push_back(c);
+    }
+
+    // A moving joint whose whole subtree is massless has no inertia to resist
+    // it: Simbody's accelerations come out NaN without an exception. A massless
+    // leaf that only mimics another joint is fine: the builder makes it a
+    // driven frame, without a body.
+    void checkDynamics(const ModelSpec& spec) {
+        std::map<std::string, double> mass;
+        std::map<std::string, std::vector<std::string>> children;
+        for (const auto& s : spec.segments) mass[s.name] = s.mass;
+        for (const auto& j : spec.joints) children[j.parent].push_back(j.child);
+        std::function<double(const std::string&)> subtree = [&](const std::string& link) {
+            double m = mass[link];
+            for (const auto& c : children[link]) m += subtree(c);
+            return m;
+        };
+        std::set<std::string> mimicking;
+        for (const auto& c : spec.couplings) mimicking.insert(c.dependent);
+        for (const auto& j : spec.joints) {
+            if (j.coordinates.empty() || subtree(j.child) > 0) continue;
+            if (mimicking.count(j.coordinates.front().name) && children[j.child].empty()) continue;
+            problems_.add(j.where, quoted("joint", j.name),
+                          "moves link '" + j.child + "', which has no mass and carries nothing with mass: its "
+                          "acceleration would be undefined (NaN). Give link '" + j.child +
+                              "' an <inertial> with mass, or make the joint fixed");
+        }
+    }
+
+    const ::urdf::ModelInterface& model_;
+    const UrdfOutline& outline_;
+    std::string file_;
+    const ImportOptions& options_;
+    DiagnosticList problems_;
+};
+
+std::string readText(const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    if (!in) throw ModelError(SourceLocation{path, 0}, "", "cannot open URDF file");
+    std::stringstream ss;
+    ss << in.rdbuf();
+    return ss.str();
+}
+
+}  // namespace
+
+ModelSpec readUrdf(const std::string& path, const ImportOptions& options) {
+    const std::string text = readText(path);
+    DiagnosticList problems;
+    const UrdfOutline outline = outlineUrdf(text, path, problems);
+    problems.throwIfAny();
+
+    ::urdf::ModelInterfaceSharedPtr model;
+    std::vector<ConsoleMessage> messages;
+    {
+        ConsoleCapture capture;
+        model = ::urdf::parseURDF(text);
+        messages = capture.messages();
+    }
+    std::vector<Diagnostic> errors;
+    for (const auto& m : messages) {
+        if (m.error)
+            errors.push_back({SourceLocation{path, 0}, "urdfdom", m.text});
+        else
+            options.warn(path + ": urdfdom: " + m.text);
+    }
+    if (!model) {
+        if (errors.empty()) errors.push_back({SourceLocation{path, 0}, "urdfdom", "could not read the file"});
+        throw ModelError(errors);
+    }
+    for (const auto& e : errors) options.warn(e.str());
+
+    ModelSpec spec = Converter(*model, outline, path, options).convert();
+    validateModelSpec(spec);
+    return spec;
+}
+
+}  // namespace sinew::urdf
