@@ -24,3 +24,8 @@ if(TARGET sinew_plugin_urdf)
   target_link_libraries(urdf_kinematics_test PRIVATE urdfdom::urdfdom_model Eigen3::Eigen)
   add_dependencies(urdf_kinematics_test sinew_plugin_urdf)
 endif()
+if(TARGET sinew_plugin_urdf)
+  sinew_add_test(urdf_importer_test unit urdf_importer_test.cpp ../support/plugins.cpp ../support/command.cpp
+                 ../support/urdf_files.cpp)
+  add_dependencies(urdf_importer_test sinew_plugin_urdf)
+endif()

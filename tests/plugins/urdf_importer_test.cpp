@@ -1,0 +1,242 @@
+// The URDF importer (plugins/urdf): the reference robots load, or are refused
+// with the message their data calls for; masses, mimic couplings, continuous
+// joints and meshes come through; every bad URDF written inline gets a message
+// naming file, line and the link or joint, and no model; urdfdom's own
+// console messages reach the user.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numeric>
+
+#include "model/model.h"
+#include "path/geometry_workspace.h"
+#include "plugin/registry.h"
+#include "spec/model_error.h"
+#include "support/command.h"
+#include "support/plugins.h"
+#include "support/urdf_files.h"
+#include "util/model_path.h"
+
+namespace sinew::test {
+namespace {
+
+const char* const kTwoLinks = R"(<robot name="two">
+  <link name="a"><inertial><mass value="1"/><inertia ixx="0.1" ixy="0" ixz="0" iyy="0.1" iyz="0" izz="0.1"/></inertial></link>
+  <link name="b"><inertial><mass value="1"/><inertia ixx="0.1" ixy="0" ixz="0" iyy="0.1" iyz="0" izz="0.1"/></inertial></link>
+  <joint name="j" type="revolute">
+    <parent link="a"/><child link="b"/>
+    <origin xyz="0 0 1" rpy="0 0 0"/><axis xyz="0 0 1"/><limit lower="-1" upper="1" effort="1" velocity="1"/>
+  </joint>
+</robot>
+)";
+
+std::string edited(std::string text, const std::string& from, const std::string& to) {
+    const size_t at = text.find(from);
+    EXPECT_NE(at, std::string::npos) << from;
+    if (at != std::string::npos) text.replace(at, from.size(), to);
+    return text;
+}
+
+// Loads `text` and returns the error message ("" if it loaded).
+std::string refusal(const std::string& text, std::vector<std::string>* warnings = nullptr) {
+    ImportOptions options;
+    options.warning = [&](const std::string& w) {
+        if (warnings) warnings->push_back(w);
+    };
+    try {
+        Model model(readModelFile(writeTempFile("bad.urdf", text), options));
+    } catch (const ModelError& e) {
+        return e.what();
+    }
+    return "";
+}
+
+class UrdfImporter : public ::testing::Test {
+protected:
+    void SetUp() override { loadBuildPlugins(); }
+};
+
+TEST_F(UrdfImporter, ReferenceRobotsLoadWithTheirMassesOrAreRefusedForTheirData) {
+    std::string dir;
+    if (!referenceDir("urdf", dir)) GTEST_SKIP() << "../shared/reference/urdf is absent";
+    struct Expected {
+        const char* file;
+        size_t links;
+        double mass;  // kg, from urdf/README.md
+    };
+    for (const Expected& e : {Expected{"human_gazebo_humanSubject01_48dof.urdf", 51, 62.2},
+                              Expected{"human_gazebo_humanSubjectWithMesh.urdf", 93, 60.0},
+                              Expected{"erd_bolt.urdf", 9, 1.254}, Expected{"erd_panda.urdf", 13, 17.452},
+                              Expected{"erd_double_pendulum_continuous.urdf", 3, 0.701}}) {
+        std::vector<std::string> warnings;
+        ImportOptions options;
+        options.warning = [&](const std::string& w) { warnings.push_back(w); };
+        Model model(readModelFile(dir + "/" + e.file, options));
+        const auto& segments = model.spec().segments;
+        const double mass = std::accumulate(segments.begin(), segments.end(), 0.0,
+                                            [](double m, const SegmentSpec& s) { return m + s.mass; });
+        EXPECT_EQ(segments.size(), e.links) << e.file;
+        EXPECT_NEAR(mass, e.mass, 5e-4) << e.file;
+        // The Bolt's massless feet carry a placeholder inertia: dropped, with a warning.
+        EXPECT_EQ(warnings.size(), std::string(e.file) == "erd_bolt.urdf" ? 2u : 0u) << e.file;
+    }
+    // The PR2 test file's data is not physical: two camera mounts break the
+    // triangle inequality (Izz 0.01 > Ixx + Iyy = 0.002) and each gripper's tip
+    // frame is a massless leaf on a prismatic joint.
+    const std::string message = refusal(slurp(dir + "/urdfdom_pr2_desc.urdf"));
+    for (const char* expected : {":911: link 'sensor_mount_link': inertia is not physical",
+                                 ":1020: link 'double_stereo_link': inertia is not physical",
+                                 ":2313: joint 'r_gripper_joint': moves link 'r_gripper_l_finger_tip_frame', which has no mass",
+                                 "joint 'l_gripper_joint': moves link 'l_gripper_l_finger_tip_frame'"})
+        EXPECT_NE(message.find(expected), std::string::npos) << expected << "\n" << message;
+}
+
+TEST_F(UrdfImporter, HumanSubjectTotalMassIs62Point2Kilograms) {
+    std::string dir;
+    if (!referenceDir("urdf", dir)) GTEST_SKIP() << "../shared/reference/urdf is absent";
+    const ModelSpec spec = readModelFile(dir + "/human_gazebo_humanSubject01_48dof.urdf");
+    double mass = 0;
+    int massless = 0;
+    for (const auto& s : spec.segments) mass += s.mass, massless += s.mass == 0;
+    // The README's 62.200 kg is rounded: the file's masses sum to 62.20002 kg.
+    EXPECT_NEAR(mass, 62.2, 5e-5);
+    EXPECT_EQ(massless, 26);  // the "fake" links between 1-dof rotations, accepted
+}
+
+TEST_F(UrdfImporter, MimicJointsFollowMultiplierTimesLeaderPlusOffset) {
+    // The panda's mimic has no multiplier or offset (defaults 1 and 0); the
+    // inline one has both, and mimics a mimic (the chain is composed).
+    std::string dir;
+    if (referenceDir("urdf", dir)) {
+        const ModelSpec panda = readModelFile(dir + "/erd_panda.urdf");
+        ASSERT_EQ(panda.couplings.size(), 1u);
+        EXPECT_EQ(panda.couplings[0].dependent, "panda_finger_joint2");
+        EXPECT_EQ(panda.couplings[0].independent, "panda_finger_joint1");
+        EXPECT_EQ(panda.couplings[0].function.slope, 1.0);
+        EXPECT_EQ(panda.couplings[0].function.intercept, 0.0);
+    }
+    std::string text = edited(kTwoLinks, "</robot>", R"(
+  <link name="c"><inertial><mass value="1"/><inertia ixx="0.1" ixy="0" ixz="0" iyy="0.1" iyz="0" izz="0.1"/></inertial></link>
+  <link name="d"><inertial><mass value="1"/><inertia ixx="0.1" ixy="0" ixz="0" iyy="0.1" iyz="0" izz="0.1"/></inertial></link>
+  <joint name="k" type="prismatic">
+    <parent link="a"/><child link="c"/><axis xyz="1 0 0"/><limit lower="-1" upper="1" effort="1" velocity="1"/>
+    <mimic joint="j" multiplier="-2" offset="0.1"/>
+  </joint>
+  <joint name="l" type="revolute">
+    <parent link="c"/><child link="d"/><axis xyz="0 1 0"/><limit lower="-1" upper="1" effort="1" velocity="1"/>
+    <mimic joint="k" multiplier="3" offset="-0.5"/>
+  </joint>
+</robot>)");
+    Model model(readModelFile(writeTempFile("mimic.urdf", text)));
+    GeometryWorkspace ws(model);
+    for (double q : {-0.8, 0.0, 0.3}) {
+        ws.setPose({q});
+        std::array<double, 9> Rc, Rd;
+        std::array<double, 3> pc, pd;
+        ws.segmentPose("c", Rc, pc);
+        ws.segmentPose("d", Rd, pd);
+        const double k = -2 * q + 0.1, l = 3 * k - 0.5;
+        EXPECT_NEAR(pc[0], k, 1e-15);
+        // d turns about y by l: its x axis is (cos l, 0, -sin l).
+        EXPECT_NEAR(Rd[0], std::cos(l), 1e-15);
+        EXPECT_NEAR(Rd[6], -std::sin(l), 1e-15);
+    }
+}
+
+TEST_F(UrdfImporter, ContinuousJointsAreUnboundedDespiteAZeroLimit) {
+    std::string dir;
+    if (!referenceDir("urdf", dir)) GTEST_SKIP() << "../shared/reference/urdf is absent";
+    Model model(readModelFile(dir + "/erd_double_pendulum_continuous.urdf"));
+    ASSERT_EQ(model.coordinates().size(), 2u);
+    for (const auto& c : model.coordinates()) EXPECT_FALSE(c.clamped) << c.name;
+    std::vector<double> pose{2.5, -7.0};
+    EXPECT_NO_THROW(model.checkPose(pose));
+    GeometryWorkspace ws(model);
+    ws.setPose(pose);
+    std::array<double, 9> R;
+    std::array<double, 3> p;
+    ws.segmentPose(model.spec().joints[1].child, R, p);
+    double turned = 0;
+    for (int i = 0; i < 9; ++i) turned = std::max(turned, std::abs(R[i] - (i % 4 == 0 ? 1.0 : 0.0)));
+    EXPECT_GT(turned, 0.1);  // a zero limit did not lock it
+}
+
+TEST_F(UrdfImporter, FloatingBaseFreesTheRoot) {
+    ImportOptions options;
+    options.floatingBase = true;
+    Model model(readModelFile(writeTempFile("two.urdf", kTwoLinks), options));
+    EXPECT_EQ(model.coordinates().size(), 7u);
+    EXPECT_EQ(model.mobilizerKind("ground_a"), "Bushing");
+    EXPECT_EQ(model.coordinates()[0].name, "a_rx");
+    Model welded(readModelFile(writeTempFile("two.urdf", kTwoLinks)));
+    EXPECT_EQ(welded.mobilizerKind("ground_a"), "Weld");
+}
+
+TEST_F(UrdfImporter, UnresolvedPackageMeshesAreKeptAndReportedMissingNotAnError) {
+    const std::string text = edited(kTwoLinks, "<link name=\"b\">",
+                                    R"(<link name="b"><visual><geometry><mesh filename="package://nowhere/meshes/b.stl"/></geometry></visual>)");
+    const ModelSpec spec = readModelFile(writeTempFile("mesh.urdf", text));
+    ASSERT_EQ(spec.segments[1].meshes.size(), 1u);
+    EXPECT_EQ(spec.segments[1].meshes[0], "package://nowhere/meshes/b.stl");
+    EXPECT_EQ(missingMeshes(spec), std::vector<std::string>{"package://nowhere/meshes/b.stl"});
+}
+
+TEST_F(UrdfImporter, InertiaIsRotatedIntoTheLinkFrame) {
+    // A rod along the inertial frame's x (Ixx small), turned 90 degrees about z
+    // by the inertial rpy: in link axes it lies along y.
+    const std::string text = edited(kTwoLinks, R"(<link name="b"><inertial><mass value="1"/><inertia ixx="0.1" ixy="0" ixz="0" iyy="0.1" iyz="0" izz="0.1"/>)",
+                                    R"(<link name="b"><inertial><origin xyz="0.1 0.2 0.3" rpy="0 0 1.5707963267948966"/><mass value="2"/><inertia ixx="0.001" ixy="0" ixz="0" iyy="0.2" iyz="0" izz="0.2"/>)");
+    const ModelSpec spec = readModelFile(writeTempFile("rod.urdf", text));
+    const SegmentSpec& b = spec.segments[1];
+    EXPECT_EQ(b.mass, 2.0);
+    EXPECT_EQ(b.massCenter, (Vec3d{0.1, 0.2, 0.3}));
+    EXPECT_NEAR(b.inertia[0], 0.2, 1e-15);
+    EXPECT_NEAR(b.inertia[1], 0.001, 1e-15);
+    EXPECT_NEAR(b.inertia[2], 0.2, 1e-15);
+    EXPECT_NEAR(b.inertia[3], 0.0, 1e-15);
+}
+
+TEST_F(UrdfImporter, BadUrdfsAreRefusedNamingTheLinkOrJoint) {
+    const std::string cases[][3] = {
+        {"missing parent link", edited(kTwoLinks, R"(<parent link="a"/>)", R"(<parent link="nowhere"/>)"),
+         "bad.urdf:4: joint 'j': parent link 'nowhere' does not exist"},
+        {"cycle", edited(kTwoLinks, "</robot>", R"(<joint name="back" type="fixed"><parent link="b"/><child link="a"/></joint>
+</robot>)"),
+         "joints form a cycle (each joint's parent link is the child of the next): "},
+        {"unknown joint type", edited(kTwoLinks, R"(type="revolute")", R"(type="hinge")"),
+         "bad.urdf:4: joint 'j': unknown joint type 'hinge'"},
+        {"NaN in an origin", edited(kTwoLinks, R"(xyz="0 0 1")", R"(xyz="0 nan 1")"),
+         "bad.urdf:6: joint 'j': origin xyz must be 3 finite numbers, got '0 nan 1'"},
+        {"negative mass", edited(kTwoLinks, R"(<link name="b"><inertial><mass value="1"/>)", R"(<link name="b"><inertial><mass value="-1"/>)"),
+         "bad.urdf:3: link 'b': mass must be >= 0, got -1"},
+        {"zero axis on a revolute", edited(kTwoLinks, R"(<axis xyz="0 0 1"/>)", R"(<axis xyz="0 0 0"/>)"),
+         "bad.urdf:6: joint 'j': a revolute joint needs a non-zero axis, got '0 0 0'"},
+        {"unknown mimic leader", edited(kTwoLinks, R"(<axis xyz="0 0 1"/>)", R"(<axis xyz="0 0 1"/><mimic joint="ghost"/>)"),
+         "bad.urdf:4: joint 'j': mimics joint 'ghost', which does not exist"},
+        {"massless leaf on a moving joint", edited(kTwoLinks, R"(<link name="b"><inertial><mass value="1"/><inertia ixx="0.1" ixy="0" ixz="0" iyy="0.1" iyz="0" izz="0.1"/></inertial></link>)", R"(<link name="b"/>)"),
+         "bad.urdf:4: joint 'j': moves link 'b', which has no mass"},
+        {"inertia breaking the triangle inequality", edited(kTwoLinks, R"(<link name="b"><inertial><mass value="1"/><inertia ixx="0.1" ixy="0" ixz="0" iyy="0.1" iyz="0" izz="0.1"/>)", R"(<link name="b"><inertial><mass value="1"/><inertia ixx="0.1" ixy="0" ixz="0" iyy="0.1" iyz="0" izz="0.3"/>)"),
+         "bad.urdf:3: link 'b': inertia is not physical"},
+    };
+    for (const auto& c : cases) {
+        const std::string message = refusal(c[1]);
+        EXPECT_NE(message.find(c[2]), std::string::npos) << c[0] << ": got\n" << message;
+    }
+    // The cycle names its joints.
+    const std::string cycle = refusal(cases[1][1]);
+    EXPECT_NE(cycle.find("j"), std::string::npos);
+    EXPECT_NE(cycle.find("back"), std::string::npos);
+}
+
+TEST_F(UrdfImporter, UrdfdomsOwnMessagesArePassedOn) {
+    // A revolute joint without <limit> is refused by urdfdom itself, which says
+    // why through console_bridge; that text must reach the user.
+    const std::string message =
+        refusal(edited(kTwoLinks, R"(<limit lower="-1" upper="1" effort="1" velocity="1"/>)", ""));
+    EXPECT_NE(message.find("urdfdom"), std::string::npos) << message;
+    EXPECT_NE(message.find("limit"), std::string::npos) << message;
+    EXPECT_NE(message.find("[j]"), std::string::npos) << message;
+}
+
+}  // namespace
+}  // namespace sinew::test
