@@ -9,6 +9,13 @@ namespace {
 class YamlModelImporter final : public sinew::ModelImporter {
 public:
     sinew::ModelSpec read(const std::string& path) const override { return sinew::yamlmodel::readModel(path); }
+    sinew::ModelSpec read(const std::string& path, const sinew::ImportOptions& options) const override {
+        return sinew::yamlmodel::readModel(path, options);
+    }
+    sinew::ModelSpec readOverlay(const std::string& path, sinew::ModelSpec base,
+                                 const sinew::ImportOptions& options) const override {
+        return sinew::yamlmodel::readOverlay(path, std::move(base), options);
+    }
     bool canWrite() const override { return true; }
     void write(const sinew::ModelSpec& spec, const std::string& path) const override {
         sinew::writeFileAtomically(path, [&](std::ostream& out) { sinew::yamlmodel::writeModel(spec, out); });

@@ -58,9 +58,18 @@ void completeRotationAxes(std::array<TransformAxisSpec, 6>& transform, const std
     }
 }
 
+// A path in a model file is relative to that file's folder.
+std::string besideFile(const std::string& file, const std::string& path) {
+    if (!path.empty() && path[0] == '/') return path;
+    const size_t slash = file.find_last_of('/');
+    return slash == std::string::npos ? path : file.substr(0, slash + 1) + path;
+}
+
 class ModelReader {
 public:
-    explicit ModelReader(Problems& problems) : problems_(problems) {}
+    /// `base`: read an overlay onto it; nullptr: read a model.
+    ModelReader(Problems& problems, const ImportOptions& options, const ModelSpec* base)
+        : problems_(problems), options_(options), base_(base) {}
 
     ModelSpec read(const YAML::Node& root);
     /// False when the file could not be read as a model at all, so that validating it would only add noise.
@@ -81,7 +90,12 @@ private:
     LandmarkSpec readLandmark(const Value& v, size_t index);
     MuscleGroupSpec readGroup(const Value& v, size_t index);
 
+    void readSkeleton(const Value& v, ModelSpec& spec);
+    void readIncludes(const Value& v, ModelSpec& spec);
+
     Problems& problems_;
+    const ImportOptions& options_;
+    const ModelSpec* base_;
     double angleFactor_ = kRadiansPerDegree;
     bool complete_ = false;
 };
@@ -94,18 +108,29 @@ ModelSpec ModelReader::read(const YAML::Node& root) {
         return spec;
     }
     if (!checkVersion(root)) return spec;
-    const Fields f(problems_, Value{root, root.Mark(), "", root.Mark()}, "",
-                   {"sinew_model", "name", "credits", "units", "gravity", "segments", "joints", "couplings", "curves",
-                    "muscles", "landmarks", "groups"});
+    const std::vector<std::string> overlayKeys = {"sinew_model", "units", "curves", "muscles", "landmarks", "groups"};
+    const std::vector<std::string> modelKeys = {"sinew_model", "name",   "credits",  "units",   "gravity",
+                                                "skeleton",    "include", "segments", "joints",  "couplings",
+                                                "curves",      "muscles", "landmarks", "groups"};
+    const Fields f(problems_, Value{root, root.Mark(), "", root.Mark()}, "", base_ ? overlayKeys : modelKeys);
     if (!f.ok()) return spec;
     if (!f.find("sinew_model"))
         problems_.add(YAML::Mark() /* line 1 */, "", "missing required key 'sinew_model' (the format version: 1)");
     complete_ = true;
 
     if (const Value* units = f.find("units")) readUnits(*units);
-    f.required("name", spec.name);
-    f.optional("credits", spec.credits);
-    f.optional("gravity", spec.gravity);
+    const Value* skeleton = base_ ? nullptr : f.find("skeleton");
+    if (base_) {
+        spec = *base_;
+    } else {
+        if (skeleton) readSkeleton(*skeleton, spec);
+        if (skeleton)
+            f.optional("name", spec.name);
+        else
+            f.required("name", spec.name);
+        f.optional("credits", spec.credits);
+        f.optional("gravity", spec.gravity);
+    }
 
     auto each = [&](const char* key, bool isRequired, auto&& readOne) {
         const Value* list = isRequired ? f.require(key) : f.find(key);
@@ -113,14 +138,17 @@ ModelSpec ModelReader::read(const YAML::Node& root) {
         size_t i = 0;
         for (const Value& item : items(problems_, *list, "")) readOne(item, i++);
     };
-    each("segments", true, [&](const Value& v, size_t i) { spec.segments.push_back(readSegment(v, i)); });
-    each("joints", true, [&](const Value& v, size_t i) { spec.joints.push_back(readJoint(v, i)); });
+    // A skeleton brings its own segments and joints; the file may add more.
+    const bool needSkeleton = !base_ && !skeleton;
+    each("segments", needSkeleton, [&](const Value& v, size_t i) { spec.segments.push_back(readSegment(v, i)); });
+    each("joints", needSkeleton, [&](const Value& v, size_t i) { spec.joints.push_back(readJoint(v, i)); });
     // Couplings and moving points need every coordinate's motion to convert their functions.
     each("couplings", false, [&](const Value& v, size_t i) { spec.couplings.push_back(readCoupling(v, i, spec)); });
     each("curves", false, [&](const Value& v, size_t i) { spec.curves.push_back(readCurve(v, i)); });
     each("muscles", false, [&](const Value& v, size_t i) { spec.muscles.push_back(readMuscle(v, i, spec)); });
     each("landmarks", false, [&](const Value& v, size_t i) { spec.landmarks.push_back(readLandmark(v, i)); });
     each("groups", false, [&](const Value& v, size_t i) { spec.groups.push_back(readGroup(v, i)); });
+    if (const Value* include = base_ ? nullptr : f.find("include")) readIncludes(*include, spec);
 
     // A curve reference carries the named function, so that nothing after the
     // reader needs to look it up; an unknown one is left to validation.
@@ -134,6 +162,43 @@ ModelSpec ModelReader::read(const YAML::Node& root) {
                 }
         }
     return spec;
+}
+
+// The skeleton is any importable model (a URDF, another native file), read
+// with its own importer; this file's name, if given, replaces its name.
+void ModelReader::readSkeleton(const Value& v, ModelSpec& spec) {
+    std::string path;
+    if (!parse(problems_, v, "skeleton", path)) return;
+    const std::string file = besideFile(problems_.file(), path);
+    try {
+        spec = readModelFile(file, options_);
+    } catch (const ModelError& e) {
+        problems_.addFound(e.diagnostics());
+        complete_ = false;
+    } catch (const std::exception& e) {  // no importer for it
+        problems_.add(v.mark, "skeleton", e.what());
+        complete_ = false;
+    }
+    spec.sourceFile = problems_.file();
+}
+
+// Each included file is a muscle overlay onto what has been read so far.
+void ModelReader::readIncludes(const Value& v, ModelSpec& spec) {
+    std::vector<std::string> files;
+    if (!parse(problems_, v, "include", files)) return;
+    for (const auto& path : files) {
+        try {
+            spec = readMuscleOverlay(besideFile(problems_.file(), path), std::move(spec), options_);
+        } catch (const ModelError& e) {
+            problems_.addFound(e.diagnostics());
+            complete_ = false;
+            return;
+        } catch (const std::exception& e) {
+            problems_.add(v.mark, "include", e.what());
+            complete_ = false;
+            return;
+        }
+    }
 }
 
 // Another version's keys would each be reported as unknown; say only this.
@@ -421,14 +486,15 @@ void addValidationProblems(std::vector<Diagnostic>& problems, const std::vector<
 
 }  // namespace
 
-ModelSpec readModel(const std::string& path) {
+namespace {
+ModelSpec readFile(const std::string& path, const ImportOptions& options, const ModelSpec* base) {
     std::vector<Diagnostic> found;
     Problems problems(path, found);
     ModelSpec spec;
     bool complete = false;
     try {
         const YAML::Node root = YAML::LoadFile(path);
-        ModelReader reader(problems);
+        ModelReader reader(problems, options, base);
         spec = reader.read(root);
         complete = reader.complete();
     } catch (const YAML::BadFile&) {
@@ -444,11 +510,21 @@ ModelSpec readModel(const std::string& path) {
         }
     }
     if (!found.empty()) {
-        std::stable_sort(found.begin(), found.end(),
-                         [](const Diagnostic& a, const Diagnostic& b) { return a.where.line < b.where.line; });
+        // In line order within each file, this file's problems first.
+        std::stable_sort(found.begin(), found.end(), [&](const Diagnostic& a, const Diagnostic& b) {
+            if (a.where.file != b.where.file) return a.where.file == path && b.where.file != path;
+            return a.where.line < b.where.line;
+        });
         throw ModelError(std::move(found));
     }
     return spec;
+}
+}  // namespace
+
+ModelSpec readModel(const std::string& path, const ImportOptions& options) { return readFile(path, options, nullptr); }
+
+ModelSpec readOverlay(const std::string& path, ModelSpec base, const ImportOptions& options) {
+    return readFile(path, options, &base);
 }
 
 }  // namespace sinew::yamlmodel

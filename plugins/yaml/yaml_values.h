@@ -37,6 +37,8 @@ public:
     void add(const YAML::Mark& m, const std::string& element, const std::string& message) {
         out_.push_back({loc(m), element, message});
     }
+    /// Problems found in another file (a skeleton, an include), kept with their own locations.
+    void addFound(const std::vector<Diagnostic>& found) { out_.insert(out_.end(), found.begin(), found.end()); }
 
 private:
     std::string file_;

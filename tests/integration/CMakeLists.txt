@@ -4,3 +4,8 @@ sinew_add_test(cli_test integration cli_test.cpp ../support/command.cpp)
 add_dependencies(cli_test sinew)
 sinew_add_test(sensitivity_cli_test integration sensitivity_cli_test.cpp ../support/command.cpp)
 add_dependencies(sensitivity_cli_test sinew)
+if(TARGET sinew_plugin_urdf)
+  sinew_add_test(urdf_leg_test integration urdf_leg_test.cpp ../support/command.cpp ../support/plugins.cpp
+                 ../support/urdf_files.cpp)
+  add_dependencies(urdf_leg_test sinew sinew_plugin_urdf sinew_plugin_yaml)
+endif()

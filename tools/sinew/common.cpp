@@ -13,8 +13,29 @@
 
 namespace sinew {
 
-std::unique_ptr<Model> loadModel(const std::string& argument, ModelOptions options, bool needMeshes) {
-    ModelSpec spec = readModelFile(resolveModelPath(argument));
+void addImportOptions(CLI::App* command, ModelSource& source) {
+    command->add_flag("--floating-base", source.import.floatingBase,
+                      "join the root segment to ground with a free 6-dof joint instead of a weld (URDF)");
+}
+
+bool isMuscleOverlay(const std::string& value) {
+    auto endsWith = [&](const char* ext) {
+        const std::string e(ext);
+        return value.size() > e.size() && value.compare(value.size() - e.size(), e.size(), e) == 0;
+    };
+    struct stat st;
+    return (endsWith(".yaml") || endsWith(".yml")) && ::stat(value.c_str(), &st) == 0 && S_ISREG(st.st_mode);
+}
+
+ModelSpec loadModelSpec(const std::string& argument, const ModelSource& source) {
+    ModelSpec spec = readModelFile(resolveModelPath(argument), source.import);
+    if (!source.overlay.empty()) spec = readMuscleOverlay(source.overlay, std::move(spec), source.import);
+    return spec;
+}
+
+std::unique_ptr<Model> loadModel(const std::string& argument, ModelOptions options, bool needMeshes,
+                                 const ModelSource& source) {
+    ModelSpec spec = loadModelSpec(argument, source);
     const auto missing = needMeshes ? missingMeshes(spec) : std::vector<std::string>{};
     if (!missing.empty()) {
         std::string names;

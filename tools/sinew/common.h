@@ -7,16 +7,35 @@
 #include <CLI/CLI.hpp>
 
 #include "model/model.h"
+#include "plugin/registry.h"
 
 namespace sinew {
 
 /// Exit codes: 0 success, 1 model or input error, 2 usage error.
 enum ExitCode { kExitOk = 0, kExitInputError = 1, kExitUsageError = 2 };
 
+/// How a command reads its model: import options and an optional muscle overlay.
+struct ModelSource {
+    ImportOptions import;
+    std::string overlay;   ///< a muscle overlay file (`--muscles overlay.yaml`), or ""
+};
+
+/// Adds `--floating-base` to a command that loads a model.
+void addImportOptions(CLI::App* command, ModelSource& source);
+
+/// The rule for `--muscles VALUE`: VALUE is a muscle overlay file when it ends
+/// in .yaml or .yml and names an existing file; otherwise it selects muscles
+/// by name, group:NAME or all.
+bool isMuscleOverlay(const std::string& value);
+
+/// Resolves and reads a model (see resolveModelPath), then adds the overlay.
+ModelSpec loadModelSpec(const std::string& argument, const ModelSource& source = {});
+
 /// Resolves, reads and builds a model (see resolveModelPath). With
 /// `needMeshes` (commands that show or list them), warns on stderr about
 /// meshes that are not found.
-std::unique_ptr<Model> loadModel(const std::string& argument, ModelOptions options = {}, bool needMeshes = false);
+std::unique_ptr<Model> loadModel(const std::string& argument, ModelOptions options = {}, bool needMeshes = false,
+                                 const ModelSource& source = {});
 
 /// Refuses, before any work is done, outputs that cannot be written: a folder
 /// that does not exist or is not writable, a path that is a folder, two outputs
@@ -29,5 +48,6 @@ void addInfoCommand(CLI::App& app, std::function<int()>& run);
 void addSweepCommand(CLI::App& app, std::function<int()>& run);
 void addSensitivityCommand(CLI::App& app, std::function<int()>& run);
 void addSurgeryCommand(CLI::App& app, std::function<int()>& run);
+void addConvertCommand(CLI::App& app, std::function<int()>& run);
 
 }  // namespace sinew

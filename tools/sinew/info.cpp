@@ -11,12 +11,13 @@ namespace sinew {
 namespace {
 struct InfoOptions {
     std::string model;
+    ModelSource source;
 };
 
 double deg(double rad) { return rad * 180.0 / M_PI; }
 
 int runInfo(const InfoOptions& o) {
-    const auto model = loadModel(o.model, ModelOptions{}, true);
+    const auto model = loadModel(o.model, ModelOptions{}, true, o.source);
     const ModelSpec& s = model->spec();
     std::printf("model %s (%s)\n", s.name.c_str(), s.sourceFile.c_str());
     if (!s.credits.empty()) std::printf("  %s\n", s.credits.c_str());
@@ -80,6 +81,7 @@ void addInfoCommand(CLI::App& app, std::function<int()>& run) {
     CLI::App* cmd = app.add_subcommand("info", "List a model's segments, joints, coordinates, muscles, groups and plugins");
     cmd->footer("Example:\n  sinew info delp1990");
     cmd->add_option("MODEL", opts->model, "model file, folder with model.yaml, or shipped model name")->required();
+    addImportOptions(cmd, opts->source);
     cmd->callback([opts, &run] { run = [opts] { return runInfo(*opts); }; });
 }
 

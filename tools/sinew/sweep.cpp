@@ -26,6 +26,7 @@ struct SweepOptions {
     bool rigidTendon = false;
     double activation = 1.0;
     int threads = 0;
+    ModelSource source;
 };
 
 // Unit of an output column, for labels.
@@ -119,10 +120,21 @@ ProgressCallback progressBar() {
 int runSweep(const SweepOptions& o) {
     if (!(o.activation >= 0.0 && o.activation <= 1.0))
         throw ModelError(SourceLocation{}, "", "--activation must lie in [0, 1], got " + std::to_string(o.activation));
-    checkOutputPaths({o.out, o.totals, o.plot}, {resolveModelPath(o.model)});
-    const auto model = loadModel(o.model, ModelOptions{true, o.rigidTendon});
+    // --muscles overlay.yaml adds that file's muscles and sweeps them all.
+    ModelSource source = o.source;
+    std::string selection = o.muscles;
+    if (isMuscleOverlay(o.muscles)) {
+        source.overlay = o.muscles;
+        selection.clear();
+    }
+    checkOutputPaths({o.out, o.totals, o.plot}, {resolveModelPath(o.model), source.overlay});
+    const size_t baseMuscles = source.overlay.empty() ? 0 : loadModelSpec(o.model, {o.source.import, ""}).muscles.size();
+    const auto model = loadModel(o.model, ModelOptions{true, o.rigidTendon}, false, source);
+    if (!source.overlay.empty())
+        for (int m = static_cast<int>(baseMuscles); m < model->numMuscles(); ++m)
+            selection += (selection.empty() ? "" : ",") + model->muscleName(m);
     const PoseGrid grid = makePoseGrid(*model, o.vary, o.set);
-    const std::vector<int> muscles = model->selectMuscles(o.muscles);
+    const std::vector<int> muscles = model->selectMuscles(selection);
     const auto& registry = PluginRegistry::instance();
     // Find every writer before computing, so that a bad file name fails fast.
     const TableWriter& writer = registry.writerFor(o.out);
@@ -189,7 +201,11 @@ void addSweepCommand(CLI::App& app, std::function<int()>& run) {
     cmd->add_option("--vary", o->vary, "COORD=FROM:TO:STEP (or COORD=V1,V2,...); repeat for a grid")
         ->type_name("COORD=FROM:TO:STEP");
     cmd->add_option("--set", o->set, "COORD=VALUE for a coordinate held fixed")->type_name("COORD=VALUE");
-    cmd->add_option("--muscles", o->muscles, "comma-separated names, group:NAME, or all")->type_name("LIST");
+    cmd->add_option("--muscles", o->muscles,
+                    "comma-separated names, group:NAME, or all; or a muscle overlay file (.yaml) whose muscles are "
+                    "added to the model and swept")
+        ->type_name("LIST|FILE");
+    addImportOptions(cmd, o->source);
     cmd->add_option("--activation", o->activation, "activation of every muscle, in [0, 1] (default 1)")
         ->type_name("A");
     cmd->add_flag("--rigid-tendon", o->rigidTendon, "use every muscle's rigid-tendon variant");
