@@ -10,4 +10,6 @@ sinew_add_test(sensitivity_test unit sensitivity_test.cpp ../support/plugins.cpp
 add_dependencies(sensitivity_test sinew_plugin_zajac sinew_plugin_yaml)
 sinew_add_test(surgery_test unit surgery_test.cpp ../support/plugins.cpp ../support/moment_arm_check.cpp)
 add_dependencies(surgery_test sinew_plugin_yaml sinew_plugin_zajac)
-sinew_add_test(coupled_joint_test unit coupled_joint_test.cpp test_models.cpp ../support/moment_arm_check.cpp)
+sinew_add_test(coupled_joint_test unit coupled_joint_test.cpp test_models.cpp ../support/moment_arm_check.cpp
+               ../support/plugins.cpp)
+add_dependencies(coupled_joint_test sinew_plugin_zajac)

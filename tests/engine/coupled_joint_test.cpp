@@ -3,15 +3,20 @@
 // coordinate, kept equal in dynamics by a CoordinateCoupler constraint.
 // Checks: the pose follows f(q); moment arms across it equal -dL/dq by central
 // differences (the chain rule through the follower); the constrained dynamics
-// moves the follower with its leader.
+// moves the follower with its leader; the muscles' generalized forces, with the
+// follower's added to its coordinate's (virtual work: dq_follower = dq), equal
+// tendon force times moment arm.
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <cstdio>
 
 #include "model/model_impl.h"
+#include "muscle/muscle_model.h"
+#include "muscle/musculotendon_force.h"
 #include "path/geometry_workspace.h"
 #include "support/moment_arm_check.h"
+#include "support/plugins.h"
 #include "test_models.h"
 
 namespace sinew::test {
@@ -95,6 +100,41 @@ TEST(CoupledJoint, DynamicsMovesTheFollowerWithItsLeader) {
     EXPECT_TRUE(std::isfinite(shoulder));
     EXPECT_GT(std::abs(shoulder), 1e-2);  // the forces do move it
     EXPECT_NEAR(follower, shoulder, 1e-9 * std::abs(shoulder));
+}
+
+TEST(CoupledJoint, GeneralizedForcesThroughTheFollowerAreMomentArmsTimesTendonForce) {
+    loadBuildPlugins();  // the zajac muscle model
+    Model model(mimicArmModel(), ModelOptions{true, false});
+    const Model::Impl& m = model.impl();
+    GeometryWorkspace ws(model);
+    const size_t nc = model.coordinates().size();
+    std::vector<double> arms(nc);
+    double worst = 0, largest = 0;
+    for (double shoulder : {-1.0, 0.2, 1.3}) {
+        const std::vector<double> q{shoulder, 0.5};
+        ws.setPose(q);
+        SimTK::State s = m.defaultState;
+        m.setCoordinateValues(s, q);
+        m.system.realize(s, SimTK::Stage::Position);
+        for (int k = 0; k < model.numMuscles(); ++k) {
+            SimTK::Vector_<SimTK::SpatialVec> bodyForces(m.matter.getNumBodies(), SimTK::SpatialVec(SimTK::Vec3(0)));
+            SimTK::Vector_<SimTK::Vec3> particles;
+            SimTK::Vector mobility(s.getNU(), 0.0), generalized;
+            m.muscleForces[k]->calcForce(s, bodyForces, particles, mobility);
+            m.matter.multiplyBySystemJacobianTranspose(s, bodyForces, generalized);
+            generalized += mobility;
+            for (const auto& f : m.followers) generalized[m.uIndex[f.coordinate]] += generalized[f.u];
+            const double T = m.muscleForces[k]->calcTendonForce(s);
+            ws.lengthAndMomentArms(k, arms.data());
+            for (size_t c = 0; c < nc; ++c) {
+                worst = std::max(worst, std::abs(generalized[m.uIndex[c]] - T * arms[c]) / std::max(1.0, std::abs(T * arms[c])));
+                largest = std::max(largest, std::abs(T * arms[c]));
+            }
+        }
+    }
+    std::printf("mimic arm: max relative |f - T r| = %.3g, largest moment %.3g N m\n", worst, largest);
+    EXPECT_LT(worst, 1e-9);
+    EXPECT_GT(largest, 1.0);
 }
 
 }  // namespace

@@ -136,5 +136,19 @@ muscles:
     EXPECT_FALSE(exists(out));
 }
 
+TEST_F(UrdfLeg, ABadUrdfFailsTheCommandAndWritesNothing) {
+    const std::string bad = writeTempFile("bad.urdf", R"(<robot name="bad">
+  <link name="a"/>
+  <joint name="j" type="hinge"><parent link="a"/><child link="b"/></joint>
+</robot>
+)");
+    const std::string out = tempDir() + "/bad.yaml";
+    const CommandResult r = sinew("convert " + bad + " --out " + out);
+    EXPECT_EQ(r.code, 1) << r.output;
+    EXPECT_NE(r.output.find("bad.urdf:3: joint 'j': unknown joint type 'hinge'"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("bad.urdf:3: joint 'j': child link 'b' does not exist"), std::string::npos) << r.output;
+    EXPECT_FALSE(exists(out));
+}
+
 }  // namespace
 }  // namespace sinew::test

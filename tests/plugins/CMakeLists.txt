@@ -20,9 +20,9 @@ add_dependencies(zajac_test sinew_plugin_zajac sinew_plugin_yaml)
 if(TARGET sinew_plugin_urdf)
   find_package(urdfdom REQUIRED)
   sinew_add_test(urdf_kinematics_test validation urdf_kinematics_test.cpp ../support/plugins.cpp
-                 ../support/command.cpp ../support/urdf_files.cpp)
+                 ../support/command.cpp ../support/urdf_files.cpp ../support/moment_arm_check.cpp)
   target_link_libraries(urdf_kinematics_test PRIVATE urdfdom::urdfdom_model Eigen3::Eigen)
-  add_dependencies(urdf_kinematics_test sinew_plugin_urdf)
+  add_dependencies(urdf_kinematics_test sinew_plugin_urdf sinew_plugin_yaml)
 endif()
 if(TARGET sinew_plugin_urdf)
   sinew_add_test(urdf_importer_test unit urdf_importer_test.cpp ../support/plugins.cpp ../support/command.cpp

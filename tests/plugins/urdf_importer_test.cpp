@@ -236,6 +236,14 @@ TEST_F(UrdfImporter, UrdfdomsOwnMessagesArePassedOn) {
     EXPECT_NE(message.find("urdfdom"), std::string::npos) << message;
     EXPECT_NE(message.find("limit"), std::string::npos) << message;
     EXPECT_NE(message.find("[j]"), std::string::npos) << message;
+    // A problem urdfdom reports but survives (an empty <geometry>) loads, and
+    // urdfdom's words reach the warning sink.
+    std::vector<std::string> warnings;
+    EXPECT_EQ(refusal(edited(kTwoLinks, "<link name=\"b\">", "<link name=\"b\"><visual><geometry></geometry></visual>"),
+                      &warnings),
+              "");
+    ASSERT_FALSE(warnings.empty());
+    EXPECT_NE(warnings[0].find("urdfdom: Geometry tag contains no child element"), std::string::npos) << warnings[0];
 }
 
 }  // namespace

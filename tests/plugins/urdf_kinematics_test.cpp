@@ -3,7 +3,9 @@
 // joint origins and joint motions from the root, at 50 seeded random joint
 // values (mimic joints at multiplier * q + offset), to 1e-12 m and 1e-12 rad.
 // The reference robots of ../shared/reference/urdf and an inline robot with
-// every joint type, odd axes, and a pitch of exactly 90 degrees.
+// every joint type, odd axes, and a pitch of exactly 90 degrees. Moment arms
+// of muscles across the PR2 gripper's mimic joints (followers with mass, one
+// below another) against central differences.
 #include <gtest/gtest.h>
 
 #include <cstdio>
@@ -18,6 +20,7 @@
 #include "path/geometry_workspace.h"
 #include "plugin/registry.h"
 #include "support/command.h"
+#include "support/moment_arm_check.h"
 #include "support/plugins.h"
 #include "support/urdf_files.h"
 
@@ -196,6 +199,31 @@ TEST_F(UrdfKinematics, EveryJointTypeMatchesTheEigenChain) {
     EXPECT_EQ(model.mobilizerKind("twin").rfind("SpatialFunction (follows shoulder)", 0), 0u) << model.mobilizerKind("twin");
 }
 
+TEST_F(UrdfKinematics, MomentArmsAboutEveryJointTypeMatchFiniteDifferences) {
+    // Muscles across the Pin, Slider, Planar and Bushing mobilizers and the
+    // follower: each mobilizer's hinge columns (u = dq/dt) against -dL/dq.
+    const std::string file = writeTempFile("every_joint.urdf", kEveryJoint);
+    const std::string overlay = writeTempFile("every_joint_muscles.yaml", R"(sinew_model: 1
+muscles:
+  - {name: to_tool, max_isometric_force: 100, optimal_fiber_length: 0.1, tendon_slack_length: 0.2,
+     path: [{name: o, segment: base, location: [0.05, -0.02, 0.1]}, {name: i, segment: tool, location: [0.01, 0.02, -0.03]}]}
+  - {name: to_drone, max_isometric_force: 100, optimal_fiber_length: 0.1, tendon_slack_length: 0.2,
+     path: [{name: o, segment: arm, location: [0.05, -0.02, 0.1]}, {name: i, segment: drone, location: [0.03, 0.02, -0.01]}]}
+  - {name: to_copy, max_isometric_force: 100, optimal_fiber_length: 0.1, tendon_slack_length: 0.2,
+     path: [{name: o, segment: base, location: [-0.05, 0.02, 0.1]}, {name: i, segment: copy, location: [0.03, 0.02, -0.01]}]}
+)");
+    for (bool floating : {false, true}) {
+        ImportOptions options;
+        options.floatingBase = floating;
+        Model model(readMuscleOverlay(overlay, readModelFile(file, options)));
+        const MomentArmCheck r = checkMomentArms(model, 100, 9, 2e-6);  // short paths: see the PR2 test
+        std::printf("every joint type%s: max |r_jacobian - r_fd| = %.3g m over %ld comparisons (%ld non-zero)\n",
+                    floating ? " (floating base)" : "", r.maxError, r.comparisons, r.nonZeroSpanned);
+        EXPECT_LE(r.maxError, 1e-9) << r.worst;
+        EXPECT_GT(r.nonZeroSpanned, 500);
+    }
+}
+
 TEST_F(UrdfKinematics, ReferenceRobotsMatchTheEigenChain) {
     std::string dir;
     if (!referenceDir("urdf", dir)) GTEST_SKIP() << "../shared/reference/urdf is absent";
@@ -209,6 +237,39 @@ TEST_F(UrdfKinematics, ReferenceRobotsMatchTheEigenChain) {
                     file.substr(file.find_last_of('/') + 1).c_str(), e.position, e.rotation);
         EXPECT_LE(e.position, 1e-12) << file;
         EXPECT_LE(e.rotation, 1e-12) << file;
+    }
+}
+
+TEST_F(UrdfKinematics, MomentArmsAcrossMimicJointsMatchFiniteDifferences) {
+    std::string dir;
+    if (!referenceDir("urdf", dir)) GTEST_SKIP() << "../shared/reference/urdf is absent";
+    // The right gripper: l_finger is the leader; r_finger, the parallel links
+    // and both tips follow it (r_parallel with multiplier -1; r_finger_tip
+    // below r_finger), and the tip frame hangs from r_finger_tip on its own
+    // prismatic joint.
+    auto muscle = [](const char* name, const char* from, const char* to) {
+        return std::string("  - {name: ") + name +
+               ", max_isometric_force: 100, optimal_fiber_length: 0.02, tendon_slack_length: 0.05, path: [" +
+               "{name: o, segment: " + from + ", location: [0.01, 0.005, -0.004]}, {name: i, segment: " + to +
+               ", location: [0.02, -0.003, 0.006]}]}\n";
+    };
+    const std::string overlay = writeTempFile(
+        "gripper.yaml", "sinew_model: 1\nmuscles:\n" + muscle("palm_to_r_tip", "r_gripper_palm_link", "r_gripper_r_finger_tip_link") +
+                            muscle("across_fingers", "r_gripper_l_finger_link", "r_gripper_r_finger_tip_link") +
+                            muscle("parallel_to_frame", "r_gripper_r_parallel_link", "r_gripper_l_finger_tip_frame") +
+                            muscle("forearm_to_l_tip", "r_forearm_link", "r_gripper_l_finger_tip_link"));
+    Model model(readMuscleOverlay(overlay, readModelFile(repairedPr2(dir))));
+    // h = 2e-6: the gripper muscles are a few centimetres long, so the
+    // truncation error of h = 1e-5 (about 1e-9 here) would dominate.
+    const MomentArmCheck r = checkMomentArms(model, 50, 3, 2e-6);
+    std::printf("PR2 gripper muscles: max |r_jacobian - r_fd| = %.3g m over %ld comparisons (%ld non-zero)\n",
+                r.maxError, r.comparisons, r.nonZeroSpanned);
+    EXPECT_LE(r.maxError, 1e-9) << r.worst;
+    EXPECT_GT(r.nonZeroSpanned, 100);
+    const int leader = model.coordinateIndex("r_gripper_l_finger_joint");
+    for (int m = 0; m < model.numMuscles(); ++m) {
+        const auto& spanned = model.spannedCoordinates(m);
+        EXPECT_NE(std::find(spanned.begin(), spanned.end(), leader), spanned.end()) << model.muscleName(m);
     }
 }
 
