@@ -173,6 +173,7 @@ void ModelReader::readSkeleton(const Value& v, ModelSpec& spec) {
     try {
         spec = readModelFile(file, options_);
     } catch (const ModelError& e) {
+        problems_.add(v.mark, "skeleton", "'" + path + "' cannot be read:");
         problems_.addFound(e.diagnostics());
         complete_ = false;
     } catch (const std::exception& e) {  // no importer for it
@@ -190,6 +191,7 @@ void ModelReader::readIncludes(const Value& v, ModelSpec& spec) {
         try {
             spec = readMuscleOverlay(besideFile(problems_.file(), path), std::move(spec), options_);
         } catch (const ModelError& e) {
+            problems_.add(v.mark, "include", "'" + path + "' cannot be added:");
             problems_.addFound(e.diagnostics());
             complete_ = false;
             return;

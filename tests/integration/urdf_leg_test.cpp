@@ -6,6 +6,7 @@
 // bad overlay is refused naming its file, line and muscle.
 #include <gtest/gtest.h>
 
+#include <fstream>
 #include <random>
 
 #include "model/model.h"
@@ -134,6 +135,30 @@ muscles:
     EXPECT_NE(r.output.find("bad_overlay.yaml:9: muscle 'lost' point 'b'"), std::string::npos) << r.output;
     EXPECT_NE(r.output.find("nowhere_r"), std::string::npos) << r.output;
     EXPECT_FALSE(exists(out));
+}
+
+TEST_F(UrdfLeg, ProblemsInASkeletonOrAnIncludeNameBothFiles) {
+    const std::string dir = tempDir();
+    const std::string model = dir + "/model.yaml";
+    std::ofstream(model) << "sinew_model: 1\nname: x\nskeleton: nowhere.urdf\n";
+    try {
+        readModelFile(model);
+        ADD_FAILURE() << "a missing skeleton was accepted";
+    } catch (const ModelError& e) {
+        const std::string m = e.what();
+        EXPECT_NE(m.find(model + ":3: skeleton: 'nowhere.urdf' cannot be read:"), std::string::npos) << m;
+        EXPECT_NE(m.find(dir + "/nowhere.urdf: cannot open model file"), std::string::npos) << m;
+    }
+    std::ofstream(dir + "/overlay.yaml") << "sinew_model: 1\njoints: []\n";
+    std::ofstream(model) << "sinew_model: 1\nskeleton: " << legDir() << "/leg.urdf\ninclude: [overlay.yaml]\n";
+    try {
+        readModelFile(model);
+        ADD_FAILURE() << "an overlay with joints was accepted";
+    } catch (const ModelError& e) {
+        const std::string m = e.what();
+        EXPECT_NE(m.find(model + ":3: include: 'overlay.yaml' cannot be added:"), std::string::npos) << m;
+        EXPECT_NE(m.find("overlay.yaml:2: unknown key 'joints'"), std::string::npos) << m;
+    }
 }
 
 TEST_F(UrdfLeg, ABadUrdfFailsTheCommandAndWritesNothing) {
