@@ -53,6 +53,16 @@ joints:
            "/muscles.yaml]\n";
 }
 
+// The message of the ModelError that loading `path` throws ("" if it loads).
+std::string loadError(const std::string& path) {
+    try {
+        readModelFile(path);
+    } catch (const ModelError& e) {
+        return e.what();
+    }
+    return "";
+}
+
 class UrdfLeg : public ::testing::Test {
 protected:
     void SetUp() override { loadBuildPlugins(); }
@@ -141,24 +151,14 @@ TEST_F(UrdfLeg, ProblemsInASkeletonOrAnIncludeNameBothFiles) {
     const std::string dir = tempDir();
     const std::string model = dir + "/model.yaml";
     std::ofstream(model) << "sinew_model: 1\nname: x\nskeleton: nowhere.urdf\n";
-    try {
-        readModelFile(model);
-        ADD_FAILURE() << "a missing skeleton was accepted";
-    } catch (const ModelError& e) {
-        const std::string m = e.what();
-        EXPECT_NE(m.find(model + ":3: skeleton: 'nowhere.urdf' cannot be read:"), std::string::npos) << m;
-        EXPECT_NE(m.find(dir + "/nowhere.urdf: cannot open model file"), std::string::npos) << m;
-    }
+    std::string m = loadError(model);
+    EXPECT_NE(m.find(model + ":3: skeleton: 'nowhere.urdf' cannot be read:"), std::string::npos) << m;
+    EXPECT_NE(m.find(dir + "/nowhere.urdf: cannot open model file"), std::string::npos) << m;
     std::ofstream(dir + "/overlay.yaml") << "sinew_model: 1\njoints: []\n";
     std::ofstream(model) << "sinew_model: 1\nskeleton: " << legDir() << "/leg.urdf\ninclude: [overlay.yaml]\n";
-    try {
-        readModelFile(model);
-        ADD_FAILURE() << "an overlay with joints was accepted";
-    } catch (const ModelError& e) {
-        const std::string m = e.what();
-        EXPECT_NE(m.find(model + ":3: include: 'overlay.yaml' cannot be added:"), std::string::npos) << m;
-        EXPECT_NE(m.find("overlay.yaml:2: unknown key 'joints'"), std::string::npos) << m;
-    }
+    m = loadError(model);
+    EXPECT_NE(m.find(model + ":3: include: 'overlay.yaml' cannot be added:"), std::string::npos) << m;
+    EXPECT_NE(m.find("overlay.yaml:2: unknown key 'joints'"), std::string::npos) << m;
 }
 
 TEST_F(UrdfLeg, ABadUrdfFailsTheCommandAndWritesNothing) {
