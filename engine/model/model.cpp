@@ -4,6 +4,7 @@
 #include <deque>
 #include <set>
 
+#include "model/dynamics_elements.h"
 #include "model/joint_adapters.h"
 #include "model/model_impl.h"
 #include "model/spatial_function_mobilizer.h"
@@ -270,7 +271,7 @@ Model::Model(ModelSpec specIn, ModelOptions options) : impl_(std::make_unique<Im
         f.coordinate = it->second;
     }
 
-    if (options.muscleForces) {
+    if (options.muscleForces || options.dynamics) {
         // Paths are bound after topology (they need state indices); the force
         // elements only read them when evaluated.
         for (size_t i = 0; i < spec.muscles.size(); ++i) {
@@ -282,11 +283,18 @@ Model::Model(ModelSpec specIn, ModelOptions options) : impl_(std::make_unique<Im
                 throw ModelError(ms.where, quoted("muscle", ms.name), e.what());
             }
             m.muscleModels.push_back(factory->create(ms, options.rigidTendon || ms.rigidTendon));
-            auto* force = new MusculotendonForce(m, static_cast<int>(i), *m.muscleModels.back(), m.forces);
+            if (options.dynamics && !m.muscleModels.back()->supportsDynamics())
+                throw ModelError(ms.where, quoted("muscle", ms.name),
+                                 "muscle model '" + ms.model + "' has no forward dynamics");
+            auto* force = new MusculotendonForce(
+                m, static_cast<int>(i), *m.muscleModels.back(), m.forces, options.dynamics,
+                options.dynamics && i < options.excitations.size() ? options.excitations[i] : nullptr);
             m.muscleForces.push_back(force);
             m.muscleForceIndex.push_back(SimTK::Force::Custom(m.forces, force).getForceIndex());
         }
     }
+
+    if (options.dynamics) addDynamicsElements(m, options);
 
     m.system.realizeTopology();
     m.defaultState = m.system.getDefaultState();

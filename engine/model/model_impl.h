@@ -75,6 +75,18 @@ struct Model::Impl {
     std::vector<std::unique_ptr<MuscleModel>> muscleModels;  ///< per muscle, with ModelOptions::muscleForces
     std::vector<const MusculotendonForce*> muscleForces;     ///< owned by the force subsystem
     std::vector<SimTK::ForceIndex> muscleForceIndex;
+    /// Lazy Position-stage cache of the body poses the muscle paths need, shared
+    /// by every muscle's force element (allocated by the first one).
+    mutable SimTK::CacheEntryIndex pathPoses;
+    mutable SimTK::CacheEntryIndex bodyVelocities;  ///< the same at Velocity stage: each body's V_GB
+
+    /// With ModelOptions::dynamics: the prescribed coordinates, each driven by
+    /// a Motion of its whole mobilizer (constraint invalid) or by a constraint.
+    struct PrescribedCoordinate {
+        int coordinate;
+        SimTK::ConstraintIndex constraint;
+    };
+    std::vector<PrescribedCoordinate> prescribed;
 
     /// Resolves the host body and the location in it of a point on `segment`
     /// (for tests and drawing); `ds` is its derivative along the driving coordinate.

@@ -13,26 +13,54 @@ namespace {
 thread_local std::vector<ActivePoint> points;
 thread_local std::vector<SimTK::Vec3> directions;
 
-// The path's active points at a state, and its length.
-double activePointsAt(const Model::Impl& m, int muscle, const SimTK::State& s) {
-    thread_local std::vector<double> q;
-    thread_local std::vector<SimTK::Mat33> R;
-    thread_local std::vector<SimTK::Vec3> p;
-    thread_local std::vector<DrivenPose> driven;
-    q.resize(m.coordinates.size());
-    for (size_t c = 0; c < q.size(); ++c) q[c] = s.getQ()[m.qIndex[c]];
+// What every muscle's path needs from a state's pose, found once per pose.
+struct PathPoses {
+    std::vector<double> q;
+    std::vector<SimTK::Mat33> R;
+    std::vector<SimTK::Vec3> p;
+    std::vector<DrivenPose> driven;
+};
+
+const PathPoses& pathPosesAt(const Model::Impl& m, const SimTK::State& s) {
+    const SimTK::Subsystem& sub = m.forces;
+    if (sub.isCacheValueRealized(s, m.pathPoses))
+        return SimTK::Value<PathPoses>::downcast(sub.getCacheEntry(s, m.pathPoses));
+    PathPoses& pp = SimTK::Value<PathPoses>::updDowncast(sub.updCacheEntry(s, m.pathPoses));
+    pp.q.resize(m.coordinates.size());
+    for (size_t c = 0; c < pp.q.size(); ++c) pp.q[c] = s.getQ()[m.qIndex[c]];
     const int nb = m.matter.getNumBodies();
-    R.resize(nb);
-    p.resize(nb);
+    pp.R.resize(nb);
+    pp.p.resize(nb);
     for (int b = 0; b < nb; ++b) {
         const SimTK::Transform& X = m.matter.getMobilizedBody(SimTK::MobilizedBodyIndex(b)).getBodyTransform(s);
-        R[b] = X.R().asMat33();
-        p[b] = X.p();
+        pp.R[b] = X.R().asMat33();
+        pp.p[b] = X.p();
     }
-    driven.resize(m.drivenFrames.size());
-    for (size_t f = 0; f < driven.size(); ++f)
-        driven[f] = calcDrivenPose(m.drivenFrames[f], q[m.drivenFrames[f].coordinate]);
-    collectActivePoints(m.paths[muscle], PoseView{q.data(), R.data(), p.data(), driven.data()}, points);
+    pp.driven.resize(m.drivenFrames.size());
+    for (size_t f = 0; f < pp.driven.size(); ++f)
+        pp.driven[f] = calcDrivenPose(m.drivenFrames[f], pp.q[m.drivenFrames[f].coordinate]);
+    sub.markCacheValueRealized(s, m.pathPoses);
+    return pp;
+}
+
+// Each body's spatial velocity in ground, found once per state.
+const std::vector<SimTK::SpatialVec>& bodyVelocitiesAt(const Model::Impl& m, const SimTK::State& s) {
+    const SimTK::Subsystem& sub = m.forces;
+    using Velocities = std::vector<SimTK::SpatialVec>;
+    if (sub.isCacheValueRealized(s, m.bodyVelocities))
+        return SimTK::Value<Velocities>::downcast(sub.getCacheEntry(s, m.bodyVelocities));
+    Velocities& v = SimTK::Value<Velocities>::updDowncast(sub.updCacheEntry(s, m.bodyVelocities));
+    v.resize(m.matter.getNumBodies());
+    for (size_t b = 0; b < v.size(); ++b)
+        v[b] = m.matter.getMobilizedBody(SimTK::MobilizedBodyIndex(static_cast<int>(b))).getBodyVelocity(s);
+    sub.markCacheValueRealized(s, m.bodyVelocities);
+    return v;
+}
+
+// The path's active points at a state, and its length.
+double activePointsAt(const Model::Impl& m, int muscle, const SimTK::State& s) {
+    const PathPoses& pp = pathPosesAt(m, s);
+    collectActivePoints(m.paths[muscle], PoseView{pp.q.data(), pp.R.data(), pp.p.data(), pp.driven.data()}, points);
     return pathLengthAndDirections(points, directions);
 }
 }  // namespace
@@ -44,6 +72,11 @@ MusculotendonForce::MusculotendonForce(const Model::Impl& model, int muscle, con
       rigidTendon_(muscleModel.rigidTendon()), excitation_(std::move(excitation)) {}
 
 void MusculotendonForce::realizeTopology(SimTK::State& state) const {
+    if (!model_.pathPoses.isValid()) {
+        model_.pathPoses = forces_.allocateLazyCacheEntry(state, SimTK::Stage::Position, new SimTK::Value<PathPoses>());
+        model_.bodyVelocities = forces_.allocateLazyCacheEntry(state, SimTK::Stage::Velocity,
+                                                               new SimTK::Value<std::vector<SimTK::SpatialVec>>());
+    }
     if (!dynamics_) {
         activation_ = forces_.allocateDiscreteVariable(state, SimTK::Stage::Dynamics, new SimTK::Value<double>(1.0));
         return;
@@ -80,11 +113,12 @@ double MusculotendonForce::pathAt(const SimTK::State& state, double* speed) cons
     if (speed) {
         // dL/dt = sum_i g_i . v_i: each point's velocity is its body's at the
         // station plus its own motion along its coordinate (u = dq/dt).
+        const std::vector<SimTK::SpatialVec>& V = bodyVelocitiesAt(model_, state);
+        const PathPoses& pp = pathPosesAt(model_, state);
         double v = 0.0;
         for (size_t i = 0; i < points.size(); ++i) {
             const ActivePoint& pt = points[i];
-            SimTK::Vec3 vi = model_.matter.getMobilizedBody(SimTK::MobilizedBodyIndex(pt.body))
-                                 .findStationVelocityInGround(state, pt.station);
+            SimTK::Vec3 vi = V[pt.body][1] + V[pt.body][0] % (pt.p_G - pp.p[pt.body]);
             if (pt.coordinate >= 0) vi += pt.ds_G * state.getU()[model_.uIndex[pt.coordinate]];
             v += SimTK::dot(directions[i], vi);
         }
@@ -123,11 +157,13 @@ void MusculotendonForce::calcForce(const SimTK::State& state, SimTK::Vector_<Sim
         T = muscleModel_.equilibrium(pathAt(state, nullptr), getActivation(state)).tendonForce;
     }
     if (T == 0.0) return;
+    const PathPoses& pp = pathPosesAt(model_, state);
     for (size_t i = 0; i < points.size(); ++i) {
         const ActivePoint& pt = points[i];
         const SimTK::Vec3 f = -T * directions[i];
-        model_.matter.getMobilizedBody(SimTK::MobilizedBodyIndex(pt.body))
-            .applyForceToBodyPoint(state, pt.station, f, bodyForces);
+        // A force at a point of body B is, at B's origin, the force and its moment
+        // (what MobilizedBody::applyForceToBodyPoint adds, without its lookups).
+        bodyForces[pt.body] += SimTK::SpatialVec((pt.p_G - pp.p[pt.body]) % f, f);
         // The point also moves on its body with its coordinate: that work is a
         // generalized force on the coordinate itself (u = dq/dt).
         if (pt.coordinate >= 0) mobilityForces[model_.uIndex[pt.coordinate]] += SimTK::dot(f, pt.ds_G);

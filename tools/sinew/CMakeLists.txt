@@ -1,4 +1,4 @@
-add_executable(sinew main.cpp common.cpp info.cpp sweep.cpp sensitivity.cpp surgery.cpp convert.cpp)
+add_executable(sinew main.cpp common.cpp info.cpp sweep.cpp sensitivity.cpp surgery.cpp convert.cpp simulate.cpp)
 target_link_libraries(sinew PRIVATE sinew_engine CLI11::CLI11)
 target_compile_definitions(sinew PRIVATE SINEW_VERSION="${PROJECT_VERSION}")
 set_target_properties(sinew PROPERTIES BUILD_RPATH "$ORIGIN/../lib")

@@ -1,5 +1,7 @@
 #include "common.h"
 
+#include <chrono>
+#include <cstdio>
 #include <cstdlib>
 #include <iostream>
 #include <sys/stat.h>
@@ -84,6 +86,23 @@ void checkOutputPaths(const std::vector<std::string>& outputs, const std::vector
                                                : "cannot write: the same file is given for two outputs");
         seen.push_back(file);
     }
+}
+
+ProgressCallback progressBar(const char* unit) {
+    if (!::isatty(2)) return {};
+    const auto start = std::chrono::steady_clock::now();
+    auto shown = std::make_shared<bool>(false);
+    const std::string what = unit;
+    return [start, shown, what](size_t done, size_t total) {
+        if (!*shown && std::chrono::steady_clock::now() - start < std::chrono::seconds(1)) return;
+        *shown = true;
+        const int width = 40, filled = total ? static_cast<int>(width * done / total) : width;
+        std::fprintf(stderr, "\r[%s%s] %3d%% (%zu/%zu %s)", std::string(filled, '=').c_str(),
+                     std::string(width - filled, ' ').c_str(), total ? static_cast<int>(100 * done / total) : 100,
+                     done, total, what.c_str());
+        if (done == total) std::fprintf(stderr, "\n");
+        std::fflush(stderr);
+    };
 }
 
 }  // namespace sinew

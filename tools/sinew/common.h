@@ -6,6 +6,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "analysis/parallel.h"
 #include "model/model.h"
 #include "plugin/registry.h"
 
@@ -43,11 +44,16 @@ std::unique_ptr<Model> loadModel(const std::string& argument, ModelOptions optio
 /// are skipped. Throws ModelError naming the path.
 void checkOutputPaths(const std::vector<std::string>& outputs, const std::vector<std::string>& inputs = {});
 
+/// A progress bar on stderr, only on a terminal and once the work has taken
+/// more than a second; `unit` names what is counted ("poses").
+ProgressCallback progressBar(const char* unit);
+
 /// Each subcommand registers itself and sets the function run when chosen.
 void addInfoCommand(CLI::App& app, std::function<int()>& run);
 void addSweepCommand(CLI::App& app, std::function<int()>& run);
 void addSensitivityCommand(CLI::App& app, std::function<int()>& run);
 void addSurgeryCommand(CLI::App& app, std::function<int()>& run);
 void addConvertCommand(CLI::App& app, std::function<int()>& run);
+void addSimulateCommand(CLI::App& app, std::function<int()>& run);
 
 }  // namespace sinew

@@ -20,6 +20,7 @@ int main(int argc, char** argv) {
     addSensitivityCommand(app, run);
     addSurgeryCommand(app, run);
     addConvertCommand(app, run);
+    addSimulateCommand(app, run);
 
     try {
         app.parse(argc, argv);

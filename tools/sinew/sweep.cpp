@@ -99,24 +99,6 @@ void printTotalsSummary(const Model& model, const PoseGrid& grid, const Table& t
     }
 }
 
-// A progress bar on stderr, only on a terminal and only once a sweep has
-// taken more than a second.
-ProgressCallback progressBar() {
-    if (!::isatty(2)) return {};
-    const auto start = std::chrono::steady_clock::now();
-    auto shown = std::make_shared<bool>(false);
-    return [start, shown](size_t done, size_t total) {
-        if (!*shown && std::chrono::steady_clock::now() - start < std::chrono::seconds(1)) return;
-        *shown = true;
-        const int width = 40, filled = total ? static_cast<int>(width * done / total) : width;
-        std::fprintf(stderr, "\r[%s%s] %3d%% (%zu/%zu poses)", std::string(filled, '=').c_str(),
-                     std::string(width - filled, ' ').c_str(), total ? static_cast<int>(100 * done / total) : 100,
-                     done, total);
-        if (done == total) std::fprintf(stderr, "\n");
-        std::fflush(stderr);
-    };
-}
-
 int runSweep(const SweepOptions& o) {
     if (!(o.activation >= 0.0 && o.activation <= 1.0))
         throw ModelError(SourceLocation{}, "", "--activation must lie in [0, 1], got " + std::to_string(o.activation));
@@ -160,7 +142,7 @@ int runSweep(const SweepOptions& o) {
     options.activation = o.activation;
     options.totals = totalsWriter != nullptr;
     options.threads = o.threads;
-    options.progress = progressBar();
+    options.progress = progressBar("poses");
     const MuscleSweep result = sweepMuscles(*model, grid, muscles, options);
     if (plotter && result.muscles.findColumn(o.plotY) < 0)
         throw ModelError(SourceLocation{}, "", "--y: no column '" + o.plotY + "' in the sweep output");

@@ -1,0 +1,184 @@
+#include "model/dynamics_elements.h"
+
+#include <cmath>
+#include <set>
+#include <tuple>
+
+#include "model/function_adapter.h"
+#include "spec/model_error.h"
+
+namespace sinew {
+
+namespace {
+
+// One coordinate's passive moment: exponential springs beyond the range ends
+// (ModelSpec::dynamics; zero moment and stiffness K/theta at the end itself,
+// so the moment is continuous) and viscous damping.
+struct JointMoment {
+    double moment = 0.0, energy = 0.0;
+};
+
+JointMoment jointMoment(const DynamicsSpec& d, const ModelCoordinate& c, double q, double u) {
+    JointMoment j;
+    if (c.motion != MotionType::Rotational) return j;
+    j.moment = -d.jointDamping * u;
+    if (!c.clamped || c.locked) return j;
+    const double K = d.jointLimitStiffness, theta = d.jointLimitTransition;
+    // M = -K (exp(e/theta) - 1) for e = q - q_max > 0; its potential is
+    // K theta (exp(e/theta) - 1) - K e. Mirror image below q_min.
+    const double above = q - c.rangeMax, below = c.rangeMin - q;
+    if (above > 0) {
+        const double x = std::expm1(above / theta);
+        j.moment -= K * x;
+        j.energy = K * (theta * x - above);
+    } else if (below > 0) {
+        const double x = std::expm1(below / theta);
+        j.moment += K * x;
+        j.energy = K * (theta * x - below);
+    }
+    return j;
+}
+
+class PassiveJointForce final : public SimTK::Force::Custom::Implementation {
+public:
+    explicit PassiveJointForce(const Model::Impl& m) : m_(m) {}
+    void calcForce(const SimTK::State& s, SimTK::Vector_<SimTK::SpatialVec>&, SimTK::Vector_<SimTK::Vec3>&,
+                   SimTK::Vector& mobilityForces) const override {
+        for (size_t c = 0; c < m_.coordinates.size(); ++c)
+            mobilityForces[m_.uIndex[c]] +=
+                jointMoment(m_.spec.dynamics, m_.coordinates[c], s.getQ()[m_.qIndex[c]], s.getU()[m_.uIndex[c]]).moment;
+    }
+    SimTK::Real calcPotentialEnergy(const SimTK::State& s) const override {
+        double e = 0.0;
+        for (size_t c = 0; c < m_.coordinates.size(); ++c)
+            e += jointMoment(m_.spec.dynamics, m_.coordinates[c], s.getQ()[m_.qIndex[c]], 0.0).energy;
+        return e;
+    }
+
+private:
+    const Model::Impl& m_;
+};
+
+// A conditional path point enters or leaves the path where its coordinate
+// crosses a range end, and the path length jumps there. An event at each
+// crossing makes the integrator stop exactly at it and restart on the other
+// side, instead of shrinking its steps against the jump (and then, at the
+// smallest step, crossing it with an unseen error).
+class PathPointCrossing final : public SimTK::TriggeredEventHandler {
+public:
+    PathPointCrossing(const Model::Impl& m, int muscle, int point, bool upper)
+        : SimTK::TriggeredEventHandler(SimTK::Stage::Position), m_(m), muscle_(muscle), point_(point), upper_(upper) {
+        getTriggerInfo().setTriggerOnRisingSignTransition(true).setTriggerOnFallingSignTransition(true);
+    }
+    SimTK::Real getValue(const SimTK::State& s) const override {
+        if (static_cast<size_t>(muscle_) >= m_.paths.size()) return 1.0;  // the builder realizes before binding paths
+        const CompiledPathPoint& cp = m_.paths[muscle_].points[point_];
+        if (cp.activeCoordinate < 0) return 1.0;
+        return s.getQ()[m_.qIndex[cp.activeCoordinate]] - (upper_ ? cp.activeMax : cp.activeMin);
+    }
+    void handleEvent(SimTK::State&, SimTK::Real, bool& shouldTerminate) const override { shouldTerminate = false; }
+
+private:
+    const Model::Impl& m_;
+    int muscle_, point_;
+    bool upper_;
+};
+
+// All of one mobilizer's coordinates follow functions of time.
+class PrescribedMobilizer final : public SimTK::Motion::Custom::Implementation {
+public:
+    explicit PrescribedMobilizer(std::vector<std::shared_ptr<const ScalarFunction>> q) : q_(std::move(q)) {}
+    SimTK::Motion::Level getLevel(const SimTK::State&) const override { return SimTK::Motion::Position; }
+    void calcPrescribedPosition(const SimTK::State& s, int nq, SimTK::Real* q) const override {
+        for (int i = 0; i < nq; ++i) q[i] = q_[i]->value(s.getTime());
+    }
+    void calcPrescribedPositionDot(const SimTK::State& s, int nq, SimTK::Real* qdot) const override {
+        for (int i = 0; i < nq; ++i) qdot[i] = q_[i]->derivative(s.getTime(), 1);
+    }
+    void calcPrescribedPositionDotDot(const SimTK::State& s, int nq, SimTK::Real* qdotdot) const override {
+        for (int i = 0; i < nq; ++i) qdotdot[i] = q_[i]->derivative(s.getTime(), 2);
+    }
+
+private:
+    std::vector<std::shared_ptr<const ScalarFunction>> q_;
+};
+
+}  // namespace
+
+void addDynamicsElements(Model::Impl& m, const ModelOptions& options) {
+    const ModelSpec& spec = m.spec;
+    SimTK::Force::Gravity(m.forces, m.matter, SimTK::Vec3(spec.gravity[0], spec.gravity[1], spec.gravity[2]));
+    SimTK::Force::Custom(m.forces, new PassiveJointForce(m));
+
+    // One event per distinct (coordinate, range) of the conditional points.
+    std::set<std::tuple<std::string, double, double>> seen;
+    for (size_t i = 0; i < spec.muscles.size(); ++i)
+        for (size_t k = 0; k < spec.muscles[i].path.size(); ++k) {
+            const PathPointSpec& p = spec.muscles[i].path[k];
+            if (p.kind != PathPointKind::Conditional || !seen.insert({p.coordinate, p.rangeMin, p.rangeMax}).second)
+                continue;
+            for (bool upper : {false, true})
+                m.system.addEventHandler(new PathPointCrossing(m, static_cast<int>(i), static_cast<int>(k), upper));
+        }
+
+    // Prescribed coordinates: a Motion where a mobilizer is prescribed whole
+    // (exact: its q leave the integrated state), a PrescribedMotion constraint
+    // on each coordinate otherwise.
+    std::map<SimTK::MobilizedBodyIndex, std::vector<int>> byBody;
+    for (const auto& [name, f] : options.prescribed) {
+        auto it = m.coordinateByName.find(name);
+        if (it == m.coordinateByName.end())
+            throw ModelError(SourceLocation{spec.sourceFile, 0}, "coordinate '" + name + "'",
+                             spec.findCoordinate(name) ? "is a dependent (coupled) coordinate and cannot be prescribed"
+                                                       : "cannot be prescribed: the model has no such independent "
+                                                         "coordinate");
+        byBody[m.coordinateBody[it->second]].push_back(it->second);
+    }
+    for (auto& [body, coords] : byBody) {
+        SimTK::MobilizedBody& mobod = m.matter.updMobilizedBody(body);
+        int own = 0;
+        for (const auto& c : m.coordinateBody) own += c == body;
+        bool follower = false;
+        for (const auto& fm : m.followers) follower = follower || fm.body == body;
+        if (static_cast<int>(coords.size()) == own && !follower) {
+            std::vector<std::shared_ptr<const ScalarFunction>> q(own);
+            for (int c : coords) q[m.coordinateMobility[c]] = options.prescribed.at(m.coordinates[c].name);
+            SimTK::Motion::Custom(mobod, new PrescribedMobilizer(std::move(q)));
+            for (int c : coords) m.prescribed.push_back({c, SimTK::ConstraintIndex()});
+        } else {
+            for (int c : coords) {
+                SimTK::Constraint::PrescribedMotion pm(
+                    m.matter, new FunctionAdapter(options.prescribed.at(m.coordinates[c].name), 1), body,
+                    SimTK::MobilizerQIndex(m.coordinateMobility[c]));
+                m.prescribed.push_back({c, pm.getConstraintIndex()});
+            }
+        }
+    }
+}
+
+std::vector<double> prescribedForces(const Model::Impl& m, const SimTK::State& s) {
+    SimTK::Vector motion;
+    m.matter.findMotionForces(s, motion);
+    std::vector<double> out;
+    for (const auto& p : m.prescribed) {
+        if (!p.constraint.isValid()) {
+            out.push_back(motion[m.uIndex[p.coordinate]]);
+            continue;
+        }
+        // The constraint's force on its one mobility, as a force applied to the system.
+        const SimTK::Constraint& c = m.matter.getConstraint(p.constraint);
+        const SimTK::Vector f = c.getConstrainedMobilityForcesAsVector(s);
+        out.push_back(f.size() ? -f[0] : 0.0);
+    }
+    return out;
+}
+
+std::vector<double> passiveJointMoments(const Model::Impl& m, const SimTK::State& s) {
+    std::vector<double> out;
+    for (size_t c = 0; c < m.coordinates.size(); ++c)
+        out.push_back(
+            jointMoment(m.spec.dynamics, m.coordinates[c], s.getQ()[m.qIndex[c]], s.getU()[m.uIndex[c]]).moment);
+    return out;
+}
+
+}  // namespace sinew

@@ -1,0 +1,25 @@
+// What forward dynamics adds to a model beyond its muscles: gravity, passive
+// joint structures, events where conditional path points switch, and
+// prescribed coordinates. Built with ModelOptions::dynamics.
+#pragma once
+
+#include <vector>
+
+#include "model/model_impl.h"
+
+namespace sinew {
+
+/// Adds the elements to the system; call before realizeTopology. Throws
+/// ModelError for a prescribed coordinate that is unknown or dependent.
+void addDynamicsElements(Model::Impl& m, const ModelOptions& options);
+
+/// The generalized force (N m or N) that the prescription applies at each
+/// prescribed coordinate, in Model::Impl::prescribed order: the inverse
+/// dynamics of the prescribed coordinates. `state` realized to Acceleration.
+std::vector<double> prescribedForces(const Model::Impl& m, const SimTK::State& state);
+
+/// Passive joint moment (limit springs and damping, N m) at each independent
+/// coordinate; `state` realized to Velocity.
+std::vector<double> passiveJointMoments(const Model::Impl& m, const SimTK::State& state);
+
+}  // namespace sinew

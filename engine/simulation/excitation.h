@@ -1,0 +1,22 @@
+// Muscle excitations u(t) for forward dynamics, from the command line.
+#pragma once
+
+#include <memory>
+#include <string>
+
+#include "math/scalar_function.h"
+
+namespace sinew {
+
+/// Parses one excitation: "U" (constant), "step:U0:U1@T" (U0 before T s, U1
+/// from T on), or "sin:MEAN:AMPLITUDE:HZ" (MEAN + AMPLITUDE sin(2 pi HZ t)).
+/// Values outside [0, 1] are refused (a sinusoid's extremes included). Throws
+/// std::invalid_argument naming the text.
+std::shared_ptr<const ScalarFunction> parseExcitation(const std::string& text);
+
+/// u(t) by linear interpolation of samples (t strictly increasing), held
+/// constant outside them: excitations read from a file, which must not
+/// overshoot [0, 1] as a spline would.
+std::shared_ptr<const ScalarFunction> piecewiseLinear(std::vector<double> t, std::vector<double> u);
+
+}  // namespace sinew

@@ -1,0 +1,244 @@
+#include "simulation/simulation.h"
+
+#include <chrono>
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+#include "model/dynamics_elements.h"
+#include "model/model_impl.h"
+#include "muscle/muscle_model.h"
+#include "muscle/musculotendon_force.h"
+#include "path/geometry_workspace.h"
+#include "spec/model_error.h"
+
+namespace sinew {
+
+namespace {
+
+struct IntegratorName {
+    const char* name;
+    IntegratorKind kind;
+};
+const IntegratorName kIntegrators[] = {
+    {"rk-merson", IntegratorKind::RungeKuttaMerson},
+    {"rk3", IntegratorKind::RungeKutta3},
+    {"rk-feldberg", IntegratorKind::RungeKuttaFeldberg},
+    {"cpodes", IntegratorKind::CPodes},
+    {"semi-explicit-euler2", IntegratorKind::SemiExplicitEuler2},
+    {"verlet", IntegratorKind::Verlet},
+};
+
+std::unique_ptr<SimTK::Integrator> makeIntegrator(IntegratorKind kind, const SimTK::System& system) {
+    switch (kind) {
+        case IntegratorKind::RungeKuttaMerson: return std::make_unique<SimTK::RungeKuttaMersonIntegrator>(system);
+        case IntegratorKind::RungeKutta3: return std::make_unique<SimTK::RungeKutta3Integrator>(system);
+        case IntegratorKind::RungeKuttaFeldberg: return std::make_unique<SimTK::RungeKuttaFeldbergIntegrator>(system);
+        case IntegratorKind::CPodes:
+            // Backward differentiation with Newton iterations: stable for the
+            // stiff fiber dynamics of short, stiff tendons.
+            return std::make_unique<SimTK::CPodesIntegrator>(system, SimTK::CPodes::BDF, SimTK::CPodes::Newton);
+        case IntegratorKind::SemiExplicitEuler2: return std::make_unique<SimTK::SemiExplicitEuler2Integrator>(system);
+        case IntegratorKind::Verlet: return std::make_unique<SimTK::VerletIntegrator>(system);
+    }
+    throw std::invalid_argument("unknown integrator");
+}
+
+std::string timeText(double t) {
+    std::ostringstream s;
+    s.precision(6);
+    s << "t = " << t << " s";
+    return s.str();
+}
+
+// Builds the output tables' columns and fills one row per report.
+class Recorder {
+public:
+    Recorder(const Model& model, SimulationResult& r) : model_(model), m_(model.impl()), r_(r), workspace_(model) {
+        r.states.addNumberColumn("time");
+        for (const auto& c : m_.coordinates) r.states.addNumberColumn(c.name);
+        for (const auto& c : m_.coordinates) r.states.addNumberColumn(c.name + "_u");
+        for (int i = 0; i < model.numMuscles(); ++i) {
+            r.states.addNumberColumn(model.muscleName(i) + ".activation");
+            if (m_.muscleForces[i]->hasFiberState()) r.states.addNumberColumn(model.muscleName(i) + ".fiber_length");
+        }
+        r.muscles.addNumberColumn("time");
+        for (int i = 0; i < model.numMuscles(); ++i)
+            for (const char* q : {".tendon_force", ".fiber_length", ".fiber_velocity", ".activation", ".excitation"})
+                r.muscles.addNumberColumn(model.muscleName(i) + q);
+        r.moments.addNumberColumn("time");
+        for (const auto& c : m_.coordinates) r.moments.addNumberColumn("moment:" + c.name);
+        for (const auto& c : m_.coordinates) r.moments.addNumberColumn("passive_moment:" + c.name);
+        r.prescribedForces.addNumberColumn("time");
+        for (const auto& p : m_.prescribed) {
+            const ModelCoordinate& c = m_.coordinates[p.coordinate];
+            r.prescribedForces.addNumberColumn(c.name + (c.motion == MotionType::Rotational ? "_moment" : "_force"));
+        }
+    }
+
+    void record(const SimTK::State& s) {
+        m_.system.realize(s, SimTK::Stage::Acceleration);
+        const size_t nc = m_.coordinates.size();
+        const int nm = model_.numMuscles();
+        double* st = r_.states.numbersOfRow(r_.states.appendRows());
+        *st++ = s.getTime();
+        std::vector<double> pose(nc);
+        for (size_t c = 0; c < nc; ++c) *st++ = pose[c] = s.getQ()[m_.qIndex[c]];
+        for (size_t c = 0; c < nc; ++c) *st++ = s.getU()[m_.uIndex[c]];
+        double* mu = r_.muscles.numbersOfRow(r_.muscles.appendRows());
+        *mu++ = s.getTime();
+        double* mo = r_.moments.numbersOfRow(r_.moments.appendRows());
+        *mo++ = s.getTime();
+        std::vector<double> moment(nc, 0.0), arms(nc);
+        workspace_.setPose(pose);
+        for (int i = 0; i < nm; ++i) {
+            const MusculotendonForce& f = *m_.muscleForces[i];
+            *st++ = f.getActivation(s);
+            if (f.hasFiberState()) *st++ = f.getFiberLength(s);
+            const MuscleDynamics d = f.calcDynamics(s);
+            for (double v : {d.tendonForce, d.fiberLength, d.fiberVelocity, f.getActivation(s), f.getExcitation(s)})
+                *mu++ = v;
+            workspace_.lengthAndMomentArms(i, arms.data());
+            for (size_t c = 0; c < nc; ++c) moment[c] += d.tendonForce * arms[c];
+        }
+        for (size_t c = 0; c < nc; ++c) *mo++ = moment[c];
+        for (double v : passiveJointMoments(m_, s)) *mo++ = v;
+        double* pf = r_.prescribedForces.numbersOfRow(r_.prescribedForces.appendRows());
+        *pf++ = s.getTime();
+        for (double v : prescribedForces(m_, s)) *pf++ = v;
+    }
+
+    // The first quantity of the state that is not finite, or "".
+    std::string firstNonFinite(const SimTK::State& s) const {
+        for (size_t c = 0; c < m_.coordinates.size(); ++c) {
+            if (!std::isfinite(s.getQ()[m_.qIndex[c]])) return "coordinate " + m_.coordinates[c].name;
+            if (!std::isfinite(s.getU()[m_.uIndex[c]])) return "speed of " + m_.coordinates[c].name;
+        }
+        for (int i = 0; i < model_.numMuscles(); ++i) {
+            const MusculotendonForce& f = *m_.muscleForces[i];
+            if (!std::isfinite(f.getActivation(s))) return "activation of " + model_.muscleName(i);
+            if (f.hasFiberState() && !std::isfinite(f.getFiberLength(s)))
+                return "fiber length of " + model_.muscleName(i);
+        }
+        for (int i = 0; i < s.getNQ(); ++i)
+            if (!std::isfinite(s.getQ()[i])) return "q[" + std::to_string(i) + "]";
+        for (int i = 0; i < s.getNU(); ++i)
+            if (!std::isfinite(s.getU()[i])) return "u[" + std::to_string(i) + "]";
+        return "";
+    }
+
+private:
+    const Model& model_;
+    const Model::Impl& m_;
+    SimulationResult& r_;
+    GeometryWorkspace workspace_;
+};
+
+}  // namespace
+
+IntegratorKind parseIntegrator(const std::string& name) {
+    for (const auto& i : kIntegrators)
+        if (name == i.name) return i.kind;
+    throw std::invalid_argument("unknown integrator '" + name + "' (expected one of: " + integratorNames() + ")");
+}
+
+const char* integratorNames() { return "rk-merson, rk3, rk-feldberg, cpodes, semi-explicit-euler2, verlet"; }
+
+SimulationResult simulate(const ModelSpec& spec, const SimulationOptions& o) {
+    const SourceLocation file{spec.sourceFile, 0};
+    if (!(o.duration > 0) || !std::isfinite(o.duration))
+        throw std::invalid_argument("duration must be finite and > 0 s");
+    if (!(o.reportInterval > 0) || !std::isfinite(o.reportInterval))
+        throw std::invalid_argument("report interval must be finite and > 0 s");
+    if (!(o.accuracy > 0 && o.accuracy < 1)) throw std::invalid_argument("accuracy must be in (0, 1)");
+
+    ModelOptions mo;
+    mo.muscleForces = true;
+    mo.dynamics = true;
+    mo.rigidTendon = o.rigidTendon;
+    mo.excitations.resize(spec.muscles.size());
+    for (const auto& [name, f] : o.excitations) {
+        size_t i = 0;
+        while (i < spec.muscles.size() && spec.muscles[i].name != name) ++i;
+        if (i == spec.muscles.size()) throw ModelError(file, "muscle '" + name + "'", "no such muscle to excite");
+        mo.excitations[i] = f;
+    }
+    mo.prescribed = o.prescribed;
+    const Model model(spec, mo);
+    const Model::Impl& m = model.impl();
+
+    // Initial state: pose and speeds, prescribed coordinates at their t = 0
+    // values, constraints (mimic joints, partial prescriptions) satisfied.
+    SimTK::State s = m.defaultState;
+    s.setTime(0.0);
+    std::vector<double> pose = model.defaultPose();
+    for (const auto& [name, v] : o.initialValues) pose[model.coordinateIndex(name)] = v;
+    for (const auto& [name, f] : o.prescribed) pose[model.coordinateIndex(name)] = f->value(0.0);
+    model.checkPose(pose);
+    m.setCoordinateValues(s, pose);
+    s.updU() = 0.0;
+    for (const auto& [name, v] : o.initialSpeeds) {
+        if (!std::isfinite(v)) throw ModelError(file, "coordinate '" + name + "'", "initial speed must be finite");
+        s.updU()[m.uIndex[model.coordinateIndex(name)]] = v;
+    }
+    for (const auto& [name, f] : o.prescribed) s.updU()[m.uIndex[model.coordinateIndex(name)]] = f->derivative(0.0, 1);
+    m.system.realize(s, SimTK::Stage::Time);
+    m.system.prescribe(s);
+    if (m.matter.getNumConstraints() > 0) m.system.project(s, 1e-10);
+
+    // Muscles: activation = excitation at t = 0, fibers in isometric equilibrium there.
+    m.system.realize(s, SimTK::Stage::Position);
+    for (int i = 0; i < model.numMuscles(); ++i) {
+        const MusculotendonForce& f = *m.muscleForces[i];
+        const double a0 = f.getExcitation(s);
+        f.setActivation(s, a0);
+        if (f.hasFiberState()) {
+            const double lM = model.muscleModel(i).equilibrium(f.calcLength(s), a0).fiberLength;
+            f.setFiberLength(s, std::max(lM, model.muscleModel(i).minimumFiberLength()));
+        }
+    }
+
+    SimulationResult r;
+    Recorder recorder(model, r);
+    std::unique_ptr<SimTK::Integrator> integrator = makeIntegrator(o.integrator, m.system);
+    integrator->setAccuracy(o.accuracy);
+    SimTK::TimeStepper stepper(m.system, *integrator);
+    const auto start = std::chrono::steady_clock::now();
+    const auto wall = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); };
+    try {
+        stepper.initialize(s);
+    } catch (const std::exception& e) {
+        throw std::runtime_error("the initial state cannot be integrated: " + std::string(e.what()));
+    }
+    recorder.record(stepper.getState());
+    const long reports = static_cast<long>(std::ceil(o.duration / o.reportInterval - 1e-9));
+    for (long k = 1; k <= reports; ++k) {
+        const double t = std::min(o.duration, k * o.reportInterval);
+        try {
+            stepper.stepTo(t);
+        } catch (const std::exception& e) {
+            r.failure = "the integrator failed at " + timeText(integrator->getTime()) + ": " + e.what();
+            break;
+        }
+        const SimTK::State& now = stepper.getState();
+        const std::string bad = recorder.firstNonFinite(now);
+        if (!bad.empty()) {
+            r.failure = "the simulation diverged at " + timeText(now.getTime()) + ": " + bad + " is not finite";
+            break;
+        }
+        recorder.record(now);
+        r.simulatedTime = now.getTime();
+        if (o.progress) o.progress(r.simulatedTime, o.duration);
+        if (wall() > o.maxWallTime) {
+            r.failure = "stopped at " + timeText(r.simulatedTime) + ": over the wall-time limit of " +
+                        std::to_string(o.maxWallTime) + " s";
+            break;
+        }
+    }
+    r.wallTime = wall();
+    r.steps = integrator->getNumStepsTaken();
+    r.completed = r.failure.empty();
+    return r;
+}
+
+}  // namespace sinew

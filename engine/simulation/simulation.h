@@ -1,0 +1,69 @@
+// Forward dynamic simulation of driven motion (the 1990 paper's closing plan):
+// muscles excited over time, chosen coordinates prescribed, the rest moving
+// under muscle, passive-joint and gravity forces, integrated by Simbody.
+#pragma once
+
+#include <functional>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "math/scalar_function.h"
+#include "spec/model_spec.h"
+#include "table/table.h"
+
+namespace sinew {
+
+enum class IntegratorKind { RungeKuttaMerson, RungeKutta3, RungeKuttaFeldberg, CPodes, SemiExplicitEuler2, Verlet };
+/// "rk-merson", "rk3", "rk-feldberg", "cpodes" (BDF, for stiff systems),
+/// "semi-explicit-euler2", "verlet"; throws std::invalid_argument naming them.
+IntegratorKind parseIntegrator(const std::string& name);
+const char* integratorNames();
+
+struct SimulationOptions {
+    double duration = 1.0;              ///< s
+    IntegratorKind integrator = IntegratorKind::RungeKuttaMerson;
+    double accuracy = 1e-4;             ///< the integrator's relative accuracy
+    double reportInterval = 0.01;       ///< s between output rows
+    bool rigidTendon = false;           ///< every muscle's rigid-tendon variant (no fiber state)
+    /// Excitation u(t) per muscle name; muscles not named are at 0.
+    std::map<std::string, std::shared_ptr<const ScalarFunction>> excitations;
+    /// q(t) (rad or m) per independent coordinate name.
+    std::map<std::string, std::shared_ptr<const ScalarFunction>> prescribed;
+    /// Initial values (rad or m) and speeds (rad/s or m/s) by coordinate name;
+    /// others at their defaults and at rest.
+    std::map<std::string, double> initialValues, initialSpeeds;
+    double maxWallTime = 600.0;         ///< s; the run stops (as a failure) beyond it
+    /// Called on the calling thread after each report: simulated time, duration.
+    std::function<void(double, double)> progress;
+};
+
+/// Outputs in SI, one row per report time, the first column "time".
+struct SimulationResult {
+    /// Coordinates (q), speeds (<coord>_u), activations (<muscle>.activation),
+    /// fiber lengths (<muscle>.fiber_length, compliant tendons only).
+    Table states;
+    /// Per muscle: .tendon_force, .fiber_length, .fiber_velocity, .activation, .excitation.
+    Table muscles;
+    /// Per independent coordinate: moment:<coord> (sum of muscle tendon force x
+    /// moment arm) and passive_moment:<coord> (limit springs and damping).
+    Table moments;
+    /// Per prescribed coordinate: <coord>_moment (rotational) or <coord>_force:
+    /// the generalized force the prescription applied (inverse dynamics).
+    Table prescribedForces;
+    bool completed = false;
+    std::string failure;                ///< why it stopped early: time and the first non-finite quantity
+    double simulatedTime = 0.0, wallTime = 0.0;
+    int steps = 0;
+    double realTimeFactor() const { return wallTime > 0 ? simulatedTime / wallTime : 0.0; }
+};
+
+/// Builds the model for dynamics (muscle-model plugins must be loaded) and
+/// integrates it from the initial pose, with every muscle's fiber in isometric
+/// equilibrium at its initial activation (= its excitation at t = 0). Throws
+/// ModelError for bad names or an unreachable initial pose; a run that diverges
+/// or overruns maxWallTime returns completed = false with the rows before it.
+SimulationResult simulate(const ModelSpec& spec, const SimulationOptions& options);
+
+}  // namespace sinew

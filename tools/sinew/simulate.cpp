@@ -1,0 +1,236 @@
+// sinew simulate MODEL --duration T [drivers] --out DIR: forward dynamics with
+// excited muscles and prescribed coordinates; OpenSim-readable .sto results.
+#include <sys/stat.h>
+
+#include <cerrno>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <set>
+
+#include "common.h"
+#include "motion/motion_file.h"
+#include "simulation/excitation.h"
+#include "simulation/simulation.h"
+#include "spec/model_error.h"
+#include "table/storage_file.h"
+#include "util/model_path.h"
+
+namespace sinew {
+
+namespace {
+struct SimulateOptions {
+    std::string model, out, excitationFile, prescribe, integrator = "rk-merson";
+    double duration = 0.0, accuracy = 1e-4, reportInterval = 0.01, maxWallTime = 600.0;
+    std::vector<std::string> excite, set, speed;
+    bool rigidTendon = false;
+    ModelSource source;
+};
+
+const SourceLocation kCommandLine{"command line", 0};
+
+std::pair<std::string, std::string> assignment(const std::string& item, const char* option) {
+    const size_t eq = item.find('=');
+    if (eq == std::string::npos || eq == 0 || eq + 1 == item.size())
+        throw ModelError(kCommandLine, option, "expected NAME=VALUE, got '" + item + "'");
+    return {item.substr(0, eq), item.substr(eq + 1)};
+}
+
+double numberOf(const std::string& text, const std::string& what) {
+    size_t used = 0;
+    double v = 0;
+    try {
+        v = std::stod(text, &used);
+    } catch (const std::exception&) {
+        used = 0;
+    }
+    if (used != text.size() || !std::isfinite(v)) throw ModelError(kCommandLine, what, "'" + text + "' is not a number");
+    return v;
+}
+
+// Coordinate values in display units (degrees for rotations) to SI.
+std::map<std::string, double> coordinateValues(const Model& model, const std::vector<std::string>& items,
+                                               const char* option) {
+    std::map<std::string, double> out;
+    for (const auto& item : items) {
+        const auto [name, text] = assignment(item, option);
+        const int c = model.coordinateIndex(name);
+        out[name] = fromDisplayUnits(model.coordinates()[c].motion, numberOf(text, std::string(option) + " " + name));
+    }
+    return out;
+}
+
+// --excite TARGET=SPEC, TARGET a muscle, group:NAME or all; later items win.
+void addExcitations(const Model& model, const std::vector<std::string>& items, SimulationOptions& options) {
+    for (const auto& item : items) {
+        const auto [target, text] = assignment(item, "--excite");
+        std::shared_ptr<const ScalarFunction> u;
+        try {
+            u = parseExcitation(text);
+        } catch (const std::invalid_argument& e) {
+            throw ModelError(kCommandLine, "--excite " + target, e.what());
+        }
+        for (int m : model.selectMuscles(target)) options.excitations[model.muscleName(m)] = u;
+    }
+}
+
+// Excitations over time: a column per muscle (plain name or /forceset/NAME...).
+void readExcitationFile(const Model& model, const std::string& path, SimulationOptions& options) {
+    const MotionTable t = readMotionFile(path);
+    for (size_t j = 0; j < t.labels.size(); ++j) {
+        std::string name = t.labels[j];
+        if (name.rfind("/forceset/", 0) == 0) name = name.substr(10, name.find('/', 10) - 10);
+        if (model.findMuscle(name) < 0)
+            throw ModelError(SourceLocation{path, 0}, "column '" + t.labels[j] + "'", "is not a muscle of the model");
+        std::vector<double> u;
+        for (const auto& row : t.rows) {
+            if (!(row[j] >= 0 && row[j] <= 1))
+                throw ModelError(SourceLocation{path, 0}, "column '" + t.labels[j] + "'",
+                                 "excitations must lie in [0, 1], got " + std::to_string(row[j]));
+            u.push_back(row[j]);
+        }
+        options.excitations[name] = piecewiseLinear(t.time, u);
+    }
+}
+
+// --prescribe FILE: every column that is an independent coordinate becomes
+// q(t), a SimmSpline through the frames (continuous velocity and acceleration).
+std::vector<std::string> readPrescription(const Model& model, const std::string& path, double duration,
+                                          SimulationOptions& options) {
+    const MotionTable t = readMotionFile(path);
+    if (t.time.size() < 2) throw ModelError(SourceLocation{path, 0}, "", "a prescribed motion needs >= 2 frames");
+    for (size_t i = 1; i < t.time.size(); ++i)
+        if (!(t.time[i] > t.time[i - 1]))
+            throw ModelError(SourceLocation{path, 0}, "time", "must increase strictly to be interpolated");
+    if (duration > t.time.back() - t.time.front() + 1e-9)
+        throw ModelError(SourceLocation{path, 0}, "time",
+                         "the motion lasts " + std::to_string(t.time.back() - t.time.front()) +
+                             " s, shorter than --duration");
+    std::vector<std::string> ignored;
+    for (size_t j = 0; j < t.labels.size(); ++j) {
+        const std::string name = coordinateOfLabel(t.labels[j]);
+        const int c = name.empty() ? -1 : model.findCoordinate(name);
+        if (c < 0) {
+            ignored.push_back(t.labels[j]);
+            continue;
+        }
+        const bool degrees = t.inDegrees && model.coordinates()[c].motion == MotionType::Rotational;
+        std::vector<double> time, q;
+        for (size_t i = 0; i < t.rows.size(); ++i) {
+            time.push_back(t.time[i] - t.time.front());  // the simulation starts at the motion's first frame
+            q.push_back(degrees ? t.rows[i][j] * M_PI / 180.0 : t.rows[i][j]);
+        }
+        options.prescribed[name] = makeFunction(FunctionSpec::spline(time, q));
+    }
+    return ignored;
+}
+
+void makeFolder(const std::string& dir) {
+    struct stat st {};
+    if (::stat(dir.c_str(), &st) == 0) {
+        if (!S_ISDIR(st.st_mode)) throw ModelError(kCommandLine, "--out", "'" + dir + "' exists and is not a folder");
+        return;
+    }
+    if (::mkdir(dir.c_str(), 0777) != 0)
+        throw ModelError(kCommandLine, "--out", "cannot create folder '" + dir + "': " + std::strerror(errno));
+}
+
+int runSimulate(const SimulateOptions& o) {
+    const ModelSpec spec = loadModelSpec(o.model, o.source);
+    const Model kinematics(spec);  // for names, groups and units
+    SimulationOptions options;
+    options.duration = o.duration;
+    options.accuracy = o.accuracy;
+    options.reportInterval = o.reportInterval;
+    options.maxWallTime = o.maxWallTime;
+    options.rigidTendon = o.rigidTendon;
+    try {
+        options.integrator = parseIntegrator(o.integrator);
+    } catch (const std::invalid_argument& e) {
+        throw ModelError(kCommandLine, "--integrator", e.what());
+    }
+    if (!o.excitationFile.empty()) readExcitationFile(kinematics, o.excitationFile, options);
+    addExcitations(kinematics, o.excite, options);
+    std::vector<std::string> ignored;
+    if (!o.prescribe.empty()) ignored = readPrescription(kinematics, o.prescribe, o.duration, options);
+    options.initialValues = coordinateValues(kinematics, o.set, "--set");
+    options.initialSpeeds = coordinateValues(kinematics, o.speed, "--speed");
+    for (const auto& [name, v] : options.initialValues)
+        if (options.prescribed.count(name))
+            throw ModelError(kCommandLine, "--set " + name, "the coordinate is prescribed by " + o.prescribe);
+
+    const std::string dir = o.out.empty() || o.out.back() == '/' ? o.out : o.out + "/";
+    const std::vector<std::string> files = {dir + "states.sto", dir + "muscles.sto", dir + "moments.sto",
+                                            dir + "prescribed_forces.sto"};
+    makeFolder(o.out);
+    checkOutputPaths(files, {resolveModelPath(o.model), o.excitationFile, o.prescribe});
+    if (!ignored.empty()) {
+        std::string list;
+        for (const auto& l : ignored) list += (list.empty() ? "" : ", ") + l;
+        std::fprintf(stderr, "note: %s: columns that are not coordinates of the model were not prescribed: %s\n",
+                     o.prescribe.c_str(), list.c_str());
+    }
+    const ProgressCallback bar = progressBar("ms simulated");
+    if (bar) options.progress = [bar](double t, double T) { bar(static_cast<size_t>(t * 1000), static_cast<size_t>(T * 1000)); };
+
+    const SimulationResult r = simulate(spec, options);
+
+    // Degrees for rotational coordinates and their speeds, as OpenSim writes states.
+    const auto angleColumn = [&](const Table& t) {
+        return [&t, &kinematics](size_t c) {
+            std::string name = t.column(c).name;
+            if (name.size() > 2 && name.compare(name.size() - 2, 2, "_u") == 0) name.resize(name.size() - 2);
+            const int k = kinematics.findCoordinate(name);
+            return k >= 0 && kinematics.coordinates()[k].motion == MotionType::Rotational;
+        };
+    };
+    writeStorageFile(r.states, files[0], spec.name + "_states", angleColumn(r.states));
+    writeStorageFile(r.muscles, files[1], spec.name + "_muscles");
+    writeStorageFile(r.moments, files[2], spec.name + "_moments");
+    if (!options.prescribed.empty()) writeStorageFile(r.prescribedForces, files[3], spec.name + "_prescribed_forces");
+    std::printf("simulated %.4g s in %.3g s of wall time (%.1f x real time, %d steps, %s)\n", r.simulatedTime,
+                r.wallTime, r.realTimeFactor(), r.steps, o.integrator.c_str());
+    std::printf("wrote %zu rows to %sstates.sto, muscles.sto, moments.sto%s\n", r.states.numRows(), dir.c_str(),
+                options.prescribed.empty() ? "" : ", prescribed_forces.sto");
+    if (!r.completed) {
+        std::fprintf(stderr, "error: %s (the files hold the rows before it)\n", r.failure.c_str());
+        return kExitInputError;
+    }
+    return kExitOk;
+}
+}  // namespace
+
+void addSimulateCommand(CLI::App& app, std::function<int()>& run) {
+    auto o = std::make_shared<SimulateOptions>();
+    CLI::App* cmd = app.add_subcommand("simulate", "Forward dynamics: excited muscles, prescribed coordinates");
+    cmd->footer(
+        "Excitations: U, step:U0:U1@T or sin:MEAN:AMPLITUDE:HZ, for a muscle, group:NAME or all;\n"
+        "muscles not mentioned are at 0. Coordinates in a --prescribe motion (.mot/.sto/.csv) follow\n"
+        "it; the others move freely. Rotational --set values are degrees, --speed degrees/s.\n"
+        "Writes DIR/states.sto, muscles.sto, moments.sto (and prescribed_forces.sto).\n\n"
+        "Examples:\n"
+        "  sinew simulate delp1990 --duration 1 --excite all=0.3 --out run\n"
+        "  sinew simulate delp1990 --duration 0.5 --excite group:plantarflexors=step:0:1@0.1 \\\n"
+        "        --set knee_angle_r=-60 --integrator cpodes --out step");
+    cmd->add_option("MODEL", o->model, "model file, folder with model.yaml, or shipped model name")->required();
+    cmd->add_option("--duration", o->duration, "simulated time (s)")->required()->check(CLI::PositiveNumber);
+    cmd->add_option("--excite", o->excite, "TARGET=EXCITATION; repeat, later ones win")->type_name("TARGET=U");
+    cmd->add_option("--excitations", o->excitationFile, "excitations over time: a .sto or .csv with a time column "
+                                                         "and one column per muscle (linear interpolation)")
+        ->type_name("FILE");
+    cmd->add_option("--prescribe", o->prescribe, "motion file whose coordinates are prescribed")->type_name("FILE");
+    cmd->add_option("--set", o->set, "COORD=VALUE initial value")->type_name("COORD=VALUE");
+    cmd->add_option("--speed", o->speed, "COORD=VALUE initial speed")->type_name("COORD=VALUE");
+    cmd->add_option("--integrator", o->integrator, std::string("one of ") + integratorNames())->type_name("NAME");
+    cmd->add_option("--accuracy", o->accuracy, "integrator accuracy (default 1e-4)")->check(CLI::PositiveNumber);
+    cmd->add_option("--report-interval", o->reportInterval, "time between output rows (s, default 0.01)")
+        ->check(CLI::PositiveNumber);
+    cmd->add_option("--max-wall-time", o->maxWallTime, "stop after this much wall time (s, default 600)")
+        ->check(CLI::PositiveNumber);
+    cmd->add_flag("--rigid-tendon", o->rigidTendon, "use every muscle's rigid-tendon variant (no fiber state)");
+    addImportOptions(cmd, o->source);
+    cmd->add_option("--out", o->out, "output folder (created if missing)")->required()->type_name("DIR");
+    cmd->callback([o, &run] { run = [o] { return runSimulate(*o); }; });
+}
+
+}  // namespace sinew
