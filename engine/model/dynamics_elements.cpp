@@ -124,8 +124,12 @@ void addDynamicsElements(Model::Impl& m, const ModelOptions& options) {
     // Prescribed coordinates: a Motion where a mobilizer is prescribed whole
     // (exact: its q leave the integrated state), a PrescribedMotion constraint
     // on each coordinate otherwise.
+    // A locked coordinate is held at its default: prescribed as a constant.
+    std::map<std::string, std::shared_ptr<const ScalarFunction>> prescribed = options.prescribed;
+    for (const auto& c : m.coordinates)
+        if (c.locked && !prescribed.count(c.name)) prescribed[c.name] = makeConstant(c.defaultValue);
     std::map<SimTK::MobilizedBodyIndex, std::vector<int>> byBody;
-    for (const auto& [name, f] : options.prescribed) {
+    for (const auto& [name, f] : prescribed) {
         auto it = m.coordinateByName.find(name);
         if (it == m.coordinateByName.end())
             throw ModelError(SourceLocation{spec.sourceFile, 0}, "coordinate '" + name + "'",
@@ -142,13 +146,13 @@ void addDynamicsElements(Model::Impl& m, const ModelOptions& options) {
         for (const auto& fm : m.followers) follower = follower || fm.body == body;
         if (static_cast<int>(coords.size()) == own && !follower) {
             std::vector<std::shared_ptr<const ScalarFunction>> q(own);
-            for (int c : coords) q[m.coordinateMobility[c]] = options.prescribed.at(m.coordinates[c].name);
+            for (int c : coords) q[m.coordinateMobility[c]] = prescribed.at(m.coordinates[c].name);
             SimTK::Motion::Custom(mobod, new PrescribedMobilizer(std::move(q)));
             for (int c : coords) m.prescribed.push_back({c, SimTK::ConstraintIndex()});
         } else {
             for (int c : coords) {
                 SimTK::Constraint::PrescribedMotion pm(
-                    m.matter, new FunctionAdapter(options.prescribed.at(m.coordinates[c].name), 1), body,
+                    m.matter, new FunctionAdapter(prescribed.at(m.coordinates[c].name), 1), body,
                     SimTK::MobilizerQIndex(m.coordinateMobility[c]));
                 m.prescribed.push_back({c, pm.getConstraintIndex()});
             }

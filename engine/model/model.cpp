@@ -271,6 +271,7 @@ Model::Model(ModelSpec specIn, ModelOptions options) : impl_(std::make_unique<Im
         f.coordinate = it->second;
     }
 
+    std::vector<std::unique_ptr<MusculotendonForce>> dynamicMuscles;
     if (options.muscleForces || options.dynamics) {
         // Paths are bound after topology (they need state indices); the force
         // elements only read them when evaluated.
@@ -282,15 +283,30 @@ Model::Model(ModelSpec specIn, ModelOptions options) : impl_(std::make_unique<Im
             } catch (const PluginError& e) {
                 throw ModelError(ms.where, quoted("muscle", ms.name), e.what());
             }
-            m.muscleModels.push_back(factory->create(ms, options.rigidTendon || ms.rigidTendon));
+            const bool shortTendon =
+                options.dynamics && ms.parameter("tendon_slack_length", 0.0) <
+                                        options.rigidTendonBelowRatio * ms.parameter("optimal_fiber_length", 0.0);
+            m.muscleModels.push_back(factory->create(ms, options.rigidTendon || ms.rigidTendon || shortTendon));
             if (options.dynamics && !m.muscleModels.back()->supportsDynamics())
                 throw ModelError(ms.where, quoted("muscle", ms.name),
                                  "muscle model '" + ms.model + "' has no forward dynamics");
-            auto* force = new MusculotendonForce(
-                m, static_cast<int>(i), *m.muscleModels.back(), m.forces, options.dynamics,
-                options.dynamics && i < options.excitations.size() ? options.excitations[i] : nullptr);
+            if (options.dynamics) {
+                dynamicMuscles.push_back(std::make_unique<MusculotendonForce>(
+                    m, static_cast<int>(i), *m.muscleModels.back(), m.forces, true,
+                    i < options.excitations.size() ? options.excitations[i] : nullptr));
+                m.muscleForces.push_back(dynamicMuscles.back().get());
+                continue;
+            }
+            auto* force = new MusculotendonForce(m, static_cast<int>(i), *m.muscleModels.back(), m.forces);
             m.muscleForces.push_back(force);
             m.muscleForceIndex.push_back(SimTK::Force::Custom(m.forces, force).getForceIndex());
+        }
+        // For dynamics one element evaluates them all, over poses found once.
+        if (options.dynamics && !dynamicMuscles.empty()) {
+            const SimTK::ForceIndex set =
+                SimTK::Force::Custom(m.forces, new MusculotendonForceSet(m, m.forces, std::move(dynamicMuscles)))
+                    .getForceIndex();
+            m.muscleForceIndex.assign(m.muscleForces.size(), set);
         }
     }
 

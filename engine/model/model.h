@@ -40,9 +40,17 @@ struct ModelOptions {
     /// continuous states driven by `excitations`, the passive joint structures of
     /// ModelSpec::dynamics, and an event at each conditional path point's range ends.
     bool dynamics = false;
+    /// With dynamics, muscles whose tendon slack length is below this many
+    /// optimal fiber lengths get the rigid-tendon variant: such tendons stretch
+    /// too little to matter (Zajac 1989; Millard et al. 2013 advise a rigid
+    /// tendon below lTs/l0 = 1), and their stiff fiber-tendon dynamics (time
+    /// constants down to 0.04 ms for Delp's pectineus, lTs = 1 mm) would set
+    /// the integrator's step. 0: every tendon compliant.
+    double rigidTendonBelowRatio = 0.0;
     /// Excitation u(t) in [0, 1] per muscle index; absent or null: 0.
     std::vector<std::shared_ptr<const ScalarFunction>> excitations;
-    /// Independent coordinates driven as q(t) (rad or m), by name, with dynamics.
+    /// Independent coordinates driven as q(t) (rad or m), by name, with dynamics
+    /// (locked coordinates are held at their defaults in any case).
     std::map<std::string, std::shared_ptr<const ScalarFunction>> prescribed;
 };
 

@@ -13,57 +13,36 @@ namespace {
 thread_local std::vector<ActivePoint> points;
 thread_local std::vector<SimTK::Vec3> directions;
 
-// What every muscle's path needs from a state's pose, found once per pose.
-struct PathPoses {
-    std::vector<double> q;
-    std::vector<SimTK::Mat33> R;
-    std::vector<SimTK::Vec3> p;
-    std::vector<DrivenPose> driven;
-};
-
-const PathPoses& pathPosesAt(const Model::Impl& m, const SimTK::State& s) {
+// Static use: the poses of a state, found once per pose for all the muscles'
+// elements (a lazy Position-stage cache entry of the force subsystem).
+const PathPoses& cachedPathPoses(const Model::Impl& m, const SimTK::State& s) {
     const SimTK::Subsystem& sub = m.forces;
     if (sub.isCacheValueRealized(s, m.pathPoses))
         return SimTK::Value<PathPoses>::downcast(sub.getCacheEntry(s, m.pathPoses));
     PathPoses& pp = SimTK::Value<PathPoses>::updDowncast(sub.updCacheEntry(s, m.pathPoses));
-    pp.q.resize(m.coordinates.size());
-    for (size_t c = 0; c < pp.q.size(); ++c) pp.q[c] = s.getQ()[m.qIndex[c]];
-    const int nb = m.matter.getNumBodies();
-    pp.R.resize(nb);
-    pp.p.resize(nb);
-    for (int b = 0; b < nb; ++b) {
-        const SimTK::Transform& X = m.matter.getMobilizedBody(SimTK::MobilizedBodyIndex(b)).getBodyTransform(s);
-        pp.R[b] = X.R().asMat33();
-        pp.p[b] = X.p();
-    }
-    pp.driven.resize(m.drivenFrames.size());
-    for (size_t f = 0; f < pp.driven.size(); ++f)
-        pp.driven[f] = calcDrivenPose(m.drivenFrames[f], pp.q[m.drivenFrames[f].coordinate]);
+    pp.update(m, s, false);
     sub.markCacheValueRealized(s, m.pathPoses);
     return pp;
 }
-
-// Each body's spatial velocity in ground, found once per state.
-const std::vector<SimTK::SpatialVec>& bodyVelocitiesAt(const Model::Impl& m, const SimTK::State& s) {
-    const SimTK::Subsystem& sub = m.forces;
-    using Velocities = std::vector<SimTK::SpatialVec>;
-    if (sub.isCacheValueRealized(s, m.bodyVelocities))
-        return SimTK::Value<Velocities>::downcast(sub.getCacheEntry(s, m.bodyVelocities));
-    Velocities& v = SimTK::Value<Velocities>::updDowncast(sub.updCacheEntry(s, m.bodyVelocities));
-    v.resize(m.matter.getNumBodies());
-    for (size_t b = 0; b < v.size(); ++b)
-        v[b] = m.matter.getMobilizedBody(SimTK::MobilizedBodyIndex(static_cast<int>(b))).getBodyVelocity(s);
-    sub.markCacheValueRealized(s, m.bodyVelocities);
-    return v;
-}
-
-// The path's active points at a state, and its length.
-double activePointsAt(const Model::Impl& m, int muscle, const SimTK::State& s) {
-    const PathPoses& pp = pathPosesAt(m, s);
-    collectActivePoints(m.paths[muscle], PoseView{pp.q.data(), pp.R.data(), pp.p.data(), pp.driven.data()}, points);
-    return pathLengthAndDirections(points, directions);
-}
 }  // namespace
+
+void PathPoses::update(const Model::Impl& m, const SimTK::State& s, bool velocities) {
+    q.resize(m.coordinates.size());
+    for (size_t c = 0; c < q.size(); ++c) q[c] = s.getQ()[m.qIndex[c]];
+    const int nb = m.matter.getNumBodies();
+    R.resize(nb);
+    p.resize(nb);
+    V.resize(velocities ? nb : 0);
+    for (int b = 0; b < nb; ++b) {
+        const SimTK::MobilizedBody& mobod = m.matter.getMobilizedBody(SimTK::MobilizedBodyIndex(b));
+        const SimTK::Transform& X = mobod.getBodyTransform(s);
+        R[b] = X.R().asMat33();
+        p[b] = X.p();
+        if (velocities) V[b] = mobod.getBodyVelocity(s);
+    }
+    driven.resize(m.drivenFrames.size());
+    for (size_t f = 0; f < driven.size(); ++f) driven[f] = calcDrivenPose(m.drivenFrames[f], q[m.drivenFrames[f].coordinate]);
+}
 
 MusculotendonForce::MusculotendonForce(const Model::Impl& model, int muscle, const MuscleModel& muscleModel,
                                        const SimTK::GeneralForceSubsystem& forces, bool dynamics,
@@ -72,20 +51,15 @@ MusculotendonForce::MusculotendonForce(const Model::Impl& model, int muscle, con
       rigidTendon_(muscleModel.rigidTendon()), excitation_(std::move(excitation)) {}
 
 void MusculotendonForce::realizeTopology(SimTK::State& state) const {
-    if (!model_.pathPoses.isValid()) {
-        model_.pathPoses = forces_.allocateLazyCacheEntry(state, SimTK::Stage::Position, new SimTK::Value<PathPoses>());
-        model_.bodyVelocities = forces_.allocateLazyCacheEntry(state, SimTK::Stage::Velocity,
-                                                               new SimTK::Value<std::vector<SimTK::SpatialVec>>());
-    }
     if (!dynamics_) {
+        if (!model_.pathPoses.isValid())
+            model_.pathPoses =
+                forces_.allocateLazyCacheEntry(state, SimTK::Stage::Position, new SimTK::Value<PathPoses>());
         activation_ = forces_.allocateDiscreteVariable(state, SimTK::Stage::Dynamics, new SimTK::Value<double>(1.0));
         return;
     }
     activationZ_ = forces_.allocateZ(state, SimTK::Vector(1, 0.0));
-    if (!rigidTendon_) {
-        fiberZ_ = forces_.allocateZ(state, SimTK::Vector(1, muscleModel_.minimumFiberLength()));
-        fiberVelocity_ = forces_.allocateCacheEntry(state, SimTK::Stage::Dynamics, new SimTK::Value<double>(0.0));
-    }
+    if (!rigidTendon_) fiberZ_ = forces_.allocateZ(state, SimTK::Vector(1, muscleModel_.minimumFiberLength()));
 }
 
 void MusculotendonForce::setActivation(SimTK::State& state, double a) const {
@@ -108,17 +82,17 @@ double MusculotendonForce::getExcitation(const SimTK::State& state) const {
     return excitation_ ? std::clamp(excitation_->value(state.getTime()), 0.0, 1.0) : 0.0;
 }
 
-double MusculotendonForce::pathAt(const SimTK::State& state, double* speed) const {
-    const double L = activePointsAt(model_, muscle_, state);
+double MusculotendonForce::pathAt(const SimTK::State& state, const PathPoses& pp, double* speed) const {
+    collectActivePoints(model_.paths[muscle_], PoseView{pp.q.data(), pp.R.data(), pp.p.data(), pp.driven.data()},
+                        points);
+    const double L = pathLengthAndDirections(points, directions);
     if (speed) {
         // dL/dt = sum_i g_i . v_i: each point's velocity is its body's at the
         // station plus its own motion along its coordinate (u = dq/dt).
-        const std::vector<SimTK::SpatialVec>& V = bodyVelocitiesAt(model_, state);
-        const PathPoses& pp = pathPosesAt(model_, state);
         double v = 0.0;
         for (size_t i = 0; i < points.size(); ++i) {
             const ActivePoint& pt = points[i];
-            SimTK::Vec3 vi = V[pt.body][1] + V[pt.body][0] % (pt.p_G - pp.p[pt.body]);
+            SimTK::Vec3 vi = pp.V[pt.body][1] + pp.V[pt.body][0] % (pt.p_G - pp.p[pt.body]);
             if (pt.coordinate >= 0) vi += pt.ds_G * state.getU()[model_.uIndex[pt.coordinate]];
             v += SimTK::dot(directions[i], vi);
         }
@@ -127,37 +101,38 @@ double MusculotendonForce::pathAt(const SimTK::State& state, double* speed) cons
     return L;
 }
 
-double MusculotendonForce::calcLength(const SimTK::State& state) const { return pathAt(state, nullptr); }
+double MusculotendonForce::calcLength(const SimTK::State& state) const {
+    thread_local PathPoses pp;
+    pp.update(model_, state, false);
+    return pathAt(state, pp, nullptr);
+}
 
-MuscleDynamics MusculotendonForce::calcDynamics(const SimTK::State& state) const {
+MuscleDynamics MusculotendonForce::dynamicsAt(const SimTK::State& state, const PathPoses& pp) const {
     // Activation is a state the integrator moves; the muscle sees it within [0, 1].
     const double a = std::clamp(getActivation(state), 0.0, 1.0);
     if (rigidTendon_) {
         double vMT = 0.0;
-        const double L = pathAt(state, &vMT);
+        const double L = pathAt(state, pp, &vMT);
         return muscleModel_.rigidTendonDynamics(L, vMT, a);
     }
-    return muscleModel_.fiberDynamics(pathAt(state, nullptr), getFiberLength(state), a);
+    return muscleModel_.fiberDynamics(pathAt(state, pp, nullptr), getFiberLength(state), a);
+}
+
+MuscleDynamics MusculotendonForce::calcDynamics(const SimTK::State& state) const {
+    thread_local PathPoses pp;
+    pp.update(model_, state, rigidTendon_);
+    return dynamicsAt(state, pp);
 }
 
 double MusculotendonForce::calcTendonForce(const SimTK::State& state) const {
     if (dynamics_) return calcDynamics(state).tendonForce;
-    return muscleModel_.equilibrium(pathAt(state, nullptr), getActivation(state)).tendonForce;
+    return muscleModel_.equilibrium(pathAt(state, cachedPathPoses(model_, state), nullptr), getActivation(state))
+        .tendonForce;
 }
 
-void MusculotendonForce::calcForce(const SimTK::State& state, SimTK::Vector_<SimTK::SpatialVec>& bodyForces,
-                                   SimTK::Vector_<SimTK::Vec3>&, SimTK::Vector& mobilityForces) const {
-    double T = 0.0;
-    if (dynamics_) {
-        const MuscleDynamics d = calcDynamics(state);  // leaves the path in `points`
-        T = d.tendonForce;
-        if (!rigidTendon_)
-            SimTK::Value<double>::updDowncast(forces_.updCacheEntry(state, fiberVelocity_)) = d.fiberVelocity;
-    } else {
-        T = muscleModel_.equilibrium(pathAt(state, nullptr), getActivation(state)).tendonForce;
-    }
+void MusculotendonForce::applyTension(double T, const PathPoses& pp, SimTK::Vector_<SimTK::SpatialVec>& bodyForces,
+                                      SimTK::Vector& mobilityForces) const {
     if (T == 0.0) return;
-    const PathPoses& pp = pathPosesAt(model_, state);
     for (size_t i = 0; i < points.size(); ++i) {
         const ActivePoint& pt = points[i];
         const SimTK::Vec3 f = -T * directions[i];
@@ -170,11 +145,55 @@ void MusculotendonForce::calcForce(const SimTK::State& state, SimTK::Vector_<Sim
     }
 }
 
-void MusculotendonForce::realizeAcceleration(const SimTK::State& state) const {
-    if (!dynamics_) return;
-    SimTK::Vector& zdot = forces_.updZDot(state);
+void MusculotendonForce::calcForce(const SimTK::State& state, SimTK::Vector_<SimTK::SpatialVec>& bodyForces,
+                                   SimTK::Vector_<SimTK::Vec3>&, SimTK::Vector& mobilityForces) const {
+    if (dynamics_) return;  // evaluated by the MusculotendonForceSet
+    const PathPoses& pp = cachedPathPoses(model_, state);
+    const double T = muscleModel_.equilibrium(pathAt(state, pp, nullptr), getActivation(state)).tendonForce;
+    applyTension(T, pp, bodyForces, mobilityForces);
+}
+
+MuscleDynamics MusculotendonForce::applyDynamics(const SimTK::State& state, const PathPoses& pp,
+                                                 SimTK::Vector_<SimTK::SpatialVec>& bodyForces,
+                                                 SimTK::Vector& mobilityForces) const {
+    const MuscleDynamics d = dynamicsAt(state, pp);  // leaves the path in the scratch
+    applyTension(d.tendonForce, pp, bodyForces, mobilityForces);
+    return d;
+}
+
+void MusculotendonForce::setStateDerivatives(const SimTK::State& state, double fiberVelocity,
+                                             SimTK::Vector& zdot) const {
     zdot[activationZ_] = muscleModel_.activationRate(getExcitation(state), getActivation(state));
-    if (!rigidTendon_) zdot[fiberZ_] = SimTK::Value<double>::downcast(forces_.getCacheEntry(state, fiberVelocity_));
+    if (!rigidTendon_) zdot[fiberZ_] = fiberVelocity;
+}
+
+MusculotendonForceSet::MusculotendonForceSet(const Model::Impl& model, const SimTK::GeneralForceSubsystem& forces,
+                                             std::vector<std::unique_ptr<MusculotendonForce>> muscles)
+    : model_(model), forces_(forces), muscles_(std::move(muscles)) {
+    for (const auto& m : muscles_) needVelocities_ = needVelocities_ || m->rigidTendon();
+}
+
+void MusculotendonForceSet::realizeTopology(SimTK::State& state) const {
+    for (const auto& m : muscles_) m->realizeTopology(state);
+    fiberVelocities_ = forces_.allocateCacheEntry(state, SimTK::Stage::Dynamics,
+                                                  new SimTK::Value<std::vector<double>>(std::vector<double>(muscles_.size(), 0.0)));
+}
+
+void MusculotendonForceSet::calcForce(const SimTK::State& state, SimTK::Vector_<SimTK::SpatialVec>& bodyForces,
+                                      SimTK::Vector_<SimTK::Vec3>&, SimTK::Vector& mobilityForces) const {
+    thread_local PathPoses pp;
+    pp.update(model_, state, needVelocities_);
+    std::vector<double>& v =
+        SimTK::Value<std::vector<double>>::updDowncast(forces_.updCacheEntry(state, fiberVelocities_));
+    for (size_t i = 0; i < muscles_.size(); ++i)
+        v[i] = muscles_[i]->applyDynamics(state, pp, bodyForces, mobilityForces).fiberVelocity;
+}
+
+void MusculotendonForceSet::realizeAcceleration(const SimTK::State& state) const {
+    const std::vector<double>& v =
+        SimTK::Value<std::vector<double>>::downcast(forces_.getCacheEntry(state, fiberVelocities_));
+    SimTK::Vector& zdot = forces_.updZDot(state);
+    for (size_t i = 0; i < muscles_.size(); ++i) muscles_[i]->setStateDerivatives(state, v[i], zdot);
 }
 
 }  // namespace sinew

@@ -1,15 +1,18 @@
 // A musculotendon actuator as a Simbody force element.
 //
-// At each evaluation it finds the path's active points from the state, solves
-// the muscle model's isometric equilibrium at the path length and the
-// activation stored in the state, and pulls every point along its two path
-// segments with the tendon force T: force -T g_i on point i, plus -T g_i . ds_i/dq
-// on the coordinate that moves a moving or patella-driven point. The
-// generalized forces are therefore exactly T times the moment arms
-// (tests/engine/musculotendon_force_test.cpp), and dynamics uses this same code.
+// At each evaluation it finds the path's active points from the state, finds
+// the tendon force T (the isometric equilibrium at the activation stored in the
+// state; with dynamics, the muscle model's fiber dynamics at the activation and
+// fiber-length states), and pulls every point along its two path segments with
+// T: force -T g_i on point i, plus -T g_i . ds_i/dq on the coordinate that moves a
+// moving or patella-driven point. The generalized forces are therefore exactly
+// T times the moment arms (tests/engine/musculotendon_force_test.cpp). For
+// dynamics, MusculotendonForceSet evaluates every muscle in one pass over the
+// state's body poses (the same code per muscle).
 #pragma once
 
 #include "model/model_impl.h"
+#include "path/path_points.h"
 
 namespace sinew {
 
@@ -17,12 +20,24 @@ class MuscleModel;
 class ScalarFunction;
 struct MuscleDynamics;
 
+/// What every muscle's path needs from a state: coordinates, body poses and
+/// driven-frame poses (and, for path speeds, body velocities).
+struct PathPoses {
+    std::vector<double> q;
+    std::vector<SimTK::Mat33> R;
+    std::vector<SimTK::Vec3> p;
+    std::vector<DrivenPose> driven;
+    std::vector<SimTK::SpatialVec> V;   ///< filled only when path speeds are needed
+    void update(const Model::Impl& m, const SimTK::State& s, bool velocities);
+};
+
 class MusculotendonForce final : public SimTK::Force::Custom::Implementation {
 public:
     /// Static use: activation is a discrete variable (default 1), the force the
-    /// isometric equilibrium's. With `excitation` (dynamics; may be null for
-    /// u = 0) activation, and the fiber length unless the tendon is rigid, are
-    /// continuous states (Simbody z) whose derivatives this element sets.
+    /// isometric equilibrium's. With `dynamics`, activation and, unless the
+    /// tendon is rigid, the fiber length are continuous states (Simbody z)
+    /// excited by `excitation` (null: u = 0); the element is then evaluated by a
+    /// MusculotendonForceSet rather than added to the system itself.
     MusculotendonForce(const Model::Impl& model, int muscle, const MuscleModel& muscleModel,
                        const SimTK::GeneralForceSubsystem& forces, bool dynamics = false,
                        std::shared_ptr<const ScalarFunction> excitation = nullptr);
@@ -31,6 +46,7 @@ public:
     void setActivation(SimTK::State& state, double a) const;
     double getActivation(const SimTK::State& state) const;
     bool hasFiberState() const { return dynamics_ && !rigidTendon_; }
+    bool rigidTendon() const { return rigidTendon_; }
     /// Fiber length state (m); only with hasFiberState().
     void setFiberLength(SimTK::State& state, double lM) const;
     double getFiberLength(const SimTK::State& state) const;
@@ -42,17 +58,24 @@ public:
     double calcLength(const SimTK::State& state) const;
     /// With dynamics: everything about the muscle at the state (realized to Velocity).
     MuscleDynamics calcDynamics(const SimTK::State& state) const;
+    /// With dynamics, at poses already found: applies the tendon force and returns the muscle's state.
+    MuscleDynamics applyDynamics(const SimTK::State& state, const PathPoses& poses,
+                                 SimTK::Vector_<SimTK::SpatialVec>& bodyForces, SimTK::Vector& mobilityForces) const;
+    /// With dynamics: da/dt (and dlM/dt, given the fiber velocity found with the force) into zdot.
+    void setStateDerivatives(const SimTK::State& state, double fiberVelocity, SimTK::Vector& zdot) const;
 
     void calcForce(const SimTK::State& state, SimTK::Vector_<SimTK::SpatialVec>& bodyForces,
                    SimTK::Vector_<SimTK::Vec3>& particleForces, SimTK::Vector& mobilityForces) const override;
     SimTK::Real calcPotentialEnergy(const SimTK::State&) const override { return 0.0; }
     void realizeTopology(SimTK::State& state) const override;
-    /// With dynamics: sets da/dt and dlM/dt.
-    void realizeAcceleration(const SimTK::State& state) const override;
 
 private:
-    // The path's length, lengthening speed (with `speed`), active points and their directions.
-    double pathAt(const SimTK::State& state, double* speed) const;
+    // The path's length and (with `speed`) lengthening speed at `poses`; leaves
+    // the active points and their directions in per-thread scratch.
+    double pathAt(const SimTK::State& state, const PathPoses& poses, double* speed) const;
+    MuscleDynamics dynamicsAt(const SimTK::State& state, const PathPoses& poses) const;
+    void applyTension(double T, const PathPoses& poses, SimTK::Vector_<SimTK::SpatialVec>& bodyForces,
+                      SimTK::Vector& mobilityForces) const;
 
     const Model::Impl& model_;
     int muscle_;
@@ -62,7 +85,27 @@ private:
     std::shared_ptr<const ScalarFunction> excitation_;
     mutable SimTK::DiscreteVariableIndex activation_;
     mutable SimTK::ZIndex activationZ_, fiberZ_;
-    mutable SimTK::CacheEntryIndex fiberVelocity_;  // dlM/dt found with the force, for realizeAcceleration
+};
+
+/// Every muscle of a model built for dynamics, as one force element: the body
+/// poses are found once per evaluation, not once per muscle.
+class MusculotendonForceSet final : public SimTK::Force::Custom::Implementation {
+public:
+    MusculotendonForceSet(const Model::Impl& model, const SimTK::GeneralForceSubsystem& forces,
+                          std::vector<std::unique_ptr<MusculotendonForce>> muscles);
+    void calcForce(const SimTK::State& state, SimTK::Vector_<SimTK::SpatialVec>& bodyForces,
+                   SimTK::Vector_<SimTK::Vec3>& particleForces, SimTK::Vector& mobilityForces) const override;
+    SimTK::Real calcPotentialEnergy(const SimTK::State&) const override { return 0.0; }
+    void realizeTopology(SimTK::State& state) const override;
+    /// Sets every muscle's da/dt and dlM/dt.
+    void realizeAcceleration(const SimTK::State& state) const override;
+
+private:
+    const Model::Impl& model_;
+    const SimTK::GeneralForceSubsystem& forces_;
+    std::vector<std::unique_ptr<MusculotendonForce>> muscles_;
+    bool needVelocities_ = false;
+    mutable SimTK::CacheEntryIndex fiberVelocities_;  // per muscle, found with the forces
 };
 
 }  // namespace sinew

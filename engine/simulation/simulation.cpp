@@ -156,6 +156,7 @@ SimulationResult simulate(const ModelSpec& spec, const SimulationOptions& o) {
     mo.muscleForces = true;
     mo.dynamics = true;
     mo.rigidTendon = o.rigidTendon;
+    mo.rigidTendonBelowRatio = o.rigidTendonBelowRatio;
     mo.excitations.resize(spec.muscles.size());
     for (const auto& [name, f] : o.excitations) {
         size_t i = 0;

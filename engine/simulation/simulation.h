@@ -27,6 +27,9 @@ struct SimulationOptions {
     double accuracy = 1e-4;             ///< the integrator's relative accuracy
     double reportInterval = 0.01;       ///< s between output rows
     bool rigidTendon = false;           ///< every muscle's rigid-tendon variant (no fiber state)
+    /// Muscles with tendon slack length < this x optimal fiber length use the
+    /// rigid tendon (ModelOptions::rigidTendonBelowRatio); 0: all compliant.
+    double rigidTendonBelowRatio = 1.0;
     /// Excitation u(t) per muscle name; muscles not named are at 0.
     std::map<std::string, std::shared_ptr<const ScalarFunction>> excitations;
     /// q(t) (rad or m) per independent coordinate name.

@@ -21,7 +21,7 @@ namespace sinew {
 namespace {
 struct SimulateOptions {
     std::string model, out, excitationFile, prescribe, integrator = "rk-merson";
-    double duration = 0.0, accuracy = 1e-4, reportInterval = 0.01, maxWallTime = 600.0;
+    double duration = 0.0, accuracy = 1e-4, reportInterval = 0.01, maxWallTime = 600.0, rigidBelow = 1.0;
     std::vector<std::string> excite, set, speed;
     bool rigidTendon = false;
     ModelSource source;
@@ -144,6 +144,7 @@ int runSimulate(const SimulateOptions& o) {
     options.reportInterval = o.reportInterval;
     options.maxWallTime = o.maxWallTime;
     options.rigidTendon = o.rigidTendon;
+    options.rigidTendonBelowRatio = o.rigidBelow;
     try {
         options.integrator = parseIntegrator(o.integrator);
     } catch (const std::invalid_argument& e) {
@@ -228,6 +229,11 @@ void addSimulateCommand(CLI::App& app, std::function<int()>& run) {
     cmd->add_option("--max-wall-time", o->maxWallTime, "stop after this much wall time (s, default 600)")
         ->check(CLI::PositiveNumber);
     cmd->add_flag("--rigid-tendon", o->rigidTendon, "use every muscle's rigid-tendon variant (no fiber state)");
+    cmd->add_option("--rigid-below", o->rigidBelow,
+                    "muscles with tendon slack length < R optimal fiber lengths use a rigid tendon (default 1; 0: "
+                    "every tendon compliant)")
+        ->type_name("R")
+        ->check(CLI::NonNegativeNumber);
     addImportOptions(cmd, o->source);
     cmd->add_option("--out", o->out, "output folder (created if missing)")->required()->type_name("DIR");
     cmd->callback([o, &run] { run = [o] { return runSimulate(*o); }; });
