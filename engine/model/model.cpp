@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <deque>
+#include <functional>
 #include <set>
 
 #include "model/dynamics_elements.h"
@@ -67,18 +68,34 @@ SimTK::UnitVec3 unitAxis(const Vec3d& a, int k) {
     return SimTK::UnitVec3(SimTK::CoordinateAxis(k % 3));
 }
 
-SimTK::Body::Rigid makeBody(const SegmentSpec& s) {
+// The file gives inertia about the mass center; Simbody wants it about the body
+// origin. An unphysical inertia (negative moments, or the triangle inequality
+// broken) cannot be integrated: refused for dynamics. Kinematic and static
+// analyses never use inertia, so there the body becomes a point mass.
+SimTK::Body::Rigid makeBody(const SegmentSpec& s, bool dynamics) {
     const SimTK::Vec3 com = toVec3(s.massCenter);
     const auto& I = s.inertia;
     try {
-        // The file gives inertia about the mass center; Simbody wants it about the body origin.
         const SimTK::Inertia aboutCom(SimTK::Vec3(I[0], I[1], I[2]), SimTK::Vec3(I[3], I[4], I[5]));
         return SimTK::Body::Rigid(SimTK::MassProperties(s.mass, com, aboutCom.shiftFromMassCenter(com, s.mass)));
     } catch (const std::exception&) {
-        throw ModelError(s.where, quoted("segment", s.name),
-                         "inertia is not physical: principal moments must be >= 0 and satisfy the triangle "
-                         "inequality (Ixx + Iyy >= Izz, ...)");
+        if (dynamics)
+            throw ModelError(s.where, quoted("segment", s.name),
+                             "inertia is not physical: principal moments must be >= 0 and satisfy the triangle "
+                             "inequality (Ixx + Iyy >= Izz, ...); forward dynamics needs a physical inertia");
+        return SimTK::Body::Rigid(SimTK::MassProperties(s.mass, com, SimTK::Inertia(0)));
     }
+}
+
+// Forward dynamics of a moving joint whose whole subtree is massless is
+// undefined: Simbody's accelerations come out NaN without an exception.
+void refuseMasslessMovingSubtrees(const ModelSpec& spec) {
+    DiagnosticList problems;
+    for (const JointSpec* j : masslessMovingJoints(spec))
+        problems.add(j->where, quoted("joint", j->name),
+                     "moves segment '" + j->child + "', which has no mass and carries nothing with mass: forward "
+                     "dynamics would be undefined (NaN accelerations). Give it mass, or lock or weld the joint");
+    problems.throwIfAny();
 }
 
 }  // namespace
@@ -211,7 +228,7 @@ Model::Model(ModelSpec specIn, ModelOptions options) : impl_(std::make_unique<Im
         SimTK::MobilizedBody& parent = m.matter.updMobilizedBody(m.placement(j.parent));
         AddedMobilizer added;
         try {
-            added = addMobilizer(parent, makeBody(child), plan);
+            added = addMobilizer(parent, makeBody(child, options.dynamics), plan);
         } catch (const std::invalid_argument& e) {
             throw ModelError(j.where, element, e.what());
         }
@@ -310,7 +327,10 @@ Model::Model(ModelSpec specIn, ModelOptions options) : impl_(std::make_unique<Im
         }
     }
 
-    if (options.dynamics) addDynamicsElements(m, options);
+    if (options.dynamics) {
+        refuseMasslessMovingSubtrees(spec);
+        addDynamicsElements(m, options);
+    }
 
     m.system.realizeTopology();
     m.defaultState = m.system.getDefaultState();

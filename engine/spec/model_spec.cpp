@@ -1,5 +1,8 @@
 #include "spec/model_spec.h"
 
+#include <functional>
+#include <set>
+
 namespace sinew {
 
 FunctionSpec FunctionSpec::constant(double v) {
@@ -55,6 +58,29 @@ const CoordinateSpec* ModelSpec::findCoordinate(const std::string& n) const {
         for (const auto& c : j.coordinates)
             if (c.name == n) return &c;
     return nullptr;
+}
+
+std::vector<const JointSpec*> masslessMovingJoints(const ModelSpec& spec) {
+    std::map<std::string, double> mass;
+    std::map<std::string, std::vector<std::string>> children;
+    for (const auto& s : spec.segments) mass[s.name] = s.mass;
+    for (const auto& j : spec.joints) children[j.parent].push_back(j.child);
+    std::function<double(const std::string&)> subtree = [&](const std::string& segment) {
+        double m = mass[segment];
+        for (const auto& c : children[segment]) m += subtree(c);
+        return m;
+    };
+    std::set<std::string> dependent;
+    for (const auto& c : spec.couplings) dependent.insert(c.dependent);
+    std::vector<const JointSpec*> out;
+    for (const auto& j : spec.joints) {
+        bool locked = true, coupled = true;
+        for (const auto& c : j.coordinates) locked = locked && c.locked, coupled = coupled && dependent.count(c.name);
+        if (j.coordinates.empty() || locked || subtree(j.child) > 0) continue;
+        if (coupled && children[j.child].empty()) continue;
+        out.push_back(&j);
+    }
+    return out;
 }
 
 const std::vector<MuscleParameterInfo>& knownMuscleParameters() {

@@ -200,6 +200,13 @@ struct ModelSpec {
     const CoordinateSpec* findCoordinate(const std::string& name) const;
 };
 
+/// Joints that move a segment which, with everything below it, has no mass:
+/// forward dynamics of them is undefined (Simbody's accelerations come out NaN).
+/// Left out: joints without coordinates or with every coordinate locked, and a
+/// massless leaf whose coordinates all follow couplings (a driven frame, as the
+/// patella: the builder gives it no body).
+std::vector<const JointSpec*> masslessMovingJoints(const ModelSpec& spec);
+
 /// A muscle parameter Sinew knows, and its dimension (for file units and checks).
 enum class ParameterDimension { Force, Length, Angle, Time, PerTime, Dimensionless };
 struct MuscleParameterInfo {

@@ -115,10 +115,12 @@ private:
                               "': has mass 0 and a non-zero inertia; the inertia is ignored");
                 s.inertia = {0, 0, 0, 0, 0, 0};
             }
+            // Kinematics and static analyses do not need inertia; forward
+            // dynamics does, and the builder refuses it then.
             if (!physicalInertia(s.inertia))
-                problems_.add(s.where, quoted("link", link.name),
-                              "inertia is not physical: its principal moments must be >= 0 and each at most the sum "
-                              "of the other two (triangle inequality)");
+                options_.warn(s.where.file + ":" + std::to_string(s.where.line) + ": link '" + link.name +
+                              "': inertia is not physical: its principal moments must be >= 0 and each at most the "
+                              "sum of the other two (triangle inequality); forward dynamics of this model is refused");
         }
         for (const auto& visual : link.visual_array) {
             if (!visual || !visual->geometry || visual->geometry->type != ::urdf::Geometry::MESH) continue;
@@ -277,29 +279,16 @@ private:
     }
 
     // A moving joint whose whole subtree is massless has no inertia to resist
-    // it: Simbody's accelerations come out NaN without an exception. A massless
-    // leaf that only mimics another joint is fine: the builder makes it a
-    // driven frame, without a body.
+    // it: Simbody's accelerations come out NaN without an exception. Said at
+    // import (a warning: kinematics and static analyses are fine) and refused
+    // by the builder for forward dynamics. A massless leaf that only mimics
+    // another joint is fine: the builder makes it a driven frame, without a body.
     void checkDynamics(const ModelSpec& spec) {
-        std::map<std::string, double> mass;
-        std::map<std::string, std::vector<std::string>> children;
-        for (const auto& s : spec.segments) mass[s.name] = s.mass;
-        for (const auto& j : spec.joints) children[j.parent].push_back(j.child);
-        std::function<double(const std::string&)> subtree = [&](const std::string& link) {
-            double m = mass[link];
-            for (const auto& c : children[link]) m += subtree(c);
-            return m;
-        };
-        std::set<std::string> mimicking;
-        for (const auto& c : spec.couplings) mimicking.insert(c.dependent);
-        for (const auto& j : spec.joints) {
-            if (j.coordinates.empty() || subtree(j.child) > 0) continue;
-            if (mimicking.count(j.coordinates.front().name) && children[j.child].empty()) continue;
-            problems_.add(j.where, quoted("joint", j.name),
-                          "moves link '" + j.child + "', which has no mass and carries nothing with mass: its "
-                          "acceleration would be undefined (NaN). Give link '" + j.child +
-                              "' an <inertial> with mass, or make the joint fixed");
-        }
+        for (const JointSpec* j : masslessMovingJoints(spec))
+            options_.warn(j->where.file + ":" + std::to_string(j->where.line) + ": joint '" + j->name +
+                          "': moves link '" + j->child + "', which has no mass and carries nothing with mass: its "
+                          "acceleration would be undefined (NaN), so forward dynamics of this model is refused. "
+                          "Give link '" + j->child + "' an <inertial> with mass, or make the joint fixed");
     }
 
     const ::urdf::ModelInterface& model_;

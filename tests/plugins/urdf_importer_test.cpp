@@ -80,15 +80,63 @@ TEST_F(UrdfImporter, ReferenceRobotsLoadWithTheirMassesOrAreRefusedForTheirData)
         // The Bolt's massless feet carry a placeholder inertia: dropped, with a warning.
         EXPECT_EQ(warnings.size(), std::string(e.file) == "erd_bolt.urdf" ? 2u : 0u) << e.file;
     }
-    // The PR2 test file's data is not physical: two camera mounts break the
-    // triangle inequality (Izz 0.01 > Ixx + Iyy = 0.002) and each gripper's tip
-    // frame is a massless leaf on a prismatic joint.
-    const std::string message = refusal(slurp(dir + "/urdfdom_pr2_desc.urdf"));
+    // The PR2 test file's data is not physical for dynamics: two camera mounts
+    // break the triangle inequality (Izz 0.01 > Ixx + Iyy = 0.002) and each
+    // gripper's tip frame is a massless leaf on a prismatic joint. It loads,
+    // with a warning naming each, and a build for forward dynamics is refused.
+    std::vector<std::string> warnings;
+    ImportOptions options;
+    options.warning = [&](const std::string& w) { warnings.push_back(w); };
+    const ModelSpec pr2 = readModelFile(dir + "/urdfdom_pr2_desc.urdf", options);
+    EXPECT_EQ(pr2.segments.size(), 82u);
+    const Model kinematic(pr2);
+    EXPECT_EQ(kinematic.coordinates().size(), 44u - 10u);  // 25 revolute + 16 continuous + 3 prismatic, 10 mimics
+    std::string all;
+    for (const auto& w : warnings) all += w + "\n";
     for (const char* expected : {":911: link 'sensor_mount_link': inertia is not physical",
                                  ":1020: link 'double_stereo_link': inertia is not physical",
                                  ":2313: joint 'r_gripper_joint': moves link 'r_gripper_l_finger_tip_frame', which has no mass",
                                  "joint 'l_gripper_joint': moves link 'l_gripper_l_finger_tip_frame'"})
-        EXPECT_NE(message.find(expected), std::string::npos) << expected << "\n" << message;
+        EXPECT_NE(all.find(expected), std::string::npos) << expected << "\n" << all;
+    ModelOptions dynamics;
+    dynamics.dynamics = true;
+    try {
+        Model m(pr2, dynamics);
+        ADD_FAILURE() << "the PR2 was built for dynamics";
+    } catch (const ModelError& e) {
+        const std::string message = e.what();
+        for (const char* expected : {"segment 'sensor_mount_link': inertia is not physical"})
+            EXPECT_NE(message.find(expected), std::string::npos) << expected << "\n" << message;
+    }
+}
+
+TEST_F(UrdfImporter, IllPosedDynamicsIsAWarningAtImportAndRefusedForDynamics) {
+    const std::string cases[][3] = {
+        {"massless leaf on a moving joint", edited(kTwoLinks, R"(<link name="b"><inertial><mass value="1"/><inertia ixx="0.1" ixy="0" ixz="0" iyy="0.1" iyz="0" izz="0.1"/></inertial></link>)", R"(<link name="b"/>)"),
+         "joint 'j': moves "},
+        {"inertia breaking the triangle inequality", edited(kTwoLinks, R"(<link name="b"><inertial><mass value="1"/><inertia ixx="0.1" ixy="0" ixz="0" iyy="0.1" iyz="0" izz="0.1"/>)", R"(<link name="b"><inertial><mass value="1"/><inertia ixx="0.1" ixy="0" ixz="0" iyy="0.1" iyz="0" izz="0.3"/>)"),
+         "'b': inertia is not physical"},
+    };
+    for (const auto& c : cases) {
+        std::vector<std::string> warnings;
+        EXPECT_EQ(refusal(c[1], &warnings), "") << c[0];
+        ASSERT_EQ(warnings.size(), 1u) << c[0];
+        EXPECT_NE(warnings[0].find(c[2]), std::string::npos) << c[0] << ": " << warnings[0];
+        EXPECT_NE(warnings[0].find("bad.urdf:"), std::string::npos) << c[0] << ": " << warnings[0];
+        const std::string path = writeTempFile("bad.urdf", c[1]);
+        ModelOptions dynamics;
+        dynamics.dynamics = true;
+        try {
+            ImportOptions quiet;
+            quiet.warning = [](const std::string&) {};
+            Model m(readModelFile(path, quiet), dynamics);
+            ADD_FAILURE() << c[0] << ": built for dynamics";
+        } catch (const ModelError& e) {
+            EXPECT_NE(std::string(e.what()).find(c[0][0] == 'm' ? "joint 'j': moves segment 'b'" : "segment 'b': inertia"),
+                      std::string::npos)
+                << c[0] << ": " << e.what();
+        }
+    }
 }
 
 TEST_F(UrdfImporter, HumanSubjectTotalMassIs62Point2Kilograms) {
@@ -213,10 +261,6 @@ TEST_F(UrdfImporter, BadUrdfsAreRefusedNamingTheLinkOrJoint) {
          "bad.urdf:6: joint 'j': a revolute joint needs a non-zero axis, got '0 0 0'"},
         {"unknown mimic leader", edited(kTwoLinks, R"(<axis xyz="0 0 1"/>)", R"(<axis xyz="0 0 1"/><mimic joint="ghost"/>)"),
          "bad.urdf:4: joint 'j': mimics joint 'ghost', which does not exist"},
-        {"massless leaf on a moving joint", edited(kTwoLinks, R"(<link name="b"><inertial><mass value="1"/><inertia ixx="0.1" ixy="0" ixz="0" iyy="0.1" iyz="0" izz="0.1"/></inertial></link>)", R"(<link name="b"/>)"),
-         "bad.urdf:4: joint 'j': moves link 'b', which has no mass"},
-        {"inertia breaking the triangle inequality", edited(kTwoLinks, R"(<link name="b"><inertial><mass value="1"/><inertia ixx="0.1" ixy="0" ixz="0" iyy="0.1" iyz="0" izz="0.1"/>)", R"(<link name="b"><inertial><mass value="1"/><inertia ixx="0.1" ixy="0" ixz="0" iyy="0.1" iyz="0" izz="0.3"/>)"),
-         "bad.urdf:3: link 'b': inertia is not physical"},
     };
     for (const auto& c : cases) {
         const std::string message = refusal(c[1]);
