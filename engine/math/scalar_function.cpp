@@ -1,5 +1,7 @@
 #include "math/scalar_function.h"
 
+#include <algorithm>
+
 #include "math/simm_spline.h"
 
 namespace sinew {
@@ -56,6 +58,61 @@ private:
     std::unique_ptr<ScalarFunction> f_;
 };
 
+// OpenSim's PiecewiseLinearFunction: straight lines between the knots, and the
+// first (last) piece's line continued outside them. Derivatives of order >= 2 are
+// 0, as OpenSim's calcDerivative reports.
+class PiecewiseLinear final : public ScalarFunction {
+public:
+    PiecewiseLinear(std::vector<double> x, std::vector<double> y) : x_(std::move(x)), y_(std::move(y)) {
+        for (size_t i = 0; i + 1 < x_.size(); ++i) slope_.push_back((y_[i + 1] - y_[i]) / (x_[i + 1] - x_[i]));
+    }
+    double value(double x) const override {
+        const size_t i = piece(x);
+        return y_[i] + (x - x_[i]) * slope_[i];
+    }
+    double derivative(double x, int order) const override { return order == 1 ? slope_[piece(x)] : 0.0; }
+    bool isConstant() const override {
+        return std::all_of(slope_.begin(), slope_.end(), [](double b) { return b == 0.0; });
+    }
+
+private:
+    // The piece whose line gives f(x): the last one starting at or before x,
+    // the first one before x0.
+    size_t piece(double x) const {
+        const size_t k = static_cast<size_t>(std::upper_bound(x_.begin(), x_.end(), x) - x_.begin());
+        return std::min(k == 0 ? 0 : k - 1, slope_.size() - 1);
+    }
+    std::vector<double> x_, y_, slope_;
+};
+
+// OpenSim's PolynomialFunction (SimTK::Function::Polynomial): coefficients
+// highest power first, evaluated by Horner's rule.
+class Polynomial final : public ScalarFunction {
+public:
+    explicit Polynomial(std::vector<double> c) : c_(std::move(c)) {}
+    double value(double x) const override { return horner(c_, x); }
+    double derivative(double x, int order) const override {
+        std::vector<double> d = c_;
+        for (int k = 0; k < order && !d.empty(); ++k) {
+            const size_t n = d.size() - 1;  // degree
+            for (size_t i = 0; i < n; ++i) d[i] *= static_cast<double>(n - i);
+            d.pop_back();
+        }
+        return horner(d, x);
+    }
+    bool isConstant() const override {
+        return c_.size() <= 1 || std::all_of(c_.begin(), c_.end() - 1, [](double v) { return v == 0.0; });
+    }
+
+private:
+    static double horner(const std::vector<double>& c, double x) {
+        double v = 0.0;
+        for (double ci : c) v = v * x + ci;
+        return v;
+    }
+    std::vector<double> c_;
+};
+
 // Chain rule (Faa di Bruno up to third order) for f(g(x)).
 class Composed final : public ScalarFunction {
 public:
@@ -93,6 +150,8 @@ std::unique_ptr<ScalarFunction> makeFunction(const FunctionSpec& s) {
         case FunctionKind::Multiplier:
             return std::make_unique<Multiplier>(s.scale, s.inner.empty() ? std::make_unique<Constant>(0.0)
                                                                           : makeFunction(s.inner.front()));
+        case FunctionKind::PiecewiseLinear: return std::make_unique<PiecewiseLinear>(s.x, s.y);
+        case FunctionKind::Polynomial: return std::make_unique<Polynomial>(s.coefficients);
     }
     return std::make_unique<Constant>(0.0);
 }
@@ -118,6 +177,9 @@ bool isConstantSpec(const FunctionSpec& s) {
             return true;
         }
         case FunctionKind::Multiplier: return s.scale == 0.0 || s.inner.empty() || isConstantSpec(s.inner.front());
+        case FunctionKind::PiecewiseLinear:
+            return std::all_of(s.y.begin(), s.y.end(), [&](double v) { return v == s.y.front(); });
+        case FunctionKind::Polynomial: return makeFunction(s)->isConstant();
     }
     return false;
 }

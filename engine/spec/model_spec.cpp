@@ -33,6 +33,19 @@ FunctionSpec FunctionSpec::multiplier(double scale, FunctionSpec inner) {
     return f;
 }
 
+FunctionSpec FunctionSpec::piecewiseLinear(std::vector<double> x, std::vector<double> y) {
+    FunctionSpec f = spline(std::move(x), std::move(y));
+    f.kind = FunctionKind::PiecewiseLinear;
+    return f;
+}
+
+FunctionSpec FunctionSpec::polynomial(std::vector<double> coefficients) {
+    FunctionSpec f;
+    f.kind = FunctionKind::Polynomial;
+    f.coefficients = std::move(coefficients);
+    return f;
+}
+
 double MuscleSpec::parameter(const std::string& key, double fallback) const {
     auto it = parameters.find(key);
     return it == parameters.end() ? fallback : it->second;
@@ -68,6 +81,11 @@ const std::vector<MuscleParameterInfo>& knownMuscleParameters() {
         {"max_contraction_velocity", ParameterDimension::PerTime, true, "maximum contraction velocity (optimal fiber lengths per second)"},
         {"activation_time_constant", ParameterDimension::Time, true, "activation time constant (s)"},
         {"deactivation_time_constant", ParameterDimension::Time, true, "deactivation time constant (s)"},
+        // Thelen 2003 curve shapes (OpenSim's FmaxTendonStrain, FmaxMuscleStrain, KshapeActive, KshapePassive).
+        {"fmax_tendon_strain", ParameterDimension::Dimensionless, true, "tendon strain at F0 (Thelen 2003)"},
+        {"fmax_muscle_strain", ParameterDimension::Dimensionless, true, "passive fiber strain at F0 (Thelen 2003)"},
+        {"kshape_active", ParameterDimension::Dimensionless, true, "active force-length Gaussian width (Thelen 2003)"},
+        {"kshape_passive", ParameterDimension::Dimensionless, true, "passive force-length exponential shape (Thelen 2003)"},
     };
     return params;
 }

@@ -22,14 +22,15 @@ struct SourceLocation {
 };
 
 /// A scalar function of one variable: joint motion, couplers, muscle curves.
-enum class FunctionKind { Constant, Linear, Spline, Multiplier };
+enum class FunctionKind { Constant, Linear, Spline, Multiplier, PiecewiseLinear, Polynomial };
 
 struct FunctionSpec {
     FunctionKind kind = FunctionKind::Constant;
     double value = 0.0;                 ///< Constant: f(x) = value
     double slope = 1.0;                 ///< Linear:   f(x) = slope*x + intercept
     double intercept = 0.0;
-    std::vector<double> x, y;           ///< Spline (OpenSim SimmSpline): knots, x strictly increasing
+    std::vector<double> x, y;           ///< Spline (OpenSim SimmSpline), PiecewiseLinear: knots, x strictly increasing
+    std::vector<double> coefficients;   ///< Polynomial: highest power first, f(x) = c0 x^n + ... + cn (OpenSim's order)
     double scale = 1.0;                 ///< Multiplier: f(x) = scale * inner(x)
     std::vector<FunctionSpec> inner;    ///< Multiplier: exactly one element
     SourceLocation where;
@@ -39,6 +40,9 @@ struct FunctionSpec {
     static FunctionSpec identity() { return linear(1.0, 0.0); }
     static FunctionSpec spline(std::vector<double> x, std::vector<double> y);
     static FunctionSpec multiplier(double scale, FunctionSpec inner);
+    /// Straight lines between knots, extrapolated with the end pieces' slopes (OpenSim's PiecewiseLinearFunction).
+    static FunctionSpec piecewiseLinear(std::vector<double> x, std::vector<double> y);
+    static FunctionSpec polynomial(std::vector<double> coefficients);
 };
 
 /// The physical dimension of a quantity, used to convert file units.
@@ -179,6 +183,9 @@ struct ModelSpec {
     std::vector<MuscleSpec> muscles;
     std::vector<LandmarkSpec> landmarks;
     std::vector<MuscleGroupSpec> groups;
+    /// What an importer read but could not carry over, one line each (for
+    /// example wrap surfaces an .osim file gives its muscles); not saved.
+    std::vector<std::string> importWarnings;
 
     const SegmentSpec* findSegment(const std::string& name) const;
     const MuscleSpec* findMuscle(const std::string& name) const;

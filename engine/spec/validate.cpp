@@ -92,29 +92,40 @@ void checkFunction(const FunctionSpec& f, const std::string& element, const std:
             if (!std::isfinite(f.slope) || !std::isfinite(f.intercept))
                 bad("linear slope and intercept must be finite, got " + num(f.slope) + " and " + num(f.intercept));
             break;
-        case FunctionKind::Spline: {
+        case FunctionKind::Spline:
+        case FunctionKind::PiecewiseLinear: {
+            const std::string kind = f.kind == FunctionKind::Spline ? "spline" : "piecewise linear function";
             if (f.x.size() != f.y.size())
-                bad("spline has " + std::to_string(f.x.size()) + " x values but " + std::to_string(f.y.size()) +
+                bad(kind + " has " + std::to_string(f.x.size()) + " x values but " + std::to_string(f.y.size()) +
                     " y values");
             else if (f.x.size() < 2)
-                bad("spline needs at least 2 knots, got " + std::to_string(f.x.size()));
+                bad(kind + " needs at least 2 knots, got " + std::to_string(f.x.size()));
             bool finite = true;
             for (const auto* v : {&f.x, &f.y})
                 for (size_t i = 0; i < v->size() && finite; ++i)
                     if (!std::isfinite((*v)[i])) {
-                        bad(std::string("spline ") + (v == &f.x ? "x" : "y") + "[" + std::to_string(i) +
+                        bad(kind + " " + (v == &f.x ? "x" : "y") + "[" + std::to_string(i) +
                             "] must be finite, got " + num((*v)[i]));
                         finite = false;
                     }
             if (!finite) break;
             for (size_t i = 1; i < f.x.size(); ++i)
                 if (!(f.x[i] > f.x[i - 1])) {
-                    bad("spline x must be strictly increasing, but x[" + std::to_string(i) + "] <= x[" +
+                    bad(kind + " x must be strictly increasing, but x[" + std::to_string(i) + "] <= x[" +
                         std::to_string(i - 1) + "] (counting from 0)");
                     break;
                 }
             break;
         }
+        case FunctionKind::Polynomial:
+            if (f.coefficients.empty()) bad("polynomial needs at least one coefficient");
+            for (size_t i = 0; i < f.coefficients.size(); ++i)
+                if (!std::isfinite(f.coefficients[i])) {
+                    bad("polynomial coefficients[" + std::to_string(i) + "] must be finite, got " +
+                        num(f.coefficients[i]));
+                    break;
+                }
+            break;
         case FunctionKind::Multiplier:
             if (!std::isfinite(f.scale)) bad("multiplier scale must be finite, got " + num(f.scale));
             if (f.inner.size() != 1)

@@ -105,6 +105,12 @@ Out function(const FunctionSpec& f, const FunctionScales& scales) {
         case FunctionKind::Spline:
             m.add("type", Out::scalar("spline")).add("x", numbers(f.x, scales.x)).add("y", numbers(f.y, scales.y));
             break;
+        case FunctionKind::PiecewiseLinear:
+            m.add("type", Out::scalar("piecewise_linear")).add("x", numbers(f.x, scales.x)).add("y", numbers(f.y, scales.y));
+            break;
+        case FunctionKind::Polynomial:
+            m.add("type", Out::scalar("polynomial")).add("coefficients", numbers(f.coefficients));
+            break;
         case FunctionKind::Multiplier:
             m.add("type", Out::scalar("multiplier")).add("scale", number(f.scale));
             // Without exactly one inner function a multiplier is invalid; write

@@ -7,7 +7,7 @@
 namespace sinew::yamlmodel {
 namespace {
 
-const char* const kFunctionTypes = "constant, linear, spline, multiplier";
+const char* const kFunctionTypes = "constant, linear, spline, multiplier, piecewise_linear, polynomial";
 
 std::string join(const std::string& path, const std::string& key) { return path.empty() ? key : path + "." + key; }
 
@@ -183,8 +183,12 @@ bool parse(Problems& problems, const Value& v, const std::string& element, Funct
         allowed.insert(allowed.end(), {"x", "y"});
     else if (type == "multiplier")
         allowed.insert(allowed.end(), {"scale", "function"});
+    else if (type == "piecewise_linear")
+        allowed.insert(allowed.end(), {"x", "y"});
+    else if (type == "polynomial")
+        allowed.push_back("coefficients");
     else
-        allowed.insert(allowed.end(), {"value", "slope", "intercept", "x", "y", "scale", "function"});
+        allowed.insert(allowed.end(), {"value", "slope", "intercept", "x", "y", "scale", "function", "coefficients"});
 
     const Fields f(problems, v, element, allowed);
     const Value* typeValue = f.require("type");
@@ -201,6 +205,15 @@ bool parse(Problems& problems, const Value& v, const std::string& element, Funct
         out.kind = FunctionKind::Spline;
         f.required("x", out.x, scales.x);
         f.required("y", out.y, scales.y);
+    } else if (kind == "piecewise_linear") {
+        out.kind = FunctionKind::PiecewiseLinear;
+        f.required("x", out.x, scales.x);
+        f.required("y", out.y, scales.y);
+    } else if (kind == "polynomial") {
+        // Always SI (docs/model-format.md): a degree conversion of each power's
+        // coefficient would not read back bit for bit.
+        out.kind = FunctionKind::Polynomial;
+        f.required("coefficients", out.coefficients);
     } else if (kind == "multiplier") {
         out.kind = FunctionKind::Multiplier;
         f.required("scale", out.scale);

@@ -4,3 +4,5 @@ target_link_libraries(delp1990_reference_test PRIVATE Eigen3::Eigen nlohmann_jso
 add_dependencies(delp1990_reference_test sinew_plugin_yaml)
 sinew_add_test(opensim_fiber_length_test validation opensim_fiber_length_test.cpp ../support/plugins.cpp)
 add_dependencies(opensim_fiber_length_test sinew_plugin_yaml sinew_plugin_zajac)
+sinew_add_test(opensim_lengths_test validation opensim_lengths_test.cpp ../support/plugins.cpp)
+add_dependencies(opensim_lengths_test sinew_plugin_osim)

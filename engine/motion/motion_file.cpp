@@ -1,0 +1,143 @@
+#include "motion/motion_file.h"
+
+#include <cerrno>
+#include <cmath>
+#include <cstdlib>
+#include <fstream>
+#include <set>
+
+#include "spec/model_error.h"
+
+namespace sinew {
+namespace {
+
+std::string trimmed(const std::string& s) {
+    const size_t a = s.find_first_not_of(" \t\r");
+    if (a == std::string::npos) return "";
+    return s.substr(a, s.find_last_not_of(" \t\r") - a + 1);
+}
+
+bool endsWith(const std::string& s, const std::string& tail) {
+    return s.size() >= tail.size() && s.compare(s.size() - tail.size(), tail.size(), tail) == 0;
+}
+
+// Fields of a line: split at `separator` for CSV, else at runs of tabs and spaces.
+std::vector<std::string> fields(const std::string& line, char separator) {
+    std::vector<std::string> out;
+    if (separator) {
+        size_t start = 0;
+        for (size_t i = 0; i <= line.size(); ++i)
+            if (i == line.size() || line[i] == separator) {
+                out.push_back(trimmed(line.substr(start, i - start)));
+                start = i + 1;
+            }
+        return out;
+    }
+    size_t i = 0;
+    while (i < line.size()) {
+        while (i < line.size() && (line[i] == ' ' || line[i] == '\t' || line[i] == '\r')) ++i;
+        const size_t start = i;
+        while (i < line.size() && line[i] != ' ' && line[i] != '\t' && line[i] != '\r') ++i;
+        if (i > start) out.push_back(line.substr(start, i - start));
+    }
+    return out;
+}
+
+bool parseDouble(const std::string& s, double& v) {
+    if (s.empty()) return false;
+    errno = 0;
+    char* end = nullptr;
+    v = std::strtod(s.c_str(), &end);
+    return end == s.c_str() + s.size() && errno != ERANGE;
+}
+
+}  // namespace
+
+MotionTable readMotionFile(const std::string& path) {
+    std::ifstream in(path);
+    if (!in) throw ModelError({path, 0}, "", "cannot open the motion file");
+    MotionTable m;
+    m.file = path;
+    const bool csv = endsWith(path, ".csv") || endsWith(path, ".CSV");
+    const char separator = csv ? ',' : '\0';
+    std::string line;
+    int lineNumber = 0;
+    auto fail = [&](const std::string& message) { throw ModelError({path, lineNumber}, "", message); };
+
+    if (!csv) {
+        // Header: free text and key=value lines up to `endheader`.
+        bool ended = false;
+        while (std::getline(in, line)) {
+            ++lineNumber;
+            const std::string t = trimmed(line);
+            if (t == "endheader") {
+                ended = true;
+                break;
+            }
+            const size_t eq = t.find('=');
+            if (eq == std::string::npos) continue;
+            const std::string key = trimmed(t.substr(0, eq)), value = trimmed(t.substr(eq + 1));
+            if (key == "inDegrees") {
+                if (value == "yes") m.inDegrees = true;
+                else if (value == "no") m.inDegrees = false;
+                else fail("inDegrees must be yes or no, got '" + value + "'");
+            }
+        }
+        if (!ended) fail("no 'endheader' line: not an OpenSim .mot/.sto file");
+    }
+
+    // Column labels: the first non-blank line after the header.
+    std::vector<std::string> labels;
+    while (labels.empty() && std::getline(in, line)) {
+        ++lineNumber;
+        if (!trimmed(line).empty()) labels = fields(line, separator);
+    }
+    if (labels.empty()) fail("no column labels");
+    size_t timeColumn = labels.size();
+    for (size_t j = 0; j < labels.size(); ++j)
+        if (labels[j] == "time") timeColumn = j;
+    if (timeColumn == labels.size()) fail("no 'time' column (labels: " + trimmed(line) + ")");
+    std::set<std::string> seen;
+    for (size_t j = 0; j < labels.size(); ++j) {
+        if (labels[j].empty()) fail("column " + std::to_string(j + 1) + " has an empty label");
+        if (!seen.insert(labels[j]).second) fail("column label '" + labels[j] + "' appears twice");
+        if (j != timeColumn) m.labels.push_back(labels[j]);
+    }
+
+    while (std::getline(in, line)) {
+        ++lineNumber;
+        if (trimmed(line).empty()) continue;
+        const std::vector<std::string> values = fields(line, separator);
+        if (values.size() != labels.size())
+            fail("a row of " + std::to_string(values.size()) + " values, but there are " +
+                 std::to_string(labels.size()) + " column labels");
+        std::vector<double> row;
+        row.reserve(labels.size() - 1);
+        for (size_t j = 0; j < values.size(); ++j) {
+            double v;
+            if (!parseDouble(values[j], v) || !std::isfinite(v))
+                fail("column '" + labels[j] + "': expected a finite number, got '" + values[j] + "'");
+            if (j == timeColumn) {
+                if (!m.time.empty() && v < m.time.back())
+                    fail("time goes backwards (" + values[j] + " after " + std::to_string(m.time.back()) + ")");
+                m.time.push_back(v);
+            } else {
+                row.push_back(v);
+            }
+        }
+        m.rows.push_back(std::move(row));
+    }
+    if (m.rows.empty()) fail("no rows of data");
+    return m;
+}
+
+std::string coordinateOfLabel(const std::string& label) {
+    if (label.empty() || label[0] != '/') return label;
+    // /jointset/<joint>/<coordinate>/value
+    const size_t last = label.rfind('/');
+    if (label.compare(last + 1, std::string::npos, "value") != 0 || last == 0) return "";
+    const size_t before = label.rfind('/', last - 1);
+    return label.substr(before + 1, last - before - 1);
+}
+
+}  // namespace sinew

@@ -1,0 +1,11 @@
+# OpenSim .osim importer (docs/osim.md). tinyxml2 is used here only.
+find_package(tinyxml2 CONFIG REQUIRED)
+sinew_add_plugin(osim
+  register.cpp
+  osim_document.cpp
+  osim_frames.cpp
+  osim_functions.cpp
+  osim_joints.cpp
+  osim_muscles.cpp
+  xml_values.cpp)
+target_link_libraries(sinew_plugin_osim PRIVATE tinyxml2::tinyxml2)

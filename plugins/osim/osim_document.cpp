@@ -1,0 +1,133 @@
+#include <cstring>
+#include <iostream>
+#include <memory>
+
+#include "osim_model.h"
+#include "osim_reader.h"
+#include "spec/validate.h"
+
+namespace sinew::osim {
+namespace {
+
+void readMeshes(const XMLElement* body, SegmentSpec& s) {
+    // 4.x: attached_geometry/Mesh/mesh_file.
+    for (const XMLElement* m = child(child(body, "attached_geometry"), "Mesh"); m; m = m->NextSiblingElement("Mesh"))
+        if (!childText(m, "mesh_file").empty()) s.meshes.push_back(childText(m, "mesh_file"));
+    // 3.x: VisibleObject/GeometrySet/objects/DisplayGeometry/geometry_file; 2.x: VisibleObject/geometry_files.
+    const XMLElement* visible = child(body, "VisibleObject");
+    for (const XMLElement* d = child(child(child(visible, "GeometrySet"), "objects"), "DisplayGeometry"); d;
+         d = d->NextSiblingElement("DisplayGeometry"))
+        if (!childText(d, "geometry_file").empty()) s.meshes.push_back(childText(d, "geometry_file"));
+    for (const std::string& f : words(childText(visible, "geometry_files"))) s.meshes.push_back(f);
+}
+
+// A list's entries that Sinew does not carry over, named in the warning.
+void listNotImported(Context& ctx, const XMLElement* model, const char* set) {
+    const XMLElement* objects = child(child(model, set), "objects");
+    for (const XMLElement* e = objects ? objects->FirstChildElement() : nullptr; e; e = e->NextSiblingElement())
+        ctx.notImported(std::string(set) + ": " + describe(e));
+}
+
+void readMarkers(Context& ctx, const XMLElement* model, Layout layout, const FrameResolver* frames, ModelSpec& spec) {
+    const XMLElement* objects = child(child(model, "MarkerSet"), "objects");
+    for (const XMLElement* e = objects ? objects->FirstChildElement("Marker") : nullptr; e;
+         e = e->NextSiblingElement("Marker")) {
+        LandmarkSpec l;
+        l.name = nameOf(e);
+        l.where = ctx.at(e);
+        const Vec3d location = childVec3(ctx, e, "location", describe(e));
+        if (layout == Layout::JointsInBodies) {
+            l.segment = childText(e, "body");
+            l.location = location;
+        } else {
+            const XMLElement* s = child(e, "socket_parent_frame");
+            Placement where;
+            if (!s || !frames->resolve(textOf(s), "/", s, describe(e), where)) {
+                if (!s) ctx.error(e, describe(e), "Marker has no <socket_parent_frame>");
+                continue;
+            }
+            l.segment = where.segment;
+            l.location = transformPoint(where.frame, location);
+        }
+        spec.landmarks.push_back(std::move(l));
+    }
+}
+
+}  // namespace
+
+void readBodies(Context& ctx, const XMLElement* model, Layout layout, ModelSpec& spec) {
+    const XMLElement* objects = child(child(model, "BodySet"), "objects");
+    for (const XMLElement* b = objects ? objects->FirstChildElement() : nullptr; b; b = b->NextSiblingElement()) {
+        const std::string element = describe(b);
+        if (std::strcmp(b->Name(), "Body") != 0) {
+            ctx.error(b, element, std::string("body type ") + b->Name() + " is not supported");
+            continue;
+        }
+        // The old layout lists ground as a body.
+        if (layout == Layout::JointsInBodies && nameOf(b) == "ground") continue;
+        SegmentSpec s;
+        s.name = nameOf(b);
+        s.where = ctx.at(b);
+        s.mass = childNumber(ctx, b, "mass", element, 0.0);
+        s.massCenter = childVec3(ctx, b, "mass_center", element);
+        if (const XMLElement* inertia = child(b, "inertia")) {
+            // 4.x: Ixx Iyy Izz Ixy Ixz Iyz about the mass center, as Sinew's.
+            std::vector<double> v;
+            if (readNumbers(ctx, inertia, element, v)) {
+                if (v.size() == 6) std::copy(v.begin(), v.end(), s.inertia.begin());
+                else ctx.error(inertia, element, "<inertia>: expected 6 numbers, got " + std::to_string(v.size()));
+            }
+        } else {
+            const char* tags[6] = {"inertia_xx", "inertia_yy", "inertia_zz", "inertia_xy", "inertia_xz", "inertia_yz"};
+            for (int k = 0; k < 6; ++k) s.inertia[k] = childNumber(ctx, b, tags[k], element, 0.0);
+        }
+        readMeshes(b, s);
+        spec.segments.push_back(std::move(s));
+    }
+}
+
+ModelSpec readModel(const std::string& path) {
+    tinyxml2::XMLDocument doc;
+    const tinyxml2::XMLError status = doc.LoadFile(path.c_str());
+    if (status == tinyxml2::XML_ERROR_FILE_NOT_FOUND || status == tinyxml2::XML_ERROR_FILE_COULD_NOT_BE_OPENED)
+        throw ModelError({path, 0}, "", "cannot open the model file");
+    if (status != tinyxml2::XML_SUCCESS)
+        throw ModelError({path, doc.ErrorLineNum()}, "", std::string("malformed XML: ") + doc.ErrorName());
+
+    Context ctx(path);
+    const XMLElement* root = doc.RootElement();
+    const XMLElement* model = std::strcmp(root->Name(), "OpenSimDocument") == 0 ? child(root, "Model") : nullptr;
+    if (!model) throw ModelError(ctx.at(root), "", "not an OpenSim model: expected <OpenSimDocument> holding a <Model>");
+    const int version = root->IntAttribute("Version", 0);
+    // 4.x files (document version 30500 and later) have a JointSet and sockets.
+    const Layout layout = child(model, "JointSet") ? Layout::Sockets : Layout::JointsInBodies;
+    if (layout == Layout::Sockets && version > 0 && version < 30500)
+        ctx.warn("document version " + std::to_string(version) + " with a JointSet: read as the 4.x layout");
+
+    ModelSpec spec;
+    spec.name = nameOf(model);
+    spec.sourceFile = path;
+    spec.credits = childText(model, "credits");
+    spec.gravity = childVec3(ctx, model, "gravity", describe(model), spec.gravity);
+    const std::string lengthUnits = childText(model, "length_units");
+    if (!lengthUnits.empty() && lengthUnits != "meters")
+        ctx.error(child(model, "length_units"), describe(model), "length_units must be meters, got '" + lengthUnits + "'");
+
+    std::unique_ptr<FrameResolver> frames;
+    if (layout == Layout::Sockets) frames = std::make_unique<FrameResolver>(ctx, model);
+    readBodies(ctx, model, layout, spec);
+    readJoints(ctx, model, layout, frames.get(), spec);
+    readConstraints(ctx, model, spec);
+    readForces(ctx, model, layout, frames.get(), spec);
+    readMarkers(ctx, model, layout, frames.get(), spec);
+    for (const char* set : {"ControllerSet", "ContactGeometrySet", "ProbeSet", "ComponentSet"})
+        listNotImported(ctx, model, set);
+    ctx.throwIfErrors();
+
+    spec.importWarnings = ctx.warnings();
+    validateModelSpec(spec);
+    for (const auto& w : spec.importWarnings) std::cerr << "warning: " << path << ": " << w << '\n';
+    return spec;
+}
+
+}  // namespace sinew::osim

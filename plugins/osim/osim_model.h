@@ -1,0 +1,16 @@
+// The osim plugin's entry: an OpenSim model file read into a ModelSpec.
+#pragma once
+
+#include <string>
+
+#include "spec/model_spec.h"
+
+namespace sinew::osim {
+
+/// Reads and validates an .osim file (4.x layout with sockets, or the 2.x/3.x
+/// layout with joints inside bodies). What is read but not used goes to
+/// ModelSpec::importWarnings (and to stderr, once).
+/// @throws ModelError with every problem found, each naming file, line and element.
+ModelSpec readModel(const std::string& path);
+
+}  // namespace sinew::osim

@@ -1,0 +1,250 @@
+// Muscles: the path (PathPoint, ConditionalPathPoint, MovingPathPoint), the
+// parameters every OpenSim muscle shares, and what each class adds; each class
+// maps to the Sinew muscle-model plugin that computes it (docs/osim.md).
+#include <cstring>
+#include <map>
+#include <set>
+
+#include "osim_functions.h"
+#include "osim_reader.h"
+
+namespace sinew::osim {
+namespace {
+
+// OpenSim muscle class -> Sinew muscle model.
+struct MuscleClass {
+    const char* type;
+    const char* model;
+    bool rigidTendon;
+};
+const MuscleClass kMuscleClasses[] = {
+    // Static equilibrium of the Zajac-type model with the curves given in the file.
+    {"Schutte1993Muscle", "zajac", false},
+    {"Schutte1993Muscle_Deprecated", "zajac", false},
+    {"Delp1990Muscle", "zajac", false},
+    {"Delp1990Muscle_Deprecated", "zajac", false},
+    // A rigid tendon with the file's active and passive curves.
+    {"RigidTendonMuscle", "zajac", true},
+    {"Thelen2003Muscle", "thelen2003", false},
+    {"Millard2012EquilibriumMuscle", "millard2012", false},
+};
+
+const MuscleClass* findClass(const char* type) {
+    for (const auto& c : kMuscleClasses)
+        if (std::strcmp(c.type, type) == 0) return &c;
+    return nullptr;
+}
+
+// A socket naming a coordinate ("/jointset/knee_r/knee_angle_r" in 4.x) or the
+// 3.x element holding its name.
+std::string coordinateRef(const XMLElement* point, const char* socket, const char* old) {
+    const std::string s = childText(point, socket);
+    return s.empty() ? childText(point, old) : lastComponent(s);
+}
+
+class PathReader {
+public:
+    PathReader(Context& ctx, Layout layout, const FrameResolver* frames) : ctx_(ctx), layout_(layout), frames_(frames) {}
+
+    // The body a point sits on and its location there.
+    bool place(const XMLElement* p, const std::string& element, PathPointSpec& out, bool needsLocation) {
+        const Vec3d location = childVec3(ctx_, p, "location", element);
+        if (layout_ == Layout::JointsInBodies) {
+            out.segment = childText(p, "body");
+            out.location = location;
+            if (out.segment.empty()) ctx_.error(p, element, describe(p) + " has no <body>");
+            return !out.segment.empty();
+        }
+        const XMLElement* s = child(p, "socket_parent_frame");
+        if (!s) {
+            ctx_.error(p, element, describe(p) + " has no <socket_parent_frame>");
+            return false;
+        }
+        Placement where;
+        if (!frames_->resolve(textOf(s), "/", s, element, where)) return false;
+        out.segment = where.segment;
+        out.location = transformPoint(where.frame, location);
+        if (!needsLocation && !isIdentity(where.frame)) {
+            ctx_.error(p, element, "a MovingPathPoint on an offset frame is not supported; attach it to the body");
+            return false;
+        }
+        return true;
+    }
+
+    void read(const XMLElement* muscle, MuscleSpec& m) {
+        const std::string element = "muscle '" + m.name + "'";
+        const XMLElement* path = child(muscle, "GeometryPath");
+        const XMLElement* set = child(child(path, "PathPointSet"), "objects");
+        for (const XMLElement* p = set ? set->FirstChildElement() : nullptr; p; p = p->NextSiblingElement()) {
+            PathPointSpec point;
+            point.name = nameOf(p);
+            point.where = ctx_.at(p);
+            const std::string type = p->Name();
+            const std::string pointElement = element + " " + describe(p);
+            if (type == "PathPoint") {
+                if (place(p, pointElement, point, true)) m.path.push_back(point);
+            } else if (type == "ConditionalPathPoint") {
+                point.kind = PathPointKind::Conditional;
+                point.coordinate = coordinateRef(p, "socket_coordinate", "coordinate");
+                std::vector<double> r;
+                if (readNumbers(ctx_, child(p, "range"), pointElement, r) && r.size() != 2)
+                    ctx_.error(p, pointElement, "<range>: expected 2 numbers, got " + std::to_string(r.size()));
+                else if (r.size() == 2)
+                    point.rangeMin = r[0], point.rangeMax = r[1];
+                if (point.coordinate.empty()) ctx_.error(p, pointElement, "ConditionalPathPoint names no coordinate");
+                if (place(p, pointElement, point, true)) m.path.push_back(point);
+            } else if (type == "MovingPathPoint") {
+                point.kind = PathPointKind::Moving;
+                const char* axes[3] = {"x", "y", "z"};
+                std::set<std::string> coordinates;
+                for (int k = 0; k < 3; ++k) {
+                    const std::string a = axes[k];
+                    const XMLElement* f = findFunction(child(p, (a + "_location").c_str()));
+                    const std::string c =
+                        coordinateRef(p, ("socket_" + a + "_coordinate").c_str(), (a + "_coordinate").c_str());
+                    if (!f) {
+                        // OpenSim: a missing location function leaves that component at 0.
+                        point.moving[k] = FunctionSpec::constant(0.0);
+                        point.moving[k].where = ctx_.at(p);
+                        continue;
+                    }
+                    point.moving[k] = readFunction(ctx_, f, pointElement + " " + a + "_location");
+                    if (!c.empty()) coordinates.insert(c);
+                }
+                if (coordinates.size() != 1) {
+                    ctx_.error(p, pointElement,
+                               coordinates.empty() ? "MovingPathPoint names no coordinate"
+                                                   : "a MovingPathPoint whose x, y and z follow different coordinates "
+                                                     "is not supported");
+                    continue;
+                }
+                point.coordinate = *coordinates.begin();
+                if (place(p, pointElement, point, false)) m.path.push_back(point);
+            } else {
+                ctx_.error(p, pointElement, "path point type " + type +
+                                                " is not supported (supported: PathPoint, ConditionalPathPoint, "
+                                                "MovingPathPoint)");
+            }
+        }
+        const XMLElement* wraps = child(child(path, "PathWrapSet"), "objects");
+        for (const XMLElement* w = wraps ? wraps->FirstChildElement("PathWrap") : nullptr; w;
+             w = w->NextSiblingElement("PathWrap"))
+            wrapped_[childText(w, "wrap_object")].push_back(m.name);
+    }
+
+    /// wrap object name -> muscles that wrap over it.
+    const std::map<std::string, std::vector<std::string>>& wrapped() const { return wrapped_; }
+
+private:
+    Context& ctx_;
+    Layout layout_;
+    const FrameResolver* frames_;
+    std::map<std::string, std::vector<std::string>> wrapped_;
+};
+
+void parameter(Context& ctx, const XMLElement* e, const char* tag, const char* key, MuscleSpec& m) {
+    const XMLElement* p = child(e, tag);
+    if (!p) return;
+    m.parameters[key] = childNumber(ctx, e, tag, "muscle '" + m.name + "'", 0.0);
+    m.parameterWhere[key] = ctx.at(p);
+}
+
+// A curve given as a function (Schutte1993, Delp1990, RigidTendonMuscle).
+void curve(Context& ctx, const XMLElement* e, const char* tag, const char* key, MuscleSpec& m) {
+    const XMLElement* f = findFunction(child(e, tag));
+    if (f) m.curves[key].function = readFunction(ctx, f, "muscle '" + m.name + "' <" + tag + ">");
+}
+
+// Wrap objects by name, with their type, from every body's WrapObjectSet.
+std::map<std::string, std::string> wrapObjectTypes(const XMLElement* model) {
+    std::map<std::string, std::string> out;
+    std::vector<const XMLElement*> holders;
+    if (const XMLElement* g = child(model, "Ground")) holders.push_back(g);
+    for (const XMLElement* b = child(child(child(model, "BodySet"), "objects"), "Body"); b;
+         b = b->NextSiblingElement("Body"))
+        holders.push_back(b);
+    for (const XMLElement* h : holders) {
+        const XMLElement* objects = child(child(h, "WrapObjectSet"), "objects");
+        for (const XMLElement* w = objects ? objects->FirstChildElement() : nullptr; w; w = w->NextSiblingElement())
+            out[nameOf(w)] = w->Name();
+    }
+    return out;
+}
+
+}  // namespace
+
+void readForces(Context& ctx, const XMLElement* model, Layout layout, const FrameResolver* frames, ModelSpec& spec) {
+    const XMLElement* forceSet = child(model, "ForceSet");
+    const XMLElement* objects = child(forceSet, "objects");
+    PathReader paths(ctx, layout, frames);
+    for (const XMLElement* e = objects ? objects->FirstChildElement() : nullptr; e; e = e->NextSiblingElement()) {
+        const MuscleClass* cls = findClass(e->Name());
+        if (!cls) {
+            ctx.notImported("ForceSet: " + describe(e));
+            continue;
+        }
+        MuscleSpec m;
+        m.name = nameOf(e);
+        m.where = ctx.at(e);
+        m.model = cls->model;
+        m.rigidTendon = cls->rigidTendon;
+        parameter(ctx, e, "max_isometric_force", "max_isometric_force", m);
+        parameter(ctx, e, "optimal_fiber_length", "optimal_fiber_length", m);
+        parameter(ctx, e, "tendon_slack_length", "tendon_slack_length", m);
+        parameter(ctx, e, "pennation_angle_at_optimal", "pennation_angle", m);
+        parameter(ctx, e, "max_contraction_velocity", "max_contraction_velocity", m);
+        const std::string type = e->Name();
+        if (type == "Thelen2003Muscle") {
+            parameter(ctx, e, "activation_time_constant", "activation_time_constant", m);
+            parameter(ctx, e, "deactivation_time_constant", "deactivation_time_constant", m);
+            // Thelen 2003's curve shapes (OpenSim property names).
+            parameter(ctx, e, "FmaxTendonStrain", "fmax_tendon_strain", m);
+            parameter(ctx, e, "FmaxMuscleStrain", "fmax_muscle_strain", m);
+            parameter(ctx, e, "KshapeActive", "kshape_active", m);
+            parameter(ctx, e, "KshapePassive", "kshape_passive", m);
+        } else if (type == "Millard2012EquilibriumMuscle") {
+            parameter(ctx, e, "activation_time_constant", "activation_time_constant", m);
+            parameter(ctx, e, "deactivation_time_constant", "deactivation_time_constant", m);
+        } else if (type == "RigidTendonMuscle") {
+            curve(ctx, e, "active_force_length_curve", "active_force_length", m);
+            curve(ctx, e, "passive_force_length_curve", "passive_force_length", m);
+        } else {
+            curve(ctx, e, "active_force_length_curve", "active_force_length", m);
+            curve(ctx, e, "passive_force_length_curve", "passive_force_length", m);
+            curve(ctx, e, "tendon_force_length_curve", "tendon_force_length", m);
+        }
+        paths.read(e, m);
+        spec.muscles.push_back(std::move(m));
+    }
+
+    // Wrapping is not applied yet: name every muscle whose length it would change.
+    const std::map<std::string, std::string> types = wrapObjectTypes(model);
+    std::map<std::string, std::set<std::string>> byType;
+    for (const auto& [object, muscles] : paths.wrapped()) {
+        const auto t = types.find(object);
+        byType[t == types.end() ? "unknown wrap object '" + object + "'" : t->second].insert(muscles.begin(),
+                                                                                              muscles.end());
+    }
+    for (const auto& [type, muscles] : byType) {
+        std::string line = type + " wrapping is not applied (these paths go straight through the surface): ";
+        size_t i = 0;
+        for (const auto& m : muscles) line += (i++ ? ", " : "") + m;
+        ctx.warn(line);
+    }
+
+    // Muscle groups (ObjectGroups of the ForceSet), keeping the muscles only.
+    std::set<std::string> muscles;
+    for (const auto& m : spec.muscles) muscles.insert(m.name);
+    const XMLElement* groups = child(forceSet, "groups");
+    for (const XMLElement* g = groups ? groups->FirstChildElement("ObjectGroup") : nullptr; g;
+         g = g->NextSiblingElement("ObjectGroup")) {
+        MuscleGroupSpec group;
+        group.name = nameOf(g);
+        group.where = ctx.at(g);
+        for (const std::string& member : words(childText(g, "members")))
+            if (muscles.count(member)) group.muscles.push_back(member);
+        if (!group.muscles.empty()) spec.groups.push_back(std::move(group));
+    }
+}
+
+}  // namespace sinew::osim

@@ -1,0 +1,24 @@
+// The osim plugin: OpenSim model files (docs/osim.md), read only.
+#include <memory>
+
+#include "osim_model.h"
+#include "plugin/registry.h"
+
+namespace {
+
+class OsimModelImporter final : public sinew::ModelImporter {
+public:
+    sinew::ModelSpec read(const std::string& path) const override { return sinew::osim::readModel(path); }
+};
+
+}  // namespace
+
+SINEW_PLUGIN_ENTRY {
+    sinew::PluginEntry entry;
+    entry.name = "osim";
+    entry.kind = sinew::PluginKind::ModelImporter;
+    entry.description = "OpenSim models (.osim, document versions 2.x to 4.x), read only (docs/osim.md)";
+    entry.extensions = {".osim"};
+    entry.importer = std::make_shared<OsimModelImporter>();
+    registry.add(std::move(entry));
+}

@@ -1,0 +1,113 @@
+#include "xml_values.h"
+
+#include <cerrno>
+#include <cmath>
+#include <cstdlib>
+#include <cstring>
+
+namespace sinew::osim {
+
+std::vector<std::string> Context::warnings() const {
+    std::vector<std::string> out;
+    if (!notImported_.empty()) {
+        std::string line = "not imported (Sinew has no counterpart yet): ";
+        for (size_t i = 0; i < notImported_.size(); ++i) line += (i ? "; " : "") + notImported_[i];
+        out.push_back(line);
+    }
+    out.insert(out.end(), warnings_.begin(), warnings_.end());
+    return out;
+}
+
+std::string nameOf(const XMLElement* e) {
+    const char* n = e ? e->Attribute("name") : nullptr;
+    return n ? n : "";
+}
+
+std::string describe(const XMLElement* e) {
+    if (!e) return "";
+    const std::string n = nameOf(e);
+    return n.empty() ? std::string(e->Name()) : std::string(e->Name()) + " '" + n + "'";
+}
+
+std::string textOf(const XMLElement* e) {
+    const char* t = e ? e->GetText() : nullptr;
+    if (!t) return "";
+    std::string s(t);
+    const size_t a = s.find_first_not_of(" \t\r\n");
+    if (a == std::string::npos) return "";
+    return s.substr(a, s.find_last_not_of(" \t\r\n") - a + 1);
+}
+
+const XMLElement* child(const XMLElement* e, const char* tag) { return e ? e->FirstChildElement(tag) : nullptr; }
+
+std::string childText(const XMLElement* e, const char* tag) { return textOf(child(e, tag)); }
+
+std::vector<std::string> words(const std::string& text) {
+    std::vector<std::string> out;
+    size_t i = 0;
+    while (i < text.size()) {
+        while (i < text.size() && std::strchr(" \t\r\n", text[i])) ++i;
+        const size_t start = i;
+        while (i < text.size() && !std::strchr(" \t\r\n", text[i])) ++i;
+        if (i > start) out.push_back(text.substr(start, i - start));
+    }
+    return out;
+}
+
+bool readNumbers(Context& ctx, const XMLElement* e, const std::string& element, std::vector<double>& out) {
+    out.clear();
+    for (const std::string& w : words(textOf(e))) {
+        errno = 0;
+        char* end = nullptr;
+        const double v = std::strtod(w.c_str(), &end);
+        if (end != w.c_str() + w.size() || errno == ERANGE || !std::isfinite(v)) {
+            ctx.error(e, element, std::string("<") + e->Name() + ">: expected numbers, got '" + w + "'");
+            return false;
+        }
+        out.push_back(v);
+    }
+    return true;
+}
+
+double childNumber(Context& ctx, const XMLElement* parent, const char* tag, const std::string& element,
+                   double fallback) {
+    const XMLElement* e = child(parent, tag);
+    if (!e) return fallback;
+    std::vector<double> v;
+    if (!readNumbers(ctx, e, element, v)) return fallback;
+    if (v.size() != 1) {
+        ctx.error(e, element, std::string("<") + tag + ">: expected one number, got " + std::to_string(v.size()));
+        return fallback;
+    }
+    return v[0];
+}
+
+Vec3d childVec3(Context& ctx, const XMLElement* parent, const char* tag, const std::string& element,
+                const Vec3d& fallback) {
+    const XMLElement* e = child(parent, tag);
+    if (!e) return fallback;
+    std::vector<double> v;
+    if (!readNumbers(ctx, e, element, v)) return fallback;
+    if (v.size() != 3) {
+        ctx.error(e, element, std::string("<") + tag + ">: expected 3 numbers, got " + std::to_string(v.size()));
+        return fallback;
+    }
+    return {v[0], v[1], v[2]};
+}
+
+bool childFlag(Context& ctx, const XMLElement* parent, const char* tag, const std::string& element, bool fallback) {
+    const XMLElement* e = child(parent, tag);
+    if (!e) return fallback;
+    const std::string t = textOf(e);
+    if (t == "true" || t == "1") return true;
+    if (t == "false" || t == "0") return false;
+    ctx.error(e, element, std::string("<") + tag + ">: expected true or false, got '" + t + "'");
+    return fallback;
+}
+
+std::string lastComponent(const std::string& path) {
+    const size_t slash = path.find_last_of('/');
+    return slash == std::string::npos ? path : path.substr(slash + 1);
+}
+
+}  // namespace sinew::osim

@@ -1,0 +1,68 @@
+// Reading values out of an OpenSim XML document, every problem located by file and line.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include <tinyxml2.h>
+
+#include "spec/model_error.h"
+#include "spec/model_spec.h"
+
+namespace sinew::osim {
+
+using tinyxml2::XMLElement;
+
+/// What the whole import shares: the file, the problems found so far, and the
+/// elements that were read but not carried over (reported once, as a warning).
+class Context {
+public:
+    explicit Context(std::string file) : file_(std::move(file)) {}
+
+    const std::string& file() const { return file_; }
+    SourceLocation at(const XMLElement* e) const { return {file_, e ? e->GetLineNum() : 0}; }
+    /// An error: the import fails, with every error found.
+    void error(const XMLElement* e, const std::string& element, const std::string& message) {
+        errors_.add(at(e), element, message);
+    }
+    /// Something read but not used, e.g. "ConstraintSet: WeldConstraint 'w'"; one warning lists all.
+    void notImported(const std::string& what) { notImported_.push_back(what); }
+    /// A free-form warning line.
+    void warn(const std::string& line) { warnings_.push_back(line); }
+
+    void throwIfErrors() const { errors_.throwIfAny(); }
+    /// The warning lines, the not-imported list first.
+    std::vector<std::string> warnings() const;
+
+private:
+    std::string file_;
+    DiagnosticList errors_;
+    std::vector<std::string> notImported_, warnings_;
+};
+
+/// "CustomJoint 'knee_r'": how messages name an element.
+std::string describe(const XMLElement* e);
+std::string nameOf(const XMLElement* e);
+/// The element's text without surrounding white space ("" for none).
+std::string textOf(const XMLElement* e);
+/// Child element by tag, or nullptr.
+const XMLElement* child(const XMLElement* e, const char* tag);
+/// The child's text; "" when absent.
+std::string childText(const XMLElement* e, const char* tag);
+/// Whitespace-separated names (OpenSim's list properties).
+std::vector<std::string> words(const std::string& text);
+
+/// Numbers of `e`'s text; an error (and false) for a token that is not a finite number.
+bool readNumbers(Context& ctx, const XMLElement* e, const std::string& element, std::vector<double>& out);
+/// A child holding one number; `fallback` when absent. An error if malformed.
+double childNumber(Context& ctx, const XMLElement* parent, const char* tag, const std::string& element,
+                   double fallback);
+/// A child holding exactly three numbers; `fallback` when absent.
+Vec3d childVec3(Context& ctx, const XMLElement* parent, const char* tag, const std::string& element,
+                const Vec3d& fallback = {0, 0, 0});
+/// A child holding true or false; `fallback` when absent.
+bool childFlag(Context& ctx, const XMLElement* parent, const char* tag, const std::string& element, bool fallback);
+/// The last component of a socket path ("/jointset/knee_r/knee_angle_r" -> "knee_angle_r").
+std::string lastComponent(const std::string& path);
+
+}  // namespace sinew::osim
