@@ -10,3 +10,4 @@ sinew_add_test(sensitivity_test unit sensitivity_test.cpp ../support/plugins.cpp
 add_dependencies(sensitivity_test sinew_plugin_zajac sinew_plugin_yaml)
 sinew_add_test(surgery_test unit surgery_test.cpp ../support/plugins.cpp ../support/moment_arm_check.cpp)
 add_dependencies(surgery_test sinew_plugin_yaml sinew_plugin_zajac)
+sinew_add_test(motion_file_test unit motion_file_test.cpp ../support/command.cpp)

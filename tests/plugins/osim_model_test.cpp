@@ -1,0 +1,282 @@
+// The osim importer (plugins/osim): every reference model imports and builds with
+// exact moment arms; standard joints move as OpenSim's; bad files are refused
+// with file, line and element.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+
+#include "model/model.h"
+#include "path/geometry_workspace.h"
+#include "plugin/registry.h"
+#include "spec/model_error.h"
+#include "support/command.h"
+#include "support/moment_arm_check.h"
+#include "support/plugins.h"
+
+namespace sinew::test {
+namespace {
+
+class osim_model : public ::testing::Test {
+protected:
+    void SetUp() override { loadBuildPlugins(); }
+
+    std::string write(const std::string& text) {
+        if (dir_.empty()) dir_ = tempDir();
+        const std::string path = dir_ + "/model.osim";
+        std::ofstream(path) << text;
+        return path;
+    }
+
+    // The ModelError's text when reading `text`, "" if it reads.
+    std::string errorOf(const std::string& text) {
+        try {
+            readModelFile(write(text));
+        } catch (const ModelError& e) {
+            return e.what();
+        }
+        return "";
+    }
+
+    std::string dir_;
+};
+
+int lineOf(const std::string& text, const std::string& needle) {
+    const size_t at = text.find(needle);
+    EXPECT_NE(at, std::string::npos) << needle;
+    int line = 1;
+    for (size_t i = 0; i < at; ++i) line += text[i] == '\n';
+    return line;
+}
+
+// A 4.x model: a body on a joint of the given type and coordinates, with the
+// parent side offset and turned, and one muscle from ground to a point on the body.
+std::string model4(const std::string& jointType, const std::string& coordinates,
+                   const std::string& parentOrientation = "0 0 0", const std::string& extra = "") {
+    std::string coords;
+    for (const std::string& c : {std::string("q0"), std::string("q1"), std::string("q2"), std::string("q3"),
+                                 std::string("q4"), std::string("q5")})
+        if (coordinates.find(c) != std::string::npos)
+            coords += "<Coordinate name=\"" + c + "\"><default_value>0</default_value><range>-3 3</range></Coordinate>\n";
+    return R"(<?xml version="1.0" encoding="UTF-8" ?>
+<OpenSimDocument Version="40000">
+<Model name="m">
+<Ground name="ground"/>
+<BodySet name="bodyset"><objects>
+<Body name="b"><mass>1</mass><mass_center>0 0 0</mass_center><inertia>0.1 0.1 0.1 0 0 0</inertia></Body>
+</objects></BodySet>
+<JointSet name="jointset"><objects>
+<)" + jointType + R"( name="j">
+<socket_parent_frame>ground_offset</socket_parent_frame>
+<socket_child_frame>b_offset</socket_child_frame>
+<coordinates>
+)" + coords + R"(</coordinates>
+<frames>
+<PhysicalOffsetFrame name="ground_offset"><socket_parent>/ground</socket_parent><translation>0.1 0.2 0.3</translation><orientation>)" +
+           parentOrientation + R"(</orientation></PhysicalOffsetFrame>
+<PhysicalOffsetFrame name="b_offset"><socket_parent>/bodyset/b</socket_parent><translation>0 0 0</translation><orientation>0 0 0</orientation></PhysicalOffsetFrame>
+</frames>
+)" + extra + R"(</)" + jointType + R"(>
+</objects></JointSet>
+<ForceSet name="forceset"><objects>
+<Thelen2003Muscle name="m1">
+<GeometryPath name="geometrypath"><PathPointSet><objects>
+<PathPoint name="p1"><socket_parent_frame>/ground</socket_parent_frame><location>0 0 0</location></PathPoint>
+<PathPoint name="p2"><socket_parent_frame>/bodyset/b</socket_parent_frame><location>0.3 -0.2 0.1</location></PathPoint>
+</objects></PathPointSet></GeometryPath>
+<max_isometric_force>100</max_isometric_force><optimal_fiber_length>0.1</optimal_fiber_length>
+<tendon_slack_length>0.2</tendon_slack_length><pennation_angle_at_optimal>0</pennation_angle_at_optimal>
+</Thelen2003Muscle>
+</objects></ForceSet>
+</Model>
+</OpenSimDocument>
+)";
+}
+
+// Where the muscle's second point is in ground at pose q.
+std::array<double, 3> insertionAt(const Model& model, const std::vector<double>& q) {
+    GeometryWorkspace ws(model);
+    ws.setPose(q);
+    return ws.activePointsInGround(0).back();
+}
+
+using Vec = std::array<double, 3>;
+Vec rotX(double a, Vec p) { return {p[0], std::cos(a) * p[1] - std::sin(a) * p[2], std::sin(a) * p[1] + std::cos(a) * p[2]}; }
+Vec rotY(double a, Vec p) { return {std::cos(a) * p[0] + std::sin(a) * p[2], p[1], -std::sin(a) * p[0] + std::cos(a) * p[2]}; }
+Vec rotZ(double a, Vec p) { return {std::cos(a) * p[0] - std::sin(a) * p[1], std::sin(a) * p[0] + std::cos(a) * p[1], p[2]}; }
+Vec plus(Vec a, Vec b) { return {a[0] + b[0], a[1] + b[1], a[2] + b[2]}; }
+
+void expectNear(const Vec& a, const Vec& b) {
+    for (int k = 0; k < 3; ++k) EXPECT_NEAR(a[k], b[k], 1e-12) << "component " << k;
+}
+
+const Vec kOrigin{0.1, 0.2, 0.3}, kPoint{0.3, -0.2, 0.1};
+
+TEST_F(osim_model, PinJointTurnsAboutZOfTurnedParentFrame) {
+    // The parent frame is turned 90 degrees about x, so the pin's z is ground's -y.
+    const Model m(readModelFile(write(model4("PinJoint", "q0", "1.5707963267948966 0 0"))));
+    const double q = 0.7;
+    expectNear(insertionAt(m, {q}), plus(kOrigin, rotX(M_PI / 2, rotZ(q, kPoint))));
+}
+
+TEST_F(osim_model, SliderJointMovesAlongX) {
+    const Model m(readModelFile(write(model4("SliderJoint", "q0"))));
+    expectNear(insertionAt(m, {0.25}), plus(kOrigin, plus({0.25, 0, 0}, kPoint)));
+    EXPECT_EQ(m.coordinates()[0].motion, MotionType::Translational);
+}
+
+TEST_F(osim_model, UniversalJointIsXThenY) {
+    const Model m(readModelFile(write(model4("UniversalJoint", "q0 q1"))));
+    expectNear(insertionAt(m, {0.4, -0.9}), plus(kOrigin, rotX(0.4, rotY(-0.9, kPoint))));
+}
+
+TEST_F(osim_model, BallAndGimbalJointsAreBodyFixedXYZ) {
+    for (const char* type : {"BallJoint", "GimbalJoint"}) {
+        const Model m(readModelFile(write(model4(type, "q0 q1 q2"))));
+        expectNear(insertionAt(m, {0.4, -0.9, 1.3}), plus(kOrigin, rotX(0.4, rotY(-0.9, rotZ(1.3, kPoint)))));
+    }
+}
+
+TEST_F(osim_model, PlanarJointIsRotationZThenTranslationXY) {
+    const Model m(readModelFile(write(model4("PlanarJoint", "q0 q1 q2"))));
+    expectNear(insertionAt(m, {0.6, 0.2, -0.1}), plus(kOrigin, plus({0.2, -0.1, 0}, rotZ(0.6, kPoint))));
+    EXPECT_EQ(m.coordinates()[0].motion, MotionType::Rotational);
+    EXPECT_EQ(m.coordinates()[1].motion, MotionType::Translational);
+}
+
+TEST_F(osim_model, FreeJointRotatesThenTranslatesInParent) {
+    const Model m(readModelFile(write(model4("FreeJoint", "q0 q1 q2 q3 q4 q5"))));
+    const std::vector<double> q{0.4, -0.9, 1.3, 0.2, -0.1, 0.05};
+    expectNear(insertionAt(m, q), plus(kOrigin, plus({0.2, -0.1, 0.05}, rotX(0.4, rotY(-0.9, rotZ(1.3, kPoint))))));
+}
+
+TEST_F(osim_model, WeldJointHoldsTheOffset) {
+    const Model m(readModelFile(write(model4("WeldJoint", ""))));
+    expectNear(insertionAt(m, {}), plus(kOrigin, kPoint));
+}
+
+TEST_F(osim_model, CustomJointFunctionsAreRead) {
+    // rotation1 = 2 q about z (LinearFunction), translation1 = PiecewiseLinearFunction of q.
+    const std::string transform = R"(<SpatialTransform>
+<TransformAxis name="rotation1"><coordinates>q0</coordinates><axis>0 0 1</axis><LinearFunction name="function"><coefficients>2 0</coefficients></LinearFunction></TransformAxis>
+<TransformAxis name="rotation2"><coordinates></coordinates><axis>1 0 0</axis><Constant name="function"><value>0</value></Constant></TransformAxis>
+<TransformAxis name="rotation3"><coordinates></coordinates><axis>0 1 0</axis><Constant name="function"><value>0</value></Constant></TransformAxis>
+<TransformAxis name="translation1"><coordinates>q0</coordinates><axis>1 0 0</axis><PiecewiseLinearFunction name="function"><x>0 1</x><y>0 0.5</y></PiecewiseLinearFunction></TransformAxis>
+<TransformAxis name="translation2"><coordinates>q0</coordinates><axis>0 1 0</axis><PolynomialFunction name="function"><coefficients>1 0 0</coefficients></PolynomialFunction></TransformAxis>
+<TransformAxis name="translation3"><coordinates></coordinates><axis>0 0 1</axis><Constant name="function"><value>0</value></Constant></TransformAxis>
+</SpatialTransform>
+)";
+    const Model m(readModelFile(write(model4("CustomJoint", "q0", "0 0 0", transform))));
+    const double q = 0.3;
+    // Piecewise linear: slope 0.5 inside [0, 1]; polynomial q^2.
+    expectNear(insertionAt(m, {q}), plus(kOrigin, plus({0.5 * q, q * q, 0}, rotZ(2 * q, kPoint))));
+    EXPECT_EQ(m.spec().muscles[0].model, "thelen2003");
+}
+
+TEST_F(osim_model, MalformedXmlNamesTheLine) {
+    std::string text = model4("PinJoint", "q0");
+    text.replace(text.find("</Body>"), 7, "</Bod>");
+    const std::string e = errorOf(text);
+    EXPECT_NE(e.find("model.osim:" + std::to_string(lineOf(text, "</Bod>")) + ": malformed XML"), std::string::npos) << e;
+}
+
+TEST_F(osim_model, UnknownBodyInASocket) {
+    std::string text = model4("PinJoint", "q0");
+    text.replace(text.find("<socket_parent>/bodyset/b<"), 26, "<socket_parent>/bodyset/c<");
+    const std::string e = errorOf(text);
+    EXPECT_NE(e.find("model.osim:" + std::to_string(lineOf(text, "/bodyset/c")) +
+                     ": PinJoint 'j': <socket_parent>: no body or frame at '/bodyset/c'"),
+              std::string::npos)
+        << e;
+}
+
+TEST_F(osim_model, FunctionWithMismatchedKnots) {
+    const std::string transform = R"(<SpatialTransform>
+<TransformAxis name="rotation1"><coordinates>q0</coordinates><axis>0 0 1</axis><SimmSpline name="function"><x>0 1 2</x><y>0 1</y></SimmSpline></TransformAxis>
+</SpatialTransform>
+)";
+    const std::string text = model4("CustomJoint", "q0", "0 0 0", transform);
+    const std::string e = errorOf(text);
+    EXPECT_NE(e.find("model.osim:" + std::to_string(lineOf(text, "<SimmSpline")) +
+                     ": CustomJoint 'j' rotation1: SimmSpline has 3 x values but 2 y values"),
+              std::string::npos)
+        << e;
+}
+
+TEST_F(osim_model, MuscleWithNoPath) {
+    std::string text = model4("PinJoint", "q0");
+    const size_t a = text.find("<GeometryPath"), b = text.find("</GeometryPath>") + 15;
+    text.erase(a, b - a);
+    const std::string e = errorOf(text);
+    EXPECT_NE(e.find("model.osim:" + std::to_string(lineOf(text, "<Thelen2003Muscle")) +
+                     ": muscle 'm1': path has 0 point(s)"),
+              std::string::npos)
+        << e;
+}
+
+TEST_F(osim_model, UnknownJointTypeIsAnError) {
+    const std::string text = model4("EllipsoidJoint", "q0 q1 q2");
+    const std::string e = errorOf(text);
+    EXPECT_NE(e.find(":" + std::to_string(lineOf(text, "<EllipsoidJoint")) +
+                     ": EllipsoidJoint 'j': joint type EllipsoidJoint is not supported"),
+              std::string::npos)
+        << e;
+}
+
+TEST_F(osim_model, UnsupportedElementsAreListedOnce) {
+    std::string text = model4("PinJoint", "q0");
+    text.replace(text.find("</objects></ForceSet>"), 0,
+                 "<CoordinateActuator name=\"act\"><coordinate>q0</coordinate></CoordinateActuator>\n");
+    text.replace(text.find("</Model>"), 0,
+                 "<ConstraintSet name=\"c\"><objects><WeldConstraint name=\"w\"/></objects></ConstraintSet>\n");
+    const ModelSpec spec = readModelFile(write(text));
+    ASSERT_EQ(spec.importWarnings.size(), 1u);
+    EXPECT_NE(spec.importWarnings[0].find("ConstraintSet: WeldConstraint 'w'; ForceSet: CoordinateActuator 'act'"),
+              std::string::npos)
+        << spec.importWarnings[0];
+}
+
+// Every model of ../shared/reference/osim-models (and the two OpenSim output
+// models) imports and builds, and its Jacobian moment arms agree with central
+// differences of its lengths. Models Sinew's builder refuses are named with the reason.
+TEST_F(osim_model, ReferenceModelsBuildWithExactMomentArms) {
+    std::string dir, outputs;
+    if (!referenceDir("osim-models", dir) || !referenceDir("opensim-outputs", outputs))
+        GTEST_SKIP() << "no reference data at " << dir;
+    const std::vector<std::string> files = {
+        dir + "/Rajagopal2016.osim",          dir + "/arm26.osim",
+        dir + "/gait10dof18musc.osim",        dir + "/gait2354_simbody.osim",
+        dir + "/gait2392_millard2012muscle.osim", dir + "/gait2392_thelen2003muscle.osim",
+        dir + "/leg39.osim",                  dir + "/leg6dof9musc.osim",
+        outputs + "/bothlegs_plotter/BothLegs.osim", outputs + "/gait1018_lengths/walk_gait1018_subject01.osim"};
+    int built = 0;
+    for (const auto& file : files) {
+        SCOPED_TRACE(file);
+        const ModelSpec spec = readModelFile(file);  // every file imports
+        EXPECT_GT(spec.muscles.size(), 0u);
+        std::unique_ptr<Model> model;
+        try {
+            model = std::make_unique<Model>(spec);
+        } catch (const ModelError& e) {
+            // The builder keeps a segment on coupled coordinates only as a massless
+            // leaf (engine/model, being generalised on another branch).
+            const std::string what = e.what();
+            EXPECT_NE(what.find("follows coupled coordinates, so it must be massless"), std::string::npos) << what;
+            std::printf("not built (the builder's limit, not the importer's): %s\n", what.c_str());
+            continue;
+        }
+        ++built;
+        const MomentArmCheck c = checkMomentArms(*model, 8, 7);
+        std::printf("%s: %d muscles, %d coordinates, moment arms vs central differences: max error %.2g m over %ld "
+                    "comparisons\n",
+                    file.substr(file.find_last_of('/') + 1).c_str(), model->numMuscles(),
+                    static_cast<int>(model->coordinates().size()), c.maxError, c.comparisons);
+        EXPECT_LT(c.maxError, 1e-7) << c.worst;
+        EXPECT_GT(c.nonZeroSpanned, 0);
+    }
+    EXPECT_GE(built, 7);
+}
+
+}  // namespace
+}  // namespace sinew::test
