@@ -16,4 +16,4 @@ sinew_add_test(zajac_test unit zajac_test.cpp ../support/plugins.cpp)
 add_dependencies(zajac_test sinew_plugin_zajac sinew_plugin_yaml)
 sinew_add_test(osim_model_test unit osim_model_test.cpp ../support/plugins.cpp ../support/command.cpp
                ../support/moment_arm_check.cpp)
-add_dependencies(osim_model_test sinew_plugin_osim)
+add_dependencies(osim_model_test sinew_plugin_osim sinew_plugin_yaml)

@@ -237,6 +237,50 @@ TEST_F(osim_model, UnsupportedElementsAreListedOnce) {
         << spec.importWarnings[0];
 }
 
+// `sinew convert model.osim --out model.yaml`: the native file gives the same model.
+double maxGeometryDifference(const Model& a, const Model& b) {
+    GeometryWorkspace wa(a), wb(b);
+    std::vector<double> armsA(a.coordinates().size()), armsB(b.coordinates().size());
+    double worst = 0;
+    for (int pose = 0; pose < 5; ++pose) {
+        std::vector<double> q = a.defaultPose();
+        for (size_t c = 0; c < q.size(); ++c) {
+            const auto& mc = a.coordinates()[c];
+            if (!mc.locked) q[c] = mc.rangeMin + (mc.rangeMax - mc.rangeMin) * (0.1 + 0.2 * pose) * (c % 2 ? 0.9 : 1.0);
+        }
+        wa.setPose(q);
+        wb.setPose(q);
+        for (int m = 0; m < a.numMuscles(); ++m) {
+            worst = std::max(worst, std::fabs(wa.lengthAndMomentArms(m, armsA.data()) -
+                                              wb.lengthAndMomentArms(m, armsB.data())));
+            for (size_t c = 0; c < q.size(); ++c) worst = std::max(worst, std::fabs(armsA[c] - armsB[c]));
+        }
+    }
+    return worst;
+}
+
+TEST_F(osim_model, ConvertedToYamlGivesTheSameModel) {
+    const std::string transform = R"(<SpatialTransform>
+<TransformAxis name="rotation1"><coordinates>q0</coordinates><axis>0 0 1</axis><PolynomialFunction name="function"><coefficients>0.1 2 0</coefficients></PolynomialFunction></TransformAxis>
+<TransformAxis name="translation1"><coordinates>q0</coordinates><axis>1 0 0</axis><PiecewiseLinearFunction name="function"><x>-1 0 1</x><y>0.1 0 0.5</y></PiecewiseLinearFunction></TransformAxis>
+</SpatialTransform>
+)";
+    std::vector<std::string> files = {write(model4("CustomJoint", "q0", "0.1 0.2 0.3", transform))};
+    std::string outputs;
+    if (referenceDir("opensim-outputs", outputs))
+        files.push_back(outputs + "/gait1018_lengths/walk_gait1018_subject01.osim");
+    for (const auto& file : files) {
+        SCOPED_TRACE(file);
+        const ModelSpec spec = readModelFile(file);
+        const std::string yaml = dir_ + "/converted.yaml";
+        writeModelFile(spec, yaml);
+        const Model a(spec), b(readModelFile(yaml));
+        // Angles are saved in degrees: a radian value that no degree value maps to
+        // exactly moves by 1 ulp (docs/model-format.md, "Round trip").
+        EXPECT_LT(maxGeometryDifference(a, b), 1e-14);
+    }
+}
+
 // Every model of ../shared/reference/osim-models (and the two OpenSim output
 // models) imports and builds, and its Jacobian moment arms agree with central
 // differences of its lengths. Models Sinew's builder refuses are named with the reason.

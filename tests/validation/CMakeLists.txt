@@ -6,3 +6,5 @@ sinew_add_test(opensim_fiber_length_test validation opensim_fiber_length_test.cp
 add_dependencies(opensim_fiber_length_test sinew_plugin_yaml sinew_plugin_zajac)
 sinew_add_test(opensim_lengths_test validation opensim_lengths_test.cpp ../support/plugins.cpp)
 add_dependencies(opensim_lengths_test sinew_plugin_osim)
+sinew_add_test(osim_bothlegs_test validation osim_bothlegs_test.cpp ../support/plugins.cpp)
+add_dependencies(osim_bothlegs_test sinew_plugin_osim sinew_plugin_yaml sinew_plugin_zajac)
