@@ -1,9 +1,9 @@
-add_executable(sinew main.cpp common.cpp info.cpp sweep.cpp sensitivity.cpp surgery.cpp)
+add_executable(sinew main.cpp common.cpp info.cpp sweep.cpp sensitivity.cpp surgery.cpp analyze.cpp)
 target_link_libraries(sinew PRIVATE sinew_engine CLI11::CLI11)
 target_compile_definitions(sinew PRIVATE SINEW_VERSION="${PROJECT_VERSION}")
 set_target_properties(sinew PROPERTIES BUILD_RPATH "$ORIGIN/../lib")
 # The command finds its plugins at run time; build them with it.
-foreach(plugin yaml csv zajac sto plot)
+foreach(plugin yaml csv zajac sto plot osim thelen2003)
   if(TARGET sinew_plugin_${plugin})
     add_dependencies(sinew sinew_plugin_${plugin})
   endif()

@@ -29,5 +29,6 @@ void addInfoCommand(CLI::App& app, std::function<int()>& run);
 void addSweepCommand(CLI::App& app, std::function<int()>& run);
 void addSensitivityCommand(CLI::App& app, std::function<int()>& run);
 void addSurgeryCommand(CLI::App& app, std::function<int()>& run);
+void addAnalyzeCommand(CLI::App& app, std::function<int()>& run);
 
 }  // namespace sinew

@@ -19,6 +19,7 @@ int main(int argc, char** argv) {
     addSweepCommand(app, run);
     addSensitivityCommand(app, run);
     addSurgeryCommand(app, run);
+    addAnalyzeCommand(app, run);
 
     try {
         app.parse(argc, argv);

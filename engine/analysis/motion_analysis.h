@@ -1,0 +1,28 @@
+// OpenSim's MuscleAnalysis over a motion: at every frame, each muscle's length,
+// moment arms and (optionally) isometric equilibrium, force and moments.
+#pragma once
+
+#include <vector>
+
+#include "table/table.h"
+
+namespace sinew {
+
+class Model;
+
+struct MotionAnalysisOptions {
+    double activation = 1.0;  ///< in [0, 1], every muscle
+    bool forces = true;       ///< false: lengths and moment arms only (no muscle models needed)
+};
+
+/// One row per (frame, muscle), frames in order: `time` (s), then the columns of
+/// sweepGeometry (pose = frame index, coordinates in degrees or m, muscle,
+/// mt_length, moment_arm:<c>, exactly 0 for coordinates the muscle does not span)
+/// and, with options.forces, those of sweepMuscles (fiber_length ... moment:<c>).
+/// @param poses every independent coordinate per frame (rad or m), Model::coordinates() order
+/// @pre with forces, the model is built with ModelOptions::muscleForces.
+/// @throws std::invalid_argument for an activation outside [0, 1] or a frame of the wrong size.
+Table analyzeMotion(const Model& model, const std::vector<double>& times, const std::vector<std::vector<double>>& poses,
+                    const std::vector<int>& muscles, const MotionAnalysisOptions& options);
+
+}  // namespace sinew

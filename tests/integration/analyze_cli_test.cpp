@@ -1,0 +1,127 @@
+// `sinew analyze`: OpenSim's MuscleAnalysis over a motion, checked against
+// OpenSim's own outputs (../shared/reference/opensim-outputs, README sections 1
+// and 2), and its refusals.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <algorithm>
+#include <dirent.h>
+#include <sstream>
+
+#include "motion/motion_file.h"
+#include "support/command.h"
+#include "support/plugins.h"
+
+namespace sinew::test {
+namespace {
+
+int filesIn(const std::string& dir) {
+    int n = 0;
+    DIR* d = ::opendir(dir.c_str());
+    while (dirent* e = d ? ::readdir(d) : nullptr) n += e->d_name[0] != '.';
+    if (d) ::closedir(d);
+    return n;
+}
+
+TEST(AnalyzeCli, Gait1018WalkingLengthsAsOpenSimInMuscleAnalysisFiles) {
+    std::string dir;
+    if (!referenceDir("opensim-outputs/gait1018_lengths", dir)) GTEST_SKIP() << "no reference data at " << dir;
+    const std::string out = tempDir();
+    const CommandResult r = sinew("analyze " + dir + "/walk_gait1018_subject01.osim --motion " + dir +
+                                  "/walk_gait1018_state_reference.mot --geometry-only --out " + out);
+    ASSERT_EQ(r.code, 0) << r.output;
+    const std::string prefix = out + "/walk_gait1018_state_reference_MuscleAnalysis_";
+    const MotionTable lengths = readMotionFile(prefix + "Length.sto");
+    const MotionTable expected = readMotionFile(dir + "/std_testGeometryPathWrapping_walk_gait1018_muscle_lengths.sto");
+    ASSERT_EQ(lengths.rows.size(), 151u);
+    ASSERT_EQ(lengths.labels.size(), expected.labels.size());
+    double maxError = 0;
+    for (size_t i = 0; i < lengths.rows.size(); ++i) {
+        EXPECT_NEAR(lengths.time[i], expected.time[i], 1e-8);
+        for (size_t k = 0; k < lengths.labels.size(); ++k) {
+            ASSERT_EQ("/forceset/" + lengths.labels[k] + "|length", expected.labels[k]);
+            maxError = std::max(maxError, std::fabs(lengths.rows[i][k] - expected.rows[i][k]));
+        }
+    }
+    std::printf("sinew analyze, gait1018 walking: max |L - L_OpenSim| = %.3g m\n", maxError);
+    EXPECT_LT(maxError, 1e-6);
+    // Moment arms only about the coordinates the muscles span: the legs' joints,
+    // not the pelvis translations or the back.
+    EXPECT_TRUE(exists(prefix + "MomentArm_knee_angle_r.sto"));
+    EXPECT_TRUE(exists(prefix + "MomentArm_hip_flexion_l.sto"));
+    EXPECT_FALSE(exists(prefix + "MomentArm_pelvis_tx.sto"));
+    EXPECT_FALSE(exists(prefix + "MomentArm_lumbar_extension.sto"));
+    EXPECT_EQ(filesIn(out), 7);
+}
+
+TEST(AnalyzeCli, BothLegsFiberLengthsAsOpenSimInCsv) {
+    std::string dir;
+    if (!referenceDir("opensim-outputs/bothlegs_plotter", dir)) GTEST_SKIP() << "no reference data at " << dir;
+    const std::string out = tempDir() + "/rf.csv";
+    // The states file also holds speeds, activations and fiber-length seeds (ignored
+    // with a warning) and the coupled patella coordinates (functions of the knee).
+    const CommandResult r = sinew("analyze " + dir + "/BothLegs.osim --motion " + dir +
+                                  "/plotterGeneratedStates.sto --muscles RF,VASINT --out " + out);
+    ASSERT_EQ(r.code, 0) << r.output;
+    EXPECT_NE(r.output.find("columns that are not coordinates of the model are ignored"), std::string::npos);
+    const MotionTable expected = readMotionFile(dir + "/std_BothLegs_fiberLength.sto");
+    // One row per frame and muscle: time, pose, ..., muscle (text), ..., fiber_length, ...
+    std::vector<std::vector<std::string>> rows;
+    {
+        std::istringstream in(slurp(out));
+        for (std::string line; std::getline(in, line);) {
+            std::vector<std::string> cells;
+            std::istringstream s(line);
+            for (std::string cell; std::getline(s, cell, ',');) cells.push_back(cell);
+            rows.push_back(cells);
+        }
+    }
+    ASSERT_EQ(rows.size(), 201u);  // labels + 100 frames x 2 muscles
+    const auto& labels = rows[0];
+    ASSERT_EQ(labels[0], "time");
+    const size_t fiber = std::find(labels.begin(), labels.end(), "fiber_length") - labels.begin();
+    const size_t muscleColumn = std::find(labels.begin(), labels.end(), "muscle") - labels.begin();
+    ASSERT_LT(fiber, labels.size());
+    double maxError = 0;
+    for (size_t i = 1; i < rows.size(); ++i) {
+        const size_t frame = (i - 1) / 2, muscle = (i - 1) % 2;  // RF, VASINT in the order asked
+        EXPECT_EQ(rows[i][muscleColumn], muscle == 0 ? "RF" : "VASINT");
+        EXPECT_EQ(std::stod(rows[i][0]), expected.time[frame]);
+        maxError = std::max(maxError, std::fabs(std::stod(rows[i][fiber]) - expected.rows[frame][muscle]));
+    }
+    std::printf("sinew analyze, BothLegs knee sweep: max |fiber length - OpenSim| = %.3g m\n", maxError);
+    EXPECT_LT(maxError, 1e-4);
+}
+
+TEST(AnalyzeCli, BadInputExitsOneAndWritesNothing) {
+    const std::string dir = tempDir();
+    const std::string motion = dir + "/bad.mot";
+    {
+        std::FILE* f = std::fopen(motion.c_str(), "w");
+        std::fputs("endheader\ntime\tknee_angle_r\n0\t-10\n0.1\tx\n", f);
+        std::fclose(f);
+    }
+    const CommandResult bad = sinew("analyze delp1990 --motion " + motion + " --out " + dir + "/out.csv");
+    EXPECT_EQ(bad.code, 1);
+    EXPECT_NE(bad.output.find("bad.mot:4: column 'knee_angle_r': expected a finite number, got 'x'"), std::string::npos)
+        << bad.output;
+    const CommandResult noFolder = sinew("analyze delp1990 --motion " + motion + " --out " + dir + "/missing");
+    EXPECT_EQ(noFolder.code, 1);
+    EXPECT_NE(noFolder.output.find("not a folder"), std::string::npos) << noFolder.output;
+    EXPECT_EQ(filesIn(dir), 1);  // only the motion
+}
+
+TEST(AnalyzeCli, UnreachableFrameNamesItsTime) {
+    const std::string dir = tempDir();
+    const std::string motion = dir + "/far.mot";
+    std::FILE* f = std::fopen(motion.c_str(), "w");
+    std::fputs("inDegrees=yes\nendheader\ntime\tknee_angle_r\n0\t-10\n0.5\t-170\n", f);
+    std::fclose(f);
+    const CommandResult r = sinew("analyze delp1990 --motion " + motion + " --out " + dir + "/out.csv");
+    EXPECT_EQ(r.code, 1);
+    EXPECT_NE(r.output.find("frame at time 0.5"), std::string::npos) << r.output;
+    EXPECT_FALSE(exists(dir + "/out.csv"));
+}
+
+}  // namespace
+}  // namespace sinew::test
