@@ -86,6 +86,22 @@ const std::vector<MuscleParameterInfo>& knownMuscleParameters() {
         {"fmax_muscle_strain", ParameterDimension::Dimensionless, true, "passive fiber strain at F0 (Thelen 2003)"},
         {"kshape_active", ParameterDimension::Dimensionless, true, "active force-length Gaussian width (Thelen 2003)"},
         {"kshape_passive", ParameterDimension::Dimensionless, true, "passive force-length exponential shape (Thelen 2003)"},
+        // Millard 2012 curve properties (OpenSim's ActiveForceLengthCurve, FiberForceLengthCurve,
+        // TendonForceLengthCurve), prefixed by their curve.
+        {"active_min_norm_fiber_length", ParameterDimension::Dimensionless, false, "shortest active fiber length / l0 (Millard 2012)"},
+        {"active_transition_norm_fiber_length", ParameterDimension::Dimensionless, true, "end of the steep ascending limb / l0 (Millard 2012)"},
+        {"active_max_norm_fiber_length", ParameterDimension::Dimensionless, true, "longest active fiber length / l0 (Millard 2012)"},
+        {"active_shallow_ascending_slope", ParameterDimension::Dimensionless, false, "slope of the shallow ascending limb (Millard 2012)"},
+        {"active_minimum_value", ParameterDimension::Dimensionless, false, "active force-length floor (Millard 2012)"},
+        {"passive_strain_at_zero_force", ParameterDimension::Dimensionless, false, "fiber strain where passive force starts (Millard 2012)"},
+        {"passive_strain_at_one_norm_force", ParameterDimension::Dimensionless, true, "fiber strain at passive force F0 (Millard 2012)"},
+        {"passive_stiffness_at_low_force", ParameterDimension::Dimensionless, true, "passive stiffness near zero force (Millard 2012)"},
+        {"passive_stiffness_at_one_norm_force", ParameterDimension::Dimensionless, true, "passive stiffness at F0 (Millard 2012)"},
+        {"passive_curviness", ParameterDimension::Dimensionless, false, "passive curve curviness in [0, 1] (Millard 2012)"},
+        {"tendon_strain_at_one_norm_force", ParameterDimension::Dimensionless, true, "tendon strain at F0 (Millard 2012)"},
+        {"tendon_stiffness_at_one_norm_force", ParameterDimension::Dimensionless, true, "tendon stiffness at F0 (Millard 2012)"},
+        {"tendon_norm_force_at_toe_end", ParameterDimension::Dimensionless, true, "tendon force / F0 where the toe ends (Millard 2012)"},
+        {"tendon_curviness", ParameterDimension::Dimensionless, false, "tendon curve curviness in [0, 1] (Millard 2012)"},
     };
     return params;
 }

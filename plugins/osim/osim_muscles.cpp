@@ -143,7 +143,7 @@ private:
 };
 
 void parameter(Context& ctx, const XMLElement* e, const char* tag, const char* key, MuscleSpec& m) {
-    const XMLElement* p = child(e, tag);
+    const XMLElement* p = e ? child(e, tag) : nullptr;
     if (!p) return;
     m.parameters[key] = childNumber(ctx, e, tag, "muscle '" + m.name + "'", 0.0);
     m.parameterWhere[key] = ctx.at(p);
@@ -205,6 +205,25 @@ void readForces(Context& ctx, const XMLElement* model, Layout layout, const Fram
         } else if (type == "Millard2012EquilibriumMuscle") {
             parameter(ctx, e, "activation_time_constant", "activation_time_constant", m);
             parameter(ctx, e, "deactivation_time_constant", "deactivation_time_constant", m);
+            // The curves' properties, where the file gives them (OpenSim's defaults otherwise).
+            const XMLElement* afl = child(e, "ActiveForceLengthCurve");
+            parameter(ctx, afl, "min_norm_active_fiber_length", "active_min_norm_fiber_length", m);
+            parameter(ctx, afl, "transition_norm_fiber_length", "active_transition_norm_fiber_length", m);
+            parameter(ctx, afl, "max_norm_active_fiber_length", "active_max_norm_fiber_length", m);
+            parameter(ctx, afl, "shallow_ascending_slope", "active_shallow_ascending_slope", m);
+            parameter(ctx, afl, "minimum_value", "active_minimum_value", m);
+            const XMLElement* fpl = child(e, "FiberForceLengthCurve");
+            parameter(ctx, fpl, "strain_at_zero_force", "passive_strain_at_zero_force", m);
+            parameter(ctx, fpl, "strain_at_one_norm_force", "passive_strain_at_one_norm_force", m);
+            parameter(ctx, fpl, "stiffness_at_low_force", "passive_stiffness_at_low_force", m);
+            parameter(ctx, fpl, "stiffness_at_one_norm_force", "passive_stiffness_at_one_norm_force", m);
+            parameter(ctx, fpl, "curviness", "passive_curviness", m);
+            const XMLElement* tfl = child(e, "TendonForceLengthCurve");
+            parameter(ctx, tfl, "strain_at_one_norm_force", "tendon_strain_at_one_norm_force", m);
+            parameter(ctx, tfl, "stiffness_at_one_norm_force", "tendon_stiffness_at_one_norm_force", m);
+            parameter(ctx, tfl, "norm_force_at_toe_end", "tendon_norm_force_at_toe_end", m);
+            parameter(ctx, tfl, "curviness", "tendon_curviness", m);
+            if (childFlag(ctx, e, "ignore_tendon_compliance", describe(e), false)) m.rigidTendon = true;
         } else if (type == "RigidTendonMuscle") {
             curve(ctx, e, "active_force_length_curve", "active_force_length", m);
             curve(ctx, e, "passive_force_length_curve", "passive_force_length", m);

@@ -22,3 +22,9 @@ sinew_add_test(thelen2003_test unit thelen2003_test.cpp ../support/plugins.cpp
 target_link_libraries(thelen2003_test PRIVATE sinew_hill)
 target_include_directories(thelen2003_test PRIVATE ${PROJECT_SOURCE_DIR}/plugins/thelen2003)
 add_dependencies(thelen2003_test sinew_plugin_thelen2003 sinew_plugin_osim)
+sinew_add_test(millard2012_test unit millard2012_test.cpp ../support/plugins.cpp
+               ${PROJECT_SOURCE_DIR}/plugins/millard2012/millard2012_muscle.cpp
+               ${PROJECT_SOURCE_DIR}/plugins/millard2012/quintic_bezier_curve.cpp)
+target_link_libraries(millard2012_test PRIVATE sinew_hill)
+target_include_directories(millard2012_test PRIVATE ${PROJECT_SOURCE_DIR}/plugins/millard2012)
+add_dependencies(millard2012_test sinew_plugin_millard2012 sinew_plugin_osim)

@@ -3,7 +3,7 @@ target_link_libraries(sinew PRIVATE sinew_engine CLI11::CLI11)
 target_compile_definitions(sinew PRIVATE SINEW_VERSION="${PROJECT_VERSION}")
 set_target_properties(sinew PROPERTIES BUILD_RPATH "$ORIGIN/../lib")
 # The command finds its plugins at run time; build them with it.
-foreach(plugin yaml csv zajac sto plot osim thelen2003)
+foreach(plugin yaml csv zajac sto plot osim thelen2003 millard2012)
   if(TARGET sinew_plugin_${plugin})
     add_dependencies(sinew sinew_plugin_${plugin})
   endif()
