@@ -196,4 +196,13 @@ void writeModelFile(const ModelSpec& spec, const std::string& path) {
     importer.write(spec, path);
 }
 
+void addMuscleModel(PluginRegistry& registry, const std::string& name, std::shared_ptr<MuscleModelFactory> factory) {
+    PluginEntry entry;
+    entry.name = name;
+    entry.kind = PluginKind::MuscleModel;
+    entry.description = factory ? factory->description() : "";
+    entry.muscleModel = std::move(factory);
+    registry.add(std::move(entry));
+}
+
 }  // namespace sinew

@@ -145,6 +145,10 @@ private:
     std::vector<std::string> loaded_;
 };
 
+/// Registers a muscle-model factory under `name`: the whole entry point of a
+/// muscle-model plugin.
+void addMuscleModel(PluginRegistry& registry, const std::string& name, std::shared_ptr<MuscleModelFactory> factory);
+
 /// Loads the plugins from searchPath(extra) once per process (later calls with
 /// new folders load those too).
 void loadDefaultPlugins(const std::vector<std::string>& extra = {});

@@ -5,11 +5,5 @@
 #include "plugin/registry.h"
 
 SINEW_PLUGIN_ENTRY {
-    auto factory = std::make_shared<sinew::millard2012::Millard2012Factory>();
-    sinew::PluginEntry entry;
-    entry.name = "millard2012";
-    entry.kind = sinew::PluginKind::MuscleModel;
-    entry.description = factory->description();
-    entry.muscleModel = factory;
-    registry.add(std::move(entry));
+    sinew::addMuscleModel(registry, "millard2012", std::make_shared<sinew::millard2012::Millard2012Factory>());
 }

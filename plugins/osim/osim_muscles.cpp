@@ -142,6 +142,49 @@ private:
     std::map<std::string, std::vector<std::string>> wrapped_;
 };
 
+// Where each Sinew muscle parameter comes from: the OpenSim property, the child
+// element holding it (a curve object, or the muscle itself), and the classes
+// that have it (nullptr: every muscle class).
+struct ParameterSource {
+    const char* muscleClass;
+    const char* holder;
+    const char* property;
+    const char* key;
+};
+const char* const kThelen = "Thelen2003Muscle";
+const char* const kMillard = "Millard2012EquilibriumMuscle";
+const ParameterSource kParameters[] = {
+    {nullptr, nullptr, "max_isometric_force", "max_isometric_force"},
+    {nullptr, nullptr, "optimal_fiber_length", "optimal_fiber_length"},
+    {nullptr, nullptr, "tendon_slack_length", "tendon_slack_length"},
+    {nullptr, nullptr, "pennation_angle_at_optimal", "pennation_angle"},
+    {nullptr, nullptr, "max_contraction_velocity", "max_contraction_velocity"},
+    {kThelen, nullptr, "activation_time_constant", "activation_time_constant"},
+    {kThelen, nullptr, "deactivation_time_constant", "deactivation_time_constant"},
+    // Thelen 2003's curve shapes.
+    {kThelen, nullptr, "FmaxTendonStrain", "fmax_tendon_strain"},
+    {kThelen, nullptr, "FmaxMuscleStrain", "fmax_muscle_strain"},
+    {kThelen, nullptr, "KshapeActive", "kshape_active"},
+    {kThelen, nullptr, "KshapePassive", "kshape_passive"},
+    {kMillard, nullptr, "activation_time_constant", "activation_time_constant"},
+    {kMillard, nullptr, "deactivation_time_constant", "deactivation_time_constant"},
+    // Millard 2012's curve objects, where the file gives their properties (OpenSim's defaults otherwise).
+    {kMillard, "ActiveForceLengthCurve", "min_norm_active_fiber_length", "active_min_norm_fiber_length"},
+    {kMillard, "ActiveForceLengthCurve", "transition_norm_fiber_length", "active_transition_norm_fiber_length"},
+    {kMillard, "ActiveForceLengthCurve", "max_norm_active_fiber_length", "active_max_norm_fiber_length"},
+    {kMillard, "ActiveForceLengthCurve", "shallow_ascending_slope", "active_shallow_ascending_slope"},
+    {kMillard, "ActiveForceLengthCurve", "minimum_value", "active_minimum_value"},
+    {kMillard, "FiberForceLengthCurve", "strain_at_zero_force", "passive_strain_at_zero_force"},
+    {kMillard, "FiberForceLengthCurve", "strain_at_one_norm_force", "passive_strain_at_one_norm_force"},
+    {kMillard, "FiberForceLengthCurve", "stiffness_at_low_force", "passive_stiffness_at_low_force"},
+    {kMillard, "FiberForceLengthCurve", "stiffness_at_one_norm_force", "passive_stiffness_at_one_norm_force"},
+    {kMillard, "FiberForceLengthCurve", "curviness", "passive_curviness"},
+    {kMillard, "TendonForceLengthCurve", "strain_at_one_norm_force", "tendon_strain_at_one_norm_force"},
+    {kMillard, "TendonForceLengthCurve", "stiffness_at_one_norm_force", "tendon_stiffness_at_one_norm_force"},
+    {kMillard, "TendonForceLengthCurve", "norm_force_at_toe_end", "tendon_norm_force_at_toe_end"},
+    {kMillard, "TendonForceLengthCurve", "curviness", "tendon_curviness"},
+};
+
 void parameter(Context& ctx, const XMLElement* e, const char* tag, const char* key, MuscleSpec& m) {
     const XMLElement* p = e ? child(e, tag) : nullptr;
     if (!p) return;
@@ -188,41 +231,12 @@ void readForces(Context& ctx, const XMLElement* model, Layout layout, const Fram
         m.where = ctx.at(e);
         m.model = cls->model;
         m.rigidTendon = cls->rigidTendon;
-        parameter(ctx, e, "max_isometric_force", "max_isometric_force", m);
-        parameter(ctx, e, "optimal_fiber_length", "optimal_fiber_length", m);
-        parameter(ctx, e, "tendon_slack_length", "tendon_slack_length", m);
-        parameter(ctx, e, "pennation_angle_at_optimal", "pennation_angle", m);
-        parameter(ctx, e, "max_contraction_velocity", "max_contraction_velocity", m);
         const std::string type = e->Name();
-        if (type == "Thelen2003Muscle") {
-            parameter(ctx, e, "activation_time_constant", "activation_time_constant", m);
-            parameter(ctx, e, "deactivation_time_constant", "deactivation_time_constant", m);
-            // Thelen 2003's curve shapes (OpenSim property names).
-            parameter(ctx, e, "FmaxTendonStrain", "fmax_tendon_strain", m);
-            parameter(ctx, e, "FmaxMuscleStrain", "fmax_muscle_strain", m);
-            parameter(ctx, e, "KshapeActive", "kshape_active", m);
-            parameter(ctx, e, "KshapePassive", "kshape_passive", m);
-        } else if (type == "Millard2012EquilibriumMuscle") {
-            parameter(ctx, e, "activation_time_constant", "activation_time_constant", m);
-            parameter(ctx, e, "deactivation_time_constant", "deactivation_time_constant", m);
-            // The curves' properties, where the file gives them (OpenSim's defaults otherwise).
-            const XMLElement* afl = child(e, "ActiveForceLengthCurve");
-            parameter(ctx, afl, "min_norm_active_fiber_length", "active_min_norm_fiber_length", m);
-            parameter(ctx, afl, "transition_norm_fiber_length", "active_transition_norm_fiber_length", m);
-            parameter(ctx, afl, "max_norm_active_fiber_length", "active_max_norm_fiber_length", m);
-            parameter(ctx, afl, "shallow_ascending_slope", "active_shallow_ascending_slope", m);
-            parameter(ctx, afl, "minimum_value", "active_minimum_value", m);
-            const XMLElement* fpl = child(e, "FiberForceLengthCurve");
-            parameter(ctx, fpl, "strain_at_zero_force", "passive_strain_at_zero_force", m);
-            parameter(ctx, fpl, "strain_at_one_norm_force", "passive_strain_at_one_norm_force", m);
-            parameter(ctx, fpl, "stiffness_at_low_force", "passive_stiffness_at_low_force", m);
-            parameter(ctx, fpl, "stiffness_at_one_norm_force", "passive_stiffness_at_one_norm_force", m);
-            parameter(ctx, fpl, "curviness", "passive_curviness", m);
-            const XMLElement* tfl = child(e, "TendonForceLengthCurve");
-            parameter(ctx, tfl, "strain_at_one_norm_force", "tendon_strain_at_one_norm_force", m);
-            parameter(ctx, tfl, "stiffness_at_one_norm_force", "tendon_stiffness_at_one_norm_force", m);
-            parameter(ctx, tfl, "norm_force_at_toe_end", "tendon_norm_force_at_toe_end", m);
-            parameter(ctx, tfl, "curviness", "tendon_curviness", m);
+        for (const ParameterSource& p : kParameters) {
+            if (p.muscleClass && type != p.muscleClass) continue;
+            parameter(ctx, p.holder ? child(e, p.holder) : e, p.property, p.key, m);
+        }
+        if (type == "Millard2012EquilibriumMuscle") {
             if (childFlag(ctx, e, "ignore_tendon_compliance", describe(e), false)) m.rigidTendon = true;
         } else if (type == "RigidTendonMuscle") {
             curve(ctx, e, "active_force_length_curve", "active_force_length", m);

@@ -69,30 +69,29 @@ bool readNumbers(Context& ctx, const XMLElement* e, const std::string& element, 
     return true;
 }
 
+namespace {
+// The child's numbers, exactly `count` of them; false (an error if malformed) otherwise.
+bool childNumbers(Context& ctx, const XMLElement* parent, const char* tag, const std::string& element, size_t count,
+                  std::vector<double>& v) {
+    const XMLElement* e = child(parent, tag);
+    if (!e || !readNumbers(ctx, e, element, v)) return false;
+    if (v.size() == count) return true;
+    ctx.error(e, element, std::string("<") + tag + ">: expected " + (count == 1 ? std::string("one number") : std::to_string(count) + " numbers") +
+                              ", got " + std::to_string(v.size()));
+    return false;
+}
+}  // namespace
+
 double childNumber(Context& ctx, const XMLElement* parent, const char* tag, const std::string& element,
                    double fallback) {
-    const XMLElement* e = child(parent, tag);
-    if (!e) return fallback;
     std::vector<double> v;
-    if (!readNumbers(ctx, e, element, v)) return fallback;
-    if (v.size() != 1) {
-        ctx.error(e, element, std::string("<") + tag + ">: expected one number, got " + std::to_string(v.size()));
-        return fallback;
-    }
-    return v[0];
+    return childNumbers(ctx, parent, tag, element, 1, v) ? v[0] : fallback;
 }
 
 Vec3d childVec3(Context& ctx, const XMLElement* parent, const char* tag, const std::string& element,
                 const Vec3d& fallback) {
-    const XMLElement* e = child(parent, tag);
-    if (!e) return fallback;
     std::vector<double> v;
-    if (!readNumbers(ctx, e, element, v)) return fallback;
-    if (v.size() != 3) {
-        ctx.error(e, element, std::string("<") + tag + ">: expected 3 numbers, got " + std::to_string(v.size()));
-        return fallback;
-    }
-    return {v[0], v[1], v[2]};
+    return childNumbers(ctx, parent, tag, element, 3, v) ? Vec3d{v[0], v[1], v[2]} : fallback;
 }
 
 bool childFlag(Context& ctx, const XMLElement* parent, const char* tag, const std::string& element, bool fallback) {
