@@ -3,35 +3,10 @@
 #include <cmath>
 #include <cstring>
 
+#include "spec/frame_math.h"
+
 namespace sinew::osim {
 namespace {
-
-using Mat3 = std::array<std::array<double, 3>, 3>;
-
-Mat3 multiply(const Mat3& a, const Mat3& b) {
-    Mat3 c{};
-    for (int i = 0; i < 3; ++i)
-        for (int j = 0; j < 3; ++j)
-            for (int k = 0; k < 3; ++k) c[i][j] += a[i][k] * b[k][j];
-    return c;
-}
-
-// OpenSim frame orientation: body-fixed X-Y-Z, R = Rx(a) Ry(b) Rz(c).
-Mat3 rotation(const Vec3d& o) {
-    const double ca = std::cos(o[0]), sa = std::sin(o[0]), cb = std::cos(o[1]), sb = std::sin(o[1]),
-                 cc = std::cos(o[2]), sc = std::sin(o[2]);
-    const Mat3 rx{{{1, 0, 0}, {0, ca, -sa}, {0, sa, ca}}};
-    const Mat3 ry{{{cb, 0, sb}, {0, 1, 0}, {-sb, 0, cb}}};
-    const Mat3 rz{{{cc, -sc, 0}, {sc, cc, 0}, {0, 0, 1}}};
-    return multiply(multiply(rx, ry), rz);
-}
-
-// The angles back from R = Rx(a) Ry(b) Rz(c): R02 = sin b, R12 = -sin a cos b,
-// R22 = cos a cos b, R01 = -cos b sin c, R00 = cos b cos c.
-Vec3d angles(const Mat3& R) {
-    const double b = std::asin(std::max(-1.0, std::min(1.0, R[0][2])));
-    return {std::atan2(-R[1][2], R[2][2]), b, std::atan2(-R[0][1], R[0][0])};
-}
 
 std::vector<std::string> split(const std::string& path) {
     std::vector<std::string> out;
@@ -74,11 +49,8 @@ bool isIdentity(const FrameSpec& f) {
 Vec3d transformPoint(const FrameSpec& X, const Vec3d& p) {
     if (X.orientation == Vec3d{0, 0, 0})
         return {X.translation[0] + p[0], X.translation[1] + p[1], X.translation[2] + p[2]};
-    const Mat3 R = rotation(X.orientation);
-    Vec3d out = X.translation;
-    for (int i = 0; i < 3; ++i)
-        for (int k = 0; k < 3; ++k) out[i] += R[i][k] * p[k];
-    return out;
+    const Vec3d r = times(frameRotation(X.orientation), p);
+    return {X.translation[0] + r[0], X.translation[1] + r[1], X.translation[2] + r[2]};
 }
 
 FrameSpec compose(const FrameSpec& X_AB, const FrameSpec& X_BC) {
@@ -89,7 +61,7 @@ FrameSpec compose(const FrameSpec& X_AB, const FrameSpec& X_BC) {
     out.translation = transformPoint(X_AB, X_BC.translation);
     if (X_AB.orientation == Vec3d{0, 0, 0}) out.orientation = X_BC.orientation;
     else if (X_BC.orientation == Vec3d{0, 0, 0}) out.orientation = X_AB.orientation;
-    else out.orientation = angles(multiply(rotation(X_AB.orientation), rotation(X_BC.orientation)));
+    else out.orientation = frameOrientation(multiply(frameRotation(X_AB.orientation), frameRotation(X_BC.orientation)));
     return out;
 }
 

@@ -156,6 +156,20 @@ TEST_F(osim_model, WeldJointHoldsTheOffset) {
     expectNear(insertionAt(m, {}), plus(kOrigin, kPoint));
 }
 
+TEST_F(osim_model, OffsetFramesOnOffsetFramesCompose) {
+    // The joint's parent frame sits on another offset frame (a sibling, so "../"), itself turned on ground:
+    // p = t1 + R1 (t2 + R2 p_b), with R = Rx Ry Rz of the orientations.
+    std::string text = model4("WeldJoint", "", "0.3 -0.2 0.5");
+    text.replace(text.find("<socket_parent_frame>ground_offset<"), 35, "<socket_parent_frame>second_offset<");
+    text.replace(text.find("</frames>"), 0,
+                 "<PhysicalOffsetFrame name=\"second_offset\"><socket_parent>../ground_offset</socket_parent>"
+                 "<translation>0.05 0.1 -0.2</translation><orientation>-0.4 0.7 0.1</orientation></PhysicalOffsetFrame>\n");
+    const Model m(readModelFile(write(text)));
+    auto rot = [](double a, double b, double c, Vec p) { return rotX(a, rotY(b, rotZ(c, p))); };
+    const Vec inSecond = plus({0.05, 0.1, -0.2}, rot(-0.4, 0.7, 0.1, kPoint));
+    expectNear(insertionAt(m, {}), plus(kOrigin, rot(0.3, -0.2, 0.5, inSecond)));
+}
+
 TEST_F(osim_model, CustomJointFunctionsAreRead) {
     // rotation1 = 2 q about z (LinearFunction), translation1 = PiecewiseLinearFunction of q.
     const std::string transform = R"(<SpatialTransform>
