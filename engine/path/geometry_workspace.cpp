@@ -82,10 +82,7 @@ const Model& GeometryWorkspace::model() const { return impl_->model; }
 
 double GeometryWorkspace::length(int muscle) const {
     impl_->evaluatePoints(muscle);
-    const auto& pts = impl_->points;
-    double L = 0.0;
-    for (size_t i = 1; i < pts.size(); ++i) L += (pts[i].p_G - pts[i - 1].p_G).norm();
-    return L;
+    return pathLength(impl_->points);
 }
 
 double GeometryWorkspace::lengthAndMomentArms(int muscle, double* momentArms) const {

@@ -1,5 +1,6 @@
 #include "path/musculotendon_path.h"
 
+#include "model/joint_kinematics.h"
 #include "model/model_impl.h"
 #include "spec/model_error.h"
 
@@ -18,6 +19,31 @@ int independentCoordinate(const Model::Impl& m, const std::string& name, const S
                          "name an independent coordinate");
     return it->second;
 }
+// The muscle's wraps over cylinders and spheres (ellipsoids and tori are not in
+// the spec yet: the importer names the muscles that use them).
+void compileWraps(const Model::Impl& m, const MuscleSpec& ms, MusculotendonPath& path) {
+    const int last = static_cast<int>(ms.path.size()) - 1;
+    for (const PathWrapSpec& pw : ms.wraps) {
+        const WrapSurfaceSpec* s = m.spec.findWrapSurface(pw.surface);
+        if (!s || !s->active) continue;
+        const SegmentPlacement place =
+            s->segment == "ground" ? SegmentPlacement{SimTK::GroundIndex, -1} : m.segments.at(s->segment);
+        if (place.drivenFrame >= 0)
+            throw ModelError(s->where, "wrap surface '" + s->name + "'",
+                             "a wrap surface on a driven segment ('" + s->segment + "') is not supported");
+        CompiledWrap w;
+        w.kind = s->kind == WrapSurfaceKind::Cylinder ? CompiledWrap::Kind::Cylinder : CompiledWrap::Kind::Sphere;
+        w.body = place.body;
+        w.X_BW = toTransform(s->frame);
+        w.radius = s->radius;
+        w.length = s->length;
+        w.quadrant = parseQuadrant(s->quadrant);
+        w.rangeBegin = pw.rangeBegin < 1 ? 0 : pw.rangeBegin - 1;
+        w.rangeEnd = pw.rangeEnd < 1 ? last : pw.rangeEnd - 1;
+        path.wraps.push_back(w);
+    }
+}
+
 }  // namespace
 
 void compileMusculotendonPaths(Model::Impl& m) {
@@ -55,6 +81,7 @@ void compileMusculotendonPaths(Model::Impl& m) {
             }
             path.points.push_back(std::move(p));
         }
+        compileWraps(m, ms, path);
 
         // A muscle spans coordinate c when c moves some of its points relative to
         // others: otherwise the whole path moves rigidly and dL/dc is exactly 0.
@@ -65,6 +92,8 @@ void compileMusculotendonPaths(Model::Impl& m) {
                 ((m.dependsOn[p.body] >> c) & 1 ? moved : still) = true;
                 own |= p.locationCoordinate == c;
             }
+            // A wrap surface's body carries tangent points.
+            for (const auto& w : path.wraps) ((m.dependsOn[w.body] >> c) & 1 ? moved : still) = true;
             if ((moved && still) || own) spanned.push_back(c);
         }
         m.muscleByName[ms.name] = static_cast<int>(m.paths.size());

@@ -8,6 +8,7 @@
 
 #include "math/scalar_function.h"
 #include "model/simbody.h"
+#include "path/wrap_geometry.h"
 
 namespace sinew {
 
@@ -27,9 +28,21 @@ struct CompiledPathPoint {
     double activeMin = 0, activeMax = 0;
 };
 
+/// A wrap surface a path may bend over (OpenSim's PathWrap of a WrapCylinder or WrapSphere).
+struct CompiledWrap {
+    enum class Kind { Cylinder, Sphere };
+    Kind kind = Kind::Cylinder;
+    SimTK::MobilizedBodyIndex body;      ///< the body carrying the surface
+    SimTK::Transform X_BW;               ///< the surface frame W in the body
+    double radius = 0, length = 0;       ///< m (length: cylinder only)
+    WrapQuadrant quadrant;
+    int rangeBegin = 0, rangeEnd = 0;    ///< 0-based indices of the path points it may act between, inclusive
+};
+
 struct MusculotendonPath {
     std::string muscle;
     std::vector<CompiledPathPoint> points;
+    std::vector<CompiledWrap> wraps;     ///< applied in order
 };
 
 }  // namespace sinew

@@ -24,6 +24,11 @@ struct ActivePoint {
     SimTK::Vec3 p_G;        ///< location in ground
     SimTK::Vec3 ds_G;       ///< derivative of its own location along `coordinate`, in ground
     int coordinate;         ///< coordinate its location depends on (moving or driven point), or -1
+    int pathIndex = -1;     ///< index of the path point it is; a tangent point takes its predecessor's
+    int wrap = -1;          ///< the wrap that made it a tangent point, or -1
+    /// >= 0: the path goes from here to the next point over a wrap surface, this
+    /// long (m), instead of straight; that stretch moves rigidly with the surface.
+    double arcToNext = -1.0;
 };
 
 /// Body poses and coordinate values a path is evaluated at.
@@ -35,12 +40,19 @@ struct PoseView {
 };
 
 /// Fills `out` with the active points of `path` (conditional points outside
-/// their range left out; moving points clamped to their coordinate's range).
+/// their range left out; moving points clamped to their coordinate's range),
+/// then applies the path's wraps in order: each wrap bends the one stretch
+/// between consecutive points in its range that it lengthens least (OpenSim's
+/// GeometryPath::applyWrapObjects), inserting its two tangent points.
 void collectActivePoints(const MusculotendonPath& path, const PoseView& pose, std::vector<ActivePoint>& out);
 
 /// Length of the path through `points`, and for each point g_i = e_{i-1} - e_i,
 /// the sum of the unit vectors of its two segments (dL/dp_i; zero-length
-/// segments contribute 0). The tension T pulls point i with force -T g_i.
+/// segments contribute 0). The tension T pulls point i with force -T g_i. A
+/// stretch over a wrap surface counts its arc length and has no direction: it
+/// moves rigidly with its surface, and the path is shortest, so its tangent
+/// points contribute only through their straight neighbours.
+double pathLength(const std::vector<ActivePoint>& points);
 double pathLengthAndDirections(const std::vector<ActivePoint>& points, std::vector<SimTK::Vec3>& g);
 
 }  // namespace sinew

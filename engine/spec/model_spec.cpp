@@ -63,6 +63,12 @@ const MuscleSpec* ModelSpec::findMuscle(const std::string& n) const {
     return nullptr;
 }
 
+const WrapSurfaceSpec* ModelSpec::findWrapSurface(const std::string& n) const {
+    for (const auto& w : wrapSurfaces)
+        if (w.name == n) return &w;
+    return nullptr;
+}
+
 const CoordinateSpec* ModelSpec::findCoordinate(const std::string& n) const {
     for (const auto& j : joints)
         for (const auto& c : j.coordinates)

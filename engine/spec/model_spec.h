@@ -130,6 +130,32 @@ struct PathPointSpec {
     SourceLocation where;
 };
 
+/// A wrap surface fixed on a segment (OpenSim's WrapCylinder, WrapSphere). Its
+/// frame W on the segment: a cylinder's axis is W's z, centred at W's origin; a
+/// sphere is centred there.
+enum class WrapSurfaceKind { Cylinder, Sphere };
+struct WrapSurfaceSpec {
+    std::string name;
+    WrapSurfaceKind kind = WrapSurfaceKind::Cylinder;
+    std::string segment;
+    FrameSpec frame;                    ///< W in the segment (m, rad body-fixed X-Y-Z)
+    double radius = 0.0;                ///< m (cylinder, sphere)
+    double length = 0.0;                ///< m, cylinder only: extent along z, centred
+    /// "all", or the half-space of W the path must wrap over: "+x", "-x", "+y", "-y", "+z", "-z".
+    std::string quadrant = "all";
+    bool active = true;
+    SourceLocation where;
+};
+
+/// A muscle's use of a wrap surface (OpenSim's PathWrap): the surface may bend
+/// the path between consecutive points whose 1-based indices lie in
+/// [rangeBegin, rangeEnd] (-1: from the first / to the last point).
+struct PathWrapSpec {
+    std::string surface;
+    int rangeBegin = -1, rangeEnd = -1;
+    SourceLocation where;
+};
+
 /// A muscle curve: either a reference to a named curve of the model (`ref`
 /// non-empty; `function` then holds the resolved copy) or an inline function.
 struct MuscleCurveSpec {
@@ -146,6 +172,7 @@ struct MuscleSpec {
     std::map<std::string, double> parameters;
     std::map<std::string, MuscleCurveSpec> curves;  ///< e.g. "active_force_length"
     std::vector<PathPointSpec> path;
+    std::vector<PathWrapSpec> wraps;    ///< applied in order, after the points
     SourceLocation where;
     std::map<std::string, SourceLocation> parameterWhere;  ///< line of each parameter, when read from a file
 
@@ -183,12 +210,14 @@ struct ModelSpec {
     std::vector<MuscleSpec> muscles;
     std::vector<LandmarkSpec> landmarks;
     std::vector<MuscleGroupSpec> groups;
+    std::vector<WrapSurfaceSpec> wrapSurfaces;
     /// What an importer read but could not carry over, one line each (for
     /// example wrap surfaces an .osim file gives its muscles); not saved.
     std::vector<std::string> importWarnings;
 
     const SegmentSpec* findSegment(const std::string& name) const;
     const MuscleSpec* findMuscle(const std::string& name) const;
+    const WrapSurfaceSpec* findWrapSurface(const std::string& name) const;
     /// The coordinate with this name in any joint, or nullptr.
     const CoordinateSpec* findCoordinate(const std::string& name) const;
 };

@@ -157,6 +157,7 @@ public:
         checkMuscles();
         checkLandmarks();
         checkGroups();
+        checkWrapSurfaces();
         out_.throwIfAny();
     }
 
@@ -385,6 +386,19 @@ private:
                          "path has " + std::to_string(m.path.size()) + " point(s); a muscle path needs at least 2");
             UniqueNames pointNames(out_);
             for (size_t p = 0; p < m.path.size(); ++p) checkPathPoint(m.path[p], element, p, pointNames);
+            for (const PathWrapSpec& w : m.wraps) {
+                const SourceLocation& where = either(w.where, m.where);
+                if (!spec_.findWrapSurface(w.surface))
+                    out_.add(where, element, "wraps over unknown wrap surface '" + w.surface + "'");
+                const int n = static_cast<int>(m.path.size());
+                const auto badIndex = [n](int i) { return i != -1 && (i < 1 || i > n); };
+                if (badIndex(w.rangeBegin) || badIndex(w.rangeEnd) ||
+                    (w.rangeBegin != -1 && w.rangeEnd != -1 && w.rangeBegin > w.rangeEnd))
+                    out_.add(where, element,
+                             "wrap over '" + w.surface + "': range [" + std::to_string(w.rangeBegin) + ", " +
+                                 std::to_string(w.rangeEnd) + "] must be 1-based point indices (or -1) in order, of " +
+                                 std::to_string(n) + " points");
+            }
         }
     }
 
@@ -475,6 +489,27 @@ private:
                 else if (!listed.insert(m).second)
                     out_.add(g.where, element, "lists muscle '" + m + "' twice");
             }
+        }
+    }
+
+    void checkWrapSurfaces() {
+        UniqueNames names(out_);
+        static const char* const quadrants[] = {"all", "+x", "-x", "+y", "-y", "+z", "-z"};
+        for (size_t i = 0; i < spec_.wrapSurfaces.size(); ++i) {
+            const WrapSurfaceSpec& w = spec_.wrapSurfaces[i];
+            const std::string element = label("wrap surface", w.name, i);
+            names.add(w.name, element, w.where);
+            checkSegmentRef(w.segment, element, w.where);
+            if (!allFinite(w.frame.translation) || !allFinite(w.frame.orientation))
+                out_.add(w.where, element, "frame must be finite");
+            if (!(w.radius > 0 && std::isfinite(w.radius)))
+                out_.add(w.where, element, "radius must be > 0, got " + num(w.radius));
+            if (w.kind == WrapSurfaceKind::Cylinder && !(w.length > 0 && std::isfinite(w.length)))
+                out_.add(w.where, element, "length must be > 0, got " + num(w.length));
+            bool known = false;
+            for (const char* q : quadrants) known |= w.quadrant == q;
+            if (!known)
+                out_.add(w.where, element, "quadrant must be all, +x, -x, +y, -y, +z or -z, got '" + w.quadrant + "'");
         }
     }
 

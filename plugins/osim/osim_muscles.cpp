@@ -128,18 +128,23 @@ public:
         }
         const XMLElement* wraps = child(child(path, "PathWrapSet"), "objects");
         for (const XMLElement* w = wraps ? wraps->FirstChildElement("PathWrap") : nullptr; w;
-             w = w->NextSiblingElement("PathWrap"))
-            wrapped_[childText(w, "wrap_object")].push_back(m.name);
+             w = w->NextSiblingElement("PathWrap")) {
+            PathWrapSpec pw;
+            pw.surface = childText(w, "wrap_object");
+            pw.where = ctx_.at(w);
+            std::vector<double> r;
+            if (readNumbers(ctx_, child(w, "range"), element, r) && r.size() == 2)
+                pw.rangeBegin = static_cast<int>(r[0]), pw.rangeEnd = static_cast<int>(r[1]);
+            else if (child(w, "range"))
+                ctx_.error(w, element, "<range>: expected 2 point numbers");
+            m.wraps.push_back(pw);
+        }
     }
-
-    /// wrap object name -> muscles that wrap over it.
-    const std::map<std::string, std::vector<std::string>>& wrapped() const { return wrapped_; }
 
 private:
     Context& ctx_;
     Layout layout_;
     const FrameResolver* frames_;
-    std::map<std::string, std::vector<std::string>> wrapped_;
 };
 
 // Where each Sinew muscle parameter comes from: the OpenSim property, the child
@@ -198,20 +203,48 @@ void curve(Context& ctx, const XMLElement* e, const char* tag, const char* key, 
     if (f) m.curves[key].function = readFunction(ctx, f, "muscle '" + m.name + "' <" + tag + ">");
 }
 
-// Wrap objects by name, with their type, from every body's WrapObjectSet.
-std::map<std::string, std::string> wrapObjectTypes(const XMLElement* model) {
-    std::map<std::string, std::string> out;
-    std::vector<const XMLElement*> holders;
-    if (const XMLElement* g = child(model, "Ground")) holders.push_back(g);
+// OpenSim's quadrant ("x" is "+x") in Sinew's words.
+std::string quadrantOf(Context& ctx, const XMLElement* w) {
+    std::string q = childText(w, "quadrant");
+    if (q.empty() || q == "all") return "all";
+    if (q.size() == 1) q = "+" + q;
+    if (q.size() != 2 || (q[0] != '+' && q[0] != '-') || q[1] < 'x' || q[1] > 'z') {
+        ctx.error(child(w, "quadrant"), describe(w), "<quadrant>: expected all, x, y, z, +x, ..., -z, got '" + q + "'");
+        return "all";
+    }
+    return q;
+}
+
+// Every wrap object of the bodies' (and ground's) WrapObjectSets: cylinders and
+// spheres into the spec; the type of every one by name, for the warnings.
+std::map<std::string, std::string> readWrapSurfaces(Context& ctx, const XMLElement* model, ModelSpec& spec) {
+    std::map<std::string, std::string> types;
+    std::vector<std::pair<const XMLElement*, std::string>> holders;
+    if (const XMLElement* g = child(model, "Ground")) holders.push_back({g, "ground"});
     for (const XMLElement* b = child(child(child(model, "BodySet"), "objects"), "Body"); b;
          b = b->NextSiblingElement("Body"))
-        holders.push_back(b);
-    for (const XMLElement* h : holders) {
-        const XMLElement* objects = child(child(h, "WrapObjectSet"), "objects");
-        for (const XMLElement* w = objects ? objects->FirstChildElement() : nullptr; w; w = w->NextSiblingElement())
-            out[nameOf(w)] = w->Name();
+        holders.push_back({b, nameOf(b)});
+    for (const auto& [holder, segment] : holders) {
+        const XMLElement* objects = child(child(holder, "WrapObjectSet"), "objects");
+        for (const XMLElement* w = objects ? objects->FirstChildElement() : nullptr; w; w = w->NextSiblingElement()) {
+            const std::string type = w->Name();
+            types[nameOf(w)] = type;
+            if (type != "WrapCylinder" && type != "WrapSphere") continue;
+            WrapSurfaceSpec s;
+            s.name = nameOf(w);
+            s.where = ctx.at(w);
+            s.kind = type == "WrapCylinder" ? WrapSurfaceKind::Cylinder : WrapSurfaceKind::Sphere;
+            s.segment = segment;
+            s.frame.translation = childVec3(ctx, w, "translation", describe(w));
+            s.frame.orientation = childVec3(ctx, w, "xyz_body_rotation", describe(w));
+            s.radius = childNumber(ctx, w, "radius", describe(w), 0.0);
+            if (s.kind == WrapSurfaceKind::Cylinder) s.length = childNumber(ctx, w, "length", describe(w), 0.0);
+            s.quadrant = quadrantOf(ctx, w);
+            s.active = childFlag(ctx, w, "active", describe(w), true);
+            spec.wrapSurfaces.push_back(std::move(s));
+        }
     }
-    return out;
+    return types;
 }
 
 }  // namespace
@@ -220,6 +253,7 @@ void readForces(Context& ctx, const XMLElement* model, Layout layout, const Fram
     const XMLElement* forceSet = child(model, "ForceSet");
     const XMLElement* objects = child(forceSet, "objects");
     PathReader paths(ctx, layout, frames);
+    const std::map<std::string, std::string> types = readWrapSurfaces(ctx, model, spec);
     for (const XMLElement* e = objects ? objects->FirstChildElement() : nullptr; e; e = e->NextSiblingElement()) {
         const MuscleClass* cls = findClass(e->Name());
         if (!cls) {
@@ -250,15 +284,22 @@ void readForces(Context& ctx, const XMLElement* model, Layout layout, const Fram
         spec.muscles.push_back(std::move(m));
     }
 
-    // Wrapping is not applied yet: name every muscle whose length it would change.
-    const std::map<std::string, std::string> types = wrapObjectTypes(model);
-    std::map<std::string, std::set<std::string>> byType;
-    for (const auto& [object, muscles] : paths.wrapped()) {
-        const auto t = types.find(object);
-        byType[t == types.end() ? "unknown wrap object '" + object + "'" : t->second].insert(muscles.begin(),
-                                                                                              muscles.end());
+    // Wraps over surfaces Sinew does not have yet are dropped, naming every muscle they would change.
+    std::map<std::string, std::set<std::string>> dropped;
+    for (MuscleSpec& m : spec.muscles) {
+        std::vector<PathWrapSpec> kept;
+        for (const PathWrapSpec& w : m.wraps) {
+            const auto t = types.find(w.surface);
+            if (t == types.end())
+                ctx.error(w.where, "muscle '" + m.name + "'", "wraps over unknown wrap object '" + w.surface + "'");
+            else if (spec.findWrapSurface(w.surface))
+                kept.push_back(w);
+            else
+                dropped[t->second].insert(m.name);
+        }
+        m.wraps = kept;
     }
-    for (const auto& [type, muscles] : byType) {
+    for (const auto& [type, muscles] : dropped) {
         std::string line = type + " wrapping is not applied (these paths go straight through the surface): ";
         size_t i = 0;
         for (const auto& m : muscles) line += (i++ ? ", " : "") + m;

@@ -25,6 +25,9 @@ public:
     void error(const XMLElement* e, const std::string& element, const std::string& message) {
         errors_.add(at(e), element, message);
     }
+    void error(const SourceLocation& where, const std::string& element, const std::string& message) {
+        errors_.add(where, element, message);
+    }
     /// Something read but not used, e.g. "ConstraintSet: WeldConstraint 'w'"; one warning lists all.
     void notImported(const std::string& what) { notImported_.push_back(what); }
     /// A free-form warning line.

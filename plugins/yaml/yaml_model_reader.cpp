@@ -79,6 +79,8 @@ private:
     MuscleSpec readMuscle(const Value& v, size_t index, const ModelSpec& spec);
     PathPointSpec readPathPoint(const Value& v, const std::string& muscle, size_t index, const ModelSpec& spec);
     LandmarkSpec readLandmark(const Value& v, size_t index);
+    WrapSurfaceSpec readWrapSurface(const Value& v, size_t index);
+    PathWrapSpec readPathWrap(const Value& v, const std::string& muscle, size_t index);
     MuscleGroupSpec readGroup(const Value& v, size_t index);
 
     Problems& problems_;
@@ -96,7 +98,7 @@ ModelSpec ModelReader::read(const YAML::Node& root) {
     if (!checkVersion(root)) return spec;
     const Fields f(problems_, Value{root, root.Mark(), "", root.Mark()}, "",
                    {"sinew_model", "name", "credits", "units", "gravity", "segments", "joints", "couplings", "curves",
-                    "muscles", "landmarks", "groups"});
+                    "muscles", "landmarks", "groups", "wrap_surfaces"});
     if (!f.ok()) return spec;
     if (!f.find("sinew_model"))
         problems_.add(YAML::Mark() /* line 1 */, "", "missing required key 'sinew_model' (the format version: 1)");
@@ -118,6 +120,7 @@ ModelSpec ModelReader::read(const YAML::Node& root) {
     // Couplings and moving points need every coordinate's motion to convert their functions.
     each("couplings", false, [&](const Value& v, size_t i) { spec.couplings.push_back(readCoupling(v, i, spec)); });
     each("curves", false, [&](const Value& v, size_t i) { spec.curves.push_back(readCurve(v, i)); });
+    each("wrap_surfaces", false, [&](const Value& v, size_t i) { spec.wrapSurfaces.push_back(readWrapSurface(v, i)); });
     each("muscles", false, [&](const Value& v, size_t i) { spec.muscles.push_back(readMuscle(v, i, spec)); });
     each("landmarks", false, [&](const Value& v, size_t i) { spec.landmarks.push_back(readLandmark(v, i)); });
     each("groups", false, [&](const Value& v, size_t i) { spec.groups.push_back(readGroup(v, i)); });
@@ -310,7 +313,7 @@ NamedCurveSpec ModelReader::readCurve(const Value& v, size_t index) {
 MuscleSpec ModelReader::readMuscle(const Value& v, size_t index, const ModelSpec& spec) {
     MuscleSpec m;
     m.where = problems_.loc(v.mark);
-    std::vector<std::string> allowed = {"name", "model", "rigid_tendon", "curves", "path"};
+    std::vector<std::string> allowed = {"name", "model", "rigid_tendon", "curves", "path", "wraps"};
     for (const auto& p : knownMuscleParameters()) allowed.push_back(p.name);
     const Fields f = elementFields(problems_, v, "muscle", index, allowed);
     if (!f.ok()) return m;
@@ -348,7 +351,51 @@ MuscleSpec ModelReader::readMuscle(const Value& v, size_t index, const ModelSpec
         for (const Value& p : items(problems_, *path, f.element()))
             m.path.push_back(readPathPoint(p, f.element(), i++, spec));
     }
+    if (const Value* wraps = f.find("wraps")) {
+        size_t i = 0;
+        for (const Value& w : items(problems_, *wraps, f.element())) m.wraps.push_back(readPathWrap(w, f.element(), i++));
+    }
     return m;
+}
+
+WrapSurfaceSpec ModelReader::readWrapSurface(const Value& v, size_t index) {
+    WrapSurfaceSpec w;
+    w.where = problems_.loc(v.mark);
+    const Fields f = elementFields(problems_, v, "wrap surface", index,
+                                   {"name", "type", "segment", "frame", "radius", "length", "quadrant", "active"});
+    if (!f.ok()) return w;
+    f.required("name", w.name);
+    std::string type;
+    if (const Value* t = f.require("type"); t && parse(problems_, *t, f.element(), type)) {
+        if (type == "cylinder") w.kind = WrapSurfaceKind::Cylinder;
+        else if (type == "sphere") w.kind = WrapSurfaceKind::Sphere;
+        else problems_.add(t->mark, f.element(), "type: expected cylinder or sphere, got '" + type + "'");
+    }
+    f.required("segment", w.segment);
+    if (const Value* frame = f.find("frame")) readFrame(*frame, f.element(), w.frame);
+    f.required("radius", w.radius);
+    if (w.kind == WrapSurfaceKind::Cylinder) f.required("length", w.length);
+    else if (const Value* l = f.find("length"))
+        problems_.add(l->mark, f.element(), "length: a sphere has none");
+    f.optional("quadrant", w.quadrant);
+    f.optional("active", w.active);
+    return w;
+}
+
+PathWrapSpec ModelReader::readPathWrap(const Value& v, const std::string& muscle, size_t index) {
+    PathWrapSpec w;
+    w.where = problems_.loc(v.mark);
+    const Fields f(problems_, ownElement(v), muscle + " wrap #" + std::to_string(index + 1), {"surface", "range"});
+    if (!f.ok()) return w;
+    f.required("surface", w.surface);
+    std::array<double, 2> range{-1, -1};
+    f.optional("range", range);
+    for (int k = 0; k < 2; ++k) {
+        const int i = static_cast<int>(range[k]);
+        if (i != range[k]) problems_.add(v.mark, f.element(), "range: expected whole point numbers (or -1)");
+        (k == 0 ? w.rangeBegin : w.rangeEnd) = i;
+    }
+    return w;
 }
 
 PathPointSpec ModelReader::readPathPoint(const Value& v, const std::string& muscle, size_t index,

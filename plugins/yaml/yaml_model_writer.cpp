@@ -230,6 +230,28 @@ Out muscle(const ModelSpec& spec, const MuscleSpec& mu) {
     Out path = Out::list();
     for (const auto& p : mu.path) path.items.push_back(pathPoint(spec, p));
     m.add("path", path);
+    if (!mu.wraps.empty()) {
+        Out wraps = Out::list();
+        for (const auto& w : mu.wraps) {
+            Out one = Out::map();
+            one.add("surface", name(w.surface))
+                .add("range", Out::scalar("[" + std::to_string(w.rangeBegin) + ", " + std::to_string(w.rangeEnd) + "]"));
+            wraps.items.push_back(one);
+        }
+        m.add("wraps", wraps);
+    }
+    return m;
+}
+
+Out wrapSurface(const WrapSurfaceSpec& w) {
+    Out m = Out::map(true);
+    m.add("name", name(w.name))
+        .add("type", Out::scalar(w.kind == WrapSurfaceKind::Cylinder ? "cylinder" : "sphere"))
+        .add("segment", name(w.segment))
+        .add("frame", frame(w.frame))
+        .add("radius", number(w.radius));
+    if (w.kind == WrapSurfaceKind::Cylinder) m.add("length", number(w.length));
+    m.add("quadrant", name(w.quadrant)).add("active", boolean(w.active));
     return m;
 }
 
@@ -318,8 +340,10 @@ void writeModel(const ModelSpec& spec, std::ostream& out) {
         .add("segments", listOf(spec.segments, segment))
         .add("joints", listOf(spec.joints, joint))
         .add("couplings", listOf(spec.couplings, [&](const CouplingSpec& c) { return coupling(spec, c); }))
-        .add("curves", listOf(spec.curves, curve))
-        .add("muscles", listOf(spec.muscles, [&](const MuscleSpec& m) { return muscle(spec, m); }))
+        .add("curves", listOf(spec.curves, curve));
+    // Written only when there are some, so that files without wrapping read as before.
+    if (!spec.wrapSurfaces.empty()) root.add("wrap_surfaces", listOf(spec.wrapSurfaces, wrapSurface));
+    root.add("muscles", listOf(spec.muscles, [&](const MuscleSpec& m) { return muscle(spec, m); }))
         .add("landmarks", listOf(spec.landmarks, landmark))
         .add("groups", listOf(spec.groups, group));
 

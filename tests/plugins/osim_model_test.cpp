@@ -283,6 +283,8 @@ TEST_F(osim_model, ConvertedToYamlGivesTheSameModel) {
     std::string outputs;
     if (referenceDir("opensim-outputs", outputs))
         files.push_back(outputs + "/gait1018_lengths/walk_gait1018_subject01.osim");
+    std::string models;
+    if (referenceDir("osim-models", models)) files.push_back(models + "/arm26.osim");  // with wrap cylinders
     for (const auto& file : files) {
         SCOPED_TRACE(file);
         const ModelSpec spec = readModelFile(file);
@@ -293,6 +295,32 @@ TEST_F(osim_model, ConvertedToYamlGivesTheSameModel) {
         // exactly moves by 1 ulp (docs/model-format.md, "Round trip").
         EXPECT_LT(maxGeometryDifference(a, b), 1e-14);
     }
+}
+
+// arm26's wrap cylinders (OpenSim's WrapCylinder, with a quadrant on one) bend the
+// triceps over the elbow, and the wrapped moment arms stay exact.
+TEST_F(osim_model, Arm26CylindersBendTheTriceps) {
+    std::string dir;
+    if (!referenceDir("osim-models", dir)) GTEST_SKIP() << "no reference data at " << dir;
+    const ModelSpec spec = readModelFile(dir + "/arm26.osim");
+    ASSERT_EQ(spec.wrapSurfaces.size(), 2u);  // TRI and TRIlongglen; the ellipsoids are named in a warning
+    EXPECT_EQ(spec.findWrapSurface("TRIlongglen")->quadrant, "+x");
+    ModelSpec straight = spec;
+    for (auto& m : straight.muscles) m.wraps.clear();
+    const Model wrapped(spec), unwrapped(straight);
+    GeometryWorkspace a(wrapped), b(unwrapped);
+    const int elbow = wrapped.coordinateIndex("r_elbow_flex");
+    std::vector<double> q = wrapped.defaultPose();
+    q[elbow] = 2.0;  // 115 degrees of flexion: the triceps lies over the elbow
+    a.setPose(q);
+    b.setPose(q);
+    const int tri = wrapped.findMuscle("TRIlat");
+    const double longer = a.length(tri) - b.length(tri);
+    std::printf("arm26 TRIlat at 115 deg elbow flexion: wrapped %.6f m, straight %.6f m\n", a.length(tri),
+                b.length(tri));
+    EXPECT_GT(longer, 1e-3);
+    const MomentArmCheck c = checkMomentArms(wrapped, 100, 5);
+    EXPECT_LT(c.maxError, 1e-7) << c.worst;
 }
 
 // Every model of ../shared/reference/osim-models (and the two OpenSim output

@@ -1,0 +1,208 @@
+// Wrapping over cylinders and spheres (engine/path/wrap_geometry, path_points):
+// closed forms (a cable round a pulley on the joint axis has a moment arm of
+// exactly the radius), OpenSim's quadrant and range rules, and wrapped moment
+// arms against central differences.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+
+#include "model/model.h"
+#include "path/geometry_workspace.h"
+#include "path/wrap_geometry.h"
+#include "support/moment_arm_check.h"
+
+namespace sinew::test {
+namespace {
+
+constexpr double kRadius = 0.05;
+
+PathPointSpec point(const std::string& name, const std::string& segment, Vec3d at) {
+    PathPointSpec p;
+    p.name = name;
+    p.segment = segment;
+    p.location = at;
+    return p;
+}
+
+// An arm on a pin about ground's z at the origin; a wrap surface of radius 5 cm
+// centred on the pin axis, fixed on `surfaceSegment`; a muscle from (-0.4, 0, 0)
+// on ground to (0.2, 0, 0) on the arm, with an optional middle point on ground.
+ModelSpec pulleyModel(WrapSurfaceKind kind, const std::string& quadrant, const std::string& surfaceSegment = "arm",
+                      bool middlePoint = false, double insertionZ = 0.0) {
+    ModelSpec spec;
+    spec.name = "pulley";
+    SegmentSpec arm;
+    arm.name = "arm";
+    arm.mass = 1;
+    arm.inertia = {0.01, 0.01, 0.01, 0, 0, 0};
+    spec.segments.push_back(arm);
+    JointSpec j;
+    j.name = "pin";
+    j.parent = "ground";
+    j.child = "arm";
+    CoordinateSpec q;
+    q.name = "q";
+    q.rangeMin = -M_PI;
+    q.rangeMax = M_PI;
+    j.coordinates.push_back(q);
+    const Vec3d axes[6] = {{0, 0, 1}, {1, 0, 0}, {0, 1, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
+    for (int k = 0; k < 6; ++k) {
+        j.transform[k].axis = axes[k];
+        j.transform[k].function = k == 0 ? FunctionSpec::identity() : FunctionSpec::constant(0);
+        if (k == 0) j.transform[k].coordinate = "q";
+    }
+    spec.joints.push_back(j);
+    WrapSurfaceSpec w;
+    w.name = "pulley";
+    w.kind = kind;
+    w.segment = surfaceSegment;
+    w.radius = kRadius;
+    w.length = 0.1;
+    w.quadrant = quadrant;
+    spec.wrapSurfaces.push_back(w);
+    MuscleSpec m;
+    m.name = "cable";
+    m.parameters = {{"max_isometric_force", 100}, {"optimal_fiber_length", 0.1}, {"tendon_slack_length", 0.2}};
+    m.path = {point("origin", "ground", {-0.4, 0, 0})};
+    if (middlePoint) m.path.push_back(point("middle", "ground", {-0.3, -0.05, 0}));
+    m.path.push_back(point("insertion", "arm", {0.2, 0, insertionZ}));
+    PathWrapSpec pw;
+    pw.surface = "pulley";
+    m.wraps.push_back(pw);
+    spec.muscles.push_back(m);
+    return spec;
+}
+
+// Length (m) and moment arm about q of the only muscle at q (rad).
+std::pair<double, double> lengthAndArm(const Model& model, double q) {
+    GeometryWorkspace ws(model);
+    ws.setPose({q});
+    double arm = 0;
+    const double L = ws.lengthAndMomentArms(0, &arm);
+    return {L, arm};
+}
+
+TEST(wrap, CablePastAPulleyOnTheAxisHasTheRadiusAsMomentArm) {
+    for (WrapSurfaceKind kind : {WrapSurfaceKind::Cylinder, WrapSurfaceKind::Sphere}) {
+        for (const char* segment : {"arm", "ground"}) {
+            SCOPED_TRACE(std::string(kind == WrapSurfaceKind::Cylinder ? "cylinder" : "sphere") + " on " + segment);
+            // "+y": the cable goes over the top. Turning the arm clockwise (q < 0)
+            // winds it on: dL/dq = -r, so the moment arm is +r, whichever body
+            // the pulley is fixed to (it is round about the axis).
+            const Model model(pulleyModel(kind, "+y", segment));
+            const auto [L0, r0] = lengthAndArm(model, 0.0);
+            // At q = 0 the cable leaves P and S tangentially over the top:
+            // L = sqrt(0.4^2 - r^2) + sqrt(0.2^2 - r^2) + r (pi - acos(r/0.4) - acos(r/0.2)).
+            const double expected = std::sqrt(0.16 - kRadius * kRadius) + std::sqrt(0.04 - kRadius * kRadius) +
+                                    kRadius * (M_PI - std::acos(kRadius / 0.4) - std::acos(kRadius / 0.2));
+            EXPECT_NEAR(L0, expected, 1e-14);
+            for (double q : {-1.0, -0.5, 0.0, 0.3}) {
+                const auto [L, r] = lengthAndArm(model, q);
+                EXPECT_NEAR(r, kRadius, 1e-13) << q;
+                EXPECT_NEAR(L, L0 - kRadius * q, 1e-13) << q;
+            }
+        }
+    }
+}
+
+TEST(wrap, QuadrantChoosesTheSideAndStraightPathsDoNotWrap) {
+    // "-y": under the pulley, so turning the arm counter-clockwise winds the cable on.
+    const Model under(pulleyModel(WrapSurfaceKind::Cylinder, "-y"));
+    EXPECT_NEAR(lengthAndArm(under, 0.2).second, -kRadius, 1e-13);
+    // Unconstrained ("all"): at q = 0.3 the straight line cuts the pulley above its
+    // axis, so the cable takes the short way over the top; at -0.3, under it.
+    const Model free(pulleyModel(WrapSurfaceKind::Cylinder, "all"));
+    EXPECT_NEAR(lengthAndArm(free, 0.3).second, kRadius, 1e-13);
+    EXPECT_NEAR(lengthAndArm(free, -0.3).second, -kRadius, 1e-13);
+    // At 0.5 it passes above the pulley: the straight line's moment arm, larger than r.
+    EXPECT_GT(lengthAndArm(free, 0.5).second, kRadius + 0.01);
+    // Far enough round the straight line clears the pulley: no wrap, the chord length.
+    const double q = 2.5;
+    const double chord = std::hypot(0.2 * std::cos(q) + 0.4, 0.2 * std::sin(q));
+    EXPECT_NEAR(lengthAndArm(free, q).first, chord, 1e-14);
+    // With "+y" the same pose clears the pulley over the top: no wrap either.
+    EXPECT_NEAR(lengthAndArm(Model(pulleyModel(WrapSurfaceKind::Cylinder, "+y")), q).first, chord, 1e-14);
+}
+
+TEST(wrap, CylinderWrapIsAHelix) {
+    // The insertion 6 cm along the axis: unrolled, the path is one straight line, so
+    // L = sqrt(D^2 + dz^2) with D the planar length of the wrapped path.
+    const Model flat(pulleyModel(WrapSurfaceKind::Cylinder, "+y"));
+    const Model helix(pulleyModel(WrapSurfaceKind::Cylinder, "+y", "arm", false, 0.06));
+    for (double q : {-0.4, 0.0, 0.2}) {
+        const double D = lengthAndArm(flat, q).first;
+        EXPECT_NEAR(lengthAndArm(helix, q).first, std::hypot(D, 0.06), 1e-14) << q;
+    }
+    // A path entirely beyond the cylinder's end does not touch it.
+    ModelSpec off = pulleyModel(WrapSurfaceKind::Cylinder, "+y", "arm", false, 0.0);
+    off.wrapSurfaces[0].frame.translation = {0, 0, 0.2};  // the 10 cm cylinder spans z in [0.15, 0.25]
+    const double q = 0.1;
+    EXPECT_NEAR(lengthAndArm(Model(off), q).first, std::hypot(0.2 * std::cos(q) + 0.4, 0.2 * std::sin(q)), 1e-14);
+}
+
+TEST(wrap, RangeLimitsTheStretchesAWrapMayBend) {
+    // Origin -> middle (ground, a little below) -> insertion: with the wrap limited to
+    // points 1-2 the pulley is never reached (that stretch is far from it); with 2-3
+    // it is. (With a quadrant, a stretch on the wrong side is wrapped however far:
+    // OpenSim's rule, which is what ranges are for.)
+    ModelSpec spec = pulleyModel(WrapSurfaceKind::Cylinder, "all", "arm", true);
+    spec.muscles[0].wraps[0].rangeBegin = 1;
+    spec.muscles[0].wraps[0].rangeEnd = 2;
+    const Model first(spec);
+    spec.muscles[0].wraps[0].rangeBegin = 2;
+    spec.muscles[0].wraps[0].rangeEnd = 3;
+    const Model second(spec);
+    const double q = 0.0;
+    const double straight = std::hypot(0.1, 0.05) + std::hypot(0.5, 0.05);
+    EXPECT_NEAR(lengthAndArm(first, q).first, straight, 1e-14);
+    EXPECT_GT(lengthAndArm(second, q).first, straight + 1e-3);
+}
+
+TEST(wrap, WrappedMomentArmsMatchCentralDifferences) {
+    // A 3-D case: the arm on a ball-like joint (three rotations), the pulley tilted
+    // on the arm, the insertion off the plane; random poses, every coordinate.
+    ModelSpec spec = pulleyModel(WrapSurfaceKind::Cylinder, "all", "arm", true, 0.03);
+    JointSpec& j = spec.joints[0];
+    // Poses near the pulley, so that most of them wrap.
+    j.coordinates[0].rangeMin = -0.6;
+    j.coordinates[0].rangeMax = 0.6;
+    for (const char* name : {"q2", "q3"}) {
+        CoordinateSpec c;
+        c.name = name;
+        c.rangeMin = -0.8;
+        c.rangeMax = 0.8;
+        j.coordinates.push_back(c);
+    }
+    j.transform[1].coordinate = "q2";
+    j.transform[1].function = FunctionSpec::identity();
+    j.transform[2].coordinate = "q3";
+    j.transform[2].function = FunctionSpec::identity();
+    spec.wrapSurfaces[0].frame.orientation = {0.3, -0.2, 0.1};
+    ModelSpec sphere = spec;
+    sphere.wrapSurfaces[0].kind = WrapSurfaceKind::Sphere;
+    ModelSpec straight = spec;
+    straight.muscles[0].wraps.clear();
+    const Model unwrapped(straight);
+    for (const ModelSpec* s : {&spec, &sphere}) {
+        const Model model(*s);
+        const MomentArmCheck c = checkMomentArms(model, 200, 3);
+        EXPECT_LT(c.maxError, 1e-8) << c.worst;
+        EXPECT_GT(c.nonZeroSpanned, 100);
+        // The check means something only if many of those poses wrap.
+        GeometryWorkspace a(model), b(unwrapped);
+        int wrapped = 0;
+        for (int i = 0; i < 200; ++i) {
+            const std::vector<double> q = {-0.6 + 1.2 * i / 200.0, 0.4 * std::sin(i), 0.4 * std::cos(3.0 * i)};
+            a.setPose(q);
+            b.setPose(q);
+            wrapped += a.length(0) > b.length(0) + 1e-6;
+        }
+        EXPECT_GT(wrapped, 60);  // about half do
+        std::printf("%s: %d of 200 poses wrap; moment arms vs central differences: max error %.2g m\n",
+                    s == &spec ? "cylinder" : "sphere", wrapped, c.maxError);
+    }
+}
+
+}  // namespace
+}  // namespace sinew::test
