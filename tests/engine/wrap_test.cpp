@@ -8,9 +8,13 @@
 #include <cstdio>
 
 #include "model/model.h"
+#include "model/model_impl.h"
+#include "muscle/muscle_model.h"
+#include "muscle/musculotendon_force.h"
 #include "path/geometry_workspace.h"
 #include "path/wrap_geometry.h"
 #include "support/moment_arm_check.h"
+#include "support/plugins.h"
 
 namespace sinew::test {
 namespace {
@@ -202,6 +206,37 @@ TEST(wrap, WrappedMomentArmsMatchCentralDifferences) {
         std::printf("%s: %d of 200 poses wrap; moment arms vs central differences: max error %.2g m\n",
                     s == &spec ? "cylinder" : "sphere", wrapped, c.maxError);
     }
+}
+
+TEST(wrap, ForceElementPullsTheSurfaceWithTheTension) {
+    // The force element applies -T g at the tangent points, on the surface's body:
+    // its generalized forces must be T times the wrapped moment arms.
+    loadBuildPlugins();
+    ModelSpec spec = pulleyModel(WrapSurfaceKind::Cylinder, "all", "arm", true, 0.03);
+    spec.muscles[0].model = "thelen2003";
+    spec.muscles[0].parameters["tendon_slack_length"] = 0.3;  // taut over the pulley
+    const Model model(spec, ModelOptions{true, false});
+    const Model::Impl& m = model.impl();
+    GeometryWorkspace ws(model);
+    double worst = 0, largest = 0;
+    for (double q : {-0.5, -0.2, 0.1, 0.4}) {
+        ws.setPose({q});
+        SimTK::State s = m.defaultState;
+        s.updQ()[m.qIndex[0]] = q;
+        m.system.realize(s, SimTK::Stage::Position);
+        SimTK::Vector_<SimTK::SpatialVec> bodyForces(m.matter.getNumBodies(), SimTK::SpatialVec(SimTK::Vec3(0)));
+        SimTK::Vector_<SimTK::Vec3> particles;
+        SimTK::Vector mobility(s.getNU(), 0.0), generalized;
+        m.muscleForces[0]->calcForce(s, bodyForces, particles, mobility);
+        m.matter.multiplyBySystemJacobianTranspose(s, bodyForces, generalized);
+        double arm = 0;
+        const double L = ws.lengthAndMomentArms(0, &arm);
+        const double T = model.muscleModel(0).equilibrium(L, 1.0).tendonForce;
+        worst = std::max(worst, std::fabs(generalized[m.uIndex[0]] + mobility[m.uIndex[0]] - T * arm));
+        largest = std::max(largest, std::fabs(T * arm));
+    }
+    EXPECT_GT(largest, 1.0);  // N m
+    EXPECT_LT(worst, 1e-9 * largest);
 }
 
 }  // namespace
