@@ -2,6 +2,7 @@
 
 #include <algorithm>
 
+#include "math/natural_spline.h"
 #include "math/simm_spline.h"
 
 namespace sinew {
@@ -113,6 +114,16 @@ private:
     std::vector<double> c_;
 };
 
+class Natural final : public ScalarFunction {
+public:
+    Natural(int degree, std::vector<double> x, std::vector<double> y) : s_(degree, std::move(x), std::move(y)) {}
+    double value(double x) const override { return s_.value(x); }
+    double derivative(double x, int order) const override { return s_.derivative(x, order); }
+
+private:
+    NaturalSpline s_;
+};
+
 // Chain rule (Faa di Bruno up to third order) for f(g(x)).
 class Composed final : public ScalarFunction {
 public:
@@ -152,6 +163,7 @@ std::unique_ptr<ScalarFunction> makeFunction(const FunctionSpec& s) {
                                                                           : makeFunction(s.inner.front()));
         case FunctionKind::PiecewiseLinear: return std::make_unique<PiecewiseLinear>(s.x, s.y);
         case FunctionKind::Polynomial: return std::make_unique<Polynomial>(s.coefficients);
+        case FunctionKind::NaturalSpline: return std::make_unique<Natural>(s.degree, s.x, s.y);
     }
     return std::make_unique<Constant>(0.0);
 }
@@ -178,6 +190,7 @@ bool isConstantSpec(const FunctionSpec& s) {
         }
         case FunctionKind::Multiplier: return s.scale == 0.0 || s.inner.empty() || isConstantSpec(s.inner.front());
         case FunctionKind::PiecewiseLinear:
+        case FunctionKind::NaturalSpline:
             return std::all_of(s.y.begin(), s.y.end(), [&](double v) { return v == s.y.front(); });
         case FunctionKind::Polynomial: return makeFunction(s)->isConstant();
     }

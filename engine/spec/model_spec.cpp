@@ -46,6 +46,13 @@ FunctionSpec FunctionSpec::polynomial(std::vector<double> coefficients) {
     return f;
 }
 
+FunctionSpec FunctionSpec::naturalSpline(int degree, std::vector<double> x, std::vector<double> y) {
+    FunctionSpec f = spline(std::move(x), std::move(y));
+    f.kind = FunctionKind::NaturalSpline;
+    f.degree = degree;
+    return f;
+}
+
 double MuscleSpec::parameter(const std::string& key, double fallback) const {
     auto it = parameters.find(key);
     return it == parameters.end() ? fallback : it->second;

@@ -22,14 +22,15 @@ struct SourceLocation {
 };
 
 /// A scalar function of one variable: joint motion, couplers, muscle curves.
-enum class FunctionKind { Constant, Linear, Spline, Multiplier, PiecewiseLinear, Polynomial };
+enum class FunctionKind { Constant, Linear, Spline, Multiplier, PiecewiseLinear, Polynomial, NaturalSpline };
 
 struct FunctionSpec {
     FunctionKind kind = FunctionKind::Constant;
     double value = 0.0;                 ///< Constant: f(x) = value
     double slope = 1.0;                 ///< Linear:   f(x) = slope*x + intercept
     double intercept = 0.0;
-    std::vector<double> x, y;           ///< Spline (OpenSim SimmSpline), PiecewiseLinear: knots, x strictly increasing
+    std::vector<double> x, y;           ///< Spline (OpenSim SimmSpline), PiecewiseLinear, NaturalSpline: knots, x strictly increasing
+    int degree = 5;                     ///< NaturalSpline: odd, 1..7 (OpenSim GCVSpline's degree)
     std::vector<double> coefficients;   ///< Polynomial: highest power first, f(x) = c0 x^n + ... + cn (OpenSim's order)
     double scale = 1.0;                 ///< Multiplier: f(x) = scale * inner(x)
     std::vector<FunctionSpec> inner;    ///< Multiplier: exactly one element
@@ -43,6 +44,8 @@ struct FunctionSpec {
     /// Straight lines between knots, extrapolated with the end pieces' slopes (OpenSim's PiecewiseLinearFunction).
     static FunctionSpec piecewiseLinear(std::vector<double> x, std::vector<double> y);
     static FunctionSpec polynomial(std::vector<double> coefficients);
+    /// The interpolating natural spline of odd `degree` (OpenSim's GCVSpline at zero error variance).
+    static FunctionSpec naturalSpline(int degree, std::vector<double> x, std::vector<double> y);
 };
 
 /// The physical dimension of a quantity, used to convert file units.

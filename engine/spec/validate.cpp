@@ -93,8 +93,15 @@ void checkFunction(const FunctionSpec& f, const std::string& element, const std:
                 bad("linear slope and intercept must be finite, got " + num(f.slope) + " and " + num(f.intercept));
             break;
         case FunctionKind::Spline:
-        case FunctionKind::PiecewiseLinear: {
-            const std::string kind = f.kind == FunctionKind::Spline ? "spline" : "piecewise linear function";
+        case FunctionKind::PiecewiseLinear:
+        case FunctionKind::NaturalSpline: {
+            const std::string kind = f.kind == FunctionKind::Spline            ? "spline"
+                                     : f.kind == FunctionKind::PiecewiseLinear ? "piecewise linear function"
+                                                                               : "natural spline";
+            if (f.kind == FunctionKind::NaturalSpline &&
+                (f.degree < 1 || f.degree > 7 || f.degree % 2 == 0 || f.x.size() <= size_t((f.degree + 1) / 2)))
+                bad("natural spline degree must be 1, 3, 5 or 7, with more knots than (degree + 1) / 2; got degree " +
+                    std::to_string(f.degree) + " and " + std::to_string(f.x.size()) + " knots");
             if (f.x.size() != f.y.size())
                 bad(kind + " has " + std::to_string(f.x.size()) + " x values but " + std::to_string(f.y.size()) +
                     " y values");

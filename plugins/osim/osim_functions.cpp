@@ -60,6 +60,16 @@ FunctionSpec readFunction(Context& ctx, const XMLElement* f, const std::string& 
     } else if (type == "PiecewiseLinearFunction") {
         out.kind = FunctionKind::PiecewiseLinear;
         knots(ctx, f, element, out);
+    } else if (type == "GCVSpline") {
+        // OpenSim fits SimTK::SplineFitter::fitFromErrorVariance(2 half_order - 1, x, y,
+        // error_variance); at error variance 0 that is the interpolating natural spline.
+        out.kind = FunctionKind::NaturalSpline;
+        knots(ctx, f, element, out);
+        out.degree = 2 * static_cast<int>(childNumber(ctx, f, "half_order", element, 3)) - 1;
+        if (childNumber(ctx, f, "error_variance", element, 0.0) != 0.0)
+            ctx.error(f, element,
+                      "GCVSpline with a non-zero error_variance (a smoothing spline) is not supported; only the "
+                      "interpolating one (error_variance 0)");
     } else if (type == "PolynomialFunction") {
         out.kind = FunctionKind::Polynomial;
         readNumbers(ctx, child(f, "coefficients"), element, out.coefficients);
@@ -72,8 +82,8 @@ FunctionSpec readFunction(Context& ctx, const XMLElement* f, const std::string& 
         }
     } else {
         ctx.error(f, element, "function type " + type + " is not supported (supported: Constant, LinearFunction, "
-                                                         "SimmSpline, NaturalCubicSpline, PiecewiseLinearFunction, "
-                                                         "MultiplierFunction, PolynomialFunction)");
+                                                         "SimmSpline, NaturalCubicSpline, GCVSpline, "
+                                                         "PiecewiseLinearFunction, MultiplierFunction, PolynomialFunction)");
     }
     out.where = ctx.at(f);
     return out;

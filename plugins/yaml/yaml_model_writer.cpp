@@ -111,6 +111,12 @@ Out function(const FunctionSpec& f, const FunctionScales& scales) {
         case FunctionKind::Polynomial:
             m.add("type", Out::scalar("polynomial")).add("coefficients", numbers(f.coefficients));
             break;
+        case FunctionKind::NaturalSpline:
+            m.add("type", Out::scalar("natural_spline"))
+                .add("degree", Out::scalar(std::to_string(f.degree)))
+                .add("x", numbers(f.x, scales.x))
+                .add("y", numbers(f.y, scales.y));
+            break;
         case FunctionKind::Multiplier:
             m.add("type", Out::scalar("multiplier")).add("scale", number(f.scale));
             // Without exactly one inner function a multiplier is invalid; write

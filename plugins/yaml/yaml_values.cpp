@@ -7,7 +7,7 @@
 namespace sinew::yamlmodel {
 namespace {
 
-const char* const kFunctionTypes = "constant, linear, spline, multiplier, piecewise_linear, polynomial";
+const char* const kFunctionTypes = "constant, linear, spline, multiplier, piecewise_linear, polynomial, natural_spline";
 
 std::string join(const std::string& path, const std::string& key) { return path.empty() ? key : path + "." + key; }
 
@@ -187,8 +187,11 @@ bool parse(Problems& problems, const Value& v, const std::string& element, Funct
         allowed.insert(allowed.end(), {"x", "y"});
     else if (type == "polynomial")
         allowed.push_back("coefficients");
+    else if (type == "natural_spline")
+        allowed.insert(allowed.end(), {"degree", "x", "y"});
     else
-        allowed.insert(allowed.end(), {"value", "slope", "intercept", "x", "y", "scale", "function", "coefficients"});
+        allowed.insert(allowed.end(),
+                       {"value", "slope", "intercept", "x", "y", "scale", "function", "coefficients", "degree"});
 
     const Fields f(problems, v, element, allowed);
     const Value* typeValue = f.require("type");
@@ -214,6 +217,14 @@ bool parse(Problems& problems, const Value& v, const std::string& element, Funct
         // coefficient would not read back bit for bit.
         out.kind = FunctionKind::Polynomial;
         f.required("coefficients", out.coefficients);
+    } else if (kind == "natural_spline") {
+        out.kind = FunctionKind::NaturalSpline;
+        double degree = 5;
+        f.required("degree", degree);
+        out.degree = static_cast<int>(degree);
+        if (out.degree != degree) out.degree = 0;  // refused by validation
+        f.required("x", out.x, scales.x);
+        f.required("y", out.y, scales.y);
     } else if (kind == "multiplier") {
         out.kind = FunctionKind::Multiplier;
         f.required("scale", out.scale);

@@ -277,8 +277,20 @@ TEST_F(osim_model, ConvertedToYamlGivesTheSameModel) {
     const std::string transform = R"(<SpatialTransform>
 <TransformAxis name="rotation1"><coordinates>q0</coordinates><axis>0 0 1</axis><PolynomialFunction name="function"><coefficients>0.1 2 0</coefficients></PolynomialFunction></TransformAxis>
 <TransformAxis name="translation1"><coordinates>q0</coordinates><axis>1 0 0</axis><PiecewiseLinearFunction name="function"><x>-1 0 1</x><y>0.1 0 0.5</y></PiecewiseLinearFunction></TransformAxis>
+<TransformAxis name="translation2"><coordinates>q0</coordinates><axis>0 1 0</axis><GCVSpline name="function"><half_order>3</half_order><error_variance>0</error_variance><x>-3 -2 -1 0 1 2 3</x><y>0 0.01 0.03 0.02 0 -0.01 0.01</y></GCVSpline></TransformAxis>
 </SpatialTransform>
 )";
+    {
+        // The GCVSpline is read as the interpolating natural spline of degree 5.
+        const ModelSpec spec = readModelFile(write(model4("CustomJoint", "q0", "0.1 0.2 0.3", transform)));
+        const FunctionSpec& f = spec.joints[0].transform[4].function;
+        EXPECT_EQ(f.kind, FunctionKind::NaturalSpline);
+        EXPECT_EQ(f.degree, 5);
+        std::string smoothing = transform;
+        smoothing.replace(smoothing.find("<error_variance>0<"), 18, "<error_variance>1e-4<");
+        EXPECT_NE(errorOf(model4("CustomJoint", "q0", "0 0 0", smoothing)).find("non-zero error_variance"),
+                  std::string::npos);
+    }
     std::vector<std::string> files = {write(model4("CustomJoint", "q0", "0.1 0.2 0.3", transform))};
     std::string outputs;
     if (referenceDir("opensim-outputs", outputs))

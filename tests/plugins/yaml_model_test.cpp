@@ -536,7 +536,7 @@ TEST_F(yaml_model, UnknownFunctionKind) {
     const std::string text = edited(kLeg, "y: {type: constant, value: -0.05}", "y: {type: cubic, value: -0.05}");
     expectOnlyProblem(text, "{type: cubic",
                       "muscle 'ham' point 'h2': moving.y.type: unknown function type 'cubic' (known: constant, linear, "
-                      "spline, multiplier, piecewise_linear, polynomial)");
+                      "spline, multiplier, piecewise_linear, polynomial, natural_spline)");
 }
 
 TEST_F(yaml_model, RangeMinAboveMax) {
