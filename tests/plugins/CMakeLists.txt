@@ -28,3 +28,5 @@ sinew_add_test(millard2012_test unit millard2012_test.cpp ../support/plugins.cpp
 target_link_libraries(millard2012_test PRIVATE sinew_hill)
 target_include_directories(millard2012_test PRIVATE ${PROJECT_SOURCE_DIR}/plugins/millard2012)
 add_dependencies(millard2012_test sinew_plugin_millard2012 sinew_plugin_osim)
+sinew_add_test(yaml_wrap_test unit yaml_wrap_test.cpp ../support/plugins.cpp ../support/command.cpp)
+add_dependencies(yaml_wrap_test sinew_plugin_yaml)
