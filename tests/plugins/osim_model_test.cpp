@@ -30,14 +30,7 @@ protected:
     }
 
     // The ModelError's text when reading `text`, "" if it reads.
-    std::string errorOf(const std::string& text) {
-        try {
-            readModelFile(write(text));
-        } catch (const ModelError& e) {
-            return e.what();
-        }
-        return "";
-    }
+    std::string errorOf(const std::string& text) { return modelErrorOf(write(text)); }
 
     std::string dir_;
 };

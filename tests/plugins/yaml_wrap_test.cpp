@@ -47,14 +47,7 @@ protected:
         std::ofstream(dir_ + "/" + name) << text;
         return dir_ + "/" + name;
     }
-    std::string errorOf(const std::string& text) {
-        try {
-            readModelFile(write(text));
-        } catch (const ModelError& e) {
-            return e.what();
-        }
-        return "";
-    }
+    std::string errorOf(const std::string& text) { return modelErrorOf(write(text)); }
     std::string dir_;
 };
 

@@ -3,6 +3,7 @@
 #include <sys/stat.h>
 
 #include "plugin/registry.h"
+#include "spec/model_error.h"
 
 namespace sinew::test {
 
@@ -13,6 +14,15 @@ void loadBuildPlugins() {
 }
 
 std::string shippedModel(const std::string& name) { return std::string(SINEW_MODELS_DIR) + "/" + name + "/model.yaml"; }
+
+std::string modelErrorOf(const std::string& path) {
+    try {
+        readModelFile(path);
+    } catch (const ModelError& e) {
+        return e.what();
+    }
+    return "";
+}
 
 bool referenceDir(const std::string& sub, std::string& dir) {
     dir = std::string(SINEW_REFERENCE_DIR) + "/" + sub;
