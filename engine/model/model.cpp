@@ -83,7 +83,7 @@ SimTK::Body::Rigid makeBody(const SegmentSpec& s, bool dynamics) {
             throw ModelError(s.where, quoted("segment", s.name),
                              "inertia is not physical: principal moments must be >= 0 and satisfy the triangle "
                              "inequality (Ixx + Iyy >= Izz, ...); forward dynamics needs a physical inertia");
-        return SimTK::Body::Rigid(SimTK::MassProperties(s.mass, com, SimTK::Inertia(0)));
+        return SimTK::Body::Rigid(SimTK::MassProperties(s.mass, com, SimTK::Inertia(0).shiftFromMassCenter(com, s.mass)));
     }
 }
 

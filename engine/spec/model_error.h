@@ -36,6 +36,7 @@ class DiagnosticList {
 public:
     void add(SourceLocation where, std::string element, std::string message);
     bool empty() const { return items_.empty(); }
+    size_t size() const { return items_.size(); }
     /// Throws ModelError if anything was added.
     void throwIfAny() const;
 

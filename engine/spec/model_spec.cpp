@@ -36,6 +36,26 @@ FunctionSpec FunctionSpec::multiplier(double scale, FunctionSpec inner) {
     return f;
 }
 
+FunctionSpec FunctionSpec::piecewiseLinear(std::vector<double> x, std::vector<double> y) {
+    FunctionSpec f = spline(std::move(x), std::move(y));
+    f.kind = FunctionKind::PiecewiseLinear;
+    return f;
+}
+
+FunctionSpec FunctionSpec::polynomial(std::vector<double> coefficients) {
+    FunctionSpec f;
+    f.kind = FunctionKind::Polynomial;
+    f.coefficients = std::move(coefficients);
+    return f;
+}
+
+FunctionSpec FunctionSpec::naturalSpline(int degree, std::vector<double> x, std::vector<double> y) {
+    FunctionSpec f = spline(std::move(x), std::move(y));
+    f.kind = FunctionKind::NaturalSpline;
+    f.degree = degree;
+    return f;
+}
+
 double MuscleSpec::parameter(const std::string& key, double fallback) const {
     auto it = parameters.find(key);
     return it == parameters.end() ? fallback : it->second;
@@ -50,6 +70,12 @@ const SegmentSpec* ModelSpec::findSegment(const std::string& n) const {
 const MuscleSpec* ModelSpec::findMuscle(const std::string& n) const {
     for (const auto& m : muscles)
         if (m.name == n) return &m;
+    return nullptr;
+}
+
+const WrapSurfaceSpec* ModelSpec::findWrapSurface(const std::string& n) const {
+    for (const auto& w : wrapSurfaces)
+        if (w.name == n) return &w;
     return nullptr;
 }
 
@@ -96,6 +122,27 @@ const std::vector<MuscleParameterInfo>& knownMuscleParameters() {
         {"deactivation_time_constant", ParameterDimension::Time, true, "deactivation time constant (s)"},
         {"fiber_damping", ParameterDimension::Dimensionless, true,
          "fiber damping (Millard 2013): force/F0 per unit of fiber velocity / (max_contraction_velocity * l0)"},
+        // Thelen 2003 curve shapes (OpenSim's FmaxTendonStrain, FmaxMuscleStrain, KshapeActive, KshapePassive).
+        {"fmax_tendon_strain", ParameterDimension::Dimensionless, true, "tendon strain at F0 (Thelen 2003)"},
+        {"fmax_muscle_strain", ParameterDimension::Dimensionless, true, "passive fiber strain at F0 (Thelen 2003)"},
+        {"kshape_active", ParameterDimension::Dimensionless, true, "active force-length Gaussian width (Thelen 2003)"},
+        {"kshape_passive", ParameterDimension::Dimensionless, true, "passive force-length exponential shape (Thelen 2003)"},
+        // Millard 2012 curve properties (OpenSim's ActiveForceLengthCurve, FiberForceLengthCurve,
+        // TendonForceLengthCurve), prefixed by their curve.
+        {"active_min_norm_fiber_length", ParameterDimension::Dimensionless, false, "shortest active fiber length / l0 (Millard 2012)"},
+        {"active_transition_norm_fiber_length", ParameterDimension::Dimensionless, true, "end of the steep ascending limb / l0 (Millard 2012)"},
+        {"active_max_norm_fiber_length", ParameterDimension::Dimensionless, true, "longest active fiber length / l0 (Millard 2012)"},
+        {"active_shallow_ascending_slope", ParameterDimension::Dimensionless, false, "slope of the shallow ascending limb (Millard 2012)"},
+        {"active_minimum_value", ParameterDimension::Dimensionless, false, "active force-length floor (Millard 2012)"},
+        {"passive_strain_at_zero_force", ParameterDimension::Dimensionless, false, "fiber strain where passive force starts (Millard 2012)"},
+        {"passive_strain_at_one_norm_force", ParameterDimension::Dimensionless, true, "fiber strain at passive force F0 (Millard 2012)"},
+        {"passive_stiffness_at_low_force", ParameterDimension::Dimensionless, true, "passive stiffness near zero force (Millard 2012)"},
+        {"passive_stiffness_at_one_norm_force", ParameterDimension::Dimensionless, true, "passive stiffness at F0 (Millard 2012)"},
+        {"passive_curviness", ParameterDimension::Dimensionless, false, "passive curve curviness in [0, 1] (Millard 2012)"},
+        {"tendon_strain_at_one_norm_force", ParameterDimension::Dimensionless, true, "tendon strain at F0 (Millard 2012)"},
+        {"tendon_stiffness_at_one_norm_force", ParameterDimension::Dimensionless, true, "tendon stiffness at F0 (Millard 2012)"},
+        {"tendon_norm_force_at_toe_end", ParameterDimension::Dimensionless, true, "tendon force / F0 where the toe ends (Millard 2012)"},
+        {"tendon_curviness", ParameterDimension::Dimensionless, false, "tendon curve curviness in [0, 1] (Millard 2012)"},
     };
     return params;
 }

@@ -22,14 +22,16 @@ struct SourceLocation {
 };
 
 /// A scalar function of one variable: joint motion, couplers, muscle curves.
-enum class FunctionKind { Constant, Linear, Spline, Multiplier };
+enum class FunctionKind { Constant, Linear, Spline, Multiplier, PiecewiseLinear, Polynomial, NaturalSpline };
 
 struct FunctionSpec {
     FunctionKind kind = FunctionKind::Constant;
     double value = 0.0;                 ///< Constant: f(x) = value
     double slope = 1.0;                 ///< Linear:   f(x) = slope*x + intercept
     double intercept = 0.0;
-    std::vector<double> x, y;           ///< Spline (OpenSim SimmSpline): knots, x strictly increasing
+    std::vector<double> x, y;           ///< Spline (OpenSim SimmSpline), PiecewiseLinear, NaturalSpline: knots, x strictly increasing
+    int degree = 5;                     ///< NaturalSpline: odd, 1..7 (OpenSim GCVSpline's degree)
+    std::vector<double> coefficients;   ///< Polynomial: highest power first, f(x) = c0 x^n + ... + cn (OpenSim's order)
     double scale = 1.0;                 ///< Multiplier: f(x) = scale * inner(x)
     std::vector<FunctionSpec> inner;    ///< Multiplier: exactly one element
     SourceLocation where;
@@ -39,6 +41,11 @@ struct FunctionSpec {
     static FunctionSpec identity() { return linear(1.0, 0.0); }
     static FunctionSpec spline(std::vector<double> x, std::vector<double> y);
     static FunctionSpec multiplier(double scale, FunctionSpec inner);
+    /// Straight lines between knots, extrapolated with the end pieces' slopes (OpenSim's PiecewiseLinearFunction).
+    static FunctionSpec piecewiseLinear(std::vector<double> x, std::vector<double> y);
+    static FunctionSpec polynomial(std::vector<double> coefficients);
+    /// The interpolating natural spline of odd `degree` (OpenSim's GCVSpline at zero error variance).
+    static FunctionSpec naturalSpline(int degree, std::vector<double> x, std::vector<double> y);
 };
 
 /// The physical dimension of a quantity, used to convert file units.
@@ -126,6 +133,32 @@ struct PathPointSpec {
     SourceLocation where;
 };
 
+/// A wrap surface fixed on a segment (OpenSim's WrapCylinder, WrapSphere). Its
+/// frame W on the segment: a cylinder's axis is W's z, centred at W's origin; a
+/// sphere is centred there.
+enum class WrapSurfaceKind { Cylinder, Sphere };
+struct WrapSurfaceSpec {
+    std::string name;
+    WrapSurfaceKind kind = WrapSurfaceKind::Cylinder;
+    std::string segment;
+    FrameSpec frame;                    ///< W in the segment (m, rad body-fixed X-Y-Z)
+    double radius = 0.0;                ///< m (cylinder, sphere)
+    double length = 0.0;                ///< m, cylinder only: extent along z, centred
+    /// "all", or the half-space of W the path must wrap over: "+x", "-x", "+y", "-y", "+z", "-z".
+    std::string quadrant = "all";
+    bool active = true;
+    SourceLocation where;
+};
+
+/// A muscle's use of a wrap surface (OpenSim's PathWrap): the surface may bend
+/// the path between consecutive points whose 1-based indices lie in
+/// [rangeBegin, rangeEnd] (-1: from the first / to the last point).
+struct PathWrapSpec {
+    std::string surface;
+    int rangeBegin = -1, rangeEnd = -1;
+    SourceLocation where;
+};
+
 /// A muscle curve: either a reference to a named curve of the model (`ref`
 /// non-empty; `function` then holds the resolved copy) or an inline function.
 struct MuscleCurveSpec {
@@ -142,6 +175,7 @@ struct MuscleSpec {
     std::map<std::string, double> parameters;
     std::map<std::string, MuscleCurveSpec> curves;  ///< e.g. "active_force_length"
     std::vector<PathPointSpec> path;
+    std::vector<PathWrapSpec> wraps;    ///< applied in order, after the points
     SourceLocation where;
     std::map<std::string, SourceLocation> parameterWhere;  ///< line of each parameter, when read from a file
 
@@ -193,9 +227,14 @@ struct ModelSpec {
     std::vector<LandmarkSpec> landmarks;
     std::vector<MuscleGroupSpec> groups;
     DynamicsSpec dynamics;
+    std::vector<WrapSurfaceSpec> wrapSurfaces;
+    /// What an importer read but could not carry over, one line each (for
+    /// example wrap surfaces an .osim file gives its muscles); not saved.
+    std::vector<std::string> importWarnings;
 
     const SegmentSpec* findSegment(const std::string& name) const;
     const MuscleSpec* findMuscle(const std::string& name) const;
+    const WrapSurfaceSpec* findWrapSurface(const std::string& name) const;
     /// The coordinate with this name in any joint, or nullptr.
     const CoordinateSpec* findCoordinate(const std::string& name) const;
 };

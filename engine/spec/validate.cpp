@@ -80,6 +80,8 @@ private:
     std::map<std::string, SourceLocation> first_;
 };
 
+}  // namespace
+
 void checkFunction(const FunctionSpec& f, const std::string& element, const std::string& what,
                    const SourceLocation& owner, DiagnosticList& out) {
     const SourceLocation& where = either(f.where, owner);
@@ -92,29 +94,47 @@ void checkFunction(const FunctionSpec& f, const std::string& element, const std:
             if (!std::isfinite(f.slope) || !std::isfinite(f.intercept))
                 bad("linear slope and intercept must be finite, got " + num(f.slope) + " and " + num(f.intercept));
             break;
-        case FunctionKind::Spline: {
+        case FunctionKind::Spline:
+        case FunctionKind::PiecewiseLinear:
+        case FunctionKind::NaturalSpline: {
+            const std::string kind = f.kind == FunctionKind::Spline            ? "spline"
+                                     : f.kind == FunctionKind::PiecewiseLinear ? "piecewise linear function"
+                                                                               : "natural spline";
+            if (f.kind == FunctionKind::NaturalSpline &&
+                (f.degree < 1 || f.degree > 7 || f.degree % 2 == 0 || f.x.size() <= size_t((f.degree + 1) / 2)))
+                bad("natural spline degree must be 1, 3, 5 or 7, with more knots than (degree + 1) / 2; got degree " +
+                    std::to_string(f.degree) + " and " + std::to_string(f.x.size()) + " knots");
             if (f.x.size() != f.y.size())
-                bad("spline has " + std::to_string(f.x.size()) + " x values but " + std::to_string(f.y.size()) +
+                bad(kind + " has " + std::to_string(f.x.size()) + " x values but " + std::to_string(f.y.size()) +
                     " y values");
             else if (f.x.size() < 2)
-                bad("spline needs at least 2 knots, got " + std::to_string(f.x.size()));
+                bad(kind + " needs at least 2 knots, got " + std::to_string(f.x.size()));
             bool finite = true;
             for (const auto* v : {&f.x, &f.y})
                 for (size_t i = 0; i < v->size() && finite; ++i)
                     if (!std::isfinite((*v)[i])) {
-                        bad(std::string("spline ") + (v == &f.x ? "x" : "y") + "[" + std::to_string(i) +
+                        bad(kind + " " + (v == &f.x ? "x" : "y") + "[" + std::to_string(i) +
                             "] must be finite, got " + num((*v)[i]));
                         finite = false;
                     }
             if (!finite) break;
             for (size_t i = 1; i < f.x.size(); ++i)
                 if (!(f.x[i] > f.x[i - 1])) {
-                    bad("spline x must be strictly increasing, but x[" + std::to_string(i) + "] <= x[" +
+                    bad(kind + " x must be strictly increasing, but x[" + std::to_string(i) + "] <= x[" +
                         std::to_string(i - 1) + "] (counting from 0)");
                     break;
                 }
             break;
         }
+        case FunctionKind::Polynomial:
+            if (f.coefficients.empty()) bad("polynomial needs at least one coefficient");
+            for (size_t i = 0; i < f.coefficients.size(); ++i)
+                if (!std::isfinite(f.coefficients[i])) {
+                    bad("polynomial coefficients[" + std::to_string(i) + "] must be finite, got " +
+                        num(f.coefficients[i]));
+                    break;
+                }
+            break;
         case FunctionKind::Multiplier:
             if (!std::isfinite(f.scale)) bad("multiplier scale must be finite, got " + num(f.scale));
             if (f.inner.size() != 1)
@@ -124,6 +144,8 @@ void checkFunction(const FunctionSpec& f, const std::string& element, const std:
             break;
     }
 }
+
+namespace {
 
 class Validator {
 public:
@@ -160,6 +182,7 @@ public:
         checkMuscles();
         checkLandmarks();
         checkGroups();
+        checkWrapSurfaces();
         out_.throwIfAny();
     }
 
@@ -388,6 +411,19 @@ private:
                          "path has " + std::to_string(m.path.size()) + " point(s); a muscle path needs at least 2");
             UniqueNames pointNames(out_);
             for (size_t p = 0; p < m.path.size(); ++p) checkPathPoint(m.path[p], element, p, pointNames);
+            for (const PathWrapSpec& w : m.wraps) {
+                const SourceLocation& where = either(w.where, m.where);
+                if (!spec_.findWrapSurface(w.surface))
+                    out_.add(where, element, "wraps over unknown wrap surface '" + w.surface + "'");
+                const int n = static_cast<int>(m.path.size());
+                const auto badIndex = [n](int i) { return i != -1 && (i < 1 || i > n); };
+                if (badIndex(w.rangeBegin) || badIndex(w.rangeEnd) ||
+                    (w.rangeBegin != -1 && w.rangeEnd != -1 && w.rangeBegin > w.rangeEnd))
+                    out_.add(where, element,
+                             "wrap over '" + w.surface + "': range [" + std::to_string(w.rangeBegin) + ", " +
+                                 std::to_string(w.rangeEnd) + "] must be 1-based point indices (or -1) in order, of " +
+                                 std::to_string(n) + " points");
+            }
         }
     }
 
@@ -478,6 +514,27 @@ private:
                 else if (!listed.insert(m).second)
                     out_.add(g.where, element, "lists muscle '" + m + "' twice");
             }
+        }
+    }
+
+    void checkWrapSurfaces() {
+        UniqueNames names(out_);
+        static const char* const quadrants[] = {"all", "+x", "-x", "+y", "-y", "+z", "-z"};
+        for (size_t i = 0; i < spec_.wrapSurfaces.size(); ++i) {
+            const WrapSurfaceSpec& w = spec_.wrapSurfaces[i];
+            const std::string element = label("wrap surface", w.name, i);
+            names.add(w.name, element, w.where);
+            checkSegmentRef(w.segment, element, w.where);
+            if (!allFinite(w.frame.translation) || !allFinite(w.frame.orientation))
+                out_.add(w.where, element, "frame must be finite");
+            if (!(w.radius > 0 && std::isfinite(w.radius)))
+                out_.add(w.where, element, "radius must be > 0, got " + num(w.radius));
+            if (w.kind == WrapSurfaceKind::Cylinder && !(w.length > 0 && std::isfinite(w.length)))
+                out_.add(w.where, element, "length must be > 0, got " + num(w.length));
+            bool known = false;
+            for (const char* q : quadrants) known |= w.quadrant == q;
+            if (!known)
+                out_.add(w.where, element, "quadrant must be all, +x, -x, +y, -y, +z or -z, got '" + w.quadrant + "'");
         }
     }
 

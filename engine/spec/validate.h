@@ -1,6 +1,7 @@
 // The one place that knows what a valid ModelSpec is.
 #pragma once
 
+#include "spec/model_error.h"
 #include "spec/model_spec.h"
 
 namespace sinew {
@@ -16,5 +17,12 @@ namespace sinew {
 /// Angles in messages are shown in degrees, since that is what files hold.
 /// @throws ModelError listing every problem found.
 void validateModelSpec(const ModelSpec& spec);
+
+/// The checks validateModelSpec makes of one function (finite values, knots
+/// strictly increasing, sizes, ...), for code that builds functions outside a
+/// model (muscle models given curves in code). Adds "what: reason" lines for
+/// `element` at the function's location, or at `owner` when it has none.
+void checkFunction(const FunctionSpec& f, const std::string& element, const std::string& what,
+                   const SourceLocation& owner, DiagnosticList& out);
 
 }  // namespace sinew

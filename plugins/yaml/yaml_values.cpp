@@ -7,7 +7,7 @@
 namespace sinew::yamlmodel {
 namespace {
 
-const char* const kFunctionTypes = "constant, linear, spline, multiplier";
+const char* const kFunctionTypes = "constant, linear, spline, multiplier, piecewise_linear, polynomial, natural_spline";
 
 std::string join(const std::string& path, const std::string& key) { return path.empty() ? key : path + "." + key; }
 
@@ -183,8 +183,15 @@ bool parse(Problems& problems, const Value& v, const std::string& element, Funct
         allowed.insert(allowed.end(), {"x", "y"});
     else if (type == "multiplier")
         allowed.insert(allowed.end(), {"scale", "function"});
+    else if (type == "piecewise_linear")
+        allowed.insert(allowed.end(), {"x", "y"});
+    else if (type == "polynomial")
+        allowed.push_back("coefficients");
+    else if (type == "natural_spline")
+        allowed.insert(allowed.end(), {"degree", "x", "y"});
     else
-        allowed.insert(allowed.end(), {"value", "slope", "intercept", "x", "y", "scale", "function"});
+        allowed.insert(allowed.end(),
+                       {"value", "slope", "intercept", "x", "y", "scale", "function", "coefficients", "degree"});
 
     const Fields f(problems, v, element, allowed);
     const Value* typeValue = f.require("type");
@@ -199,6 +206,23 @@ bool parse(Problems& problems, const Value& v, const std::string& element, Funct
         f.required("intercept", out.intercept, scales.y);
     } else if (kind == "spline") {
         out.kind = FunctionKind::Spline;
+        f.required("x", out.x, scales.x);
+        f.required("y", out.y, scales.y);
+    } else if (kind == "piecewise_linear") {
+        out.kind = FunctionKind::PiecewiseLinear;
+        f.required("x", out.x, scales.x);
+        f.required("y", out.y, scales.y);
+    } else if (kind == "polynomial") {
+        // Always SI (docs/model-format.md): a degree conversion of each power's
+        // coefficient would not read back bit for bit.
+        out.kind = FunctionKind::Polynomial;
+        f.required("coefficients", out.coefficients);
+    } else if (kind == "natural_spline") {
+        out.kind = FunctionKind::NaturalSpline;
+        double degree = 5;
+        f.required("degree", degree);
+        out.degree = static_cast<int>(degree);
+        if (out.degree != degree) out.degree = 0;  // refused by validation
         f.required("x", out.x, scales.x);
         f.required("y", out.y, scales.y);
     } else if (kind == "multiplier") {

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "spec/model_error.h"
+#include "spec/validate.h"
 
 namespace sinew::zajac {
 
@@ -59,30 +60,6 @@ std::string num(double v) {
 
 const SourceLocation& either(const SourceLocation& a, const SourceLocation& b) { return a.file.empty() ? b : a; }
 
-// makeFunction() assumes a valid spec; muscles built in code have not been through
-// validateModelSpec, so check what it would.
-std::string functionProblem(const FunctionSpec& f) {
-    switch (f.kind) {
-        case FunctionKind::Constant:
-            return std::isfinite(f.value) ? "" : "value must be finite";
-        case FunctionKind::Linear:
-            return std::isfinite(f.slope) && std::isfinite(f.intercept) ? "" : "slope and intercept must be finite";
-        case FunctionKind::Spline:
-            if (f.x.size() < 2 || f.x.size() != f.y.size())
-                return "a spline needs >= 2 knots and as many y as x, got " + std::to_string(f.x.size()) + " x and " +
-                       std::to_string(f.y.size()) + " y";
-            for (size_t i = 0; i < f.x.size(); ++i) {
-                if (!std::isfinite(f.x[i]) || !std::isfinite(f.y[i])) return "spline knots must be finite";
-                if (i > 0 && !(f.x[i] > f.x[i - 1])) return "spline x must be strictly increasing";
-            }
-            return "";
-        case FunctionKind::Multiplier:
-            if (f.inner.size() != 1) return "a multiplier needs exactly one inner function";
-            if (!std::isfinite(f.scale)) return "scale must be finite";
-            return functionProblem(f.inner[0]);
-    }
-    return "unknown function kind";
-}
 
 // A root of g in the bracket [a, b], g(a) and g(b) of opposite signs: Newton steps
 // from the secant point, each kept inside the shrinking bracket and replaced by
@@ -174,9 +151,11 @@ ZajacMuscle::ZajacMuscle(const MuscleSpec& muscle, bool rigidTendon)
                              ", " + kPassiveForceLength + ", " + kTendonForceLength + ", " + kForceVelocity + ")");
             continue;
         }
-        const std::string problem = functionProblem(curve.function);
-        if (!problem.empty()) problems.add(at, element, "curve '" + key + "': " + problem);
-        else *target = curve.function;
+        // makeFunction() assumes a valid spec; muscles built in code have not
+        // been through validateModelSpec, so check what it would.
+        const size_t before = problems.size();
+        checkFunction(curve.function, element, "curve '" + key + "'", at, problems);
+        if (problems.size() == before) *target = curve.function;
     }
     // Dynamics constants: Zajac 1989 / OpenSim defaults where the file is silent.
     auto positiveOr = [&](const char* key, double fallback) {

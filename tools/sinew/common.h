@@ -55,5 +55,6 @@ void addSensitivityCommand(CLI::App& app, std::function<int()>& run);
 void addSurgeryCommand(CLI::App& app, std::function<int()>& run);
 void addConvertCommand(CLI::App& app, std::function<int()>& run);
 void addSimulateCommand(CLI::App& app, std::function<int()>& run);
+void addAnalyzeCommand(CLI::App& app, std::function<int()>& run);
 
 }  // namespace sinew

@@ -21,6 +21,7 @@ int main(int argc, char** argv) {
     addSurgeryCommand(app, run);
     addConvertCommand(app, run);
     addSimulateCommand(app, run);
+    addAnalyzeCommand(app, run);
 
     try {
         app.parse(argc, argv);

@@ -1,0 +1,324 @@
+// Muscles: the path (PathPoint, ConditionalPathPoint, MovingPathPoint), the
+// parameters every OpenSim muscle shares, and what each class adds; each class
+// maps to the Sinew muscle-model plugin that computes it (docs/osim.md).
+#include <cstring>
+#include <map>
+#include <set>
+
+#include "osim_functions.h"
+#include "osim_reader.h"
+
+namespace sinew::osim {
+namespace {
+
+// OpenSim muscle class -> Sinew muscle model.
+struct MuscleClass {
+    const char* type;
+    const char* model;
+    bool rigidTendon;
+};
+const MuscleClass kMuscleClasses[] = {
+    // Static equilibrium of the Zajac-type model with the curves given in the file.
+    {"Schutte1993Muscle", "zajac", false},
+    {"Schutte1993Muscle_Deprecated", "zajac", false},
+    {"Delp1990Muscle", "zajac", false},
+    {"Delp1990Muscle_Deprecated", "zajac", false},
+    // A rigid tendon with the file's active and passive curves.
+    {"RigidTendonMuscle", "zajac", true},
+    {"Thelen2003Muscle", "thelen2003", false},
+    {"Millard2012EquilibriumMuscle", "millard2012", false},
+};
+
+const MuscleClass* findClass(const char* type) {
+    for (const auto& c : kMuscleClasses)
+        if (std::strcmp(c.type, type) == 0) return &c;
+    return nullptr;
+}
+
+// A socket naming a coordinate ("/jointset/knee_r/knee_angle_r" in 4.x) or the
+// 3.x element holding its name.
+std::string coordinateRef(const XMLElement* point, const char* socket, const char* old) {
+    const std::string s = childText(point, socket);
+    return s.empty() ? childText(point, old) : lastComponent(s);
+}
+
+class PathReader {
+public:
+    PathReader(Context& ctx, Layout layout, const FrameResolver* frames) : ctx_(ctx), layout_(layout), frames_(frames) {}
+
+    // The body a point sits on and its location there.
+    bool place(const XMLElement* p, const std::string& element, PathPointSpec& out, bool needsLocation) {
+        const Vec3d location = childVec3(ctx_, p, "location", element);
+        if (layout_ == Layout::JointsInBodies) {
+            out.segment = childText(p, "body");
+            out.location = location;
+            if (out.segment.empty()) ctx_.error(p, element, describe(p) + " has no <body>");
+            return !out.segment.empty();
+        }
+        const XMLElement* s = child(p, "socket_parent_frame");
+        if (!s) {
+            ctx_.error(p, element, describe(p) + " has no <socket_parent_frame>");
+            return false;
+        }
+        Placement where;
+        if (!frames_->resolve(textOf(s), "/", s, element, where)) return false;
+        out.segment = where.segment;
+        out.location = transformPoint(where.frame, location);
+        if (!needsLocation && !isIdentity(where.frame)) {
+            ctx_.error(p, element, "a MovingPathPoint on an offset frame is not supported; attach it to the body");
+            return false;
+        }
+        return true;
+    }
+
+    void read(const XMLElement* muscle, MuscleSpec& m) {
+        const std::string element = "muscle '" + m.name + "'";
+        const XMLElement* path = child(muscle, "GeometryPath");
+        const XMLElement* set = child(child(path, "PathPointSet"), "objects");
+        for (const XMLElement* p = set ? set->FirstChildElement() : nullptr; p; p = p->NextSiblingElement()) {
+            PathPointSpec point;
+            point.name = nameOf(p);
+            point.where = ctx_.at(p);
+            const std::string type = p->Name();
+            const std::string pointElement = element + " " + describe(p);
+            if (type == "PathPoint") {
+                if (place(p, pointElement, point, true)) m.path.push_back(point);
+            } else if (type == "ConditionalPathPoint") {
+                point.kind = PathPointKind::Conditional;
+                point.coordinate = coordinateRef(p, "socket_coordinate", "coordinate");
+                std::vector<double> r;
+                if (readNumbers(ctx_, child(p, "range"), pointElement, r) && r.size() != 2)
+                    ctx_.error(p, pointElement, "<range>: expected 2 numbers, got " + std::to_string(r.size()));
+                else if (r.size() == 2)
+                    point.rangeMin = r[0], point.rangeMax = r[1];
+                if (point.coordinate.empty()) ctx_.error(p, pointElement, "ConditionalPathPoint names no coordinate");
+                if (place(p, pointElement, point, true)) m.path.push_back(point);
+            } else if (type == "MovingPathPoint") {
+                point.kind = PathPointKind::Moving;
+                const char* axes[3] = {"x", "y", "z"};
+                std::set<std::string> coordinates;
+                for (int k = 0; k < 3; ++k) {
+                    const std::string a = axes[k];
+                    const XMLElement* f = findFunction(child(p, (a + "_location").c_str()));
+                    const std::string c =
+                        coordinateRef(p, ("socket_" + a + "_coordinate").c_str(), (a + "_coordinate").c_str());
+                    if (!f) {
+                        // OpenSim: a missing location function leaves that component at 0.
+                        point.moving[k] = FunctionSpec::constant(0.0);
+                        point.moving[k].where = ctx_.at(p);
+                        continue;
+                    }
+                    point.moving[k] = readFunction(ctx_, f, pointElement + " " + a + "_location");
+                    if (!c.empty()) coordinates.insert(c);
+                }
+                if (coordinates.size() != 1) {
+                    ctx_.error(p, pointElement,
+                               coordinates.empty() ? "MovingPathPoint names no coordinate"
+                                                   : "a MovingPathPoint whose x, y and z follow different coordinates "
+                                                     "is not supported");
+                    continue;
+                }
+                point.coordinate = *coordinates.begin();
+                if (place(p, pointElement, point, false)) m.path.push_back(point);
+            } else {
+                ctx_.error(p, pointElement, "path point type " + type +
+                                                " is not supported (supported: PathPoint, ConditionalPathPoint, "
+                                                "MovingPathPoint)");
+            }
+        }
+        const XMLElement* wraps = child(child(path, "PathWrapSet"), "objects");
+        for (const XMLElement* w = wraps ? wraps->FirstChildElement("PathWrap") : nullptr; w;
+             w = w->NextSiblingElement("PathWrap")) {
+            PathWrapSpec pw;
+            pw.surface = childText(w, "wrap_object");
+            pw.where = ctx_.at(w);
+            std::vector<double> r;
+            if (readNumbers(ctx_, child(w, "range"), element, r) && r.size() == 2)
+                pw.rangeBegin = static_cast<int>(r[0]), pw.rangeEnd = static_cast<int>(r[1]);
+            else if (child(w, "range"))
+                ctx_.error(w, element, "<range>: expected 2 point numbers");
+            m.wraps.push_back(pw);
+        }
+    }
+
+private:
+    Context& ctx_;
+    Layout layout_;
+    const FrameResolver* frames_;
+};
+
+// Where each Sinew muscle parameter comes from: the OpenSim property, the child
+// element holding it (a curve object, or the muscle itself), and the classes
+// that have it (nullptr: every muscle class).
+struct ParameterSource {
+    const char* muscleClass;
+    const char* holder;
+    const char* property;
+    const char* key;
+};
+const char* const kThelen = "Thelen2003Muscle";
+const char* const kMillard = "Millard2012EquilibriumMuscle";
+const ParameterSource kParameters[] = {
+    {nullptr, nullptr, "max_isometric_force", "max_isometric_force"},
+    {nullptr, nullptr, "optimal_fiber_length", "optimal_fiber_length"},
+    {nullptr, nullptr, "tendon_slack_length", "tendon_slack_length"},
+    {nullptr, nullptr, "pennation_angle_at_optimal", "pennation_angle"},
+    {nullptr, nullptr, "max_contraction_velocity", "max_contraction_velocity"},
+    {kThelen, nullptr, "activation_time_constant", "activation_time_constant"},
+    {kThelen, nullptr, "deactivation_time_constant", "deactivation_time_constant"},
+    // Thelen 2003's curve shapes.
+    {kThelen, nullptr, "FmaxTendonStrain", "fmax_tendon_strain"},
+    {kThelen, nullptr, "FmaxMuscleStrain", "fmax_muscle_strain"},
+    {kThelen, nullptr, "KshapeActive", "kshape_active"},
+    {kThelen, nullptr, "KshapePassive", "kshape_passive"},
+    {kMillard, nullptr, "activation_time_constant", "activation_time_constant"},
+    {kMillard, nullptr, "deactivation_time_constant", "deactivation_time_constant"},
+    // Millard 2012's curve objects, where the file gives their properties (OpenSim's defaults otherwise).
+    {kMillard, "ActiveForceLengthCurve", "min_norm_active_fiber_length", "active_min_norm_fiber_length"},
+    {kMillard, "ActiveForceLengthCurve", "transition_norm_fiber_length", "active_transition_norm_fiber_length"},
+    {kMillard, "ActiveForceLengthCurve", "max_norm_active_fiber_length", "active_max_norm_fiber_length"},
+    {kMillard, "ActiveForceLengthCurve", "shallow_ascending_slope", "active_shallow_ascending_slope"},
+    {kMillard, "ActiveForceLengthCurve", "minimum_value", "active_minimum_value"},
+    {kMillard, "FiberForceLengthCurve", "strain_at_zero_force", "passive_strain_at_zero_force"},
+    {kMillard, "FiberForceLengthCurve", "strain_at_one_norm_force", "passive_strain_at_one_norm_force"},
+    {kMillard, "FiberForceLengthCurve", "stiffness_at_low_force", "passive_stiffness_at_low_force"},
+    {kMillard, "FiberForceLengthCurve", "stiffness_at_one_norm_force", "passive_stiffness_at_one_norm_force"},
+    {kMillard, "FiberForceLengthCurve", "curviness", "passive_curviness"},
+    {kMillard, "TendonForceLengthCurve", "strain_at_one_norm_force", "tendon_strain_at_one_norm_force"},
+    {kMillard, "TendonForceLengthCurve", "stiffness_at_one_norm_force", "tendon_stiffness_at_one_norm_force"},
+    {kMillard, "TendonForceLengthCurve", "norm_force_at_toe_end", "tendon_norm_force_at_toe_end"},
+    {kMillard, "TendonForceLengthCurve", "curviness", "tendon_curviness"},
+};
+
+void parameter(Context& ctx, const XMLElement* e, const char* tag, const char* key, MuscleSpec& m) {
+    const XMLElement* p = e ? child(e, tag) : nullptr;
+    if (!p) return;
+    m.parameters[key] = childNumber(ctx, e, tag, "muscle '" + m.name + "'", 0.0);
+    m.parameterWhere[key] = ctx.at(p);
+}
+
+// A curve given as a function (Schutte1993, Delp1990, RigidTendonMuscle).
+void curve(Context& ctx, const XMLElement* e, const char* tag, const char* key, MuscleSpec& m) {
+    const XMLElement* f = findFunction(child(e, tag));
+    if (f) m.curves[key].function = readFunction(ctx, f, "muscle '" + m.name + "' <" + tag + ">");
+}
+
+// OpenSim's quadrant ("x" is "+x") in Sinew's words.
+std::string quadrantOf(Context& ctx, const XMLElement* w) {
+    std::string q = childText(w, "quadrant");
+    if (q.empty() || q == "all") return "all";
+    if (q.size() == 1) q = "+" + q;
+    if (q.size() != 2 || (q[0] != '+' && q[0] != '-') || q[1] < 'x' || q[1] > 'z') {
+        ctx.error(child(w, "quadrant"), describe(w), "<quadrant>: expected all, x, y, z, +x, ..., -z, got '" + q + "'");
+        return "all";
+    }
+    return q;
+}
+
+// Every wrap object of the bodies' (and ground's) WrapObjectSets: cylinders and
+// spheres into the spec; the type of every one by name, for the warnings.
+std::map<std::string, std::string> readWrapSurfaces(Context& ctx, const XMLElement* model, ModelSpec& spec) {
+    std::map<std::string, std::string> types;
+    std::vector<std::pair<const XMLElement*, std::string>> holders;
+    if (const XMLElement* g = child(model, "Ground")) holders.push_back({g, "ground"});
+    for (const XMLElement* b = child(child(child(model, "BodySet"), "objects"), "Body"); b;
+         b = b->NextSiblingElement("Body"))
+        holders.push_back({b, nameOf(b)});
+    for (const auto& [holder, segment] : holders) {
+        const XMLElement* objects = child(child(holder, "WrapObjectSet"), "objects");
+        for (const XMLElement* w = objects ? objects->FirstChildElement() : nullptr; w; w = w->NextSiblingElement()) {
+            const std::string type = w->Name();
+            types[nameOf(w)] = type;
+            if (type != "WrapCylinder" && type != "WrapSphere") continue;
+            WrapSurfaceSpec s;
+            s.name = nameOf(w);
+            s.where = ctx.at(w);
+            s.kind = type == "WrapCylinder" ? WrapSurfaceKind::Cylinder : WrapSurfaceKind::Sphere;
+            s.segment = segment;
+            s.frame.translation = childVec3(ctx, w, "translation", describe(w));
+            s.frame.orientation = childVec3(ctx, w, "xyz_body_rotation", describe(w));
+            s.radius = childNumber(ctx, w, "radius", describe(w), 0.0);
+            if (s.kind == WrapSurfaceKind::Cylinder) s.length = childNumber(ctx, w, "length", describe(w), 0.0);
+            s.quadrant = quadrantOf(ctx, w);
+            s.active = childFlag(ctx, w, "active", describe(w), true);
+            spec.wrapSurfaces.push_back(std::move(s));
+        }
+    }
+    return types;
+}
+
+}  // namespace
+
+void readForces(Context& ctx, const XMLElement* model, Layout layout, const FrameResolver* frames, ModelSpec& spec) {
+    const XMLElement* forceSet = child(model, "ForceSet");
+    const XMLElement* objects = child(forceSet, "objects");
+    PathReader paths(ctx, layout, frames);
+    const std::map<std::string, std::string> types = readWrapSurfaces(ctx, model, spec);
+    for (const XMLElement* e = objects ? objects->FirstChildElement() : nullptr; e; e = e->NextSiblingElement()) {
+        const MuscleClass* cls = findClass(e->Name());
+        if (!cls) {
+            ctx.notImported("ForceSet: " + describe(e));
+            continue;
+        }
+        MuscleSpec m;
+        m.name = nameOf(e);
+        m.where = ctx.at(e);
+        m.model = cls->model;
+        m.rigidTendon = cls->rigidTendon;
+        const std::string type = e->Name();
+        for (const ParameterSource& p : kParameters) {
+            if (p.muscleClass && type != p.muscleClass) continue;
+            parameter(ctx, p.holder ? child(e, p.holder) : e, p.property, p.key, m);
+        }
+        if (type == "Millard2012EquilibriumMuscle") {
+            if (childFlag(ctx, e, "ignore_tendon_compliance", describe(e), false)) m.rigidTendon = true;
+        } else if (type == "RigidTendonMuscle") {
+            curve(ctx, e, "active_force_length_curve", "active_force_length", m);
+            curve(ctx, e, "passive_force_length_curve", "passive_force_length", m);
+        } else {
+            curve(ctx, e, "active_force_length_curve", "active_force_length", m);
+            curve(ctx, e, "passive_force_length_curve", "passive_force_length", m);
+            curve(ctx, e, "tendon_force_length_curve", "tendon_force_length", m);
+        }
+        paths.read(e, m);
+        spec.muscles.push_back(std::move(m));
+    }
+
+    // Wraps over surfaces Sinew does not have yet are dropped, naming every muscle they would change.
+    std::map<std::string, std::set<std::string>> dropped;
+    for (MuscleSpec& m : spec.muscles) {
+        std::vector<PathWrapSpec> kept;
+        for (const PathWrapSpec& w : m.wraps) {
+            const auto t = types.find(w.surface);
+            if (t == types.end())
+                ctx.error(w.where, "muscle '" + m.name + "'", "wraps over unknown wrap object '" + w.surface + "'");
+            else if (spec.findWrapSurface(w.surface))
+                kept.push_back(w);
+            else
+                dropped[t->second].insert(m.name);
+        }
+        m.wraps = kept;
+    }
+    for (const auto& [type, muscles] : dropped) {
+        std::string line = type + " wrapping is not applied (these paths go straight through the surface): ";
+        size_t i = 0;
+        for (const auto& m : muscles) line += (i++ ? ", " : "") + m;
+        ctx.warn(line);
+    }
+
+    // Muscle groups (ObjectGroups of the ForceSet), keeping the muscles only.
+    std::set<std::string> muscles;
+    for (const auto& m : spec.muscles) muscles.insert(m.name);
+    const XMLElement* groups = child(forceSet, "groups");
+    for (const XMLElement* g = groups ? groups->FirstChildElement("ObjectGroup") : nullptr; g;
+         g = g->NextSiblingElement("ObjectGroup")) {
+        MuscleGroupSpec group;
+        group.name = nameOf(g);
+        group.where = ctx.at(g);
+        for (const std::string& member : words(childText(g, "members")))
+            if (muscles.count(member)) group.muscles.push_back(member);
+        if (!group.muscles.empty()) spec.groups.push_back(std::move(group));
+    }
+}
+
+}  // namespace sinew::osim
