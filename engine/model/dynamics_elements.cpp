@@ -121,10 +121,11 @@ void addDynamicsElements(Model::Impl& m, const ModelOptions& options) {
                 m.system.addEventHandler(new PathPointCrossing(m, static_cast<int>(i), static_cast<int>(k), upper));
         }
 
-    // Prescribed coordinates: a Motion where a mobilizer is prescribed whole
-    // (exact: its q leave the integrated state), a PrescribedMotion constraint
-    // on each coordinate otherwise.
-    std::map<SimTK::MobilizedBodyIndex, std::vector<int>> byBody;
+    // Prescribed coordinates, and locked ones (held at their default value
+    // unless prescribed): a Motion where a mobilizer is driven whole (exact:
+    // its q leave the integrated state), a PrescribedMotion constraint on each
+    // coordinate otherwise. Only the prescribed ones are reported.
+    std::map<int, std::shared_ptr<const ScalarFunction>> driven;
     for (const auto& [name, f] : options.prescribed) {
         auto it = m.coordinateByName.find(name);
         if (it == m.coordinateByName.end())
@@ -132,8 +133,14 @@ void addDynamicsElements(Model::Impl& m, const ModelOptions& options) {
                              spec.findCoordinate(name) ? "is a dependent (coupled) coordinate and cannot be prescribed"
                                                        : "cannot be prescribed: the model has no such independent "
                                                          "coordinate");
-        byBody[m.coordinateBody[it->second]].push_back(it->second);
+        driven[it->second] = f;
     }
+    for (size_t c = 0; c < m.coordinates.size(); ++c)
+        if (m.coordinates[c].locked && !driven.count(static_cast<int>(c)))
+            driven[static_cast<int>(c)] = makeConstant(m.coordinates[c].defaultValue);
+    const auto reported = [&](int c) { return options.prescribed.count(m.coordinates[c].name) > 0; };
+    std::map<SimTK::MobilizedBodyIndex, std::vector<int>> byBody;
+    for (const auto& [c, f] : driven) byBody[m.coordinateBody[c]].push_back(c);
     for (auto& [body, coords] : byBody) {
         SimTK::MobilizedBody& mobod = m.matter.updMobilizedBody(body);
         int own = 0;
@@ -142,15 +149,15 @@ void addDynamicsElements(Model::Impl& m, const ModelOptions& options) {
         for (const auto& fm : m.followers) follower = follower || fm.body == body;
         if (static_cast<int>(coords.size()) == own && !follower) {
             std::vector<std::shared_ptr<const ScalarFunction>> q(own);
-            for (int c : coords) q[m.coordinateMobility[c]] = options.prescribed.at(m.coordinates[c].name);
+            for (int c : coords) q[m.coordinateMobility[c]] = driven.at(c);
             SimTK::Motion::Custom(mobod, new PrescribedMobilizer(std::move(q)));
-            for (int c : coords) m.prescribed.push_back({c, SimTK::ConstraintIndex()});
+            for (int c : coords)
+                if (reported(c)) m.prescribed.push_back({c, SimTK::ConstraintIndex()});
         } else {
             for (int c : coords) {
-                SimTK::Constraint::PrescribedMotion pm(
-                    m.matter, new FunctionAdapter(options.prescribed.at(m.coordinates[c].name), 1), body,
-                    SimTK::MobilizerQIndex(m.coordinateMobility[c]));
-                m.prescribed.push_back({c, pm.getConstraintIndex()});
+                SimTK::Constraint::PrescribedMotion pm(m.matter, new FunctionAdapter(driven.at(c), 1), body,
+                                                       SimTK::MobilizerQIndex(m.coordinateMobility[c]));
+                if (reported(c)) m.prescribed.push_back({c, pm.getConstraintIndex()});
             }
         }
     }

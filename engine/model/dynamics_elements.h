@@ -9,7 +9,8 @@
 
 namespace sinew {
 
-/// Adds the elements to the system; call before realizeTopology. Throws
+/// Adds the elements to the system; call before realizeTopology. A locked
+/// coordinate is held at its default value (unless it is prescribed). Throws
 /// ModelError for a prescribed coordinate that is unknown or dependent.
 void addDynamicsElements(Model::Impl& m, const ModelOptions& options);
 

@@ -172,14 +172,21 @@ SimulationResult simulate(const ModelSpec& spec, const SimulationOptions& o) {
     SimTK::State s = m.defaultState;
     s.setTime(0.0);
     std::vector<double> pose = model.defaultPose();
-    for (const auto& [name, v] : o.initialValues) pose[model.coordinateIndex(name)] = v;
+    const auto unlocked = [&](const std::string& name, const char* what) {
+        const int c = model.coordinateIndex(name);
+        if (model.coordinates()[c].locked && !o.prescribed.count(name))
+            throw ModelError(file, "coordinate '" + name + "'",
+                             std::string("is locked at its default value; it takes no initial ") + what);
+        return c;
+    };
+    for (const auto& [name, v] : o.initialValues) pose[unlocked(name, "value")] = v;
     for (const auto& [name, f] : o.prescribed) pose[model.coordinateIndex(name)] = f->value(0.0);
     model.checkPose(pose);
     m.setCoordinateValues(s, pose);
     s.updU() = 0.0;
     for (const auto& [name, v] : o.initialSpeeds) {
         if (!std::isfinite(v)) throw ModelError(file, "coordinate '" + name + "'", "initial speed must be finite");
-        s.updU()[m.uIndex[model.coordinateIndex(name)]] = v;
+        s.updU()[m.uIndex[unlocked(name, "speed")]] = v;
     }
     for (const auto& [name, f] : o.prescribed) s.updU()[m.uIndex[model.coordinateIndex(name)]] = f->derivative(0.0, 1);
     m.system.realize(s, SimTK::Stage::Time);

@@ -13,3 +13,5 @@ add_dependencies(surgery_test sinew_plugin_yaml sinew_plugin_zajac)
 sinew_add_test(coupled_joint_test unit coupled_joint_test.cpp test_models.cpp ../support/moment_arm_check.cpp
                ../support/plugins.cpp)
 add_dependencies(coupled_joint_test sinew_plugin_zajac)
+sinew_add_test(simulation_test unit simulation_test.cpp ../support/plugins.cpp)
+add_dependencies(simulation_test sinew_plugin_yaml sinew_plugin_zajac)
