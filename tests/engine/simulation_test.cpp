@@ -16,9 +16,12 @@
 // - a conditional path point switching mid-run: the length jumps at the crossing.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <map>
 
 #include "math/simm_spline.h"
 #include "model/model_impl.h"
@@ -164,6 +167,308 @@ TEST(Simulation, PassiveLegThroughItsLimitConservesEnergyWithTheSpringPotential)
     EXPECT_LT(d.drift, 1e-6);
     EXPECT_LT(d.hipMin, -15 * kDeg);  // well into the spring
     expectLockedCoordinatesStill(spec, r);
+}
+
+
+// ---------------------------------------------------------------------------
+// 2. A muscle lifting a mass over a pulley: a slider body under gravity, the
+// muscle from a ground point over a ground "pulley" point straight down to the
+// load, so lMT = 0.1 + (1 - y) and dlMT/dt = -dy/dt.
+
+constexpr double kLoadMass = 12.0;  // kg
+constexpr double kF0 = 400, kL0 = 0.1, kTendonSlack = 0.2, kVmax = 10, kDamping = 0.1;
+constexpr double kTauAct = 0.01, kTauDeact = 0.04;
+// The test's own curves: active force-length and force-velocity splines, a
+// linear passive curve, all positive where the load goes.
+const std::vector<double> kFlX{0.4, 0.6, 0.8, 1.0, 1.2, 1.4, 1.6}, kFlY{0.0, 0.35, 0.75, 1.0, 0.8, 0.4, 0.0};
+const std::vector<double> kFvX{-1, -0.5, -0.2, 0, 0.2, 0.5, 1}, kFvY{0.0, 0.3, 0.65, 1.0, 1.25, 1.4, 1.45};
+constexpr double kFpSlope = 0.2, kFpIntercept = -0.1;
+
+JointSpec fixedAxes(const std::string& name, const std::string& parent, const std::string& child) {
+    JointSpec j;
+    j.name = name;
+    j.parent = parent;
+    j.child = child;
+    const Vec3d axes[6] = {{0, 0, 1}, {1, 0, 0}, {0, 1, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
+    for (int k = 0; k < 6; ++k) {
+        j.transform[k].axis = axes[k];
+        j.transform[k].function = FunctionSpec::constant(0);
+    }
+    return j;
+}
+
+PathPointSpec pointOn(const std::string& name, const std::string& segment, Vec3d at) {
+    PathPointSpec p;
+    p.name = name;
+    p.segment = segment;
+    p.location = at;
+    return p;
+}
+
+ModelSpec pulleyModel() {
+    loadBuildPlugins();
+    ModelSpec s;
+    s.name = "pulley";
+    SegmentSpec load;
+    load.name = "load";
+    load.mass = kLoadMass;
+    load.inertia = {0.01, 0.01, 0.01, 0, 0, 0};
+    s.segments = {load};
+    JointSpec slide = fixedAxes("slide", "ground", "load");
+    CoordinateSpec y;
+    y.name = "height";
+    y.motion = MotionType::Translational;
+    y.rangeMin = 0.0;
+    y.rangeMax = 1.0;
+    y.defaultValue = 0.815;  // lM = 0.9 - y = 0.085 m, 0.85 l0
+    slide.coordinates = {y};
+    slide.transform[4].coordinate = "height";
+    slide.transform[4].function = FunctionSpec::identity();
+    s.joints = {slide};
+    MuscleSpec m;
+    m.name = "lifter";
+    m.rigidTendon = true;
+    m.parameters = {{"max_isometric_force", kF0},     {"optimal_fiber_length", kL0},
+                    {"tendon_slack_length", kTendonSlack}, {"max_contraction_velocity", kVmax},
+                    {"fiber_damping", kDamping},       {"activation_time_constant", kTauAct},
+                    {"deactivation_time_constant", kTauDeact}};
+    m.curves["active_force_length"].function = FunctionSpec::spline(kFlX, kFlY);
+    m.curves["passive_force_length"].function = FunctionSpec::linear(kFpSlope, kFpIntercept);
+    m.curves["force_velocity"].function = FunctionSpec::spline(kFvX, kFvY);
+    m.path = {pointOn("origin", "ground", {0.1, 1.0, 0}), pointOn("pulley", "ground", {0, 1.0, 0}),
+              pointOn("insertion", "load", {0, 0, 0})};
+    s.muscles = {m};
+    return s;
+}
+
+// The same load as a scalar ODE, x = (y, dy/dt, a), written out from the
+// Zajac rigid-tendon equations (zero pennation): lM = lMT - lTs,
+// vM = dlMT/dt, T = F0 (a fl(lM/l0) fv(vM/(vmax l0)) + fp(lM/l0) + beta v) >= 0,
+// m y'' = T - m g, da/dt = (u - a)/tau.
+struct PulleyOde {
+    explicit PulleyOde(const ScalarFunction& excitation) : u(excitation) {}
+    SimmSpline fl{kFlX, kFlY}, fv{kFvX, kFvY};
+    const ScalarFunction& u;
+    std::array<double, 3> rate(double t, const std::array<double, 3>& x) const {
+        const double lM = 0.1 + (1.0 - x[0]) - kTendonSlack, vM = -x[1];
+        const double n = lM / kL0, v = vM / (kVmax * kL0);
+        const double a = std::clamp(x[2], 0.0, 1.0);
+        const double T = std::max(0.0, kF0 * (a * fl.value(n) * fv.value(v) + (kFpSlope * n + kFpIntercept) + kDamping * v));
+        const double ut = u.value(t);
+        return {x[1], T / kLoadMass - 9.80665, (ut - x[2]) / (ut > x[2] ? kTauAct : kTauDeact)};
+    }
+    std::array<double, 3> step(double t, const std::array<double, 3>& x, double h) const {
+        auto plus = [](std::array<double, 3> a, const std::array<double, 3>& b, double k) {
+            for (int i = 0; i < 3; ++i) a[i] += k * b[i];
+            return a;
+        };
+        const auto k1 = rate(t, x), k2 = rate(t + h / 2, plus(x, k1, h / 2)), k3 = rate(t + h / 2, plus(x, k2, h / 2)),
+                   k4 = rate(t + h, plus(x, k3, h));
+        std::array<double, 3> out = x;
+        for (int i = 0; i < 3; ++i) out[i] += h / 6 * (k1[i] + 2 * k2[i] + 2 * k3[i] + k4[i]);
+        return out;
+    }
+};
+
+TEST(Simulation, MuscleLiftingAMassFollowsTheScalarOde) {
+    const ModelSpec spec = pulleyModel();
+    SimulationOptions o;
+    o.duration = 0.5;
+    o.accuracy = 1e-10;
+    const auto u = parseExcitation("sin:0.4:0.3:3");
+    o.excitations["lifter"] = u;
+    const SimulationResult r = simulate(spec, o);
+    ASSERT_TRUE(r.completed) << r.failure;
+
+    const PulleyOde ode(*u);
+    std::array<double, 3> x{0.815, 0.0, u->value(0)};
+    const double h = 1e-5;
+    double worstY = 0, worstV = 0, worstA = 0, worstT = 0, yMin = 1, yMax = 0;
+    long k = 0;
+    for (size_t row = 0; row < r.states.numRows(); ++row) {
+        const double t = cell(r.states, row, "time");
+        for (; k * h < t - 1e-12; ++k) x = ode.step(k * h, x, h);
+        ASSERT_NEAR(k * h, t, 1e-9);
+        worstY = std::max(worstY, std::abs(cell(r.states, row, "height") - x[0]));
+        worstV = std::max(worstV, std::abs(cell(r.states, row, "height_u") - x[1]));
+        worstA = std::max(worstA, std::abs(cell(r.states, row, "lifter.activation") - x[2]));
+        const double lM = 0.9 - x[0];
+        const double T = kF0 * (x[2] * ode.fl.value(lM / kL0) * ode.fv.value(x[1] / (-kVmax * kL0)) +
+                                kFpSlope * lM / kL0 + kFpIntercept + kDamping * (-x[1] / (kVmax * kL0)));
+        worstT = std::max(worstT, std::abs(cell(r.muscles, row, "lifter.tendon_force") - T));
+        yMin = std::min(yMin, x[0]);
+        yMax = std::max(yMax, x[0]);
+    }
+    std::printf("pulley: |y - y_ode| <= %.3g m, |v - v_ode| <= %.3g m/s, |a - a_ode| <= %.3g, |T - T_ode| <= %.3g N; "
+                "y in [%.4f, %.4f] m, %d steps\n",
+                worstY, worstV, worstA, worstT, yMin, yMax, r.steps);
+    EXPECT_LT(worstY, 1e-6);
+    EXPECT_LT(worstV, 1e-5);
+    EXPECT_LT(worstA, 1e-6);
+    EXPECT_LT(worstT, 1e-5);
+    EXPECT_GT(yMax - yMin, 0.01);  // the load did move
+}
+
+// ---------------------------------------------------------------------------
+// 3. Activation after a step in excitation, with the load held still.
+
+double activationError(const std::string& excitation, double u0, double u1, double at, double tau) {
+    SimulationOptions o;
+    o.duration = 0.25;
+    o.reportInterval = 0.005;
+    o.accuracy = 1e-8;
+    o.excitations["lifter"] = parseExcitation(excitation);
+    o.prescribed["height"] = makeConstant(0.815);
+    const SimulationResult r = simulate(pulleyModel(), o);
+    EXPECT_TRUE(r.completed) << r.failure;
+    double worst = 0;
+    for (size_t row = 0; row < r.states.numRows(); ++row) {
+        const double t = cell(r.states, row, "time");
+        const double expected = t < at ? u0 : u1 + (u0 - u1) * std::exp(-(t - at) / tau);
+        worst = std::max(worst, std::abs(cell(r.states, row, "lifter.activation") - expected));
+        EXPECT_EQ(cell(r.muscles, row, "lifter.excitation"), t < at ? u0 : u1);
+    }
+    return worst;
+}
+
+TEST(Simulation, ActivationFollowsTheFirstOrderStepResponse) {
+    const double up = activationError("step:0.2:1.0@0.02", 0.2, 1.0, 0.02, kTauAct);
+    const double down = activationError("step:0.9:0.1@0.03", 0.9, 0.1, 0.03, kTauDeact);
+    std::printf("activation: |a - a_exact| <= %.3g (rising, tau 10 ms), %.3g (falling, tau 40 ms)\n", up, down);
+    EXPECT_LT(up, 1e-6);
+    EXPECT_LT(down, 1e-6);
+}
+
+
+// ---------------------------------------------------------------------------
+// 4. Prescribed motion: lengths along the way equal the static geometry.
+
+// Musculotendon length from a rigid-tendon fiber length: lMT = lTs + x with
+// x = sqrt(lM^2 - w^2), w = l0 sin(alpha0) (constant width).
+double rigidTendonLength(const MuscleSpec& m, double fiberLength) {
+    const double w = m.parameter("optimal_fiber_length", 0) * std::sin(m.parameter("pennation_angle", 0));
+    return m.parameter("tendon_slack_length", 0) + std::sqrt(fiberLength * fiberLength - w * w);
+}
+
+struct LengthCheck {
+    double worst = 0;
+    int taut = 0, slack = 0;
+};
+
+// Every row's muscle lengths (from the rigid-tendon fiber lengths) against a
+// GeometryWorkspace at the row's pose; slack muscles must report the fiber at
+// its width.
+LengthCheck compareLengths(const ModelSpec& spec, const SimulationResult& r) {
+    const Model model(spec);
+    GeometryWorkspace ws(model);
+    LengthCheck out;
+    for (size_t row = 0; row < r.muscles.numRows(); ++row) {
+        ws.setPose(poseOfRow(model, r.states, row));
+        for (int i = 0; i < model.numMuscles(); ++i) {
+            const MuscleSpec& ms = spec.muscles[i];
+            const double L = ws.length(i), lM = cell(r.muscles, row, ms.name + ".fiber_length");
+            if (L > ms.parameter("tendon_slack_length", 0) + 1e-9) {
+                out.worst = std::max(out.worst, std::abs(rigidTendonLength(ms, lM) - L));
+                ++out.taut;
+            } else {
+                EXPECT_NEAR(lM, ms.parameter("optimal_fiber_length", 0) * std::sin(ms.parameter("pennation_angle", 0)),
+                            1e-15);
+                ++out.slack;
+            }
+        }
+    }
+    return out;
+}
+
+TEST(Simulation, PrescribedMotionGivesTheStaticMuscleLengths) {
+    const ModelSpec& spec = delp1990();
+    SimulationOptions o;
+    o.duration = 0.3;
+    o.reportInterval = 0.005;
+    o.rigidTendon = true;
+    const std::map<std::string, std::array<double, 3>> motion = {  // mean, amplitude (deg), Hz
+        {"hip_flexion_r", {40, 30, 1.5}}, {"hip_adduction_r", {-15, 15, 2}}, {"hip_rotation_r", {0, 15, 2.5}},
+        {"knee_angle_r", {-60, 50, 1.7}},  // crosses the vasti's and gastrocnemii's conditional points
+        {"ankle_angle_r", {0, 25, 2}},    {"subtalar_angle_r", {0, 15, 3}}, {"mtp_angle_r", {0, 20, 2}}};
+    double phase = 0;
+    for (const auto& [name, p] : motion)
+        o.prescribed[name] = std::make_shared<Sine>(p[0] * kDeg, p[1] * kDeg, p[2], phase += 0.7);
+    for (const auto& m : spec.muscles) o.excitations[m.name] = makeConstant(0.3);
+    const SimulationResult r = simulate(spec, o);
+    ASSERT_TRUE(r.completed) << r.failure;
+    ASSERT_EQ(r.states.numRows(), 61u);
+    double worstQ = 0;
+    for (size_t row = 0; row < r.states.numRows(); ++row)
+        for (const auto& [name, f] : o.prescribed) {
+            worstQ = std::max(worstQ, std::abs(cell(r.states, row, name) - f->value(cell(r.states, row, "time"))));
+            worstQ = std::max(worstQ, std::abs(cell(r.states, row, name + "_u") -
+                                               f->derivative(cell(r.states, row, "time"), 1)));
+        }
+    const LengthCheck c = compareLengths(spec, r);
+    std::printf("prescribed motion: |q - q(t)|, |u - q'(t)| <= %.3g; |lMT - static lMT| <= %.3g m over %d taut and %d "
+                "slack muscle-rows\n",
+                worstQ, c.worst, c.taut, c.slack);
+    EXPECT_LT(worstQ, 1e-12);
+    EXPECT_LT(c.worst, 1e-10);
+    EXPECT_GT(c.taut, 61 * 35);
+}
+
+// A conditional path point: the knee, prescribed to extend at a steady rate,
+// enters the lateral gastrocnemius's wrapping point's range (its lower end,
+// -44.12 deg; the length jumps by 0.1 mm there); the foot is held, the hip
+// moves freely. The run finishes, every row's length is the static one at its pose,
+// and the one large step in length is between the two rows around the
+// crossing, as large as the static jump there.
+TEST(Simulation, ConditionalPathPointSwitchesAtTheCrossing) {
+    const ModelSpec& spec = delp1990();
+    const MuscleSpec& gas = *spec.findMuscle("lat_gas_r");
+    const PathPointSpec* conditional = nullptr;
+    for (const auto& p : gas.path)
+        if (p.kind == PathPointKind::Conditional) conditional = &p;
+    ASSERT_NE(conditional, nullptr);
+    const double end = conditional->rangeMin - 1e-5;  // OpenSim's widened range
+    const double q0 = -46 * kDeg, rate = 20 * kDeg;   // rad, rad/s
+    const double crossing = (end - q0) / rate;         // s
+    SimulationOptions o;
+    o.duration = 0.15;
+    o.reportInterval = 0.0005;
+    o.rigidTendon = true;
+    o.prescribed["knee_angle_r"] = std::shared_ptr<const ScalarFunction>(makeFunction(FunctionSpec::linear(rate, q0)));
+    for (const char* foot : {"ankle_angle_r", "subtalar_angle_r", "mtp_angle_r"}) o.prescribed[foot] = makeConstant(0);
+    for (const auto& m : spec.muscles) o.excitations[m.name] = makeConstant(0.2);
+    const SimulationResult r = simulate(spec, o);
+    ASSERT_TRUE(r.completed) << r.failure;
+    const LengthCheck c = compareLengths(spec, r);
+    EXPECT_GT(std::abs(cell(r.states, r.states.numRows() - 1, "hip_flexion_r")), 1 * kDeg);  // the hip did move
+
+    const Model model(spec);
+    GeometryWorkspace ws(model);
+    const int gi = model.findMuscle("lat_gas_r"), knee = model.findCoordinate("knee_angle_r");
+    double jump = 0, staticJump = 0, largestOtherStep = 0;
+    for (size_t row = 1; row < r.states.numRows(); ++row) {
+        const double t0 = cell(r.states, row - 1, "time"), t1 = cell(r.states, row, "time");
+        const double step = rigidTendonLength(gas, cell(r.muscles, row, "lat_gas_r.fiber_length")) -
+                            rigidTendonLength(gas, cell(r.muscles, row - 1, "lat_gas_r.fiber_length"));
+        if (!(t0 < crossing && crossing <= t1)) {
+            largestOtherStep = std::max(largestOtherStep, std::abs(step));
+            continue;
+        }
+        jump = step;
+        std::vector<double> q = poseOfRow(model, r.states, row);
+        q[knee] = end + 1e-9;
+        ws.setPose(q);
+        staticJump = ws.length(gi);
+        q[knee] = end - 1e-9;
+        ws.setPose(q);
+        staticJump -= ws.length(gi);
+    }
+    std::printf("conditional point at knee %.4f deg, t = %.5f s: lat_gas length steps by %.4g mm between the rows "
+                "around it (static jump %.4g mm, other steps <= %.3g mm); |lMT - static| <= %.3g m; %d steps\n",
+                end / kDeg, crossing, jump * 1e3, staticJump * 1e3, largestOtherStep * 1e3, c.worst, r.steps);
+    EXPECT_LT(c.worst, 1e-10);
+    EXPECT_GT(std::abs(staticJump), 5e-5);
+    EXPECT_NEAR(jump, staticJump, largestOtherStep);
+    EXPECT_GT(std::abs(jump), 10 * largestOtherStep);
 }
 
 }  // namespace
