@@ -169,7 +169,9 @@ std::vector<double> prescribedForces(const Model::Impl& m, const SimTK::State& s
     std::vector<double> out;
     for (const auto& p : m.prescribed) {
         if (!p.constraint.isValid()) {
-            out.push_back(motion[m.uIndex[p.coordinate]]);
+            // Simbody's motion multipliers enter as M u' = f_applied - tau (like
+            // constraint multipliers): the force the Motion applies is -tau.
+            out.push_back(-motion[m.uIndex[p.coordinate]]);
             continue;
         }
         // The constraint's force on its one mobility, as a force applied to the system.

@@ -471,5 +471,153 @@ TEST(Simulation, ConditionalPathPointSwitchesAtTheCrossing) {
     EXPECT_GT(std::abs(jump), 10 * largestOtherStep);
 }
 
+
+// ---------------------------------------------------------------------------
+// 5. The generalized force a prescription needs.
+//
+// Signs: M(q) u' + c(q, u) = tau_gravity + tau_muscles + tau_passive + tau_p,
+// with tau_p the generalized force the prescription applies (what
+// SimulationResult::prescribedForces reports). Held still (u = u' = 0, c = 0):
+// tau_p = -tau_gravity - tau_muscles - tau_passive, and tau_gravity = -dV/dq
+// with V = -sum_k m_k g . p_k (the mass centers), tau_muscles = sum_i T_i r_i
+// (r = -dL/dq). Inside the ranges tau_passive = 0, so
+//     tau_p = dV/dq - sum_i T_i r_i:
+// "gravity's moment" (the moment that holds the limb up) minus the muscles'.
+
+double gravityPotential(const ModelSpec& spec, GeometryWorkspace& ws, const std::vector<double>& q) {
+    ws.setPose(q);
+    double V = 0;
+    for (const auto& seg : spec.segments) {
+        if (seg.mass == 0) continue;
+        std::array<double, 9> R;
+        std::array<double, 3> p;
+        ws.segmentPose(seg.name, R, p);
+        for (int i = 0; i < 3; ++i) {
+            double com = p[i];
+            for (int j = 0; j < 3; ++j) com += R[i * 3 + j] * seg.massCenter[j];
+            V -= seg.mass * spec.gravity[i] * com;
+        }
+    }
+    return V;
+}
+
+struct HeldPose {
+    double worst = 0, largest = 0, largestGravity = 0;
+};
+
+// Compliant tendons with the stiffly stable integrator: pect_r's 1 mm tendon
+// makes its fiber ODE stiff (time constant ~3e-5 s), and rk-merson, held at its
+// stability limit, lets the fiber wander by 1e-7 m (0.4 N) at accuracy 1e-8.
+HeldPose holdPose(bool rigidTendon) {
+    const ModelSpec& spec = delp1990();
+    const std::map<std::string, double> pose = {{"hip_flexion_r", 30},    {"hip_adduction_r", -10},
+                                                {"hip_rotation_r", 5},    {"knee_angle_r", -50},
+                                                {"ankle_angle_r", 10},    {"subtalar_angle_r", 5},
+                                                {"mtp_angle_r", 10}};  // deg, inside every range
+    const double a = 0.3;
+    SimulationOptions o;
+    o.duration = 0.02;
+    o.accuracy = 1e-8;
+    o.rigidTendon = rigidTendon;
+    if (!rigidTendon) o.integrator = IntegratorKind::CPodes;
+    for (const auto& [name, deg] : pose) o.prescribed[name] = makeConstant(deg * kDeg);
+    for (const auto& m : spec.muscles) o.excitations[m.name] = makeConstant(a);
+    const SimulationResult r = simulate(spec, o);
+    EXPECT_TRUE(r.completed) << r.failure;
+
+    // The static analysis at the same pose: geometry, isometric equilibrium at a.
+    ModelOptions mo;
+    mo.muscleForces = true;
+    mo.rigidTendon = rigidTendon;
+    const Model model(spec, mo);
+    GeometryWorkspace ws(model);
+    const size_t nc = model.coordinates().size();
+    std::vector<double> q(nc);
+    for (size_t c = 0; c < nc; ++c) q[c] = pose.at(model.coordinates()[c].name) * kDeg;
+    std::vector<double> expected(nc, 0.0), gravity(nc), arms(nc);
+    const double h = 1e-6;
+    for (size_t c = 0; c < nc; ++c) {
+        std::vector<double> up = q, down = q;
+        up[c] += h;
+        down[c] -= h;
+        gravity[c] = (gravityPotential(spec, ws, up) - gravityPotential(spec, ws, down)) / (2 * h);
+        expected[c] = gravity[c];
+    }
+    ws.setPose(q);
+    for (int i = 0; i < model.numMuscles(); ++i) {
+        const double L = ws.lengthAndMomentArms(i, arms.data());
+        const double T = model.muscleModel(i).equilibrium(L, a).tendonForce;
+        for (size_t c = 0; c < nc; ++c) expected[c] -= T * arms[c];
+    }
+    HeldPose out;
+    EXPECT_EQ(r.prescribedForces.numRows(), 3u);
+    for (size_t row = 0; row < r.prescribedForces.numRows(); ++row)
+        for (size_t c = 0; c < nc; ++c) {
+            const double got = cell(r.prescribedForces, row, model.coordinates()[c].name + "_moment");
+            out.worst = std::max(out.worst, std::abs(got - expected[c]));
+            out.largest = std::max(out.largest, std::abs(expected[c]));
+            out.largestGravity = std::max(out.largestGravity, std::abs(gravity[c]));
+        }
+    std::printf("held pose (%s tendons): |tau_p - (dV/dq - sum T r)| <= %.3g N m (largest %.4g N m, gravity's up to "
+                "%.4g N m)\n",
+                rigidTendon ? "rigid" : "compliant", out.worst, out.largest, out.largestGravity);
+    return out;
+}
+
+TEST(Simulation, HoldingAPoseNeedsGravitysMomentMinusTheMuscles) {
+    for (bool rigid : {false, true}) {
+        const HeldPose p = holdPose(rigid);
+        EXPECT_LT(p.worst, 1e-6);
+        EXPECT_GT(p.largestGravity, 5.0);
+        EXPECT_GT(p.largest, 20.0);
+    }
+}
+
+// A prescription of part of a mobilizer (hip flexion alone: a constraint, not
+// a Motion) while everything else moves: applying the reported force as a
+// generalized force, with gravity and the joint springs, to the unconstrained
+// leg at the reported state gives exactly the prescribed acceleration.
+TEST(Simulation, PrescribedForceOfAPartialPrescriptionReproducesItsAcceleration) {
+    ModelSpec spec = delp1990();
+    spec.muscles.clear();
+    spec.groups.clear();
+    const auto hip = std::make_shared<Sine>(20 * kDeg, 30 * kDeg, 2.0, 0.3);
+    SimulationOptions o;
+    o.duration = 0.3;
+    o.reportInterval = 0.02;
+    o.accuracy = 1e-9;
+    o.prescribed["hip_flexion_r"] = hip;
+    const SimulationResult r = simulate(spec, o);
+    ASSERT_TRUE(r.completed) << r.failure;
+
+    ModelOptions mo;
+    mo.dynamics = true;
+    const Model model(spec, mo);
+    const Model::Impl& m = model.impl();
+    ASSERT_EQ(m.matter.getNumConstraints(), 0);
+    const int c = model.findCoordinate("hip_flexion_r");
+    double worst = 0, largest = 0;
+    for (size_t row = 0; row < r.states.numRows(); ++row) {
+        SimTK::State s = m.defaultState;
+        s.setTime(cell(r.states, row, "time"));
+        m.setCoordinateValues(s, poseOfRow(model, r.states, row));
+        for (size_t k = 0; k < model.coordinates().size(); ++k)
+            s.updU()[m.uIndex[k]] = cell(r.states, row, model.coordinates()[k].name + "_u");
+        m.system.realize(s, SimTK::Stage::Dynamics);
+        SimTK::Vector mobility = m.system.getMobilityForces(s, SimTK::Stage::Dynamics);
+        mobility[m.uIndex[c]] += cell(r.prescribedForces, row, "hip_flexion_r_moment");
+        SimTK::Vector udot;
+        SimTK::Vector_<SimTK::SpatialVec> A_GB;
+        m.matter.calcAcceleration(s, mobility, m.system.getRigidBodyForces(s, SimTK::Stage::Dynamics), udot, A_GB);
+        const double want = hip->derivative(s.getTime(), 2);
+        worst = std::max(worst, std::abs(udot[m.uIndex[c]] - want));
+        largest = std::max(largest, std::abs(want));
+    }
+    std::printf("partial prescription: |q'' from the reported force - q''(t)| <= %.3g rad/s^2 (largest %.4g)\n", worst,
+                largest);
+    EXPECT_LT(worst, 1e-6 * largest);
+    EXPECT_GT(largest, 10.0);
+}
+
 }  // namespace
 }  // namespace sinew::test
