@@ -44,12 +44,29 @@ std::unique_ptr<SimTK::Integrator> makeIntegrator(IntegratorKind kind, const Sim
     throw std::invalid_argument("unknown integrator");
 }
 
-std::string timeText(double t) {
+// The line of a Simbody exception message that says what went wrong (its
+// messages nest "thrown at FILE:LINE" headers), or the whole text on one line.
+std::string simbodyReason(const std::string& what) {
+    std::istringstream in(what);
+    std::string line, reason, all;
+    while (std::getline(in, line)) {
+        const size_t start = line.find_first_not_of(" \t");
+        if (start == std::string::npos) continue;
+        line = line.substr(start);
+        all += (all.empty() ? "" : " ") + line;
+        if (line.rfind("Error detected by", 0) == 0) reason = line;
+    }
+    return reason.empty() ? all : reason;
+}
+
+std::string numberText(double v) {
     std::ostringstream s;
     s.precision(6);
-    s << "t = " << t << " s";
+    s << v;
     return s.str();
 }
+
+std::string timeText(double t) { return "t = " + numberText(t) + " s"; }
 
 // Builds the output tables' columns and fills one row per report.
 class Recorder {
@@ -124,6 +141,41 @@ public:
             if (!std::isfinite(s.getQ()[i])) return "q[" + std::to_string(i) + "]";
         for (int i = 0; i < s.getNU(); ++i)
             if (!std::isfinite(s.getU()[i])) return "u[" + std::to_string(i) + "]";
+        return "";
+    }
+
+    // After the integrator gave up at `last` (its last good state) with the
+    // failed trial step in `trial`: the first quantity that is not finite in the
+    // trial, or whose value or rate is not finite at or just after `last`
+    // ("t = ... s: <what>"), or "".
+    std::string firstNonFiniteAfter(const SimTK::State& last, const SimTK::State& trial) const {
+        if (trial.getNQ() == last.getNQ() && trial.getNU() == last.getNU() && trial.getNZ() == last.getNZ()) {
+            const std::string bad = firstNonFinite(trial);
+            if (!bad.empty()) return timeText(trial.getTime()) + ": " + bad;
+        }
+        const double t0 = last.getTime();
+        for (double dt : {0.0, 1e-12, 1e-9, 1e-6}) {
+            SimTK::State s = last;
+            s.setTime(t0 + dt * std::max(1.0, t0));
+            const std::string at = timeText(s.getTime()) + ": ";
+            for (int i = 0; i < model_.numMuscles(); ++i)
+                if (!std::isfinite(m_.muscleForces[i]->getExcitation(s)))
+                    return at + "excitation of " + model_.muscleName(i);
+            try {
+                m_.system.realize(s, SimTK::Stage::Acceleration);
+            } catch (const std::exception&) {
+                continue;
+            }
+            for (int i = 0; i < model_.numMuscles(); ++i) {
+                const MuscleDynamics d = m_.muscleForces[i]->calcDynamics(s);
+                if (!std::isfinite(d.tendonForce)) return at + "tendon force of " + model_.muscleName(i);
+                if (!std::isfinite(d.fiberVelocity)) return at + "fiber velocity of " + model_.muscleName(i);
+            }
+            for (size_t c = 0; c < m_.coordinates.size(); ++c)
+                if (!std::isfinite(s.getUDot()[m_.uIndex[c]])) return at + "acceleration of " + m_.coordinates[c].name;
+            for (int i = 0; i < s.getNZ(); ++i)
+                if (!std::isfinite(s.getZDot()[i])) return at + "rate of muscle state z[" + std::to_string(i) + "]";
+        }
         return "";
     }
 
@@ -218,29 +270,39 @@ SimulationResult simulate(const ModelSpec& spec, const SimulationOptions& o) {
         throw std::runtime_error("the initial state cannot be integrated: " + std::string(e.what()));
     }
     recorder.record(stepper.getState());
+    // The integrator returns after at most kStepsPerCheck internal steps (and
+    // at each event), so that a run whose step size collapses, or that turns
+    // non-finite between reports, is stopped by the wall-time and finiteness
+    // checks instead of stalling inside one stepTo().
+    constexpr int kStepsPerCheck = 200;
+    integrator->setInternalStepLimit(kStepsPerCheck);
+    stepper.setReportAllSignificantStates(true);
     const long reports = static_cast<long>(std::ceil(o.duration / o.reportInterval - 1e-9));
-    for (long k = 1; k <= reports; ++k) {
+    for (long k = 1; k <= reports && r.failure.empty(); ++k) {
         const double t = std::min(o.duration, k * o.reportInterval);
-        try {
-            stepper.stepTo(t);
-        } catch (const std::exception& e) {
-            r.failure = "the integrator failed at " + timeText(integrator->getTime()) + ": " + e.what();
-            break;
+        while (r.failure.empty() && stepper.getState().getTime() < t) {
+            try {
+                stepper.stepTo(t);
+            } catch (const std::exception& e) {
+                // Say what turned non-finite if that is why, else the integrator's own words.
+                const std::string bad = recorder.firstNonFiniteAfter(stepper.getState(), integrator->getAdvancedState());
+                const std::string why = simbodyReason(e.what());
+                r.failure = bad.empty() ? "the integrator failed at " + timeText(integrator->getTime()) + ": " + why
+                                        : "the simulation diverged at " + bad + " is not finite";
+                break;
+            }
+            const SimTK::State& now = stepper.getState();
+            const std::string bad = recorder.firstNonFinite(now);
+            if (!bad.empty())
+                r.failure = "the simulation diverged at " + timeText(now.getTime()) + ": " + bad + " is not finite";
+            else if (wall() > o.maxWallTime)
+                r.failure = "stopped at " + timeText(now.getTime()) + ": over the wall-time limit of " +
+                            numberText(o.maxWallTime) + " s";
         }
-        const SimTK::State& now = stepper.getState();
-        const std::string bad = recorder.firstNonFinite(now);
-        if (!bad.empty()) {
-            r.failure = "the simulation diverged at " + timeText(now.getTime()) + ": " + bad + " is not finite";
-            break;
-        }
-        recorder.record(now);
-        r.simulatedTime = now.getTime();
+        if (!r.failure.empty()) break;
+        recorder.record(stepper.getState());
+        r.simulatedTime = stepper.getState().getTime();
         if (o.progress) o.progress(r.simulatedTime, o.duration);
-        if (wall() > o.maxWallTime) {
-            r.failure = "stopped at " + timeText(r.simulatedTime) + ": over the wall-time limit of " +
-                        std::to_string(o.maxWallTime) + " s";
-            break;
-        }
     }
     r.wallTime = wall();
     r.steps = integrator->getNumStepsTaken();

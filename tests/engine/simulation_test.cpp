@@ -18,6 +18,7 @@
 
 #include <algorithm>
 #include <array>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -617,6 +618,81 @@ TEST(Simulation, PrescribedForceOfAPartialPrescriptionReproducesItsAcceleration)
                 largest);
     EXPECT_LT(worst, 1e-6 * largest);
     EXPECT_GT(largest, 10.0);
+}
+
+
+// ---------------------------------------------------------------------------
+// 6. Divergence: stop, say when and what, keep only finite rows.
+
+// u = 0.5 until `at`, NaN from then on (a broken excitation source).
+class NanAfter final : public ScalarFunction {
+public:
+    explicit NanAfter(double at) : at_(at) {}
+    double value(double t) const override { return t < at_ ? 0.5 : std::numeric_limits<double>::quiet_NaN(); }
+    double derivative(double, int) const override { return 0.0; }
+
+private:
+    double at_;
+};
+
+void expectOnlyFiniteRows(const SimulationResult& r) {
+    for (const Table* t : {&r.states, &r.muscles, &r.moments, &r.prescribedForces})
+        for (size_t row = 0; row < t->numRows(); ++row)
+            for (size_t c = 0; c < t->numColumns(); ++c)
+                ASSERT_TRUE(std::isfinite(t->number(row, c))) << t->column(c).name << " row " << row;
+}
+
+TEST(Simulation, NonFiniteExcitationStopsTheRunWithoutNanRows) {
+    SimulationOptions o;
+    o.duration = 0.1;
+    o.excitations["lifter"] = std::make_shared<NanAfter>(0.05);
+    const SimulationResult r = simulate(pulleyModel(), o);
+    std::printf("NaN excitation: \"%s\", %zu rows\n", r.failure.c_str(), r.states.numRows());
+    EXPECT_FALSE(r.completed);
+    EXPECT_NE(r.failure.find("t = 0.05"), std::string::npos) << r.failure;
+    EXPECT_NE(r.failure.find("lifter"), std::string::npos) << r.failure;
+    ASSERT_GE(r.states.numRows(), 5u);
+    EXPECT_LE(cell(r.states, r.states.numRows() - 1, "time"), 0.05);
+    EXPECT_EQ(r.muscles.numRows(), r.states.numRows());
+    expectOnlyFiniteRows(r);
+}
+
+// A stiff joint-limit spring (1e6 N m, 0.57 deg transition) hit at 20 rad/s
+// with a loose accuracy: the integrator's trial steps run into exp() overflow.
+TEST(Simulation, BlowUpStopsTheRunWithoutNanRows) {
+    ModelSpec spec = delp1990();
+    spec.dynamics.jointLimitStiffness = 1e6;
+    spec.dynamics.jointLimitTransition = 0.01;
+    SimulationOptions o;
+    o.duration = 0.5;
+    o.accuracy = 0.5;
+    o.initialSpeeds["knee_angle_r"] = -20;
+    const SimulationResult r = simulate(spec, o);
+    std::printf("blow-up: \"%s\", %zu rows\n", r.failure.c_str(), r.states.numRows());
+    EXPECT_FALSE(r.completed);
+    EXPECT_NE(r.failure.find("at t = 0.0"), std::string::npos) << r.failure;
+    EXPECT_GE(r.states.numRows(), 1u);
+    expectOnlyFiniteRows(r);
+}
+
+// The same spring at 1e300 N m: no overflow, but a step size that collapses
+// toward zero. The wall-time guard stops it, inside the first report interval.
+TEST(Simulation, WallTimeGuardStopsAStalledRun) {
+    ModelSpec spec = passiveLeg();
+    spec.dynamics.jointLimitStiffness = 1e300;
+    SimulationOptions o;
+    o.duration = 0.5;
+    o.initialValues["hip_flexion_r"] = 90 * kDeg;
+    o.initialSpeeds["hip_flexion_r"] = 10;  // rad/s, out of the range within 0.01 s
+    o.maxWallTime = 0.5;
+    const auto start = std::chrono::steady_clock::now();
+    const SimulationResult r = simulate(spec, o);
+    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    std::printf("stalled run: \"%s\" after %.2f s of wall time, %zu rows\n", r.failure.c_str(), wall, r.states.numRows());
+    EXPECT_FALSE(r.completed);
+    EXPECT_NE(r.failure.find("over the wall-time limit of 0.5 s"), std::string::npos) << r.failure;
+    EXPECT_LT(wall, 3.0);
+    expectOnlyFiniteRows(r);
 }
 
 }  // namespace
