@@ -232,8 +232,19 @@ SimulationResult simulate(const ModelSpec& spec, const SimulationOptions& o) {
         return c;
     };
     for (const auto& [name, v] : o.initialValues) pose[unlocked(name, "value")] = v;
-    for (const auto& [name, f] : o.prescribed) pose[model.coordinateIndex(name)] = f->value(0.0);
-    model.checkPose(pose);
+    // A range limits free motion (it is where the limit springs start); a
+    // prescribed coordinate goes where its motion says (gait1018's walking
+    // extends the hip to -29 deg, beyond delp1990's -11), so only the free
+    // coordinates are checked.
+    std::vector<double> free = pose;
+    for (const auto& [name, f] : o.prescribed) {
+        const int c = model.coordinateIndex(name);
+        pose[c] = f->value(0.0);
+        if (!std::isfinite(pose[c]))
+            throw ModelError(file, "coordinate '" + name + "'", "the prescribed value at t = 0 is not finite");
+        free[c] = model.coordinates()[c].defaultValue;
+    }
+    model.checkPose(free);
     m.setCoordinateValues(s, pose);
     s.updU() = 0.0;
     for (const auto& [name, v] : o.initialSpeeds) {

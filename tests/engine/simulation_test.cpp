@@ -171,6 +171,25 @@ TEST(Simulation, PassiveLegThroughItsLimitConservesEnergyWithTheSpringPotential)
 }
 
 
+TEST(Simulation, LockedCoordinatesTakeNoInitialValueOrSpeed) {
+    const ModelSpec spec = passiveLeg();
+    for (const char* what : {"value", "speed"}) {
+        SimulationOptions o;
+        o.duration = 0.01;
+        (std::string(what) == "value" ? o.initialValues : o.initialSpeeds)["knee_angle_r"] = -0.5;
+        try {
+            simulate(spec, o);
+            ADD_FAILURE() << "an initial " << what << " of a locked coordinate was accepted";
+        } catch (const std::exception& e) {
+            EXPECT_NE(std::string(e.what()).find("coordinate 'knee_angle_r': is locked at its default value; it takes "
+                                                 "no initial " +
+                                                 std::string(what)),
+                      std::string::npos)
+                << e.what();
+        }
+    }
+}
+
 // ---------------------------------------------------------------------------
 // 2. A muscle lifting a mass over a pulley: a slider body under gravity, the
 // muscle from a ground point over a ground "pulley" point straight down to the
