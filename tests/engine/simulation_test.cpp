@@ -217,14 +217,6 @@ JointSpec fixedAxes(const std::string& name, const std::string& parent, const st
     return j;
 }
 
-PathPointSpec pointOn(const std::string& name, const std::string& segment, Vec3d at) {
-    PathPointSpec p;
-    p.name = name;
-    p.segment = segment;
-    p.location = at;
-    return p;
-}
-
 ModelSpec pulleyModel() {
     loadBuildPlugins();
     ModelSpec s;
@@ -255,8 +247,14 @@ ModelSpec pulleyModel() {
     m.curves["active_force_length"].function = FunctionSpec::spline(kFlX, kFlY);
     m.curves["passive_force_length"].function = FunctionSpec::linear(kFpSlope, kFpIntercept);
     m.curves["force_velocity"].function = FunctionSpec::spline(kFvX, kFvY);
-    m.path = {pointOn("origin", "ground", {0.1, 1.0, 0}), pointOn("pulley", "ground", {0, 1.0, 0}),
-              pointOn("insertion", "load", {0, 0, 0})};
+    const char* const names[] = {"origin", "pulley", "insertion"};
+    const Vec3d at[] = {{0.1, 1.0, 0}, {0, 1.0, 0}, {0, 0, 0}};
+    m.path.resize(3);
+    for (int k = 0; k < 3; ++k) {
+        m.path[k].name = names[k];
+        m.path[k].segment = k < 2 ? "ground" : "load";
+        m.path[k].location = at[k];
+    }
     s.muscles = {m};
     return s;
 }
