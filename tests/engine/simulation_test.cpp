@@ -4,7 +4,7 @@
 //   joint-limit-spring energy, and locked coordinates stay put;
 // - a muscle lifting a mass over a pulley follows the same scalar ODE
 //   integrated independently here (RK4, the force law written out from the
-//   Zajac rigid-tendon equations with the test's own curves);
+//   Zajac equations with the test's own curves; rigid and compliant tendon);
 // - a step in excitation gives activation a(t) = u + (a0 - u) exp(-t / tau)
 //   (Zajac 1989, first-order activation; tau_act up, tau_deact down);
 // - under prescribed motion the muscle lengths equal the static geometry
@@ -203,6 +203,7 @@ constexpr double kTauAct = 0.01, kTauDeact = 0.04;
 const std::vector<double> kFlX{0.4, 0.6, 0.8, 1.0, 1.2, 1.4, 1.6}, kFlY{0.0, 0.35, 0.75, 1.0, 0.8, 0.4, 0.0};
 const std::vector<double> kFvX{-1, -0.5, -0.2, 0, 0.2, 0.5, 1}, kFvY{0.0, 0.3, 0.65, 1.0, 1.25, 1.4, 1.45};
 constexpr double kFpSlope = 0.2, kFpIntercept = -0.1;
+constexpr double kTendonSlope = 30;  // ft = 30 strain (compliant variant)
 
 JointSpec fixedAxes(const std::string& name, const std::string& parent, const std::string& child) {
     JointSpec j;
@@ -217,7 +218,7 @@ JointSpec fixedAxes(const std::string& name, const std::string& parent, const st
     return j;
 }
 
-ModelSpec pulleyModel() {
+ModelSpec pulleyModel(bool rigidTendon = true) {
     loadBuildPlugins();
     ModelSpec s;
     s.name = "pulley";
@@ -239,7 +240,7 @@ ModelSpec pulleyModel() {
     s.joints = {slide};
     MuscleSpec m;
     m.name = "lifter";
-    m.rigidTendon = true;
+    m.rigidTendon = rigidTendon;
     m.parameters = {{"max_isometric_force", kF0},     {"optimal_fiber_length", kL0},
                     {"tendon_slack_length", kTendonSlack}, {"max_contraction_velocity", kVmax},
                     {"fiber_damping", kDamping},       {"activation_time_constant", kTauAct},
@@ -247,6 +248,7 @@ ModelSpec pulleyModel() {
     m.curves["active_force_length"].function = FunctionSpec::spline(kFlX, kFlY);
     m.curves["passive_force_length"].function = FunctionSpec::linear(kFpSlope, kFpIntercept);
     m.curves["force_velocity"].function = FunctionSpec::spline(kFvX, kFvY);
+    m.curves["tendon_force_length"].function = FunctionSpec::linear(kTendonSlope, 0.0);
     const char* const names[] = {"origin", "pulley", "insertion"};
     const Vec3d at[] = {{0.1, 1.0, 0}, {0, 1.0, 0}, {0, 0, 0}};
     m.path.resize(3);
@@ -259,49 +261,85 @@ ModelSpec pulleyModel() {
     return s;
 }
 
-// The same load as a scalar ODE, x = (y, dy/dt, a), written out from the
-// Zajac rigid-tendon equations (zero pennation): lM = lMT - lTs,
-// vM = dlMT/dt, T = F0 (a fl(lM/l0) fv(vM/(vmax l0)) + fp(lM/l0) + beta v) >= 0,
-// m y'' = T - m g, da/dt = (u - a)/tau.
+// The same load as a scalar ODE, x = (y, dy/dt, a, lM), written out from the
+// Zajac equations with zero pennation, lMT = 0.1 + (1 - y):
+// - rigid tendon: lM = lMT - lTs, v = dlMT/dt / (vmax l0),
+//   T = F0 (a fl(lM/l0) fv(v) + fp(lM/l0) + beta v) >= 0 (no lM state);
+// - compliant tendon: T = F0 ft((lMT - lM - lTs)/lTs), and dlM/dt = vmax l0 v with
+//   v the root of a fl fv(v) + fp + beta v = ft (Millard 2013's damped
+//   equilibrium), found here by bisection;
+// then m y'' = T - m g, da/dt = (u - a)/tau (tau_act if u > a, else tau_deact).
+using PulleyState = std::array<double, 4>;
+
 struct PulleyOde {
-    explicit PulleyOde(const ScalarFunction& excitation) : u(excitation) {}
-    SimmSpline fl{kFlX, kFlY}, fv{kFvX, kFvY};
+    PulleyOde(const ScalarFunction& excitation, bool compliantTendon) : u(excitation), compliant(compliantTendon) {}
     const ScalarFunction& u;
-    std::array<double, 3> rate(double t, const std::array<double, 3>& x) const {
-        const double lM = 0.1 + (1.0 - x[0]) - kTendonSlack, vM = -x[1];
-        const double n = lM / kL0, v = vM / (kVmax * kL0);
-        const double a = std::clamp(x[2], 0.0, 1.0);
-        const double T = std::max(0.0, kF0 * (a * fl.value(n) * fv.value(v) + (kFpSlope * n + kFpIntercept) + kDamping * v));
-        const double ut = u.value(t);
-        return {x[1], T / kLoadMass - 9.80665, (ut - x[2]) / (ut > x[2] ? kTauAct : kTauDeact)};
+    bool compliant;
+    SimmSpline fl{kFlX, kFlY}, fv{kFvX, kFvY};
+
+    static double lengthAt(double y) { return 0.1 + (1.0 - y); }
+    static double passive(double n) { return std::max(0.0, kFpSlope * n + kFpIntercept); }
+    static double tendon(double lT) { return lT > kTendonSlack ? kTendonSlope * (lT - kTendonSlack) / kTendonSlack : 0.0; }
+    // The increasing function a fl fv(v) + beta v - target has one root.
+    double balancingVelocity(double afl, double target) const {
+        double lo = -100, hi = 100;
+        for (int i = 0; i < 200; ++i) {
+            const double v = 0.5 * (lo + hi);
+            (afl * std::max(0.0, fv.value(v)) + kDamping * v - target > 0 ? hi : lo) = v;
+        }
+        return 0.5 * (lo + hi);
     }
-    std::array<double, 3> step(double t, const std::array<double, 3>& x, double h) const {
-        auto plus = [](std::array<double, 3> a, const std::array<double, 3>& b, double k) {
-            for (int i = 0; i < 3; ++i) a[i] += k * b[i];
+    // Isometric equilibrium fiber length at path length lMT: ft = a fl + fp.
+    double equilibriumFiberLength(double lMT, double a) const {
+        double lo = 0.5 * kL0, hi = lMT - kTendonSlack;
+        for (int i = 0; i < 200; ++i) {
+            const double lM = 0.5 * (lo + hi);
+            (tendon(lMT - lM) - a * fl.value(lM / kL0) - passive(lM / kL0) > 0 ? lo : hi) = lM;
+        }
+        return 0.5 * (lo + hi);
+    }
+    // Tendon force (N) and dlM/dt (m/s).
+    std::pair<double, double> muscle(const PulleyState& x) const {
+        const double a = std::clamp(x[2], 0.0, 1.0), lMT = lengthAt(x[0]);
+        if (!compliant) {
+            const double n = (lMT - kTendonSlack) / kL0, v = -x[1] / (kVmax * kL0);
+            return {std::max(0.0, kF0 * (a * fl.value(n) * fv.value(v) + passive(n) + kDamping * v)), 0.0};
+        }
+        const double n = x[3] / kL0, ft = tendon(lMT - x[3]);
+        return {kF0 * ft, kVmax * kL0 * balancingVelocity(a * std::max(0.0, fl.value(n)), ft - passive(n))};
+    }
+    PulleyState rate(double t, const PulleyState& x) const {
+        const auto [T, fiberVelocity] = muscle(x);
+        const double ut = u.value(t);
+        return {x[1], T / kLoadMass - 9.80665, (ut - x[2]) / (ut > x[2] ? kTauAct : kTauDeact), fiberVelocity};
+    }
+    PulleyState step(double t, const PulleyState& x, double h) const {  // classical RK4
+        auto plus = [](PulleyState a, const PulleyState& b, double k) {
+            for (int i = 0; i < 4; ++i) a[i] += k * b[i];
             return a;
         };
         const auto k1 = rate(t, x), k2 = rate(t + h / 2, plus(x, k1, h / 2)), k3 = rate(t + h / 2, plus(x, k2, h / 2)),
                    k4 = rate(t + h, plus(x, k3, h));
-        std::array<double, 3> out = x;
-        for (int i = 0; i < 3; ++i) out[i] += h / 6 * (k1[i] + 2 * k2[i] + 2 * k3[i] + k4[i]);
+        PulleyState out = x;
+        for (int i = 0; i < 4; ++i) out[i] += h / 6 * (k1[i] + 2 * k2[i] + 2 * k3[i] + k4[i]);
         return out;
     }
 };
 
-TEST(Simulation, MuscleLiftingAMassFollowsTheScalarOde) {
-    const ModelSpec spec = pulleyModel();
+void liftAgainstTheOde(bool compliant) {
     SimulationOptions o;
     o.duration = 0.5;
     o.accuracy = 1e-10;
     const auto u = parseExcitation("sin:0.4:0.3:3");
     o.excitations["lifter"] = u;
-    const SimulationResult r = simulate(spec, o);
+    const SimulationResult r = simulate(pulleyModel(!compliant), o);
     ASSERT_TRUE(r.completed) << r.failure;
 
-    const PulleyOde ode(*u);
-    std::array<double, 3> x{0.815, 0.0, u->value(0)};
+    const PulleyOde ode(*u, compliant);
+    const double y0 = 0.815;
+    PulleyState x{y0, 0.0, u->value(0), ode.equilibriumFiberLength(PulleyOde::lengthAt(y0), u->value(0))};
     const double h = 1e-5;
-    double worstY = 0, worstV = 0, worstA = 0, worstT = 0, yMin = 1, yMax = 0;
+    double worstY = 0, worstV = 0, worstA = 0, worstT = 0, worstFiber = 0, yMin = 1, yMax = 0;
     long k = 0;
     for (size_t row = 0; row < r.states.numRows(); ++row) {
         const double t = cell(r.states, row, "time");
@@ -310,22 +348,25 @@ TEST(Simulation, MuscleLiftingAMassFollowsTheScalarOde) {
         worstY = std::max(worstY, std::abs(cell(r.states, row, "height") - x[0]));
         worstV = std::max(worstV, std::abs(cell(r.states, row, "height_u") - x[1]));
         worstA = std::max(worstA, std::abs(cell(r.states, row, "lifter.activation") - x[2]));
-        const double lM = 0.9 - x[0];
-        const double T = kF0 * (x[2] * ode.fl.value(lM / kL0) * ode.fv.value(x[1] / (-kVmax * kL0)) +
-                                kFpSlope * lM / kL0 + kFpIntercept + kDamping * (-x[1] / (kVmax * kL0)));
-        worstT = std::max(worstT, std::abs(cell(r.muscles, row, "lifter.tendon_force") - T));
+        worstT = std::max(worstT, std::abs(cell(r.muscles, row, "lifter.tendon_force") - ode.muscle(x).first));
+        if (compliant) worstFiber = std::max(worstFiber, std::abs(cell(r.states, row, "lifter.fiber_length") - x[3]));
         yMin = std::min(yMin, x[0]);
         yMax = std::max(yMax, x[0]);
     }
-    std::printf("pulley: |y - y_ode| <= %.3g m, |v - v_ode| <= %.3g m/s, |a - a_ode| <= %.3g, |T - T_ode| <= %.3g N; "
-                "y in [%.4f, %.4f] m, %d steps\n",
-                worstY, worstV, worstA, worstT, yMin, yMax, r.steps);
+    std::printf("pulley, %s tendon: |y - y_ode| <= %.3g m, |v - v_ode| <= %.3g m/s, |a - a_ode| <= %.3g, "
+                "|lM - lM_ode| <= %.3g m, |T - T_ode| <= %.3g N; y in [%.4f, %.4f] m, %d steps\n",
+                compliant ? "compliant" : "rigid", worstY, worstV, worstA, worstFiber, worstT, yMin, yMax, r.steps);
     EXPECT_LT(worstY, 1e-6);
     EXPECT_LT(worstV, 1e-5);
     EXPECT_LT(worstA, 1e-6);
+    EXPECT_LT(worstFiber, 1e-6);
     EXPECT_LT(worstT, 1e-5);
     EXPECT_GT(yMax - yMin, 0.01);  // the load did move
 }
+
+TEST(Simulation, MuscleLiftingAMassFollowsTheScalarOde) { liftAgainstTheOde(false); }
+
+TEST(Simulation, CompliantMuscleLiftingAMassFollowsTheScalarOde) { liftAgainstTheOde(true); }
 
 // ---------------------------------------------------------------------------
 // 3. Activation after a step in excitation, with the load held still.
