@@ -154,22 +154,29 @@ TEST(Simulation, PassiveLegInsideItsRangeConservesEnergy) {
     expectLockedCoordinatesStill(spec, r);
 }
 
-TEST(Simulation, PassiveLegThroughItsLimitConservesEnergyWithTheSpringPotential) {
+// Past the lower end (from 40 deg at rest) and past the upper end (thrown up
+// from 60 deg at 6 rad/s): the springs' potential K theta (exp(e/theta) - 1) - K e
+// completes the energy.
+TEST(Simulation, PassiveLegThroughItsLimitsConservesEnergyWithTheSpringPotential) {
     const ModelSpec spec = passiveLeg();
-    SimulationOptions o;
-    o.duration = 2.0;
-    o.accuracy = 1e-8;
-    o.initialValues["hip_flexion_r"] = 40 * kDeg;  // swings past -11 deg into the exponential limit spring
-    const SimulationResult r = simulate(spec, o);
-    ASSERT_TRUE(r.completed) << r.failure;
-    const EnergyDrift d = energyDrift(spec, r);
-    std::printf("through the limit: energy drift %.3g of the largest kinetic energy %.4g J, hip in [%.2f, %.2f] deg\n",
-                d.drift, d.maxKinetic, d.hipMin / kDeg, d.hipMax / kDeg);
-    EXPECT_LT(d.drift, 1e-6);
-    EXPECT_LT(d.hipMin, -15 * kDeg);  // well into the spring
-    expectLockedCoordinatesStill(spec, r);
+    for (const auto& [start, speed] : {std::pair<double, double>{40, 0}, {60, 6}}) {
+        SimulationOptions o;
+        o.duration = 2.0;
+        o.accuracy = 1e-8;
+        o.initialValues["hip_flexion_r"] = start * kDeg;
+        o.initialSpeeds["hip_flexion_r"] = speed;
+        const SimulationResult r = simulate(spec, o);
+        ASSERT_TRUE(r.completed) << r.failure;
+        const EnergyDrift d = energyDrift(spec, r);
+        std::printf("through the limits from %g deg, %g rad/s: energy drift %.3g of the largest kinetic energy %.4g J, "
+                    "hip in [%.2f, %.2f] deg\n",
+                    start, speed, d.drift, d.maxKinetic, d.hipMin / kDeg, d.hipMax / kDeg);
+        EXPECT_LT(d.drift, 1e-6);
+        if (speed == 0) EXPECT_LT(d.hipMin, -15 * kDeg);  // well into the lower spring
+        else EXPECT_GT(d.hipMax, 100 * kDeg);            // and the upper one
+        expectLockedCoordinatesStill(spec, r);
+    }
 }
-
 
 TEST(Simulation, LockedCoordinatesTakeNoInitialValueOrSpeed) {
     const ModelSpec spec = passiveLeg();
