@@ -29,12 +29,17 @@ struct SimulationOptions {
     bool rigidTendon = false;           ///< every muscle's rigid-tendon variant (no fiber state)
     /// Excitation u(t) per muscle name; muscles not named are at 0.
     std::map<std::string, std::shared_ptr<const ScalarFunction>> excitations;
-    /// q(t) (rad or m) per independent coordinate name.
+    /// q(t) (rad or m) per independent coordinate name. A prescribed
+    /// coordinate may leave its range (even at t = 0); a locked one that is
+    /// prescribed follows the prescription.
     std::map<std::string, std::shared_ptr<const ScalarFunction>> prescribed;
     /// Initial values (rad or m) and speeds (rad/s or m/s) by coordinate name;
-    /// others at their defaults and at rest.
+    /// others at their defaults and at rest. Locked coordinates stay at their
+    /// default value and take neither (ModelError).
     std::map<std::string, double> initialValues, initialSpeeds;
-    double maxWallTime = 600.0;         ///< s; the run stops (as a failure) beyond it
+    /// s; the run stops (as a failure) beyond it, checked at least every 200
+    /// integrator steps.
+    double maxWallTime = 600.0;
     /// Called on the calling thread after each report: simulated time, duration.
     std::function<void(double, double)> progress;
 };

@@ -23,6 +23,7 @@
 #include <cstdio>
 #include <limits>
 #include <map>
+#include <set>
 
 #include "math/simm_spline.h"
 #include "model/model_impl.h"
@@ -537,6 +538,40 @@ TEST(Simulation, ConditionalPathPointSwitchesAtTheCrossing) {
     EXPECT_GT(std::abs(jump), 10 * largestOtherStep);
 }
 
+
+// The integrator stops at a crossing because each distinct range end of a
+// conditional point is a Position-stage event trigger whose witness is
+// q - end (OpenSim's widened range end), changing sign exactly there.
+TEST(Simulation, ConditionalPointRangeEndsAreEventWitnesses) {
+    const ModelSpec& spec = delp1990();
+    ModelOptions mo;
+    mo.dynamics = true;
+    const Model model(spec, mo);
+    const Model::Impl& m = model.impl();
+    std::vector<double> pose = model.defaultPose();
+    const int knee = model.findCoordinate("knee_angle_r");
+    pose[knee] = -60 * kDeg;
+    SimTK::State s = m.defaultState;
+    m.setCoordinateValues(s, pose);
+    m.system.realize(s, SimTK::Stage::Position);
+    std::set<std::pair<double, double>> ranges;
+    for (const auto& ms : spec.muscles)
+        for (const auto& p : ms.path)
+            if (p.kind == PathPointKind::Conditional) ranges.insert({p.rangeMin, p.rangeMax});
+    std::vector<double> expected;
+    for (const auto& [lo, hi] : ranges) {
+        expected.push_back(pose[knee] - (lo - 1e-5));
+        expected.push_back(pose[knee] - (hi + 1e-5));
+    }
+    const SimTK::Vector& w = s.getEventTriggersByStage(SimTK::Stage::Position);
+    std::vector<double> got;
+    for (int i = 0; i < w.size(); ++i) got.push_back(w[i]);
+    std::sort(expected.begin(), expected.end());
+    std::sort(got.begin(), got.end());
+    ASSERT_EQ(got.size(), expected.size());
+    EXPECT_EQ(ranges.size(), 6u);
+    for (size_t i = 0; i < got.size(); ++i) EXPECT_NEAR(got[i], expected[i], 1e-15);
+}
 
 // ---------------------------------------------------------------------------
 // 5. The generalized force a prescription needs.
