@@ -347,7 +347,7 @@ void liftAgainstTheOde(bool compliant) {
     const double y0 = 0.815;
     PulleyState x{y0, 0.0, u->value(0), ode.equilibriumFiberLength(PulleyOde::lengthAt(y0), u->value(0))};
     const double h = 1e-5;
-    double worstY = 0, worstV = 0, worstA = 0, worstT = 0, worstFiber = 0, yMin = 1, yMax = 0;
+    double worstY = 0, worstV = 0, worstA = 0, worstT = 0, worstFiber = 0, worstFiberVelocity = 0, yMin = 1, yMax = 0;
     long k = 0;
     for (size_t row = 0; row < r.states.numRows(); ++row) {
         const double t = cell(r.states, row, "time");
@@ -356,18 +356,25 @@ void liftAgainstTheOde(bool compliant) {
         worstY = std::max(worstY, std::abs(cell(r.states, row, "height") - x[0]));
         worstV = std::max(worstV, std::abs(cell(r.states, row, "height_u") - x[1]));
         worstA = std::max(worstA, std::abs(cell(r.states, row, "lifter.activation") - x[2]));
-        worstT = std::max(worstT, std::abs(cell(r.muscles, row, "lifter.tendon_force") - ode.muscle(x).first));
+        const auto [T, fiberVelocity] = ode.muscle(x);
+        worstT = std::max(worstT, std::abs(cell(r.muscles, row, "lifter.tendon_force") - T));
+        // Zero pennation: a rigid tendon's fiber moves as the path, dlM/dt = -dy/dt.
+        worstFiberVelocity = std::max(worstFiberVelocity, std::abs(cell(r.muscles, row, "lifter.fiber_velocity") -
+                                                                   (compliant ? fiberVelocity : -x[1])));
         if (compliant) worstFiber = std::max(worstFiber, std::abs(cell(r.states, row, "lifter.fiber_length") - x[3]));
         yMin = std::min(yMin, x[0]);
         yMax = std::max(yMax, x[0]);
     }
     std::printf("pulley, %s tendon: |y - y_ode| <= %.3g m, |v - v_ode| <= %.3g m/s, |a - a_ode| <= %.3g, "
-                "|lM - lM_ode| <= %.3g m, |T - T_ode| <= %.3g N; y in [%.4f, %.4f] m, %d steps\n",
-                compliant ? "compliant" : "rigid", worstY, worstV, worstA, worstFiber, worstT, yMin, yMax, r.steps);
+                "|lM - lM_ode| <= %.3g m, |vM - vM_ode| <= %.3g m/s, |T - T_ode| <= %.3g N; y in [%.4f, %.4f] m, %d "
+                "steps\n",
+                compliant ? "compliant" : "rigid", worstY, worstV, worstA, worstFiber, worstFiberVelocity, worstT, yMin,
+                yMax, r.steps);
     EXPECT_LT(worstY, 1e-6);
     EXPECT_LT(worstV, 1e-5);
     EXPECT_LT(worstA, 1e-6);
     EXPECT_LT(worstFiber, 1e-6);
+    EXPECT_LT(worstFiberVelocity, 1e-5);
     EXPECT_LT(worstT, 1e-5);
     EXPECT_GT(yMax - yMin, 0.01);  // the load did move
 }
@@ -645,12 +652,20 @@ HeldPose holdPose(bool rigidTendon) {
         expected[c] = gravity[c];
     }
     ws.setPose(q);
+    std::vector<double> muscleMoment(nc, 0.0);
     for (int i = 0; i < model.numMuscles(); ++i) {
         const double L = ws.lengthAndMomentArms(i, arms.data());
         const double T = model.muscleModel(i).equilibrium(L, a).tendonForce;
-        for (size_t c = 0; c < nc; ++c) expected[c] -= T * arms[c];
+        for (size_t c = 0; c < nc; ++c) muscleMoment[c] += T * arms[c];
     }
+    for (size_t c = 0; c < nc; ++c) expected[c] -= muscleMoment[c];
     HeldPose out;
+    // The moments table reports the same muscle moments, and no passive one inside the ranges.
+    for (size_t row = 0; row < r.moments.numRows(); ++row)
+        for (size_t c = 0; c < nc; ++c) {
+            EXPECT_NEAR(cell(r.moments, row, "moment:" + model.coordinates()[c].name), muscleMoment[c], 1e-6);
+            EXPECT_EQ(cell(r.moments, row, "passive_moment:" + model.coordinates()[c].name), 0.0);
+        }
     EXPECT_EQ(r.prescribedForces.numRows(), 3u);
     for (size_t row = 0; row < r.prescribedForces.numRows(); ++row)
         for (size_t c = 0; c < nc; ++c) {
