@@ -44,12 +44,29 @@ std::unique_ptr<SimTK::Integrator> makeIntegrator(IntegratorKind kind, const Sim
     throw std::invalid_argument("unknown integrator");
 }
 
-std::string timeText(double t) {
+// The line of a Simbody exception message that says what went wrong (its
+// messages nest "thrown at FILE:LINE" headers), or the whole text on one line.
+std::string simbodyReason(const std::string& what) {
+    std::istringstream in(what);
+    std::string line, reason, all;
+    while (std::getline(in, line)) {
+        const size_t start = line.find_first_not_of(" \t");
+        if (start == std::string::npos) continue;
+        line = line.substr(start);
+        all += (all.empty() ? "" : " ") + line;
+        if (line.rfind("Error detected by", 0) == 0) reason = line;
+    }
+    return reason.empty() ? all : reason;
+}
+
+std::string numberText(double v) {
     std::ostringstream s;
     s.precision(6);
-    s << "t = " << t << " s";
+    s << v;
     return s.str();
 }
+
+std::string timeText(double t) { return "t = " + numberText(t) + " s"; }
 
 // Builds the output tables' columns and fills one row per report.
 class Recorder {
@@ -127,6 +144,41 @@ public:
         return "";
     }
 
+    // After the integrator gave up at `last` (its last good state) with the
+    // failed trial step in `trial`: the first quantity that is not finite in the
+    // trial, or whose value or rate is not finite at or just after `last`
+    // ("t = ... s: <what>"), or "".
+    std::string firstNonFiniteAfter(const SimTK::State& last, const SimTK::State& trial) const {
+        if (trial.getNQ() == last.getNQ() && trial.getNU() == last.getNU() && trial.getNZ() == last.getNZ()) {
+            const std::string bad = firstNonFinite(trial);
+            if (!bad.empty()) return timeText(trial.getTime()) + ": " + bad;
+        }
+        const double t0 = last.getTime();
+        for (double dt : {0.0, 1e-12, 1e-9, 1e-6}) {
+            SimTK::State s = last;
+            s.setTime(t0 + dt * std::max(1.0, t0));
+            const std::string at = timeText(s.getTime()) + ": ";
+            for (int i = 0; i < model_.numMuscles(); ++i)
+                if (!std::isfinite(m_.muscleForces[i]->getExcitation(s)))
+                    return at + "excitation of " + model_.muscleName(i);
+            try {
+                m_.system.realize(s, SimTK::Stage::Acceleration);
+            } catch (const std::exception&) {
+                continue;
+            }
+            for (int i = 0; i < model_.numMuscles(); ++i) {
+                const MuscleDynamics d = m_.muscleForces[i]->calcDynamics(s);
+                if (!std::isfinite(d.tendonForce)) return at + "tendon force of " + model_.muscleName(i);
+                if (!std::isfinite(d.fiberVelocity)) return at + "fiber velocity of " + model_.muscleName(i);
+            }
+            for (size_t c = 0; c < m_.coordinates.size(); ++c)
+                if (!std::isfinite(s.getUDot()[m_.uIndex[c]])) return at + "acceleration of " + m_.coordinates[c].name;
+            for (int i = 0; i < s.getNZ(); ++i)
+                if (!std::isfinite(s.getZDot()[i])) return at + "rate of muscle state z[" + std::to_string(i) + "]";
+        }
+        return "";
+    }
+
 private:
     const Model& model_;
     const Model::Impl& m_;
@@ -173,14 +225,32 @@ SimulationResult simulate(const ModelSpec& spec, const SimulationOptions& o) {
     SimTK::State s = m.defaultState;
     s.setTime(0.0);
     std::vector<double> pose = model.defaultPose();
-    for (const auto& [name, v] : o.initialValues) pose[model.coordinateIndex(name)] = v;
-    for (const auto& [name, f] : o.prescribed) pose[model.coordinateIndex(name)] = f->value(0.0);
-    model.checkPose(pose);
+    const auto unlocked = [&](const std::string& name, const char* what) {
+        const int c = model.coordinateIndex(name);
+        if (model.coordinates()[c].locked && !o.prescribed.count(name))
+            throw ModelError(file, "coordinate '" + name + "'",
+                             std::string("is locked at its default value; it takes no initial ") + what);
+        return c;
+    };
+    for (const auto& [name, v] : o.initialValues) pose[unlocked(name, "value")] = v;
+    // A range limits free motion (it is where the limit springs start); a
+    // prescribed coordinate goes where its motion says (gait1018's walking
+    // extends the hip to -29 deg, beyond delp1990's -11), so only the free
+    // coordinates are checked.
+    std::vector<double> free = pose;
+    for (const auto& [name, f] : o.prescribed) {
+        const int c = model.coordinateIndex(name);
+        pose[c] = f->value(0.0);
+        if (!std::isfinite(pose[c]))
+            throw ModelError(file, "coordinate '" + name + "'", "the prescribed value at t = 0 is not finite");
+        free[c] = model.coordinates()[c].defaultValue;
+    }
+    model.checkPose(free);
     m.setCoordinateValues(s, pose);
     s.updU() = 0.0;
     for (const auto& [name, v] : o.initialSpeeds) {
         if (!std::isfinite(v)) throw ModelError(file, "coordinate '" + name + "'", "initial speed must be finite");
-        s.updU()[m.uIndex[model.coordinateIndex(name)]] = v;
+        s.updU()[m.uIndex[unlocked(name, "speed")]] = v;
     }
     for (const auto& [name, f] : o.prescribed) s.updU()[m.uIndex[model.coordinateIndex(name)]] = f->derivative(0.0, 1);
     m.system.realize(s, SimTK::Stage::Time);
@@ -212,29 +282,39 @@ SimulationResult simulate(const ModelSpec& spec, const SimulationOptions& o) {
         throw std::runtime_error("the initial state cannot be integrated: " + std::string(e.what()));
     }
     recorder.record(stepper.getState());
+    // The integrator returns after at most kStepsPerCheck internal steps (and
+    // at each event), so that a run whose step size collapses, or that turns
+    // non-finite between reports, is stopped by the wall-time and finiteness
+    // checks instead of stalling inside one stepTo().
+    constexpr int kStepsPerCheck = 200;
+    integrator->setInternalStepLimit(kStepsPerCheck);
+    stepper.setReportAllSignificantStates(true);
     const long reports = static_cast<long>(std::ceil(o.duration / o.reportInterval - 1e-9));
-    for (long k = 1; k <= reports; ++k) {
+    for (long k = 1; k <= reports && r.failure.empty(); ++k) {
         const double t = std::min(o.duration, k * o.reportInterval);
-        try {
-            stepper.stepTo(t);
-        } catch (const std::exception& e) {
-            r.failure = "the integrator failed at " + timeText(integrator->getTime()) + ": " + e.what();
-            break;
+        while (r.failure.empty() && stepper.getState().getTime() < t) {
+            try {
+                stepper.stepTo(t);
+            } catch (const std::exception& e) {
+                // Say what turned non-finite if that is why, else the integrator's own words.
+                const std::string bad = recorder.firstNonFiniteAfter(stepper.getState(), integrator->getAdvancedState());
+                const std::string why = simbodyReason(e.what());
+                r.failure = bad.empty() ? "the integrator failed at " + timeText(integrator->getTime()) + ": " + why
+                                        : "the simulation diverged at " + bad + " is not finite";
+                break;
+            }
+            const SimTK::State& now = stepper.getState();
+            const std::string bad = recorder.firstNonFinite(now);
+            if (!bad.empty())
+                r.failure = "the simulation diverged at " + timeText(now.getTime()) + ": " + bad + " is not finite";
+            else if (wall() > o.maxWallTime)
+                r.failure = "stopped at " + timeText(now.getTime()) + ": over the wall-time limit of " +
+                            numberText(o.maxWallTime) + " s";
         }
-        const SimTK::State& now = stepper.getState();
-        const std::string bad = recorder.firstNonFinite(now);
-        if (!bad.empty()) {
-            r.failure = "the simulation diverged at " + timeText(now.getTime()) + ": " + bad + " is not finite";
-            break;
-        }
-        recorder.record(now);
-        r.simulatedTime = now.getTime();
+        if (!r.failure.empty()) break;
+        recorder.record(stepper.getState());
+        r.simulatedTime = stepper.getState().getTime();
         if (o.progress) o.progress(r.simulatedTime, o.duration);
-        if (wall() > o.maxWallTime) {
-            r.failure = "stopped at " + timeText(r.simulatedTime) + ": over the wall-time limit of " +
-                        std::to_string(o.maxWallTime) + " s";
-            break;
-        }
     }
     r.wallTime = wall();
     r.steps = integrator->getNumStepsTaken();

@@ -32,13 +32,7 @@ namespace {
 
 const double kDeg = M_PI / 180.0;
 
-const ModelSpec& delp1990() {
-    static const ModelSpec spec = [] {
-        loadBuildPlugins();
-        return readModelFile(shippedModel("delp1990"));
-    }();
-    return spec;
-}
+const ModelSpec& delp1990() { return delp1990Spec(); }
 
 std::string surgeriesDir() { return std::string(SINEW_MODELS_DIR) + "/delp1990/surgeries/"; }
 

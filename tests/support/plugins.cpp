@@ -15,6 +15,14 @@ void loadBuildPlugins() {
 
 std::string shippedModel(const std::string& name) { return std::string(SINEW_MODELS_DIR) + "/" + name + "/model.yaml"; }
 
+const ModelSpec& delp1990Spec() {
+    static const ModelSpec spec = [] {
+        loadBuildPlugins();
+        return readModelFile(shippedModel("delp1990"));
+    }();
+    return spec;
+}
+
 std::string modelErrorOf(const std::string& path) {
     try {
         readModelFile(path);

@@ -163,8 +163,14 @@ int runSimulate(const SimulateOptions& o) {
     const std::string dir = o.out.empty() || o.out.back() == '/' ? o.out : o.out + "/";
     const std::vector<std::string> files = {dir + "states.sto", dir + "muscles.sto", dir + "moments.sto",
                                             dir + "prescribed_forces.sto"};
-    makeFolder(o.out);
-    checkOutputPaths(files, {resolveModelPath(o.model), o.excitationFile, o.prescribe});
+    // Check where the files go before computing, but make the folder only to
+    // write them: a run refused before it starts leaves nothing behind.
+    struct stat st {};
+    const bool folderExists = ::stat(o.out.c_str(), &st) == 0;
+    if (folderExists && !S_ISDIR(st.st_mode))
+        throw ModelError(kCommandLine, "--out", "'" + o.out + "' exists and is not a folder");
+    const std::vector<std::string> inputs = {resolveModelPath(o.model), o.excitationFile, o.prescribe};
+    checkOutputPaths(folderExists ? files : std::vector<std::string>{o.out}, inputs);
     if (!ignored.empty()) {
         std::string list;
         for (const auto& l : ignored) list += (list.empty() ? "" : ", ") + l;
@@ -176,6 +182,7 @@ int runSimulate(const SimulateOptions& o) {
 
     const SimulationResult r = simulate(spec, options);
 
+    makeFolder(o.out);
     // Degrees for rotational coordinates and their speeds, as OpenSim writes states.
     const auto angleColumn = [&](const Table& t) {
         return [&t, &kinematics](size_t c) {
