@@ -131,7 +131,8 @@ double GeometryWorkspace::lengthAndMomentArms(int muscle, double* momentArms) co
 std::vector<std::array<double, 3>> GeometryWorkspace::activePointsInGround(int muscle) const {
     impl_->evaluatePoints(muscle);
     std::vector<std::array<double, 3>> out;
-    for (const auto& p : impl_->points) out.push_back({p.p_G[0], p.p_G[1], p.p_G[2]});
+    for (const auto& p : impl_->points)
+        if (!p.extra) out.push_back({p.p_G[0], p.p_G[1], p.p_G[2]});
     return out;
 }
 

@@ -29,6 +29,11 @@ struct ActivePoint {
     /// >= 0: the path goes from here to the next point over a wrap surface, this
     /// long (m), instead of straight; that stretch moves rigidly with the surface.
     double arcToNext = -1.0;
+    /// An extra derivative term, not a point of the path: it only adds
+    /// `direction` . dp/dq (p moving as described above) to dL/dq, and the
+    /// tension pulls it with -T `direction`. Extra terms follow the path's points.
+    bool extra = false;
+    SimTK::Vec3 direction{0};
 };
 
 /// Body poses and coordinate values a path is evaluated at.
@@ -44,6 +49,18 @@ struct PoseView {
 /// then applies the path's wraps in order: each wrap bends the one stretch
 /// between consecutive points in its range that it lengthens least (OpenSim's
 /// GeometryPath::applyWrapObjects), inserting its two tangent points.
+///
+/// A wrap's tangent points are a function of the stretch's ends P and S in the
+/// surface's frame; the path is shortest in them for those ends, so they enter
+/// the derivative as points of the surface's body. When a later wrap replaces
+/// a tangent point's straight neighbour (two wraps in a row) the length is no
+/// longer stationary in it: with u the unit vectors from the tangent point T to
+/// its neighbour as wrapped and as it finally is, dL/dT = u_wrapped - u_final
+/// (along the surface). Its motion relative to the surface, dT = J_P dP + J_S dS
+/// (J from central differences of the wrap's geometry alone), is then appended
+/// as extra terms: J_P^T h at P moving with P, and minus that at P moving with
+/// the surface's body (likewise for S; a P that is itself a tangent point passes
+/// it on to its own wrap). Paths without chained wraps get no extra terms.
 void collectActivePoints(const MusculotendonPath& path, const PoseView& pose, std::vector<ActivePoint>& out);
 
 /// Length of the path through `points`, and for each point g_i = e_{i-1} - e_i,

@@ -7,7 +7,8 @@
 // straight line once the cylinder is unrolled), a great-circle arc on the
 // sphere. Being shortest, its length is stationary in T1 and T2, so its
 // derivative is that of |P - T1| + |T2 - S| with T1, T2 held on the surface: the
-// moment arms stay exact with the tangent points treated as points of W's body.
+// moment arms stay exact with the tangent points treated as points of W's body
+// (wraps in a row add their tangent points' own motion: path_points.h).
 #pragma once
 
 #include "model/simbody.h"

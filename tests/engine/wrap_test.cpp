@@ -1,7 +1,7 @@
 // Wrapping over cylinders and spheres (engine/path/wrap_geometry, path_points):
 // closed forms (a cable round a pulley on the joint axis has a moment arm of
 // exactly the radius), OpenSim's quadrant and range rules, and wrapped moment
-// arms against central differences.
+// arms against central differences, also over two and three cylinders in a row.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -87,6 +87,25 @@ std::pair<double, double> lengthAndArm(const Model& model, double q) {
     return {L, arm};
 }
 
+// The pulley model's pin made ball-like: q within +-0.6 rad, and rotations q2, q3
+// about x and y within +-`range`.
+void turnAboutThreeAxes(ModelSpec& spec, double range) {
+    JointSpec& j = spec.joints[0];
+    j.coordinates[0].rangeMin = -0.6;
+    j.coordinates[0].rangeMax = 0.6;
+    for (const char* name : {"q2", "q3"}) {
+        CoordinateSpec c;
+        c.name = name;
+        c.rangeMin = -range;
+        c.rangeMax = range;
+        j.coordinates.push_back(c);
+    }
+    j.transform[1].coordinate = "q2";
+    j.transform[1].function = FunctionSpec::identity();
+    j.transform[2].coordinate = "q3";
+    j.transform[2].function = FunctionSpec::identity();
+}
+
 TEST(wrap, CablePastAPulleyOnTheAxisHasTheRadiusAsMomentArm) {
     for (WrapSurfaceKind kind : {WrapSurfaceKind::Cylinder, WrapSurfaceKind::Sphere}) {
         for (const char* segment : {"arm", "ground"}) {
@@ -167,21 +186,8 @@ TEST(wrap, WrappedMomentArmsMatchCentralDifferences) {
     // A 3-D case: the arm on a ball-like joint (three rotations), the pulley tilted
     // on the arm, the insertion off the plane; random poses, every coordinate.
     ModelSpec spec = pulleyModel(WrapSurfaceKind::Cylinder, "all", "arm", true, 0.03);
-    JointSpec& j = spec.joints[0];
     // Poses near the pulley, so that most of them wrap.
-    j.coordinates[0].rangeMin = -0.6;
-    j.coordinates[0].rangeMax = 0.6;
-    for (const char* name : {"q2", "q3"}) {
-        CoordinateSpec c;
-        c.name = name;
-        c.rangeMin = -0.8;
-        c.rangeMax = 0.8;
-        j.coordinates.push_back(c);
-    }
-    j.transform[1].coordinate = "q2";
-    j.transform[1].function = FunctionSpec::identity();
-    j.transform[2].coordinate = "q3";
-    j.transform[2].function = FunctionSpec::identity();
+    turnAboutThreeAxes(spec, 0.8);
     spec.wrapSurfaces[0].frame.orientation = {0.3, -0.2, 0.1};
     ModelSpec sphere = spec;
     sphere.wrapSurfaces[0].kind = WrapSurfaceKind::Sphere;
@@ -208,6 +214,20 @@ TEST(wrap, WrappedMomentArmsMatchCentralDifferences) {
     }
 }
 
+// The generalized forces (per mobility) of the first muscle's force element at
+// coordinates q, at full activation: J^T of its body forces plus its mobility forces.
+SimTK::Vector muscleGeneralizedForces(const Model::Impl& m, const std::vector<double>& q) {
+    SimTK::State s = m.defaultState;
+    for (size_t k = 0; k < q.size(); ++k) s.updQ()[m.qIndex[k]] = q[k];
+    m.system.realize(s, SimTK::Stage::Position);
+    SimTK::Vector_<SimTK::SpatialVec> bodyForces(m.matter.getNumBodies(), SimTK::SpatialVec(SimTK::Vec3(0)));
+    SimTK::Vector_<SimTK::Vec3> particles;
+    SimTK::Vector mobility(s.getNU(), 0.0), generalized;
+    m.muscleForces[0]->calcForce(s, bodyForces, particles, mobility);
+    m.matter.multiplyBySystemJacobianTranspose(s, bodyForces, generalized);
+    return generalized + mobility;
+}
+
 TEST(wrap, ForceElementPullsTheSurfaceWithTheTension) {
     // The force element applies -T g at the tangent points, on the surface's body:
     // its generalized forces must be T times the wrapped moment arms.
@@ -221,22 +241,115 @@ TEST(wrap, ForceElementPullsTheSurfaceWithTheTension) {
     double worst = 0, largest = 0;
     for (double q : {-0.5, -0.2, 0.1, 0.4}) {
         ws.setPose({q});
-        SimTK::State s = m.defaultState;
-        s.updQ()[m.qIndex[0]] = q;
-        m.system.realize(s, SimTK::Stage::Position);
-        SimTK::Vector_<SimTK::SpatialVec> bodyForces(m.matter.getNumBodies(), SimTK::SpatialVec(SimTK::Vec3(0)));
-        SimTK::Vector_<SimTK::Vec3> particles;
-        SimTK::Vector mobility(s.getNU(), 0.0), generalized;
-        m.muscleForces[0]->calcForce(s, bodyForces, particles, mobility);
-        m.matter.multiplyBySystemJacobianTranspose(s, bodyForces, generalized);
+        const SimTK::Vector tau = muscleGeneralizedForces(m, {q});
         double arm = 0;
         const double L = ws.lengthAndMomentArms(0, &arm);
         const double T = model.muscleModel(0).equilibrium(L, 1.0).tendonForce;
-        worst = std::max(worst, std::fabs(generalized[m.uIndex[0]] + mobility[m.uIndex[0]] - T * arm));
+        worst = std::max(worst, std::fabs(tau[m.uIndex[0]] - T * arm));
         largest = std::max(largest, std::fabs(T * arm));
     }
     EXPECT_GT(largest, 1.0);  // N m
     EXPECT_LT(worst, 1e-9 * largest);
+}
+
+// Cylinders in a row: the pulley (tilted, on the arm, which turns about three
+// axes) wraps the cable first; then a small idler on ground, over which the
+// stretch from the origin to the pulley's first tangent point must pass ("+y");
+// with `three`, a smaller one still over the stretch from the origin to the
+// idler. The path is then not the shortest over all of them, so its length is
+// not stationary in the earlier wraps' tangent points: their motion enters as
+// extra terms (with three, the idler's passes on to the pulley's).
+ModelSpec chainedModel(bool three = false) {
+    ModelSpec spec = pulleyModel(WrapSurfaceKind::Cylinder, "+y", "arm", false, 0.03);
+    turnAboutThreeAxes(spec, 0.5);
+    spec.wrapSurfaces[0].frame.orientation = {0.2, -0.1, 0.1};
+    WrapSurfaceSpec idler = spec.wrapSurfaces[0];
+    idler.name = "idler";
+    idler.segment = "ground";
+    idler.radius = 0.02;
+    idler.length = 0.3;
+    idler.frame.translation = {-0.2, 0.045, 0};
+    idler.frame.orientation = {0.1, 0.2, 0};
+    spec.wrapSurfaces.push_back(idler);
+    PathWrapSpec pw;
+    pw.surface = "idler";
+    spec.muscles[0].wraps.push_back(pw);
+    if (three) {
+        idler.name = "idler2";
+        idler.radius = 0.008;
+        idler.frame.translation = {-0.3, 0.025, 0};
+        spec.wrapSurfaces.push_back(idler);
+        pw.surface = "idler2";
+        spec.muscles[0].wraps.push_back(pw);
+    }
+    return spec;
+}
+
+TEST(wrap, ChainedWrapsHaveExactMomentArms) {
+    for (bool three : {false, true}) {
+        SCOPED_TRACE(three ? "three cylinders" : "two cylinders");
+        const Model model(chainedModel(three));
+        const MomentArmCheck c = checkMomentArms(model, 200, 5);
+        EXPECT_LT(c.maxError, 1e-8) << c.worst;
+        EXPECT_GT(c.nonZeroSpanned, 300);
+        // The check means something only if many poses wrap every surface.
+        GeometryWorkspace ws(model);
+        int chained = 0;
+        const size_t all = three ? 8 : 6;  // origin, 2 tangent points per surface, insertion
+        for (int i = 0; i < 200; ++i) {
+            ws.setPose({-0.6 + 1.2 * i / 200.0, 0.4 * std::sin(i), 0.4 * std::cos(3.0 * i)});
+            chained += ws.activePointsInGround(0).size() == all;
+        }
+        EXPECT_GT(chained, 100);
+        std::printf("%s cylinders in a row: %d of 200 poses wrap all; moment arms vs central differences: max error "
+                    "%.2g m over %ld comparisons\n",
+                    three ? "three" : "two", chained, c.maxError, c.comparisons);
+    }
+}
+
+TEST(wrap, ChainedWrapsForceElementGivesTensionTimesMomentArms) {
+    // The extra terms are applied as forces too: J^T F equals T r for every
+    // coordinate, and T times the central-difference moment arms as well (so the
+    // force element cannot share a mistake with the Jacobian sum unnoticed).
+    loadBuildPlugins();
+    for (bool three : {false, true}) {
+        ModelSpec spec = chainedModel(three);
+        spec.muscles[0].model = "thelen2003";
+        spec.muscles[0].parameters["tendon_slack_length"] = 0.3;
+        const Model model(spec, ModelOptions{true, false});
+        const Model::Impl& m = model.impl();
+        GeometryWorkspace ws(model);
+        double worst = 0, worstFd = 0, largest = 0;
+        for (int i = 0; i < 20; ++i) {
+            const std::vector<double> q = {-0.5 + 0.05 * i, 0.4 * std::sin(i), 0.4 * std::cos(2.0 * i)};
+            ws.setPose(q);
+            const SimTK::Vector forces = muscleGeneralizedForces(m, q);
+            double arms[3] = {0, 0, 0};
+            const double L = ws.lengthAndMomentArms(0, arms);
+            const double T = model.muscleModel(0).equilibrium(L, 1.0).tendonForce;
+            for (int k = 0; k < 3; ++k) {
+                const double tau = forces[m.uIndex[k]];
+                worst = std::max(worst, std::fabs(tau - T * arms[k]));
+                largest = std::max(largest, std::fabs(T * arms[k]));
+                const double h = 1e-5;
+                std::vector<double> qp = q, qm = q;
+                qp[k] += h;
+                qm[k] -= h;
+                ws.setPose(qp);
+                const double Lp = ws.length(0);
+                ws.setPose(qm);
+                const double Lm = ws.length(0);
+                ws.setPose(q);
+                worstFd = std::max(worstFd, std::fabs(tau + T * (Lp - Lm) / (2 * h)));
+            }
+        }
+        EXPECT_GT(largest, 1.0);  // N m
+        EXPECT_LT(worst, 1e-9 * largest);
+        EXPECT_LT(worstFd, 1e-8 * largest);
+        std::printf("%s cylinders in a row: generalized forces vs T r: max difference %.2g, vs T times central "
+                    "differences %.2g, of %.3g N m\n",
+                    three ? "three" : "two", worst, worstFd, largest);
+    }
 }
 
 }  // namespace

@@ -359,13 +359,10 @@ TEST_F(osim_model, ReferenceModelsBuildWithExactMomentArms) {
                     "comparisons\n",
                     file.substr(file.find_last_of('/') + 1).c_str(), model->numMuscles(),
                     static_cast<int>(model->coordinates().size()), c.maxError, c.comparisons);
-        // Known limit (docs/osim.md, "Wrapping"): a path over two wrap surfaces in
-        // a row (Rajagopal's gastrocnemii: shank, then condyles) is wrapped one
-        // surface after the other, as OpenSim does, so its length is not stationary
-        // in the first surface's tangent points and the Jacobian sum misses their
-        // motion: 1.2e-4 m of a 1.8 cm knee moment arm. Single wraps are exact.
-        const bool chainedWraps = file.find("Rajagopal2016") != std::string::npos;
-        EXPECT_LT(c.maxError, chainedWraps ? 2e-4 : 1e-7) << c.worst;
+        // Exact everywhere, including paths over two wrap surfaces in a row
+        // (Rajagopal's gastrocnemii: shank, then condyles), whose tangent points'
+        // own motion enters as extra terms (docs/osim.md, "Wrapping").
+        EXPECT_LT(c.maxError, 1e-7) << c.worst;
         EXPECT_GT(c.nonZeroSpanned, 0);
     }
     EXPECT_EQ(built, static_cast<int>(files.size()));
