@@ -244,6 +244,79 @@ TEST_F(osim_model, UnsupportedElementsAreListedOnce) {
         << spec.importWarnings[0];
 }
 
+// The muscle classes that map onto the zajac model, the coordinate flags, and
+// the wrap objects: spheres kept, ellipsoids and tori named in a warning.
+TEST_F(osim_model, MuscleClassesCoordinateFlagsAndWrapObjectsAreRead) {
+    std::string text = model4("PinJoint", "q0");
+    const std::string coordinate = "<Coordinate name=\"q0\"><default_value>0</default_value><range>-3 3</range></Coordinate>";
+    ASSERT_NE(text.find(coordinate), std::string::npos);
+    text.replace(text.find(coordinate), coordinate.size(),
+                 "<Coordinate name=\"q0\"><default_value>0.25</default_value><range>-1 2</range>"
+                 "<clamped>false</clamped><locked>true</locked></Coordinate>");
+    text.replace(text.find("<Body name=\"b\"><mass>1</mass>"), std::string("<Body name=\"b\"><mass>1</mass>").size(),
+                 "<Body name=\"b\"><mass>1</mass><WrapObjectSet><objects>"
+                 "<WrapSphere name=\"ball\"><translation>0.1 0 0</translation><xyz_body_rotation>0 0 0</xyz_body_rotation>"
+                 "<radius>0.05</radius><quadrant>-y</quadrant></WrapSphere>"
+                 "<WrapEllipsoid name=\"egg\"><dimensions>0.1 0.2 0.3</dimensions></WrapEllipsoid>"
+                 "<WrapTorus name=\"ring\"><inner_radius>0.01</inner_radius><outer_radius>0.05</outer_radius></WrapTorus>"
+                 "</objects></WrapObjectSet>");
+    const std::string wraps = "<PathWrapSet><objects><PathWrap name=\"w1\"><wrap_object>ball</wrap_object></PathWrap>"
+                              "<PathWrap name=\"w2\"><wrap_object>egg</wrap_object></PathWrap>"
+                              "<PathWrap name=\"w3\"><wrap_object>ring</wrap_object></PathWrap></objects></PathWrapSet>";
+    text.replace(text.find("</GeometryPath>"), 0, wraps);
+    // A second and third muscle of the two deprecated / rigid classes, same path.
+    const size_t a = text.find("<Thelen2003Muscle"), b = text.find("</Thelen2003Muscle>") + 19;
+    std::string muscle = text.substr(a, b - a);
+    auto renamed = [&](const std::string& cls, const std::string& name) {
+        std::string m = muscle;
+        m.replace(1, std::string("Thelen2003Muscle").size(), cls);
+        m.replace(m.find("name=\"m1\""), 9, "name=\"" + name + "\"");
+        m.replace(m.rfind("Thelen2003Muscle"), std::string("Thelen2003Muscle").size(), cls);
+        return m;
+    };
+    text.insert(b, "\n" + renamed("RigidTendonMuscle", "rigid") + "\n" + renamed("Delp1990Muscle_Deprecated", "delp"));
+
+    const ModelSpec spec = readModelFile(write(text));
+    const CoordinateSpec* q0 = spec.findCoordinate("q0");
+    ASSERT_NE(q0, nullptr);
+    EXPECT_FALSE(q0->clamped);
+    EXPECT_TRUE(q0->locked);
+    EXPECT_EQ(q0->defaultValue, 0.25);
+    EXPECT_EQ(q0->rangeMin, -1.0);
+    EXPECT_EQ(q0->rangeMax, 2.0);
+    EXPECT_EQ(q0->motion, MotionType::Rotational);
+
+    ASSERT_EQ(spec.muscles.size(), 3u);
+    EXPECT_EQ(spec.muscles[0].model, "thelen2003");
+    EXPECT_EQ(spec.muscles[1].name, "rigid");
+    EXPECT_EQ(spec.muscles[1].model, "zajac");
+    EXPECT_TRUE(spec.muscles[1].rigidTendon);
+    EXPECT_EQ(spec.muscles[2].name, "delp");
+    EXPECT_EQ(spec.muscles[2].model, "zajac");
+    EXPECT_FALSE(spec.muscles[2].rigidTendon);
+
+    // The sphere is kept with its frame, radius and quadrant; each muscle uses it.
+    ASSERT_EQ(spec.wrapSurfaces.size(), 1u);
+    EXPECT_EQ(spec.wrapSurfaces[0].name, "ball");
+    EXPECT_EQ(spec.wrapSurfaces[0].kind, WrapSurfaceKind::Sphere);
+    EXPECT_EQ(spec.wrapSurfaces[0].segment, "b");
+    EXPECT_EQ(spec.wrapSurfaces[0].radius, 0.05);
+    EXPECT_EQ(spec.wrapSurfaces[0].frame.translation[0], 0.1);
+    EXPECT_EQ(spec.wrapSurfaces[0].quadrant, "-y");
+    for (const auto& m : spec.muscles) {
+        ASSERT_EQ(m.wraps.size(), 1u) << m.name;
+        EXPECT_EQ(m.wraps[0].surface, "ball") << m.name;
+    }
+    // The ellipsoid and the torus are not applied: a warning names each with its muscles.
+    std::string warnings;
+    for (const auto& w : spec.importWarnings) warnings += w + "\n";
+    for (const char* expected : {"WrapEllipsoid", "WrapTorus", "m1", "rigid", "delp"})
+        EXPECT_NE(warnings.find(expected), std::string::npos) << expected << "\n" << warnings;
+    // And it builds: a locked coordinate holds its default.
+    const Model model(spec);
+    EXPECT_EQ(model.defaultPose()[0], 0.25);
+}
+
 // `sinew convert model.osim --out model.yaml`: the native file gives the same model.
 double maxGeometryDifference(const Model& a, const Model& b) {
     GeometryWorkspace wa(a), wb(b);

@@ -242,6 +242,38 @@ TEST_F(UrdfImporter, InertiaIsRotatedIntoTheLinkFrame) {
     EXPECT_NEAR(b.inertia[1], 0.001, 1e-15);
     EXPECT_NEAR(b.inertia[2], 0.2, 1e-15);
     EXPECT_NEAR(b.inertia[3], 0.0, 1e-15);
+
+    // A general turn with products of inertia, against R I R^T computed here with
+    // URDF's fixed-axis convention R = Rz(yaw) Ry(pitch) Rx(roll): a transposed R,
+    // or another angle order, gives different numbers.
+    const double roll = 0.3, pitch = -0.2, yaw = 0.9;
+    const double I[3][3] = {{0.05, 0.004, -0.003}, {0.004, 0.07, 0.002}, {-0.003, 0.002, 0.09}};
+    const std::string general = edited(kTwoLinks, R"(<link name="b"><inertial><mass value="1"/><inertia ixx="0.1" ixy="0" ixz="0" iyy="0.1" iyz="0" izz="0.1"/>)",
+                                       R"(<link name="b"><inertial><origin xyz="0 0 0" rpy="0.3 -0.2 0.9"/><mass value="2"/><inertia ixx="0.05" ixy="0.004" ixz="-0.003" iyy="0.07" iyz="0.002" izz="0.09"/>)");
+    const SegmentSpec g = readModelFile(writeTempFile("general.urdf", general)).segments[1];
+    const double cr = std::cos(roll), sr = std::sin(roll), cp = std::cos(pitch), sp = std::sin(pitch),
+                 cy = std::cos(yaw), sy = std::sin(yaw);
+    const double Rx[3][3] = {{1, 0, 0}, {0, cr, -sr}, {0, sr, cr}};
+    const double Ry[3][3] = {{cp, 0, sp}, {0, 1, 0}, {-sp, 0, cp}};
+    const double Rz[3][3] = {{cy, -sy, 0}, {sy, cy, 0}, {0, 0, 1}};
+    auto mul = [](const double A[3][3], const double B[3][3], double C[3][3]) {
+        for (int i = 0; i < 3; ++i)
+            for (int j = 0; j < 3; ++j) {
+                C[i][j] = 0;
+                for (int k = 0; k < 3; ++k) C[i][j] += A[i][k] * B[k][j];
+            }
+    };
+    double Rzy[3][3], R[3][3], RI[3][3], Rt[3][3], expected[3][3];
+    mul(Rz, Ry, Rzy);
+    mul(Rzy, Rx, R);
+    mul(R, I, RI);
+    for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 3; ++j) Rt[i][j] = R[j][i];
+    mul(RI, Rt, expected);
+    const double got[6] = {g.inertia[0], g.inertia[1], g.inertia[2], g.inertia[3], g.inertia[4], g.inertia[5]};
+    const double want[6] = {expected[0][0], expected[1][1], expected[2][2], expected[0][1], expected[0][2], expected[1][2]};
+    for (int k = 0; k < 6; ++k) EXPECT_NEAR(got[k], want[k], 1e-15) << "inertia component " << k;
+    EXPECT_GT(std::fabs(want[3]), 1e-3);  // the products of inertia are really there
 }
 
 TEST_F(UrdfImporter, BadUrdfsAreRefusedNamingTheLinkOrJoint) {
@@ -268,8 +300,7 @@ TEST_F(UrdfImporter, BadUrdfsAreRefusedNamingTheLinkOrJoint) {
     }
     // The cycle names its joints.
     const std::string cycle = refusal(cases[1][1]);
-    EXPECT_NE(cycle.find("j"), std::string::npos);
-    EXPECT_NE(cycle.find("back"), std::string::npos);
+    EXPECT_NE(cycle.find("back -> j"), std::string::npos) << cycle;
 }
 
 TEST_F(UrdfImporter, UrdfdomsOwnMessagesArePassedOn) {
