@@ -8,6 +8,7 @@
 
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "spec/model_spec.h"
 
@@ -65,6 +66,28 @@ public:
     virtual double minimumFiberLength() const { return 0.0; }
 };
 
+/// An OpenSim muscle class a muscle model reproduces, and how the .osim
+/// importer reads it: so that supporting a new OpenSim class is one new plugin.
+/// Every class also has OpenSim's Muscle properties max_isometric_force,
+/// optimal_fiber_length, tendon_slack_length, pennation_angle_at_optimal and
+/// max_contraction_velocity, which the importer reads itself.
+struct OpenSimMuscleClass {
+    std::string type;                    ///< the XML element, e.g. "Thelen2003Muscle"
+    bool rigidTendon = false;            ///< the class has no tendon compliance
+    std::string rigidTendonFlag;         ///< a property that, when true, selects the rigid tendon ("" none)
+    struct Property {
+        std::string holder;              ///< child element holding it ("" : the muscle itself)
+        std::string property;            ///< OpenSim's name
+        std::string key;                 ///< MuscleSpec::parameters key
+    };
+    std::vector<Property> parameters;
+    struct Curve {
+        std::string element;             ///< a property holding a Function, e.g. "active_force_length_curve"
+        std::string key;                 ///< MuscleSpec::curves key
+    };
+    std::vector<Curve> curves;
+};
+
 /// Creates MuscleModels; registered by a plugin under the model name that
 /// MuscleSpec::model refers to ("zajac").
 class MuscleModelFactory {
@@ -74,6 +97,8 @@ public:
     /// @param rigidTendon  force the rigid-tendon variant (else the muscle's own choice)
     /// Throws ModelError (naming the muscle) if the muscle's parameters or curves do not suit this model.
     virtual std::unique_ptr<MuscleModel> create(const MuscleSpec& muscle, bool rigidTendon) const = 0;
+    /// The OpenSim muscle classes this model reproduces (none by default).
+    virtual std::vector<OpenSimMuscleClass> openSimClasses() const { return {}; }
 };
 
 }  // namespace sinew

@@ -94,6 +94,33 @@ MuscleEquilibrium Millard2012Muscle::equilibrium(double lMT, double a) const {
     return hill::solveEquilibrium(muscle_, lMT, a);
 }
 
+std::vector<OpenSimMuscleClass> Millard2012Factory::openSimClasses() const {
+    // The curve objects' properties where the file gives them (OpenSim's defaults otherwise).
+    const char* const A = "ActiveForceLengthCurve";
+    const char* const P = "FiberForceLengthCurve";
+    const char* const T = "TendonForceLengthCurve";
+    return {{"Millard2012EquilibriumMuscle",
+             false,
+             "ignore_tendon_compliance",
+             {{"", "activation_time_constant", "activation_time_constant"},
+              {"", "deactivation_time_constant", "deactivation_time_constant"},
+              {A, "min_norm_active_fiber_length", "active_min_norm_fiber_length"},
+              {A, "transition_norm_fiber_length", "active_transition_norm_fiber_length"},
+              {A, "max_norm_active_fiber_length", "active_max_norm_fiber_length"},
+              {A, "shallow_ascending_slope", "active_shallow_ascending_slope"},
+              {A, "minimum_value", "active_minimum_value"},
+              {P, "strain_at_zero_force", "passive_strain_at_zero_force"},
+              {P, "strain_at_one_norm_force", "passive_strain_at_one_norm_force"},
+              {P, "stiffness_at_low_force", "passive_stiffness_at_low_force"},
+              {P, "stiffness_at_one_norm_force", "passive_stiffness_at_one_norm_force"},
+              {P, "curviness", "passive_curviness"},
+              {T, "strain_at_one_norm_force", "tendon_strain_at_one_norm_force"},
+              {T, "stiffness_at_one_norm_force", "tendon_stiffness_at_one_norm_force"},
+              {T, "norm_force_at_toe_end", "tendon_norm_force_at_toe_end"},
+              {T, "curviness", "tendon_curviness"}},
+             {}}};
+}
+
 std::string Millard2012Factory::description() const {
     return "Millard 2012 equilibrium musculotendon (OpenSim Millard2012EquilibriumMuscle quintic Bezier curves), "
            "constant-width pennation, isometric equilibrium";

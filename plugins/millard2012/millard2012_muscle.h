@@ -45,6 +45,7 @@ class Millard2012Factory final : public MuscleModelFactory {
 public:
     std::string description() const override;
     std::unique_ptr<MuscleModel> create(const MuscleSpec& muscle, bool rigidTendon) const override;
+    std::vector<OpenSimMuscleClass> openSimClasses() const override;
 };
 
 /// The three curves from the parameters: fl(lM/l0), fp(lM/l0), ft(lT/lTs).

@@ -1,38 +1,32 @@
 // Muscles: the path (PathPoint, ConditionalPathPoint, MovingPathPoint), the
-// parameters every OpenSim muscle shares, and what each class adds; each class
-// maps to the Sinew muscle-model plugin that computes it (docs/osim.md).
+// parameters every OpenSim muscle shares, and what each class adds, as the
+// muscle-model plugin that reproduces the class declares it (docs/osim.md).
 #include <cstring>
 #include <map>
 #include <set>
 
+#include "muscle/muscle_model.h"
 #include "osim_functions.h"
 #include "osim_reader.h"
+#include "plugin/registry.h"
 
 namespace sinew::osim {
 namespace {
 
-// OpenSim muscle class -> Sinew muscle model.
+// The OpenSim muscle classes the loaded muscle-model plugins reproduce
+// (MuscleModelFactory::openSimClasses): a new class is a new plugin.
 struct MuscleClass {
-    const char* type;
-    const char* model;
-    bool rigidTendon;
-};
-const MuscleClass kMuscleClasses[] = {
-    // Static equilibrium of the Zajac-type model with the curves given in the file.
-    {"Schutte1993Muscle", "zajac", false},
-    {"Schutte1993Muscle_Deprecated", "zajac", false},
-    {"Delp1990Muscle", "zajac", false},
-    {"Delp1990Muscle_Deprecated", "zajac", false},
-    // A rigid tendon with the file's active and passive curves.
-    {"RigidTendonMuscle", "zajac", true},
-    {"Thelen2003Muscle", "thelen2003", false},
-    {"Millard2012EquilibriumMuscle", "millard2012", false},
+    std::string model;
+    OpenSimMuscleClass reads;
 };
 
-const MuscleClass* findClass(const char* type) {
-    for (const auto& c : kMuscleClasses)
-        if (std::strcmp(c.type, type) == 0) return &c;
-    return nullptr;
+std::map<std::string, MuscleClass> knownMuscleClasses() {
+    std::map<std::string, MuscleClass> out;
+    for (const PluginEntry& e : PluginRegistry::instance().entries())
+        if (e.kind == PluginKind::MuscleModel && e.muscleModel)
+            for (const OpenSimMuscleClass& c : e.muscleModel->openSimClasses())
+                out.emplace(c.type, MuscleClass{e.name, c});
+    return out;
 }
 
 // A socket naming a coordinate ("/jointset/knee_r/knee_angle_r" in 4.x) or the
@@ -147,47 +141,13 @@ private:
     const FrameResolver* frames_;
 };
 
-// Where each Sinew muscle parameter comes from: the OpenSim property, the child
-// element holding it (a curve object, or the muscle itself), and the classes
-// that have it (nullptr: every muscle class).
-struct ParameterSource {
-    const char* muscleClass;
-    const char* holder;
-    const char* property;
-    const char* key;
-};
-const char* const kThelen = "Thelen2003Muscle";
-const char* const kMillard = "Millard2012EquilibriumMuscle";
-const ParameterSource kParameters[] = {
-    {nullptr, nullptr, "max_isometric_force", "max_isometric_force"},
-    {nullptr, nullptr, "optimal_fiber_length", "optimal_fiber_length"},
-    {nullptr, nullptr, "tendon_slack_length", "tendon_slack_length"},
-    {nullptr, nullptr, "pennation_angle_at_optimal", "pennation_angle"},
-    {nullptr, nullptr, "max_contraction_velocity", "max_contraction_velocity"},
-    {kThelen, nullptr, "activation_time_constant", "activation_time_constant"},
-    {kThelen, nullptr, "deactivation_time_constant", "deactivation_time_constant"},
-    // Thelen 2003's curve shapes.
-    {kThelen, nullptr, "FmaxTendonStrain", "fmax_tendon_strain"},
-    {kThelen, nullptr, "FmaxMuscleStrain", "fmax_muscle_strain"},
-    {kThelen, nullptr, "KshapeActive", "kshape_active"},
-    {kThelen, nullptr, "KshapePassive", "kshape_passive"},
-    {kMillard, nullptr, "activation_time_constant", "activation_time_constant"},
-    {kMillard, nullptr, "deactivation_time_constant", "deactivation_time_constant"},
-    // Millard 2012's curve objects, where the file gives their properties (OpenSim's defaults otherwise).
-    {kMillard, "ActiveForceLengthCurve", "min_norm_active_fiber_length", "active_min_norm_fiber_length"},
-    {kMillard, "ActiveForceLengthCurve", "transition_norm_fiber_length", "active_transition_norm_fiber_length"},
-    {kMillard, "ActiveForceLengthCurve", "max_norm_active_fiber_length", "active_max_norm_fiber_length"},
-    {kMillard, "ActiveForceLengthCurve", "shallow_ascending_slope", "active_shallow_ascending_slope"},
-    {kMillard, "ActiveForceLengthCurve", "minimum_value", "active_minimum_value"},
-    {kMillard, "FiberForceLengthCurve", "strain_at_zero_force", "passive_strain_at_zero_force"},
-    {kMillard, "FiberForceLengthCurve", "strain_at_one_norm_force", "passive_strain_at_one_norm_force"},
-    {kMillard, "FiberForceLengthCurve", "stiffness_at_low_force", "passive_stiffness_at_low_force"},
-    {kMillard, "FiberForceLengthCurve", "stiffness_at_one_norm_force", "passive_stiffness_at_one_norm_force"},
-    {kMillard, "FiberForceLengthCurve", "curviness", "passive_curviness"},
-    {kMillard, "TendonForceLengthCurve", "strain_at_one_norm_force", "tendon_strain_at_one_norm_force"},
-    {kMillard, "TendonForceLengthCurve", "stiffness_at_one_norm_force", "tendon_stiffness_at_one_norm_force"},
-    {kMillard, "TendonForceLengthCurve", "norm_force_at_toe_end", "tendon_norm_force_at_toe_end"},
-    {kMillard, "TendonForceLengthCurve", "curviness", "tendon_curviness"},
+// OpenSim's Muscle properties, which every class has.
+const std::pair<const char*, const char*> kMuscleProperties[] = {
+    {"max_isometric_force", "max_isometric_force"},
+    {"optimal_fiber_length", "optimal_fiber_length"},
+    {"tendon_slack_length", "tendon_slack_length"},
+    {"pennation_angle_at_optimal", "pennation_angle"},
+    {"max_contraction_velocity", "max_contraction_velocity"},
 };
 
 void parameter(Context& ctx, const XMLElement* e, const char* tag, const char* key, MuscleSpec& m) {
@@ -254,32 +214,25 @@ void readForces(Context& ctx, const XMLElement* model, Layout layout, const Fram
     const XMLElement* objects = child(forceSet, "objects");
     PathReader paths(ctx, layout, frames);
     const std::map<std::string, std::string> types = readWrapSurfaces(ctx, model, spec);
+    const std::map<std::string, MuscleClass> classes = knownMuscleClasses();
     for (const XMLElement* e = objects ? objects->FirstChildElement() : nullptr; e; e = e->NextSiblingElement()) {
-        const MuscleClass* cls = findClass(e->Name());
-        if (!cls) {
+        const auto cls = classes.find(e->Name());
+        if (cls == classes.end()) {
             ctx.notImported("ForceSet: " + describe(e));
             continue;
         }
+        const OpenSimMuscleClass& reads = cls->second.reads;
         MuscleSpec m;
         m.name = nameOf(e);
         m.where = ctx.at(e);
-        m.model = cls->model;
-        m.rigidTendon = cls->rigidTendon;
-        const std::string type = e->Name();
-        for (const ParameterSource& p : kParameters) {
-            if (p.muscleClass && type != p.muscleClass) continue;
-            parameter(ctx, p.holder ? child(e, p.holder) : e, p.property, p.key, m);
-        }
-        if (type == "Millard2012EquilibriumMuscle") {
-            if (childFlag(ctx, e, "ignore_tendon_compliance", describe(e), false)) m.rigidTendon = true;
-        } else if (type == "RigidTendonMuscle") {
-            curve(ctx, e, "active_force_length_curve", "active_force_length", m);
-            curve(ctx, e, "passive_force_length_curve", "passive_force_length", m);
-        } else {
-            curve(ctx, e, "active_force_length_curve", "active_force_length", m);
-            curve(ctx, e, "passive_force_length_curve", "passive_force_length", m);
-            curve(ctx, e, "tendon_force_length_curve", "tendon_force_length", m);
-        }
+        m.model = cls->second.model;
+        m.rigidTendon = reads.rigidTendon;
+        for (const auto& [property, key] : kMuscleProperties) parameter(ctx, e, property, key, m);
+        for (const auto& p : reads.parameters)
+            parameter(ctx, p.holder.empty() ? e : child(e, p.holder.c_str()), p.property.c_str(), p.key.c_str(), m);
+        if (!reads.rigidTendonFlag.empty() && childFlag(ctx, e, reads.rigidTendonFlag.c_str(), describe(e), false))
+            m.rigidTendon = true;
+        for (const auto& c : reads.curves) curve(ctx, e, c.element.c_str(), c.key.c_str(), m);
         paths.read(e, m);
         spec.muscles.push_back(std::move(m));
     }

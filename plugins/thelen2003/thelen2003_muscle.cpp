@@ -66,6 +66,19 @@ MuscleEquilibrium Thelen2003Muscle::equilibrium(double lMT, double a) const {
     return hill::solveEquilibrium(muscle_, lMT, a);
 }
 
+std::vector<OpenSimMuscleClass> Thelen2003Factory::openSimClasses() const {
+    return {{"Thelen2003Muscle",
+             false,
+             "",
+             {{"", "activation_time_constant", "activation_time_constant"},
+              {"", "deactivation_time_constant", "deactivation_time_constant"},
+              {"", "FmaxTendonStrain", "fmax_tendon_strain"},
+              {"", "FmaxMuscleStrain", "fmax_muscle_strain"},
+              {"", "KshapeActive", "kshape_active"},
+              {"", "KshapePassive", "kshape_passive"}},
+             {}}};
+}
+
 std::string Thelen2003Factory::description() const {
     return "Thelen 2003 Hill-type musculotendon (OpenSim Thelen2003Muscle curves), constant-width pennation, "
            "isometric equilibrium";

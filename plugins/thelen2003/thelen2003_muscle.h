@@ -38,6 +38,7 @@ class Thelen2003Factory final : public MuscleModelFactory {
 public:
     std::string description() const override;
     std::unique_ptr<MuscleModel> create(const MuscleSpec& muscle, bool rigidTendon) const override;
+    std::vector<OpenSimMuscleClass> openSimClasses() const override;
 };
 
 }  // namespace sinew::thelen2003

@@ -352,6 +352,20 @@ MuscleEquilibrium ZajacMuscle::equilibrium(double lMT, double a) const {
     return std::fabs(atEnd.residual) < std::fabs(atStart.residual) ? atEnd : atStart;
 }
 
+std::vector<OpenSimMuscleClass> ZajacFactory::openSimClasses() const {
+    // The spline-curve classes of Delp 1990 and Schutte 1993, with the file's
+    // curves; RigidTendonMuscle, with a rigid tendon and its fiber curves.
+    const std::vector<OpenSimMuscleClass::Curve> all = {{"active_force_length_curve", kActiveForceLength},
+                                                        {"passive_force_length_curve", kPassiveForceLength},
+                                                        {"tendon_force_length_curve", kTendonForceLength}};
+    std::vector<OpenSimMuscleClass> out;
+    for (const char* type : {"Schutte1993Muscle", "Schutte1993Muscle_Deprecated", "Delp1990Muscle",
+                             "Delp1990Muscle_Deprecated"})
+        out.push_back({type, false, "", {}, all});
+    out.push_back({"RigidTendonMuscle", true, "", {}, {all[0], all[1]}});
+    return out;
+}
+
 std::string ZajacFactory::description() const {
     return "Zajac 1989 Hill-type musculotendon, constant-width pennation, isometric equilibrium "
            "(default curves: Delp 1990 / Schutte 1993 BothLegs set)";

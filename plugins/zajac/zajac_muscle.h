@@ -112,6 +112,7 @@ class ZajacFactory final : public MuscleModelFactory {
 public:
     std::string description() const override;
     std::unique_ptr<MuscleModel> create(const MuscleSpec& muscle, bool rigidTendon) const override;
+    std::vector<OpenSimMuscleClass> openSimClasses() const override;
 };
 
 }  // namespace sinew::zajac

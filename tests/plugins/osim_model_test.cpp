@@ -8,6 +8,7 @@
 #include <fstream>
 
 #include "model/model.h"
+#include "muscle/muscle_model.h"
 #include "path/geometry_workspace.h"
 #include "plugin/registry.h"
 #include "spec/model_error.h"
@@ -315,6 +316,48 @@ TEST_F(osim_model, MuscleClassesCoordinateFlagsAndWrapObjectsAreRead) {
     // And it builds: a locked coordinate holds its default.
     const Model model(spec);
     EXPECT_EQ(model.defaultPose()[0], 0.25);
+}
+
+// A new OpenSim muscle class needs only a muscle-model plugin that declares it:
+// the importer asks the registry which classes the loaded models reproduce.
+class DeGrooteLikeFactory final : public MuscleModelFactory {
+public:
+    std::string description() const override { return "test model declaring a new OpenSim class"; }
+    std::unique_ptr<MuscleModel> create(const MuscleSpec&, bool) const override { return nullptr; }
+    std::vector<OpenSimMuscleClass> openSimClasses() const override {
+        return {{"DeGrooteFregly2016Muscle",
+                 false,
+                 "ignore_tendon_compliance",
+                 {{"", "passive_fiber_strain_at_one_norm_force", "fmax_muscle_strain"}},
+                 {{"active_force_length_curve", "active_force_length"}}}};
+    }
+};
+
+TEST_F(osim_model, ANewMuscleClassIsOneNewPlugin) {
+    std::string text = model4("PinJoint", "q0");
+    for (size_t at = text.find("Thelen2003Muscle"); at != std::string::npos; at = text.find("Thelen2003Muscle"))
+        text.replace(at, std::string("Thelen2003Muscle").size(), "DeGrooteFregly2016Muscle");
+    text.replace(text.find("<max_isometric_force>"), 0,
+                 "<passive_fiber_strain_at_one_norm_force>0.7</passive_fiber_strain_at_one_norm_force>"
+                 "<ignore_tendon_compliance>true</ignore_tendon_compliance>"
+                 "<active_force_length_curve><Constant><value>0.5</value></Constant></active_force_length_curve>");
+    // Before the plugin is there, the class is not imported (and said so).
+    const ModelSpec before = readModelFile(write(text));
+    EXPECT_TRUE(before.muscles.empty());
+    ASSERT_FALSE(before.importWarnings.empty());
+    EXPECT_NE(before.importWarnings[0].find("DeGrooteFregly2016Muscle 'm1'"), std::string::npos) << before.importWarnings[0];
+    if (!PluginRegistry::instance().find(PluginKind::MuscleModel, "degroote_test"))
+        addMuscleModel(PluginRegistry::instance(), "degroote_test", std::make_shared<DeGrooteLikeFactory>());
+    const ModelSpec after = readModelFile(write(text));
+    ASSERT_EQ(after.muscles.size(), 1u);
+    const MuscleSpec& m = after.muscles[0];
+    EXPECT_EQ(m.model, "degroote_test");
+    EXPECT_TRUE(m.rigidTendon);
+    EXPECT_EQ(m.parameter("fmax_muscle_strain", 0.0), 0.7);
+    EXPECT_EQ(m.parameter("max_isometric_force", 0.0), 100.0);
+    ASSERT_TRUE(m.curves.count("active_force_length"));
+    EXPECT_EQ(m.curves.at("active_force_length").function.kind, FunctionKind::Constant);
+    EXPECT_EQ(m.curves.at("active_force_length").function.value, 0.5);
 }
 
 // `sinew convert model.osim --out model.yaml`: the native file gives the same model.
