@@ -5,6 +5,8 @@
 
 #include <cmath>
 #include <cstdio>
+#include <algorithm>
+#include <filesystem>
 #include <fstream>
 
 #include "model/model.h"
@@ -457,6 +459,11 @@ TEST_F(osim_model, ReferenceModelsBuildWithExactMomentArms) {
         dir + "/gait2392_millard2012muscle.osim", dir + "/gait2392_thelen2003muscle.osim",
         dir + "/leg39.osim",                  dir + "/leg6dof9musc.osim",
         outputs + "/bothlegs_plotter/BothLegs.osim", outputs + "/gait1018_lengths/walk_gait1018_subject01.osim"};
+    // Every .osim of the folder is in the list (a new reference model must be added here).
+    for (const auto& entry : std::filesystem::directory_iterator(dir))
+        if (entry.path().extension() == ".osim")
+            EXPECT_NE(std::find(files.begin(), files.end(), dir + "/" + entry.path().filename().string()), files.end())
+                << entry.path() << " is not checked";
     int built = 0;
     for (const auto& file : files) {
         SCOPED_TRACE(file);

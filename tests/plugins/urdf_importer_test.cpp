@@ -5,6 +5,8 @@
 // console messages reach the user.
 #include <gtest/gtest.h>
 
+#include <filesystem>
+
 #include <cmath>
 #include <numeric>
 
@@ -79,6 +81,16 @@ TEST_F(UrdfImporter, ReferenceRobotsLoadWithTheirMassesOrAreRefusedForTheirData)
         EXPECT_NEAR(mass, e.mass, 5e-4) << e.file;
         // The Bolt's massless feet carry a placeholder inertia: dropped, with a warning.
         EXPECT_EQ(warnings.size(), std::string(e.file) == "erd_bolt.urdf" ? 2u : 0u) << e.file;
+    }
+    // Every .urdf of the folder is checked here (a new one must be added above).
+    for (const auto& entry : std::filesystem::directory_iterator(dir)) {
+        if (entry.path().extension() != ".urdf") continue;
+        const std::string name = entry.path().filename().string();
+        bool listed = name == "urdfdom_pr2_desc.urdf";
+        for (const char* f : {"human_gazebo_humanSubject01_48dof.urdf", "human_gazebo_humanSubjectWithMesh.urdf",
+                              "erd_bolt.urdf", "erd_panda.urdf", "erd_double_pendulum_continuous.urdf"})
+            listed = listed || name == f;
+        EXPECT_TRUE(listed) << name << " is not checked";
     }
     // The PR2 test file's data is not physical for dynamics: two camera mounts
     // break the triangle inequality (Izz 0.01 > Ixx + Iyy = 0.002) and each
