@@ -158,9 +158,11 @@ void parameter(Context& ctx, const XMLElement* e, const char* tag, const char* k
 }
 
 // A curve given as a function (Schutte1993, Delp1990, RigidTendonMuscle).
-void curve(Context& ctx, const XMLElement* e, const char* tag, const char* key, MuscleSpec& m) {
+// False when the file gives no such curve (the model's default curve is then used).
+bool curve(Context& ctx, const XMLElement* e, const char* tag, const char* key, MuscleSpec& m) {
     const XMLElement* f = findFunction(child(e, tag));
     if (f) m.curves[key].function = readFunction(ctx, f, "muscle '" + m.name + "' <" + tag + ">");
+    return f != nullptr;
 }
 
 // OpenSim's quadrant ("x" is "+x") in Sinew's words.
@@ -215,6 +217,8 @@ void readForces(Context& ctx, const XMLElement* model, Layout layout, const Fram
     PathReader paths(ctx, layout, frames);
     const std::map<std::string, std::string> types = readWrapSurfaces(ctx, model, spec);
     const std::map<std::string, MuscleClass> classes = knownMuscleClasses();
+    // Curves a class takes from the file but a muscle does not give: said once per curve.
+    std::map<std::string, std::set<std::string>> defaulted;
     for (const XMLElement* e = objects ? objects->FirstChildElement() : nullptr; e; e = e->NextSiblingElement()) {
         const auto cls = classes.find(e->Name());
         if (cls == classes.end()) {
@@ -232,11 +236,19 @@ void readForces(Context& ctx, const XMLElement* model, Layout layout, const Fram
             parameter(ctx, p.holder.empty() ? e : child(e, p.holder.c_str()), p.property.c_str(), p.key.c_str(), m);
         if (!reads.rigidTendonFlag.empty() && childFlag(ctx, e, reads.rigidTendonFlag.c_str(), describe(e), false))
             m.rigidTendon = true;
-        for (const auto& c : reads.curves) curve(ctx, e, c.element.c_str(), c.key.c_str(), m);
+        for (const auto& c : reads.curves)
+            if (!curve(ctx, e, c.element.c_str(), c.key.c_str(), m))
+                defaulted[std::string(e->Name()) + " <" + c.element + ">"].insert(m.name);
         paths.read(e, m);
         spec.muscles.push_back(std::move(m));
     }
 
+    for (const auto& [what, muscles] : defaulted) {
+        std::string line = what + " is not given; the muscle model's default curve is used for: ";
+        size_t i = 0;
+        for (const auto& name : muscles) line += (i++ ? ", " : "") + name;
+        ctx.warn(line);
+    }
     // Wraps over surfaces Sinew does not have yet are dropped, naming every muscle they would change.
     std::map<std::string, std::set<std::string>> dropped;
     for (MuscleSpec& m : spec.muscles) {

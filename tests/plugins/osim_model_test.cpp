@@ -315,6 +315,12 @@ TEST_F(osim_model, MuscleClassesCoordinateFlagsAndWrapObjectsAreRead) {
     for (const auto& w : spec.importWarnings) warnings += w + "\n";
     for (const char* expected : {"WrapEllipsoid", "WrapTorus", "m1", "rigid", "delp"})
         EXPECT_NE(warnings.find(expected), std::string::npos) << expected << "\n" << warnings;
+    // The two spline-curve muscles give no curves: said, with the defaults used.
+    EXPECT_NE(warnings.find("Delp1990Muscle_Deprecated <active_force_length_curve> is not given; the muscle model's "
+                            "default curve is used for: delp"),
+              std::string::npos)
+        << warnings;
+    EXPECT_NE(warnings.find("RigidTendonMuscle <passive_force_length_curve> is not given"), std::string::npos) << warnings;
     // And it builds: a locked coordinate holds its default.
     const Model model(spec);
     EXPECT_EQ(model.defaultPose()[0], 0.25);
