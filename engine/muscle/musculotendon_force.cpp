@@ -107,7 +107,7 @@ double MusculotendonForce::calcLength(const SimTK::State& state) const {
     return pathAt(state, pp, nullptr);
 }
 
-MuscleDynamics MusculotendonForce::dynamicsAt(const SimTK::State& state, const PathPoses& pp) const {
+MuscleDynamics MusculotendonForce::calcDynamics(const SimTK::State& state, const PathPoses& pp) const {
     // Activation is a state the integrator moves; the muscle sees it within [0, 1].
     const double a = std::clamp(getActivation(state), 0.0, 1.0);
     if (rigidTendon_) {
@@ -121,7 +121,7 @@ MuscleDynamics MusculotendonForce::dynamicsAt(const SimTK::State& state, const P
 MuscleDynamics MusculotendonForce::calcDynamics(const SimTK::State& state) const {
     thread_local PathPoses pp;
     pp.update(model_, state, rigidTendon_);
-    return dynamicsAt(state, pp);
+    return calcDynamics(state, pp);
 }
 
 double MusculotendonForce::calcTendonForce(const SimTK::State& state) const {
@@ -156,7 +156,7 @@ void MusculotendonForce::calcForce(const SimTK::State& state, SimTK::Vector_<Sim
 MuscleDynamics MusculotendonForce::applyDynamics(const SimTK::State& state, const PathPoses& pp,
                                                  SimTK::Vector_<SimTK::SpatialVec>& bodyForces,
                                                  SimTK::Vector& mobilityForces) const {
-    const MuscleDynamics d = dynamicsAt(state, pp);  // leaves the path in the scratch
+    const MuscleDynamics d = calcDynamics(state, pp);  // leaves the path in the scratch
     applyTension(d.tendonForce, pp, bodyForces, mobilityForces);
     return d;
 }

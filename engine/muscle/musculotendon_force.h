@@ -58,6 +58,8 @@ public:
     double calcLength(const SimTK::State& state) const;
     /// With dynamics: everything about the muscle at the state (realized to Velocity).
     MuscleDynamics calcDynamics(const SimTK::State& state) const;
+    /// The same at poses already found for this state (with velocities for a rigid tendon).
+    MuscleDynamics calcDynamics(const SimTK::State& state, const PathPoses& poses) const;
     /// With dynamics, at poses already found: applies the tendon force and returns the muscle's state.
     MuscleDynamics applyDynamics(const SimTK::State& state, const PathPoses& poses,
                                  SimTK::Vector_<SimTK::SpatialVec>& bodyForces, SimTK::Vector& mobilityForces) const;
@@ -73,7 +75,6 @@ private:
     // The path's length and (with `speed`) lengthening speed at `poses`; leaves
     // the active points and their directions in per-thread scratch.
     double pathAt(const SimTK::State& state, const PathPoses& poses, double* speed) const;
-    MuscleDynamics dynamicsAt(const SimTK::State& state, const PathPoses& poses) const;
     void applyTension(double T, const PathPoses& poses, SimTK::Vector_<SimTK::SpatialVec>& bodyForces,
                       SimTK::Vector& mobilityForces) const;
 

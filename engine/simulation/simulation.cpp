@@ -108,11 +108,12 @@ public:
         *mo++ = s.getTime();
         std::vector<double> moment(nc, 0.0), arms(nc);
         workspace_.setPose(pose);
+        poses_.update(m_, s, true);  // once for every muscle of the row
         for (int i = 0; i < nm; ++i) {
             const MusculotendonForce& f = *m_.muscleForces[i];
             *st++ = f.getActivation(s);
             if (f.hasFiberState()) *st++ = f.getFiberLength(s);
-            const MuscleDynamics d = f.calcDynamics(s);
+            const MuscleDynamics d = f.calcDynamics(s, poses_);
             for (double v : {d.tendonForce, d.fiberLength, d.fiberVelocity, f.getActivation(s), f.getExcitation(s)})
                 *mu++ = v;
             workspace_.lengthAndMomentArms(i, arms.data());
@@ -184,6 +185,7 @@ private:
     const Model::Impl& m_;
     SimulationResult& r_;
     GeometryWorkspace workspace_;
+    PathPoses poses_;
 };
 
 }  // namespace

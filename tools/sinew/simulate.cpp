@@ -126,12 +126,7 @@ std::vector<std::string> readPrescription(const Model& model, const std::string&
 }
 
 void makeFolder(const std::string& dir) {
-    struct stat st {};
-    if (::stat(dir.c_str(), &st) == 0) {
-        if (!S_ISDIR(st.st_mode)) throw ModelError(kCommandLine, "--out", "'" + dir + "' exists and is not a folder");
-        return;
-    }
-    if (::mkdir(dir.c_str(), 0777) != 0)
+    if (::mkdir(dir.c_str(), 0777) != 0 && errno != EEXIST)
         throw ModelError(kCommandLine, "--out", "cannot create folder '" + dir + "': " + std::strerror(errno));
 }
 
@@ -182,7 +177,7 @@ int runSimulate(const SimulateOptions& o) {
 
     const SimulationResult r = simulate(spec, options);
 
-    makeFolder(o.out);
+    if (!folderExists) makeFolder(o.out);
     // Degrees for rotational coordinates and their speeds, as OpenSim writes states.
     const auto angleColumn = [&](const Table& t) {
         return [&t, &kinematics](size_t c) {
