@@ -38,6 +38,7 @@ add_compile_options(-Wall -Wextra -Wno-unused-parameter)
 
 add_subdirectory(engine)
 add_subdirectory(plugins)
+add_subdirectory(tools/server)
 add_subdirectory(tools/sinew)
 
 if(SINEW_BUILD_TESTS)

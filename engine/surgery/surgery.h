@@ -64,6 +64,10 @@ struct SurgeryPlan {
 /// of the file is reported at once. Names are checked against the model when applied.
 SurgeryPlan readSurgeryPlan(const std::string& path);
 
+/// Reads a plan from YAML text; `name` stands for the file in messages
+/// ("plan.yaml:3: ..."). Throws ModelError as readSurgeryPlan does.
+SurgeryPlan readSurgeryPlanText(const std::string& text, const std::string& name);
+
 /// Applies the plan's operations in order to a copy of `model`. Throws
 /// ModelError naming the plan file:line, the operation's index and the reason:
 /// an unknown muscle, point, landmark, segment or joint, or an impossible value

@@ -737,4 +737,24 @@ SurgeryPlan readSurgeryPlan(const std::string& path) {
     return plan;
 }
 
+// The same as readSurgeryPlan for a plan held in memory (a plan a browser
+// sends); `name` stands for the file in messages.
+SurgeryPlan readSurgeryPlanText(const std::string& text, const std::string& name) {
+    PlanReader reader(name);
+    SurgeryPlan plan;
+    try {
+        const YAML::Node root = YAML::Load(text);
+        plan = reader.read(root);
+    } catch (const YAML::Exception& e) {
+        reader.add(reader.loc(e.mark), "", "malformed YAML: " + e.msg);
+    }
+    auto& found = reader.problems();
+    if (!found.empty()) {
+        std::stable_sort(found.begin(), found.end(),
+                         [](const Diagnostic& a, const Diagnostic& b) { return a.where.line < b.where.line; });
+        throw ModelError(std::move(found));
+    }
+    return plan;
+}
+
 }  // namespace sinew

@@ -22,6 +22,7 @@ int main(int argc, char** argv) {
     addConvertCommand(app, run);
     addSimulateCommand(app, run);
     addAnalyzeCommand(app, run);
+    addServeCommand(app, run);
 
     try {
         app.parse(argc, argv);

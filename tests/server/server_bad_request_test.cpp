@@ -1,0 +1,96 @@
+// The bad-request corpus: each request must get 400, 404 or 413 with a JSON
+// {"error": ...} that says what was wrong, must change nothing, and the
+// server must answer normally afterwards.
+#include <gtest/gtest.h>
+
+#include "server_fixture.h"
+
+namespace sinew::test {
+namespace {
+
+struct BadRequest {
+    const char* name;
+    const char* method;
+    std::string path;
+    std::string body;
+    int status;
+    const char* mentions;  ///< a word the message must hold ("" : any message)
+};
+
+std::string hugeBody() { return "{\"pose\": {}, \"pad\": \"" + std::string(2 << 20, 'x') + "\"}"; }
+
+std::vector<BadRequest> corpus() {
+    return {
+        {"malformed JSON", "POST", "/api/pose", "{\"pose\": {", 400, "malformed JSON"},
+        {"body not an object", "POST", "/api/pose", "[1, 2]", 400, "object"},
+        {"NaN literal", "POST", "/api/pose", "{\"pose\": {\"knee_angle_r\": NaN}}", 400, "malformed"},
+        {"number overflow", "POST", "/api/pose", "{\"pose\": {\"knee_angle_r\": 1e999}}", 400, ""},
+        {"coordinate value of the wrong type", "POST", "/api/pose", "{\"pose\": {\"knee_angle_r\": \"sixty\"}}", 400, "knee_angle_r"},
+        {"unknown coordinate", "POST", "/api/pose", "{\"pose\": {\"elbow_flexion_r\": 10}}", 400, "elbow_flexion_r"},
+        {"pose out of range", "POST", "/api/pose", "{\"pose\": {\"knee_angle_r\": 500}}", 400, "unreachable"},
+        {"misspelt field", "POST", "/api/pose", "{\"poses\": {}}", 400, "poses"},
+        {"unknown muscle", "PATCH", "/api/muscles/biceps_r", "{\"activation\": 0.5}", 404, "biceps_r"},
+        {"negative F0", "PATCH", "/api/muscles/soleus_r", "{\"parameters\": {\"max_isometric_force\": -5}}", 400, "max_isometric_force"},
+        {"parameter of the wrong type", "PATCH", "/api/muscles/soleus_r", "{\"parameters\": {\"tendon_slack_length\": \"long\"}}", 400, "tendon_slack_length"},
+        {"unknown parameter", "PATCH", "/api/muscles/soleus_r", "{\"parameters\": {\"stiffness\": 1}}", 400, "stiffness"},
+        {"activation above 1", "PATCH", "/api/muscles/soleus_r", "{\"activation\": 2}", 400, "activation"},
+        {"path of one point", "PATCH", "/api/muscles/soleus_r", "{\"path\": [{\"segment\": \"tibia_r\", \"location\": [0, 0, 0]}]}", 400, "path"},
+        {"path point on an unknown segment", "PATCH", "/api/muscles/soleus_r",
+         "{\"path\": [{\"segment\": \"tibia_r\", \"location\": [0,0,0]}, {\"segment\": \"humerus\", \"location\": [0,0,0]}]}", 400, "humerus"},
+        {"non-monotonic knots", "PUT", "/api/joints/knee_r/functions/3", "{\"x\": [0, -10, -20], \"y\": [0, 0, 0]}", 400, "increasing"},
+        {"knots of unequal length", "PUT", "/api/joints/knee_r/functions/3", "{\"x\": [-20, -10, 0], \"y\": [0, 0]}", 400, "same number"},
+        {"unknown joint", "PUT", "/api/joints/elbow_r/functions/0", "{\"x\": [0, 1], \"y\": [0, 1]}", 404, "elbow_r"},
+        {"function index out of range", "PUT", "/api/joints/knee_r/functions/9", "{\"x\": [0, 1], \"y\": [0, 1]}", 400, "0..5"},
+        {"sweep without x", "POST", "/api/sweep", "{\"muscles\": \"soleus_r\"}", 400, "'x'"},
+        {"huge points count", "POST", "/api/sweep", "{\"x\": \"knee_angle_r\", \"points\": 100000000}", 400, "points"},
+        {"unknown quantity", "POST", "/api/sweep", "{\"x\": \"knee_angle_r\", \"quantity\": \"power\"}", 400, "power"},
+        {"unknown muscle in a sweep", "POST", "/api/sweep", "{\"x\": \"knee_angle_r\", \"muscles\": \"nobody_r\"}", 400, "nobody_r"},
+        {"postop without a plan", "POST", "/api/sweep", "{\"x\": \"knee_angle_r\", \"model\": \"postop\"}", 400, "surgery"},
+        {"sweep range outside the coordinate's", "POST", "/api/sweep", "{\"x\": \"knee_angle_r\", \"range\": [-300, 0]}", 400, "unreachable"},
+        {"plan outside the surgeries folder", "POST", "/api/surgery", "{\"plan\": \"../model.yaml\"}", 400, "plain file name"},
+        {"malformed plan text", "POST", "/api/surgery", "{\"text\": \"operations: [{bogus: 1}]\"}", 400, "bogus"},
+        {"save name with a folder", "POST", "/api/save", "{\"name\": \"../evil\"}", 400, "letters"},
+        {"mesh path traversal", "GET", "/api/mesh?file=..%2F..%2Fmodel.yaml", "", 400, "plain file name"},
+        {"motion that is not one", "POST", "/api/motion", "{\"text\": \"garbage\", \"name\": \"x.mot\"}", 400, "x.mot"},
+        {"snap of a point that does not exist", "POST", "/api/muscles/soleus_r/snap", "{\"point\": 99}", 400, "99"},
+        {"static path traversal", "GET", "/..%2f..%2f..%2fetc%2fpasswd", "", 400, ".."},
+        {"unknown endpoint", "GET", "/api/nothing", "", 404, "unknown endpoint"},
+        {"unknown method", "DELETE", "/api/model", "", 404, "unknown endpoint"},
+        {"body too large", "POST", "/api/pose", hugeBody(), 413, "1 MiB"},
+    };
+}
+
+TEST(ServerBadRequests, EachGetsAnErrorAndTheServerKeepsAnswering) {
+    TestServer& s = testServer();
+    const std::string id = s.newSession();
+    const Json modelBefore = s.get("/api/model", id).body;
+    ASSERT_FALSE(modelBefore.is_null());
+    const auto cases = corpus();
+    ASSERT_GE(cases.size(), 15u);
+    for (const auto& c : cases) {
+        const Reply r = s.send(c.method, c.path, c.body, id);
+        EXPECT_EQ(r.status, c.status) << c.name << ": " << r.text.substr(0, 300);
+        ASSERT_TRUE(r.body.is_object() && r.body.contains("error")) << c.name << ": " << r.text.substr(0, 300);
+        const std::string message = r.body["error"];
+        EXPECT_FALSE(message.empty()) << c.name;
+        EXPECT_NE(message.find(c.mentions), std::string::npos) << c.name << ": " << message;
+        // Still answering, and the session is as it was.
+        const Reply after = s.get("/api/model", id);
+        ASSERT_EQ(after.status, 200) << "after " << c.name;
+        EXPECT_EQ(after.body, modelBefore) << "after " << c.name;
+    }
+}
+
+TEST(ServerBadRequests, UnknownSessionIs404) {
+    TestServer& s = testServer();
+    for (const char* path : {"/api/model", "/api/model.yaml"}) {
+        const Reply r = s.get(path, "not-a-session");
+        EXPECT_EQ(r.status, 404) << path;
+        EXPECT_NE(r.body.value("error", "").find("unknown session"), std::string::npos);
+    }
+    const Reply p = s.post("/api/pose", Json::object(), "not-a-session");
+    EXPECT_EQ(p.status, 404);
+}
+
+}  // namespace
+}  // namespace sinew::test

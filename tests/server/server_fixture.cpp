@@ -1,0 +1,95 @@
+#include "server_fixture.h"
+
+#include <chrono>
+#include <cstdlib>
+#include <fstream>
+#include <stdexcept>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include "plugin/registry.h"
+#include "support/plugins.h"
+
+namespace sinew::test {
+
+TestServer::TestServer() {
+    const ModelSpec& spec = delp1990Spec();
+    std::string pattern = "/tmp/sinew-server-test-XXXXXX";
+    if (!::mkdtemp(pattern.data())) throw std::runtime_error("mkdtemp failed");
+    scratch_ = pattern;
+    webRoot_ = scratch_ + "/web";
+    saveDir_ = scratch_ + "/saved";
+    ::mkdir(webRoot_.c_str(), 0755);
+    ::mkdir(saveDir_.c_str(), 0755);
+    std::ofstream(webRoot_ + "/index.html") << "<!doctype html><title>Sinew</title><div id=view></div>\n";
+    std::ofstream(webRoot_ + "/app.js") << "export const answer = 42;\n";
+    std::ofstream(scratch_ + "/secret.txt") << "outside the web root\n";
+
+    server::ServerConfig config;
+    config.modelFile = shippedModel("delp1990");
+    config.webRoot = webRoot_;
+    config.saveDir = saveDir_;
+    std::string dir;
+    if (referenceDir("geometry", dir)) {
+        geometry_ = dir;
+        config.geometryDirs.push_back(dir);
+    }
+    server_ = std::make_unique<server::Server>(spec, config);
+    port_ = server_->bindToAnyPort("127.0.0.1");
+    if (port_ <= 0) throw std::runtime_error("cannot bind a loopback port");
+    thread_ = std::thread([this] { server_->listenAfterBind(); });
+    for (int i = 0; i < 200 && !server_->isRunning(); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    client_ = std::make_unique<httplib::Client>("127.0.0.1", port_);
+    client_->set_read_timeout(60, 0);
+    client_->set_keep_alive(true);
+}
+
+TestServer::~TestServer() {
+    client_.reset();
+    server_->stop();
+    if (thread_.joinable()) thread_.join();
+    std::system(("rm -rf '" + scratch_ + "'").c_str());
+}
+
+namespace {
+Reply toReply(const httplib::Result& r) {
+    Reply out;
+    if (!r) return out;
+    out.status = r->status;
+    out.text = r->body;
+    out.body = Json::parse(r->body, nullptr, false);
+    if (out.body.is_discarded()) out.body = nullptr;
+    return out;
+}
+}  // namespace
+
+std::string TestServer::newSession() {
+    Reply r = send("POST", "/api/sessions", "{}");
+    if (r.status != 200) throw std::runtime_error("POST /api/sessions: " + r.text);
+    return r.body.at("session").get<std::string>();
+}
+
+Reply TestServer::get(const std::string& path, const std::string& session) {
+    httplib::Headers headers;
+    if (!session.empty()) headers.emplace("X-Sinew-Session", session);
+    return toReply(client_->Get(path.c_str(), headers));
+}
+
+Reply TestServer::send(const std::string& method, const std::string& path, const std::string& body,
+                       const std::string& session) {
+    httplib::Headers headers;
+    if (!session.empty()) headers.emplace("X-Sinew-Session", session);
+    const char* type = "application/json";
+    if (method == "POST") return toReply(client_->Post(path.c_str(), headers, body, type));
+    if (method == "PATCH") return toReply(client_->Patch(path.c_str(), headers, body, type));
+    if (method == "PUT") return toReply(client_->Put(path.c_str(), headers, body, type));
+    if (method == "DELETE") return toReply(client_->Delete(path.c_str(), headers, body, type));
+    return toReply(client_->Get(path.c_str(), headers));
+}
+
+TestServer& testServer() {
+    static TestServer server;
+    return server;
+}
+
+}  // namespace sinew::test

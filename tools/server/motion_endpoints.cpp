@@ -1,0 +1,83 @@
+// Motions for playback: a .mot/.sto file the server may read, or one a client
+// uploads, as coordinate values (display units) over time.
+#include <algorithm>
+#include <fstream>
+
+#include "model_file.h"
+#include "motion/motion_file.h"
+#include "server_state.h"
+
+namespace sinew::server {
+
+namespace {
+constexpr size_t kMaxFrames = 200000;
+
+Json motionJson(const Model& model, const MotionTable& table) {
+    if (table.time.size() > kMaxFrames) throw badRequest("motion: more than 200000 frames");
+    Json coordinates = Json::object(), ignored = Json::array();
+    for (size_t j = 0; j < table.labels.size(); ++j) {
+        const std::string name = coordinateOfLabel(table.labels[j]);
+        const int c = name.empty() ? -1 : model.findCoordinate(name);
+        if (c < 0) {
+            ignored.push_back(table.labels[j]);
+            continue;
+        }
+        const ModelCoordinate& coord = model.coordinates()[c];
+        // Files in degrees already hold display units; radians need converting.
+        const bool convert = coord.motion == MotionType::Rotational && !table.inDegrees;
+        Json values = Json::array();
+        for (const auto& row : table.rows) values.push_back(convert ? toDisplayUnits(coord.motion, row[j]) : row[j]);
+        coordinates[name] = values;
+    }
+    return {{"time", table.time}, {"coordinates", coordinates}, {"ignored", ignored},
+            {"units", {{"time", "s"}, {"rotations", "deg"}, {"translations", "m"}}}};
+}
+}  // namespace
+
+void addMotionEndpoints(ServerState& state) {
+    state.http.Get("/api/motion", guarded([&state](const httplib::Request& req, httplib::Response& res) {
+        if (!req.has_param("file")) throw badRequest("GET /api/motion: missing query parameter 'file'");
+        const std::string name = req.get_param_value("file");
+        checkPlainFileName(name, "motion");
+        const auto files = motionFiles(state);
+        auto it = std::find_if(files.begin(), files.end(), [&](const auto& f) { return f.first == name; });
+        if (it == files.end()) throw notFound("motion '" + name + "' is not among the model's motions");
+        const MotionTable table = readMotionFile(it->second);
+        auto s = requestSession(state, req);
+        std::lock_guard<std::mutex> lock(s->mutex);
+        sendJson(res, motionJson(*s->model, table));
+    }));
+
+    state.http.Post("/api/motion", guarded([&state](const httplib::Request& req, httplib::Response& res) {
+        const std::string what = "POST /api/motion";
+        const Json body = parseBody(req.body);
+        checkKeys(body, {"text", "name"}, what);
+        const std::string text = toText(requireField(body, "text", what), what + ": text");
+        const std::string name = body.contains("name") ? toText(body["name"], what + ": name") : "motion.mot";
+        checkPlainFileName(name, what + ": name");
+        const size_t dot = name.find_last_of('.');
+        const std::string ext = dot == std::string::npos ? "" : name.substr(dot);
+        if (ext != ".mot" && ext != ".sto" && ext != ".csv") throw badRequest(what + ": name must end in .mot, .sto or .csv");
+        TemporaryFolder folder;
+        const std::string path = folder.path() + "/" + name;
+        {
+            std::ofstream out(path, std::ios::binary);
+            out << text;
+            if (!out) throw std::runtime_error("cannot write a temporary motion file");
+        }
+        MotionTable table;
+        try {
+            table = readMotionFile(path);
+        } catch (const std::exception& e) {
+            // Messages name the temporary path: give the client's name instead.
+            std::string message = e.what();
+            for (size_t at; (at = message.find(path)) != std::string::npos;) message.replace(at, path.size(), name);
+            throw badRequest(message);
+        }
+        auto s = requestSession(state, req);
+        std::lock_guard<std::mutex> lock(s->mutex);
+        sendJson(res, motionJson(*s->model, table));
+    }));
+}
+
+}  // namespace sinew::server

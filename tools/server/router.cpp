@@ -1,0 +1,125 @@
+// The Server: routes, the error policy, and the state every endpoint shares.
+#include <climits>
+#include <cstdlib>
+
+#include "plugin/registry.h"
+#include "server_state.h"
+#include "spec/model_error.h"
+
+namespace sinew::server {
+
+namespace {
+std::string folderOf(const std::string& file) {
+    char* real = ::realpath(file.c_str(), nullptr);
+    std::string path = real ? real : file;
+    std::free(real);
+    const size_t slash = path.find_last_of('/');
+    return slash == std::string::npos ? "." : slash == 0 ? "/" : path.substr(0, slash);
+}
+
+std::vector<std::string> meshFolders(const std::string& modelDir, const ServerConfig& config) {
+    std::vector<std::string> folders = {modelDir + "/geometry"};
+    for (const auto& d : config.geometryDirs) folders.push_back(d);
+    return folders;
+}
+
+const char* statusMessage(int status) {
+    switch (status) {
+    case 400: return "bad request";
+    case 404: return "unknown endpoint";
+    case 405: return "method not allowed";
+    case 413: return "request body too large";
+    case 414: return "request URI too long";
+    default: return "request failed";
+    }
+}
+}  // namespace
+
+ServerState::ServerState(ModelSpec model, ServerConfig c)
+    : config(std::move(c)),
+      modelDir(folderOf(config.modelFile.empty() ? model.sourceFile : config.modelFile)),
+      original(std::make_shared<const ModelSpec>(std::move(model))),
+      originalModel(std::make_unique<Model>(*original, sessionModelOptions())),
+      sessions(original, config.maxSessions),
+      meshes(meshFolders(modelDir, config)) {}
+
+std::shared_ptr<Session> requestSession(ServerState& state, const httplib::Request& req) {
+    std::string id = req.get_header_value("X-Sinew-Session");
+    if (id.empty() && req.has_param("session")) id = req.get_param_value("session");
+    if (id.empty()) throw notFound("unknown session: name it with the X-Sinew-Session header or ?session=ID (POST /api/sessions makes one)");
+    auto s = state.sessions.find(id);
+    if (!s) throw notFound("unknown session '" + id.substr(0, 64) + "' (expired or never made: POST /api/sessions)");
+    return s;
+}
+
+void sendJson(httplib::Response& res, const Json& body, int status) {
+    res.status = status;
+    // Invalid UTF-8 in a name must not throw while answering.
+    res.set_content(body.dump(-1, ' ', false, Json::error_handler_t::replace), "application/json");
+}
+
+httplib::Server::Handler guarded(Handler handler) {
+    return [handler](const httplib::Request& req, httplib::Response& res) {
+        int status = 400;
+        std::string message;
+        try {
+            handler(req, res);
+            return;
+        } catch (const HttpError& e) {
+            status = e.status();
+            message = e.what();
+        } catch (const ModelError& e) {
+            message = e.what();
+        } catch (const Json::exception& e) {
+            message = std::string("bad JSON value: ") + e.what();
+        } catch (const std::exception& e) {
+            message = e.what();
+        } catch (...) {
+            message = "unknown error";
+        }
+        res.headers.clear();
+        sendJson(res, {{"error", message}}, status);
+    };
+}
+
+Server::Server(ModelSpec model, ServerConfig config)
+    : state_(std::make_unique<ServerState>(std::move(model), std::move(config))) {
+    httplib::Server& http = state_->http;
+    http.set_payload_max_length(state_->config.maxBodyBytes);
+    // Errors httplib finds itself (no route, body too large) get a JSON body too.
+    http.set_error_handler(httplib::Server::HandlerWithResponse([](const httplib::Request& req, httplib::Response& res) {
+        if (!res.body.empty()) return httplib::Server::HandlerResponse::Unhandled;
+        std::string message = statusMessage(res.status);
+        if (res.status == 404) message += " " + req.method + " " + req.path.substr(0, 200);
+        if (res.status == 413) message += " (the limit is 1 MiB)";
+        if (res.status == 400) message += " (a POST, PUT or PATCH needs a JSON body, at least {})";
+        sendJson(res, {{"error", message}}, res.status);
+        return httplib::Server::HandlerResponse::Handled;
+    }));
+    http.set_exception_handler([](const httplib::Request&, httplib::Response& res, std::exception_ptr) {
+        sendJson(res, {{"error", "internal error"}}, 500);
+    });
+    addSessionEndpoints(*state_);
+    addModelEndpoints(*state_);
+    addMeshEndpoints(*state_);
+    addPoseEndpoint(*state_);
+    addSweepEndpoint(*state_);
+    addMuscleEndpoints(*state_);
+    addJointEndpoints(*state_);
+    addSurgeryEndpoints(*state_);
+    addSaveEndpoints(*state_);
+    addMotionEndpoints(*state_);
+    addStaticFiles(*state_);  // last: it answers every other GET
+}
+
+Server::~Server() { stop(); }
+
+bool Server::bind(const std::string& host, int port) { return state_->http.bind_to_port(host, port); }
+int Server::bindToAnyPort(const std::string& host) { return state_->http.bind_to_any_port(host); }
+bool Server::listenAfterBind() { return state_->http.listen_after_bind(); }
+void Server::stop() {
+    if (state_->http.is_running()) state_->http.stop();
+}
+bool Server::isRunning() const { return state_->http.is_running(); }
+
+}  // namespace sinew::server
