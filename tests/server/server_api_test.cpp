@@ -138,12 +138,10 @@ TEST(ServerPose, PathsFollowTheKneeAndEqualTheGeometryWorkspace) {
         const auto expected = ws.activePointsInGround(rf);
         const Json& got = r.body["muscles"]["rect_fem_r"];
         ASSERT_EQ(got["points"].size(), expected.size());
-        std::vector<double> flat;
         for (size_t i = 0; i < expected.size(); ++i)
-            for (int k = 0; k < 3; ++k) {
-                EXPECT_NEAR(got["points"][i][k].get<double>(), expected[i][k], 1e-12);
-                flat.push_back(expected[i][k]);
-            }
+            for (int k = 0; k < 3; ++k) EXPECT_NEAR(got["points"][i][k].get<double>(), expected[i][k], 1e-12);
+        const auto& insertion = expected.back();
+        seen.push_back({insertion[0], insertion[1], insertion[2]});
         EXPECT_NEAR(got["length"].get<double>(), ws.length(rf), 1e-12);
         const double force = model.muscleModel(rf).equilibrium(ws.length(rf), 1.0).tendonForce;
         EXPECT_NEAR(got["tendon_force"].get<double>(), force, 1e-9 * std::max(1.0, force));
@@ -152,7 +150,7 @@ TEST(ServerPose, PathsFollowTheKneeAndEqualTheGeometryWorkspace) {
         ws.segmentPose("tibia_r", R, p);
         for (int k = 0; k < 3; ++k) EXPECT_NEAR(r.body["segments"]["tibia_r"]["p"][k].get<double>(), p[k], 1e-12);
         EXPECT_EQ(r.body["muscles"].size(), static_cast<size_t>(model.numMuscles()));
-        seen.push_back(flat);
+        EXPECT_EQ(got["point_names"].back(), delp1990Spec().muscles[rf].path.back().name);
     }
     EXPECT_GT(maxDifference(seen[0], seen[1]), 0.01);  // the insertion moved by centimetres
 }
@@ -304,7 +302,7 @@ TEST(ServerSurgery, ThePostoperativeCurveDiffersAndDownloads) {
     const Reply t = s.post("/api/surgery", {{"text", text}}, id);
     ASSERT_EQ(t.status, 200) << t.text;
     EXPECT_EQ(t.body["operations"], r.body["operations"]);
-    const Reply bad = s.post("/api/surgery", {{"text", "name: x\noperations:\n  - lengthen_tendon: {muscles: [nobody_r], amount: 1 cm}\n"}}, id);
+    const Reply bad = s.post("/api/surgery", {{"text", "sinew_surgery_plan: 1\nname: x\noperations:\n  - {op: lengthen_tendon, muscles: [nobody_r], amount: 1 cm}\n"}}, id);
     EXPECT_EQ(bad.status, 400);
     EXPECT_NE(bad.body.value("error", "").find("nobody_r"), std::string::npos) << bad.text;
 }

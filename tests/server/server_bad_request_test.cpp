@@ -48,7 +48,7 @@ std::vector<BadRequest> corpus() {
         {"postop without a plan", "POST", "/api/sweep", "{\"x\": \"knee_angle_r\", \"model\": \"postop\"}", 400, "surgery"},
         {"sweep range outside the coordinate's", "POST", "/api/sweep", "{\"x\": \"knee_angle_r\", \"range\": [-300, 0]}", 400, "unreachable"},
         {"plan outside the surgeries folder", "POST", "/api/surgery", "{\"plan\": \"../model.yaml\"}", 400, "plain file name"},
-        {"malformed plan text", "POST", "/api/surgery", "{\"text\": \"operations: [{bogus: 1}]\"}", 400, "bogus"},
+        {"malformed plan text", "POST", "/api/surgery", "{\"text\": \"sinew_surgery_plan: 1\\nname: x\\noperations: [{op: bogus}]\"}", 400, "bogus"},
         {"save name with a folder", "POST", "/api/save", "{\"name\": \"../evil\"}", 400, "letters"},
         {"mesh path traversal", "GET", "/api/mesh?file=..%2F..%2Fmodel.yaml", "", 400, "plain file name"},
         {"motion that is not one", "POST", "/api/motion", "{\"text\": \"garbage\", \"name\": \"x.mot\"}", 400, "x.mot"},

@@ -42,6 +42,7 @@ TestServer::TestServer() {
     client_ = std::make_unique<httplib::Client>("127.0.0.1", port_);
     client_->set_read_timeout(60, 0);
     client_->set_keep_alive(true);
+    client_->set_tcp_nodelay(true);
 }
 
 TestServer::~TestServer() {

@@ -86,6 +86,9 @@ Server::Server(ModelSpec model, ServerConfig config)
     : state_(std::make_unique<ServerState>(std::move(model), std::move(config))) {
     httplib::Server& http = state_->http;
     http.set_payload_max_length(state_->config.maxBodyBytes);
+    // Headers and body go out in separate writes: without TCP_NODELAY, Nagle's
+    // algorithm and the peer's delayed ACK hold each answer back by 40 ms.
+    http.set_tcp_nodelay(true);
     // Errors httplib finds itself (no route, body too large) get a JSON body too.
     http.set_error_handler(httplib::Server::HandlerWithResponse([](const httplib::Request& req, httplib::Response& res) {
         if (!res.body.empty()) return httplib::Server::HandlerResponse::Unhandled;
