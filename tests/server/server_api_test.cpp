@@ -244,6 +244,21 @@ TEST(ServerMuscleEdit, MovingAPathPointChangesTheLengthAsTheEngineDoes) {
     EXPECT_GT(std::abs(length - ws0.length(k)), 1e-3);
 }
 
+TEST(ServerMuscleEdit, ThePathAsServedComesBackUnchanged) {
+    TestServer& s = testServer();
+    const std::string id = s.newSession();
+    const Json before = s.post("/api/pose", Json::object(), id).body["muscles"];
+    const Json model = s.get("/api/model", id).body;
+    for (const auto& m : model["muscles"]) {
+        const Reply r = s.patch("/api/muscles/" + m["name"].get<std::string>(), {{"path", m["path"]}}, id);
+        ASSERT_EQ(r.status, 200) << m["name"] << ": " << r.text;
+        EXPECT_EQ(r.body["path"], m["path"]);
+    }
+    const Json after = s.post("/api/pose", Json::object(), id).body["muscles"];
+    for (auto it = before.begin(); it != before.end(); ++it)
+        EXPECT_NEAR(after[it.key()]["length"].get<double>(), it.value()["length"].get<double>(), 1e-15) << it.key();
+}
+
 TEST(ServerJointEdit, MovingAKneeKnotChangesTheMomentArmAndBadKnotsChangeNothing) {
     TestServer& s = testServer();
     const std::string id = s.newSession();

@@ -222,16 +222,22 @@ std::vector<PathPointSpec> pathFromJson(const ModelSpec& spec, const MuscleSpec&
                 if (r.size() != 2) throw badRequest(at + ": range needs 2 numbers");
                 p.rangeMin = r[0] / s;
                 p.rangeMax = r[1] / s;
-            } else if (j.contains("moving")) {
-                throw badRequest(at + ": moving functions cannot be edited here; leave out 'moving' to keep them");
             } else {
                 const PathPointSpec* old = nullptr;
                 for (const auto& q : previous.path)
                     if (q.name == p.name && q.kind == PathPointKind::Moving) old = &q;
                 if (!old) throw badRequest(at + ": a new moving point needs functions; only existing ones can be kept");
-                p.moving = old->moving;
                 if (p.coordinate != old->coordinate)
                     throw badRequest(at + ": a moving point keeps its coordinate '" + old->coordinate + "'");
+                // The path as GET /api/model gave it may come back whole: unchanged
+                // functions are fine, changed ones are refused rather than ignored.
+                if (j.contains("moving")) {
+                    const Json& f = j["moving"];
+                    for (int k = 0; k < 3; ++k)
+                        if (!f.is_array() || f.size() != 3 || f[k] != functionJson(old->moving[k], s, 1))
+                            throw badRequest(at + ": moving functions cannot be edited here; send them unchanged or leave out 'moving'");
+                }
+                p.moving = old->moving;
             }
         }
         out.push_back(std::move(p));
