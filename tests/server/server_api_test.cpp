@@ -259,6 +259,15 @@ TEST(ServerMuscleEdit, ThePathAsServedComesBackUnchanged) {
         EXPECT_NEAR(after[it.key()]["length"].get<double>(), it.value()["length"].get<double>(), 1e-15) << it.key();
 }
 
+TEST(ServerMuscleEdit, ARefusedValueIsNamedWithoutTheFilesLine) {
+    TestServer& s = testServer();
+    const Reply r = s.patch("/api/muscles/soleus_r", {{"parameters", {{"optimal_fiber_length", -0.01}}}}, s.newSession());
+    ASSERT_EQ(r.status, 400);
+    const std::string message = r.body["error"];
+    EXPECT_NE(message.find("muscle 'soleus_r': optimal_fiber_length must be > 0"), std::string::npos) << message;
+    EXPECT_EQ(message.find("model.yaml:"), std::string::npos) << message;  // the value came from the client
+}
+
 TEST(ServerJointEdit, MovingAKneeKnotChangesTheMomentArmAndBadKnotsChangeNothing) {
     TestServer& s = testServer();
     const std::string id = s.newSession();

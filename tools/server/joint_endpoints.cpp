@@ -9,6 +9,7 @@ namespace sinew::server {
 
 namespace {
 constexpr size_t kMaxKnots = 200;
+constexpr double kMaxTranslation = 10.0;  // m: beyond it a knot was dragged off the page
 
 int jointIndex(const ModelSpec& spec, const std::string& name) {
     for (size_t i = 0; i < spec.joints.size(); ++i)
@@ -51,9 +52,12 @@ void addJointEndpoints(ServerState& state) {
         f.x.clear();
         f.y.clear();
         for (size_t i = 0; i < x.size(); ++i) {
+            if (index >= 3 && std::abs(y[i]) > kMaxTranslation)
+                throw badRequest(what + ": y[" + std::to_string(i) + "] is a translation of more than 10 m");
             f.x.push_back(x[i] / xs);
             f.y.push_back(y[i] / ys);
         }
+        f.where = {};  // messages about it must not cite the file's line
         t.function = f;
         s->replaceCurrent(std::move(edited));
         sendJson(res, jointJson(s->current, s->current.joints[j]));

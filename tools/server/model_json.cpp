@@ -8,6 +8,8 @@ namespace sinew::server {
 
 namespace {
 constexpr double kDegrees = 180.0 / M_PI;
+// Beyond this a value is a slip of the mouse, not a body (m).
+constexpr double kMaxLocation = 10.0;
 
 Json vec(const Vec3d& v) { return Json::array({v[0], v[1], v[2]}); }
 
@@ -182,6 +184,7 @@ void applyMusclePatch(const ModelSpec& spec, MuscleSpec& muscle, const Json& pat
                 throw badRequest(what + ": unknown parameter '" + it.key() + "'");
             const double v = toFiniteNumber(it.value(), what + ": " + it.key());
             muscle.parameters[it.key()] = v / parameterScale(it.key());
+            muscle.parameterWhere.erase(it.key());  // the value no longer comes from the file's line
         }
     }
     if (patch.contains("rigid_tendon")) muscle.rigidTendon = toBool(patch["rigid_tendon"], what + ": rigid_tendon");
@@ -207,6 +210,8 @@ std::vector<PathPointSpec> pathFromJson(const ModelSpec& spec, const MuscleSpec&
         if (kind == "fixed" || kind == "conditional") {
             const auto loc = toNumberArray(requireField(j, "location", at), at + ": location");
             if (loc.size() != 3) throw badRequest(at + ": location needs 3 numbers (m)");
+            for (double v : loc)
+                if (std::abs(v) > kMaxLocation) throw badRequest(at + ": location is more than 10 m from the segment's origin");
             p.location = {loc[0], loc[1], loc[2]};
             p.kind = kind == "fixed" ? PathPointKind::Fixed : PathPointKind::Conditional;
         } else if (kind == "moving") {

@@ -1,5 +1,6 @@
 // sinew serve MODEL: the browser front end and its HTTP API (docs/web-api.md).
 #include <csignal>
+#include <cstdlib>
 #include <cstdio>
 #include <pthread.h>
 #include <sys/stat.h>
@@ -39,7 +40,13 @@ int runServe(const ServeOptions& o) {
     config.modelFile = resolveModelPath(o.model);
     config.geometryDirs = o.geometry;
     config.webRoot = o.webRoot;
-    config.saveDir = o.saveDir;
+    // Absolute, so that POST /api/save answers with a path the user can find.
+    if (char* real = ::realpath(o.saveDir.c_str(), nullptr)) {
+        config.saveDir = real;
+        std::free(real);
+    } else {
+        config.saveDir = o.saveDir;
+    }
     config.motionFiles = o.motions;
     ModelSpec spec = loadModelSpec(o.model);
     if (!isFolder(o.webRoot))
