@@ -1,5 +1,6 @@
 // Every endpoint of docs/web-api.md against the engine called directly: the
 // server must answer what the engine computes, in display units.
+#include <chrono>
 #include <cmath>
 #include <fstream>
 #include <sstream>
@@ -460,6 +461,25 @@ TEST(ServerThreads, ConcurrentClientsAllGetAnswers) {
         });
     for (auto& t : threads) t.join();
     EXPECT_EQ(ok.load(), 40);
+}
+
+TEST(ServerThreads, IdleKeepAliveConnectionsDoNotStarveOthers) {
+    // Two browser tabs keep twelve connections open between requests.
+    TestServer& s = testServer();
+    const std::string id = s.newSession();
+    const auto start = std::chrono::steady_clock::now();
+    std::vector<std::unique_ptr<httplib::Client>> idle;
+    for (int i = 0; i < 12; ++i) {
+        idle.push_back(std::make_unique<httplib::Client>("127.0.0.1", s.port()));
+        idle.back()->set_keep_alive(true);
+        auto r = idle.back()->Post("/api/pose", {{"X-Sinew-Session", id}}, "{}", "application/json");
+        ASSERT_TRUE(r && r->status == 200);
+    }
+    httplib::Client fresh("127.0.0.1", s.port());
+    auto r = fresh.Post("/api/pose", {{"X-Sinew-Session", id}}, "{}", "application/json");
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    ASSERT_TRUE(r && r->status == 200);
+    EXPECT_LT(seconds, 2.0);  // none queued behind an idle connection's 5 s keep-alive
 }
 
 TEST(ServerMeshGeometry, SplitsQuadsAndFindsTheNearestPoint) {

@@ -57,7 +57,7 @@ void addJointEndpoints(ServerState& state) {
             f.x.push_back(x[i] / xs);
             f.y.push_back(y[i] / ys);
         }
-        f.where = {};  // messages about it must not cite the file's line
+        f.where = SourceLocation{"edit", 0};  // messages about it must not cite the file's line
         t.function = f;
         s->replaceCurrent(std::move(edited));
         sendJson(res, jointJson(s->current, s->current.joints[j]));

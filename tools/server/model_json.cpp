@@ -184,7 +184,8 @@ void applyMusclePatch(const ModelSpec& spec, MuscleSpec& muscle, const Json& pat
                 throw badRequest(what + ": unknown parameter '" + it.key() + "'");
             const double v = toFiniteNumber(it.value(), what + ": " + it.key());
             muscle.parameters[it.key()] = v / parameterScale(it.key());
-            muscle.parameterWhere.erase(it.key());  // the value no longer comes from the file's line
+            // Messages about the value must name the edit, not the file's line.
+            muscle.parameterWhere[it.key()] = SourceLocation{"edit", 0};
         }
     }
     if (patch.contains("rigid_tendon")) muscle.rigidTendon = toBool(patch["rigid_tendon"], what + ": rigid_tendon");
@@ -202,6 +203,7 @@ std::vector<PathPointSpec> pathFromJson(const ModelSpec& spec, const MuscleSpec&
         if (!j.is_object()) throw badRequest(at + ": expected an object");
         checkKeys(j, {"name", "kind", "segment", "location", "coordinate", "range", "moving"}, at);
         PathPointSpec p;
+        p.where = SourceLocation{"edit", 0};
         p.name = j.contains("name") ? toText(j["name"], at + ": name") : previous.name + "-P" + std::to_string(i + 1);
         const std::string kind = j.contains("kind") ? toText(j["kind"], at + ": kind") : "fixed";
         p.segment = toText(requireField(j, "segment", at), at + ": segment");

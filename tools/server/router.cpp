@@ -89,6 +89,11 @@ Server::Server(ModelSpec model, ServerConfig config)
     // Headers and body go out in separate writes: without TCP_NODELAY, Nagle's
     // algorithm and the peer's delayed ACK hold each answer back by 40 ms.
     http.set_tcp_nodelay(true);
+    // A browser keeps up to six connections open, each holding a pool thread
+    // while idle (keep-alive): with httplib's default of 8 threads, two tabs
+    // would leave requests waiting for a connection to time out.
+    http.new_task_queue = [] { return new httplib::ThreadPool(32); };
+    http.set_keep_alive_max_count(1000);  // a dragged slider is many requests on one connection
     // Errors httplib finds itself (no route, body too large) get a JSON body too.
     http.set_error_handler(httplib::Server::HandlerWithResponse([](const httplib::Request& req, httplib::Response& res) {
         if (!res.body.empty()) return httplib::Server::HandlerResponse::Unhandled;
