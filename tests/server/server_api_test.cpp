@@ -81,6 +81,17 @@ TEST(ServerSessions, EachClientGetsItsOwnIdAndUnknownIdsAre404) {
     EXPECT_EQ(s.get("/api/model?session=" + a).status, 200);
 }
 
+TEST(ServerSessions, TheLeastRecentlyUsedGoesBeyond32) {
+    TestServer& s = testServer();
+    const std::string oldest = s.newSession(), kept = s.newSession();
+    for (int i = 0; i < 31; ++i) {
+        s.newSession();
+        if (i == 15) ASSERT_EQ(s.get("/api/model", kept).status, 200);  // used: no longer among the oldest
+    }
+    EXPECT_EQ(s.get("/api/model", oldest).status, 404);
+    EXPECT_EQ(s.get("/api/model", kept).status, 200);
+}
+
 TEST(ServerModel, DescribesSegmentsJointsCoordinatesMusclesInDisplayUnits) {
     TestServer& s = testServer();
     const Reply r = s.get("/api/model", s.newSession());

@@ -8,6 +8,7 @@
 //                         43 muscles, as the view asks at each slider step while
 //                         dragging (30 fps needs it well under 33 ms).
 //   Server/Sweep          the 100-pose sweep alone.
+//   Server/Model          GET /api/model, which the front end reloads after each edit.
 // Times are wall-clock per request pair (or request), client and server in one process.
 #include <benchmark/benchmark.h>
 
@@ -101,5 +102,19 @@ void Sweep(benchmark::State& state) {
     for (auto _ : state) check(c->Post("/api/sweep", h, sweep, "application/json"), state);
 }
 BENCHMARK(Sweep)->Name("Server/Sweep")->Unit(benchmark::kMillisecond)->UseRealTime();
+
+void ModelDescription(benchmark::State& state) {
+    BenchServer& s = benchServer();
+    auto c = client(s);
+    const httplib::Headers h = {{"X-Sinew-Session", s.session}};
+    size_t bytes = 0;
+    for (auto _ : state) {
+        auto r = c->Get("/api/model", h);
+        check(r, state);
+        if (r) bytes = r->body.size();
+    }
+    state.counters["bytes"] = static_cast<double>(bytes);
+}
+BENCHMARK(ModelDescription)->Name("Server/Model")->Unit(benchmark::kMillisecond)->UseRealTime();
 
 }  // namespace
