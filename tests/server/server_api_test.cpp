@@ -331,7 +331,12 @@ TEST(ServerSurgery, ThePostoperativeCurveDiffersAndDownloads) {
                             seriesOf(s.post("/api/sweep", sweep, id).body, "soleus_r")), 1.0);
     const Reply file = s.get("/api/surgery/model.yaml?session=" + id);
     ASSERT_EQ(file.status, 200);
-    EXPECT_NE(file.text.find("muscles:"), std::string::npos);
+    // The download is the post-operative model: the Achilles tendon 1 cm longer.
+    const std::string copy = s.saveDir() + "/postop-download.yaml";
+    std::ofstream(copy) << file.text;
+    const ModelSpec post = readModelFile(copy);
+    EXPECT_NEAR(post.findMuscle("soleus_r")->parameters.at("tendon_slack_length"),
+                delp1990Spec().findMuscle("soleus_r")->parameters.at("tendon_slack_length") + 0.01, 1e-12);
 
     // The same plan sent as text gives the same operations.
     const std::string text = readText(std::string(SINEW_MODELS_DIR) + "/delp1990/surgeries/achilles-lengthening-tp-transfer.yaml");
@@ -446,7 +451,7 @@ TEST(ServerStatic, ServesTheWebRootAndNothingElse) {
     EXPECT_NE(index.text.find("<title>Sinew</title>"), std::string::npos);
     EXPECT_NE(s.get("/app.js").text.find("answer"), std::string::npos);
     for (const char* path : {"/../secret.txt", "/..%2fsecret.txt", "/%2e%2e/secret.txt", "/a/../../secret.txt",
-                             "/..%5csecret.txt", "/nothing-here.js"}) {
+                             "/..%5csecret.txt", "/nothing-here.js", "/link.txt"}) {
         const Reply r = s.get(path);
         EXPECT_TRUE(r.status == 400 || r.status == 404) << path << ": " << r.status;
         EXPECT_EQ(r.text.find("outside the web root"), std::string::npos) << path;

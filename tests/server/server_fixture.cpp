@@ -24,6 +24,9 @@ TestServer::TestServer() {
     std::ofstream(webRoot_ + "/index.html") << "<!doctype html><title>Sinew</title><div id=view></div>\n";
     std::ofstream(webRoot_ + "/app.js") << "export const answer = 42;\n";
     std::ofstream(scratch_ + "/secret.txt") << "outside the web root\n";
+    // A link inside the web root to a file outside it must not be served either.
+    if (::symlink((scratch_ + "/secret.txt").c_str(), (webRoot_ + "/link.txt").c_str()) != 0)
+        throw std::runtime_error("symlink failed");
 
     server::ServerConfig config;
     config.modelFile = shippedModel("delp1990");
