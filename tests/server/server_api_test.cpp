@@ -410,6 +410,15 @@ TEST(ServerMesh, ServesTrianglesAndUnitNormals) {
     TestServer& s = testServer();
     EXPECT_EQ(s.get("/api/mesh?file=no_such.vtp").status, 404);
     EXPECT_EQ(s.get("/api/mesh?file=..%2Fmodel.yaml").status, 400);
+    EXPECT_EQ(s.get("/api/mesh?file=model.yaml").status, 404);  // in the model's folder, but not a mesh
+    const Reply binary = s.get("/api/mesh?file=binary.vtp");
+    EXPECT_EQ(binary.status, 404);  // the view draws a stand-in
+    EXPECT_NE(binary.body.value("error", "").find("ascii"), std::string::npos) << binary.text;
+    const Reply square = s.get("/api/mesh?file=square.vtp");  // from the second --geometry folder
+    ASSERT_EQ(square.status, 200) << square.text;
+    EXPECT_EQ(square.body["positions"], Json::parse("[0,0,0,1,0,0,1,1,0,0,1,0]"));
+    EXPECT_EQ(square.body["triangles"], Json::parse("[0,1,2,0,2,3]"));
+    EXPECT_EQ(square.body["normals"][2], 1);
     if (!s.hasMeshes()) GTEST_SKIP() << "reference meshes absent";
     const Reply r = s.get("/api/mesh?file=femur_r.vtp");
     ASSERT_EQ(r.status, 200);

@@ -37,6 +37,17 @@ TestServer::TestServer() {
         geometry_ = dir;
         config.geometryDirs.push_back(dir);
     }
+    // A second mesh folder of our own: a unit square as one quad, and a mesh with binary data.
+    const std::string meshes = scratch_ + "/meshes";
+    ::mkdir(meshes.c_str(), 0755);
+    const std::string head = "<?xml version=\"1.0\"?><VTKFile type=\"PolyData\"><PolyData><Piece NumberOfPoints=\"4\" NumberOfPolys=\"1\">";
+    const std::string polys = "<Polys><DataArray type=\"Int32\" Name=\"connectivity\" format=\"ascii\">0 1 2 3</DataArray>"
+                              "<DataArray type=\"Int32\" Name=\"offsets\" format=\"ascii\">4</DataArray></Polys></Piece></PolyData></VTKFile>";
+    std::ofstream(meshes + "/square.vtp") << head << "<Points><DataArray type=\"Float32\" NumberOfComponents=\"3\" format=\"ascii\">"
+                                             "0 0 0 1 0 0 1 1 0 0 1 0</DataArray></Points>" << polys;
+    std::ofstream(meshes + "/binary.vtp") << head << "<Points><DataArray type=\"Float32\" NumberOfComponents=\"3\" format=\"binary\">"
+                                             "AAAAAA==</DataArray></Points>" << polys;
+    config.geometryDirs.push_back(meshes);
     server_ = std::make_unique<server::Server>(spec, config);
     port_ = server_->bindToAnyPort("127.0.0.1");
     if (port_ <= 0) throw std::runtime_error("cannot bind a loopback port");

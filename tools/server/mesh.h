@@ -36,6 +36,9 @@ struct NearestPoint {
 /// Collision Detection, 5.1.5: closest point on a triangle).
 NearestPoint nearestPointOnMesh(const Mesh& mesh, const std::array<double, 3>& p);
 
+/// True for the file names the server reads as meshes (.vtp).
+bool isMeshFileName(const std::string& file);
+
 /// Meshes by file name, found in a list of folders and read once.
 class MeshCache {
 public:

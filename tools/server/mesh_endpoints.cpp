@@ -11,13 +11,24 @@ void checkPlainFileName(const std::string& name, const std::string& what) {
         throw badRequest(what + ": '" + name.substr(0, 64) + "' must be a plain file name (no folders, no '..')");
 }
 
+bool isMeshFileName(const std::string& file) {
+    return file.size() > 4 && file.compare(file.size() - 4, 4, ".vtp") == 0;
+}
+
 void addMeshEndpoints(ServerState& state) {
     state.http.Get("/api/mesh", guarded([&state](const httplib::Request& req, httplib::Response& res) {
         if (!req.has_param("file")) throw badRequest("GET /api/mesh: missing query parameter 'file'");
         const std::string file = req.get_param_value("file");
         checkPlainFileName(file, "mesh");
-        auto text = state.meshes.json(file);
-        if (!text) throw notFound("mesh '" + file + "' is not in the model's geometry/ folder or a --geometry folder");
+        // 404 for everything the view cannot use, so that it draws a stand-in.
+        if (!isMeshFileName(file)) throw notFound("mesh '" + file + "': only VTK PolyData (.vtp) meshes are read");
+        std::shared_ptr<const std::string> text;
+        try {
+            text = state.meshes.json(file);
+        } catch (const std::exception& e) {
+            throw notFound(e.what());
+        }
+        if (!text) throw notFound("mesh '" + file + "' is not in the model's geometry/ folder, a --geometry folder or the model's folder");
         res.set_content(*text, "application/json");
     }));
 }

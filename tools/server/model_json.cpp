@@ -146,7 +146,7 @@ Json modelJson(const Session& session, MeshCache& meshes, const ModelListing& li
         Json meshList = Json::array();
         for (const auto& file : s.meshes) {
             const bool plain = file.find('/') == std::string::npos && file.find('\\') == std::string::npos;
-            meshList.push_back({{"file", file}, {"available", plain && !meshes.locate(file).empty()}});
+            meshList.push_back({{"file", file}, {"available", plain && isMeshFileName(file) && !meshes.locate(file).empty()}});
         }
         segments.push_back({{"name", s.name}, {"parent", parent}, {"joint", jointName}, {"meshes", meshList},
                             {"mass", s.mass}});

@@ -71,7 +71,7 @@ void addMuscleEndpoints(ServerState& state) {
         std::string meshFile;
         if (segment)
             for (const auto& file : segment->meshes) {
-                if (file.find('/') != std::string::npos) continue;
+                if (file.find('/') != std::string::npos || !isMeshFileName(file)) continue;
                 auto mesh = state.meshes.find(file);
                 if (!mesh) continue;
                 const NearestPoint n = nearestPointOnMesh(*mesh, point.location);

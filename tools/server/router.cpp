@@ -5,6 +5,7 @@
 #include "plugin/registry.h"
 #include "server_state.h"
 #include "spec/model_error.h"
+#include "util/model_path.h"
 
 namespace sinew::server {
 
@@ -17,9 +18,14 @@ std::string folderOf(const std::string& file) {
     return slash == std::string::npos ? "." : slash == 0 ? "/" : path.substr(0, slash);
 }
 
-std::vector<std::string> meshFolders(const std::string& modelDir, const ServerConfig& config) {
+// <model folder>/geometry, then --geometry, then what every command searches
+// (the model folder, SINEW_GEOMETRY_PATH).
+std::vector<std::string> meshFolders(const std::string& modelDir, const ModelSpec& spec, const ServerConfig& config) {
     std::vector<std::string> folders = {modelDir + "/geometry"};
     for (const auto& d : config.geometryDirs) folders.push_back(d);
+    folders.push_back(modelDir);
+    const auto common = geometrySearchPath(spec);
+    for (size_t i = 2; i < common.size(); ++i) folders.push_back(common[i]);
     return folders;
 }
 
@@ -41,7 +47,7 @@ ServerState::ServerState(ModelSpec model, ServerConfig c)
       original(std::make_shared<const ModelSpec>(std::move(model))),
       originalModel(std::make_unique<Model>(*original, sessionModelOptions())),
       sessions(original, config.maxSessions),
-      meshes(meshFolders(modelDir, config)) {}
+      meshes(meshFolders(modelDir, *original, config)) {}
 
 std::shared_ptr<Session> requestSession(ServerState& state, const httplib::Request& req) {
     std::string id = req.get_header_value("X-Sinew-Session");
