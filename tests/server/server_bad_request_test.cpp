@@ -1,6 +1,9 @@
 // The bad-request corpus: each request must get 400, 404 or 413 with a JSON
 // {"error": ...} that says what was wrong, must change nothing, and the
 // server must answer normally afterwards.
+#include <iterator>
+#include <random>
+
 #include <gtest/gtest.h>
 
 #include "server_fixture.h"
@@ -94,6 +97,71 @@ TEST(ServerBadRequests, UnknownSessionIs404) {
     }
     const Reply p = s.post("/api/pose", Json::object(), "not-a-session");
     EXPECT_EQ(p.status, 404);
+}
+
+}  // namespace
+}  // namespace sinew::test
+
+namespace sinew::test {
+namespace {
+
+// Valid requests with one field at a time replaced by a value of another type
+// or an extreme: every answer must be a JSON success or a 4xx error with a
+// message, never a crash, a hang or a 500.
+Json randomValue(std::mt19937& rng) {
+    static const Json values[] = {nullptr, true, 0, -1, 1, 3, 1e300, -1e300, 2147483648.0, -0.0, 1e-320, "", "all",
+                                  "knee_angle_r", "group:", "../../x", std::string(5000, 'a'), Json::array(),
+                                  Json::array({1, 2}), Json::array({"a"}), Json::object(), Json{{"knee_angle_r", "x"}},
+                                  Json{{"knee_angle_r", 1e9}}, 100000, -100000, 0.5};
+    return values[std::uniform_int_distribution<size_t>(0, std::size(values) - 1)(rng)];
+}
+
+TEST(ServerBadRequests, MutatedRequestsNeverBreakTheServer) {
+    TestServer& s = testServer();
+    struct Endpoint {
+        const char* method;
+        const char* path;
+        Json body;
+    };
+    const std::vector<Endpoint> endpoints = {
+        {"POST", "/api/pose", {{"pose", {{"knee_angle_r", -30}, {"hip_flexion_r", 10}}}}},
+        {"POST", "/api/sweep", {{"x", "knee_angle_r"}, {"points", 50}, {"quantity", "moment"}, {"about", "knee_angle_r"},
+                                {"muscles", "group:knee_extensors"}, {"total", true}, {"pose", {{"hip_flexion_r", 30}}},
+                                {"activation", 0.5}, {"range", {-90, 0}}, {"model", "current"}}},
+        {"PATCH", "/api/muscles/soleus_r", {{"parameters", {{"tendon_slack_length", 0.26}, {"pennation_angle", 20}}},
+                                            {"activation", 0.7}, {"rigid_tendon", false}}},
+        {"PUT", "/api/joints/knee_r/functions/4", {{"x", {-120, -60, 0}}, {"y", {-0.42, -0.40, -0.396}}}},
+        {"POST", "/api/muscles/rect_fem_r/snap", {{"point", 1}}},
+        {"POST", "/api/surgery", {{"plan", "hamstring-lengthening.yaml"}}},
+        {"POST", "/api/motion", {{"text", "time\tknee_angle_r\n0\t0\n1\t-1\n"}, {"name", "m.mot"}}},
+        {"POST", "/api/save", {{"name", "fuzzed"}}},
+    };
+    std::mt19937 rng(8);
+    int answered = 0;
+    for (const auto& e : endpoints) {
+        const std::string id = s.newSession();
+        for (int trial = 0; trial < 40; ++trial) {
+            Json body = e.body;
+            std::vector<Json*> slots;
+            for (auto& [key, value] : body.items()) {
+                slots.push_back(&value);
+                if (value.is_object())
+                    for (auto& [k2, v2] : value.items()) slots.push_back(&v2);
+            }
+            *slots[std::uniform_int_distribution<size_t>(0, slots.size() - 1)(rng)] = randomValue(rng);
+            if (trial % 7 == 0) body[std::string("extra")] = 1;
+            const Reply r = s.send(e.method, e.path, body.dump(), id);
+            ASSERT_TRUE(r.status == 200 || r.status == 400 || r.status == 404 || r.status == 409)
+                << e.method << " " << e.path << " " << body.dump().substr(0, 200) << " -> " << r.status << " " << r.text.substr(0, 200);
+            if (r.status != 200) {
+                ASSERT_TRUE(r.body.is_object() && r.body.contains("error")) << r.text.substr(0, 200);
+                EXPECT_FALSE(r.body["error"].get<std::string>().empty());
+            }
+            ++answered;
+        }
+        EXPECT_EQ(s.get("/api/model", id).status, 200) << "after fuzzing " << e.path;
+    }
+    EXPECT_EQ(answered, 320);
 }
 
 }  // namespace
