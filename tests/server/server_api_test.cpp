@@ -439,13 +439,15 @@ TEST(ServerMesh, ServesTrianglesAndUnitNormals) {
 TEST(ServerMotion, ReadsUploadedAndListedMotionsInDegrees) {
     TestServer& s = testServer();
     const std::string id = s.newSession();
-    const std::string mot = "walk\nversion=1\nnRows=3\nnColumns=3\ninDegrees=no\nendheader\n"
-                            "time\tknee_angle_r\tnot_a_coordinate\n0\t0\t1\n0.5\t-0.5\t2\n1\t-1\t3\n";
+    const std::string mot = "walk\nversion=1\nnRows=3\nnColumns=4\ninDegrees=no\nendheader\n"
+                            "time\tknee_angle_r\tnot_a_coordinate\tmtp_angle_r\n0\t0\t1\t0\n0.5\t-0.5\t2\t0\n1\t-1\t3\t1\n";
     const Reply r = s.post("/api/motion", {{"text", mot}, {"name", "walk.mot"}}, id);
     ASSERT_EQ(r.status, 200) << r.text;
     EXPECT_EQ(r.body["time"].size(), 3u);
     EXPECT_NEAR(r.body["coordinates"]["knee_angle_r"][2].get<double>(), -1.0 / kDeg, 1e-9);
     EXPECT_FALSE(r.body["coordinates"].contains("not_a_coordinate"));
+    EXPECT_EQ(r.body["ignored"], Json::array({"not_a_coordinate"}));
+    EXPECT_EQ(r.body["out_of_range"], Json::array({"mtp_angle_r"}));  // 57 degrees, beyond its 30
     const Reply bad = s.post("/api/motion", {{"text", "time\tknee\n0\tx\n"}, {"name", "bad.mot"}}, id);
     EXPECT_EQ(bad.status, 400);
     EXPECT_NE(bad.body.value("error", "").find("bad.mot"), std::string::npos) << bad.text;

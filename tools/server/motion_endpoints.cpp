@@ -14,7 +14,7 @@ constexpr size_t kMaxFrames = 200000;
 
 Json motionJson(const Model& model, const MotionTable& table) {
     if (table.time.size() > kMaxFrames) throw badRequest("motion: more than 200000 frames");
-    Json coordinates = Json::object(), ignored = Json::array();
+    Json coordinates = Json::object(), ignored = Json::array(), outOfRange = Json::array();
     for (size_t j = 0; j < table.labels.size(); ++j) {
         const std::string name = coordinateOfLabel(table.labels[j]);
         const int c = name.empty() ? -1 : model.findCoordinate(name);
@@ -26,10 +26,18 @@ Json motionJson(const Model& model, const MotionTable& table) {
         // Files in degrees already hold display units; radians need converting.
         const bool convert = coord.motion == MotionType::Rotational && !table.inDegrees;
         Json values = Json::array();
-        for (const auto& row : table.rows) values.push_back(convert ? toDisplayUnits(coord.motion, row[j]) : row[j]);
+        bool outside = false;
+        const double lo = toDisplayUnits(coord.motion, coord.rangeMin), hi = toDisplayUnits(coord.motion, coord.rangeMax);
+        for (const auto& row : table.rows) {
+            const double v = convert ? toDisplayUnits(coord.motion, row[j]) : row[j];
+            outside = outside || (coord.clamped && (v < lo - 1e-9 || v > hi + 1e-9));
+            values.push_back(v);
+        }
         coordinates[name] = values;
+        // Kept as recorded; a pose outside a clamped range is refused, so the player must clamp.
+        if (outside) outOfRange.push_back(name);
     }
-    return {{"time", table.time}, {"coordinates", coordinates}, {"ignored", ignored},
+    return {{"time", table.time}, {"coordinates", coordinates}, {"ignored", ignored}, {"out_of_range", outOfRange},
             {"units", {{"time", "s"}, {"rotations", "deg"}, {"translations", "m"}}}};
 }
 }  // namespace
