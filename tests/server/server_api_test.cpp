@@ -167,6 +167,18 @@ TEST(ServerPose, PathsFollowTheKneeAndEqualTheGeometryWorkspace) {
     EXPECT_GT(maxDifference(seen[0], seen[1]), 0.01);  // the insertion moved by centimetres
 }
 
+TEST(ServerPose, AnswersUncompressedWhateverTheBrowserAccepts) {
+    // Brotli at httplib's quality would cost 100 ms per pose answer.
+    TestServer& s = testServer();
+    httplib::Client c("127.0.0.1", s.port());
+    auto r = c.Post("/api/pose", {{"X-Sinew-Session", s.newSession()}, {"Accept-Encoding", "gzip, deflate, br"}}, "{}",
+                    "application/json");
+    ASSERT_TRUE(r);
+    EXPECT_EQ(r->status, 200);
+    EXPECT_EQ(r->get_header_value("Content-Encoding"), "");
+    EXPECT_TRUE(Json::parse(r->body).contains("muscles"));
+}
+
 TEST(ServerSweep, EqualsSweepMusclesAndSumsTheTotal) {
     TestServer& s = testServer();
     const std::string id = s.newSession();

@@ -100,6 +100,14 @@ Server::Server(ModelSpec model, ServerConfig config)
     // would leave requests waiting for a connection to time out.
     http.new_task_queue = [] { return new httplib::ThreadPool(32); };
     http.set_keep_alive_max_count(1000);  // a dragged slider is many requests on one connection
+    // No compression: httplib compresses whatever the client accepts, and its
+    // Brotli (quality 11) takes 100 ms for one 20 kB pose answer, gzip 10 ms,
+    // against 3 ms to send it plain; a server on this machine gains nothing.
+    // The request is httplib's own non-const object, handed to us as const.
+    http.set_pre_routing_handler([](const httplib::Request& req, httplib::Response&) {
+        const_cast<httplib::Request&>(req).headers.erase("Accept-Encoding");
+        return httplib::Server::HandlerResponse::Unhandled;
+    });
     // Errors httplib finds itself (no route, body too large) get a JSON body too.
     http.set_error_handler(httplib::Server::HandlerWithResponse([](const httplib::Request& req, httplib::Response& res) {
         if (!res.body.empty()) return httplib::Server::HandlerResponse::Unhandled;
