@@ -1,0 +1,297 @@
+// A uPlot chart with labelled axes, a legend, and CSV and PNG export of exactly what is drawn.
+import uPlot from 'uplot';
+import 'uplot/dist/uPlot.min.css';
+import './plots.css';
+
+// Okabe–Ito first (distinguishable with the common colour-vision deficiencies), then darker extras.
+export const PALETTE = ['#0072B2', '#D55E00', '#009E73', '#CC79A7', '#E69F00', '#56B4E9', '#000000',
+  '#8C564B', '#7F7F7F', '#A6761D', '#17BECF', '#B8860B'];
+
+export const HELD_DASH = [8, 5];
+
+const FONT_FAMILY = 'system-ui, -apple-system, "Segoe UI", Roboto, "DejaVu Sans", sans-serif';
+const AXIS_FONT = `12px ${FONT_FAMILY}`;
+const LABEL_FONT = `600 13px ${FONT_FAMILY}`;
+
+function formatNumber(v) {
+  if (v == null || !Number.isFinite(v)) return '—';
+  const a = Math.abs(v);
+  if (a !== 0 && (a < 0.01 || a >= 1e5)) return v.toExponential(2);
+  return a >= 100 ? v.toFixed(0) : a >= 10 ? v.toFixed(1) : v.toFixed(2);
+}
+
+function csvField(text) {
+  const s = String(text);
+  return /[",\n]/.test(s) ? `"${s.replace(/"/g, '""')}"` : s;
+}
+
+function sameArray(a, b) {
+  if (a === b) return true;
+  if (!a || !b || a.length !== b.length) return false;
+  for (let i = 0; i < a.length; i++) if (a[i] !== b[i]) return false;
+  return true;
+}
+
+/**
+ * Puts series sampled at different x (a held curve of another range, say) on one x axis.
+ * Values missing at an x become null; uPlot's spanGaps joins the points either side.
+ */
+export function alignSeries(series) {
+  if (series.length === 0) return { x: [], columns: [] };
+  const first = series[0].x;
+  if (series.every((s) => sameArray(s.x, first))) {
+    return { x: first.slice(), columns: series.map((s) => s.values.slice()) };
+  }
+  const all = Array.from(new Set(series.flatMap((s) => s.x))).sort((a, b) => a - b);
+  const index = new Map(all.map((v, i) => [v, i]));
+  const columns = series.map((s) => {
+    const col = new Array(all.length).fill(null);
+    s.x.forEach((xv, i) => { col[index.get(xv)] = s.values[i]; });
+    return col;
+  });
+  return { x: all, columns };
+}
+
+export function triggerDownload(filename, href) {
+  const a = document.createElement('a');
+  a.href = href;
+  a.download = filename;
+  document.body.appendChild(a);
+  a.click();
+  a.remove();
+}
+
+export class Chart {
+  /**
+   * container: the element the chart fills (its width); options.title is drawn above the plot and
+   * into the PNG.
+   */
+  constructor(container, { title = '', height = 300, emptyText = 'Nothing plotted yet.' } = {}) {
+    this.root = document.createElement('div');
+    this.root.className = 'sinew-chart';
+    this.titleEl = document.createElement('div');
+    this.titleEl.className = 'sinew-chart-title';
+    this.plotEl = document.createElement('div');
+    this.plotEl.className = 'sinew-chart-plot';
+    this.messageEl = document.createElement('div');
+    this.messageEl.className = 'sinew-chart-message';
+    this.root.append(this.titleEl, this.plotEl, this.messageEl);
+    container.appendChild(this.root);
+    this.height = height;
+    this.title = title;
+    this.titleEl.textContent = title;
+    this.state = null;
+    this.u = null;
+    this.showMessage(emptyText);
+    this.resizeObserver = new ResizeObserver(() => this.fitWidth());
+    this.resizeObserver.observe(this.root);
+  }
+
+  width() {
+    return Math.max(320, Math.floor(this.root.clientWidth || 600));
+  }
+
+  fitWidth() {
+    if (this.u) {
+      const w = this.width();
+      if (Math.abs(w - this.u.width) > 1) this.u.setSize({ width: w, height: this.height });
+    }
+  }
+
+  showMessage(text, isError = false) {
+    this.messageEl.textContent = text || '';
+    this.messageEl.hidden = !text;
+    this.messageEl.classList.toggle('error', !!isError);
+  }
+
+  setTitle(title) {
+    this.title = title;
+    this.titleEl.textContent = title;
+  }
+
+  /**
+   * series: [{name, x: [...], values: [...], key (colour key, default name), dash, width}]
+   * xLabel, yLabel: axis labels with units.
+   */
+  set({ title, xLabel, yLabel, series }) {
+    if (title !== undefined) this.setTitle(title);
+    const { x, columns } = alignSeries(series);
+    const colours = new Map();
+    const colourOf = (key) => {
+      if (!colours.has(key)) colours.set(key, PALETTE[colours.size % PALETTE.length]);
+      return colours.get(key);
+    };
+    const styled = series.map((s) => ({
+      name: s.name,
+      colour: s.colour || colourOf(s.key || s.name),
+      dash: s.dash || null,
+      width: s.width || 2,
+    }));
+    this.state = { xLabel, yLabel, x, columns, styled };
+    this.render();
+    this.showMessage(series.length ? '' : 'No curve: choose at least one muscle.');
+  }
+
+  render() {
+    if (this.u) {
+      this.u.destroy();
+      this.u = null;
+    }
+    const { xLabel, yLabel, x, columns, styled } = this.state;
+    const axis = (label, extra) => ({
+      label,
+      labelFont: LABEL_FONT,
+      labelSize: 22,
+      font: AXIS_FONT,
+      stroke: '#1d1d1f',
+      grid: { stroke: '#e3e6ea', width: 1 },
+      ticks: { stroke: '#b8bec6', width: 1 },
+      ...extra,
+    });
+    const opts = {
+      width: this.width(),
+      height: this.height,
+      pxAlign: false,
+      scales: { x: { time: false } },
+      axes: [
+        axis(xLabel),
+        axis(yLabel, { size: 64, values: (u, vals) => vals.map((v) => formatNumber(v)) }),
+      ],
+      series: [
+        { label: xLabel.replace(/\s*\(.*$/, ''), value: (u, v) => formatNumber(v) },
+        ...styled.map((s) => ({
+          label: s.name,
+          stroke: s.colour,
+          width: s.width,
+          dash: s.dash || undefined,
+          spanGaps: true,
+          points: { show: false },
+          value: (u, v) => formatNumber(v),
+        })),
+      ],
+      legend: { show: true, live: true },
+      cursor: { drag: { x: true, y: false, setScale: true } },
+    };
+    this.u = new uPlot(opts, [x, ...columns], this.plotEl);
+  }
+
+  /** What is plotted, in display units: {x, series: [{name, values}], xLabel, yLabel}. */
+  data() {
+    if (!this.state) return null;
+    const { x, columns, styled, xLabel, yLabel } = this.state;
+    return {
+      x: x.slice(),
+      series: styled.map((s, i) => ({ name: s.name, values: columns[i].slice() })),
+      xLabel,
+      yLabel,
+    };
+  }
+
+  csv() {
+    if (!this.state) return '';
+    const { x, columns, styled, xLabel, yLabel } = this.state;
+    const unit = /\(([^;)]*)/.exec(yLabel);
+    const header = [xLabel, ...styled.map((s) => `${s.name}${unit ? ` (${unit[1]})` : ''}`)];
+    const lines = [`# ${this.title ? `${this.title}: ` : ''}${yLabel}`, header.map(csvField).join(',')];
+    for (let i = 0; i < x.length; i++) {
+      lines.push([x[i], ...columns.map((c) => (c[i] == null ? '' : c[i]))].join(','));
+    }
+    return `${lines.join('\n')}\n`;
+  }
+
+  /** The chart as a PNG data URL: title, the uPlot canvas (axes and their labels) and a legend. */
+  pngDataURL() {
+    if (!this.u) return null;
+    const src = this.u.ctx.canvas;
+    const ratio = src.width / this.u.width;
+    const pad = 12 * ratio;
+    const titleHeight = this.title ? 28 * ratio : 0;
+    const rowHeight = 20 * ratio;
+    const ctx0 = document.createElement('canvas').getContext('2d');
+    ctx0.font = `${13 * ratio}px ${FONT_FAMILY}`;
+    const sample = 28 * ratio;
+    const items = this.state.styled.map((s) => ({ ...s, w: sample + 8 * ratio + ctx0.measureText(s.name).width + 18 * ratio }));
+    const rows = [];
+    let row = [];
+    let rowWidth = 0;
+    for (const it of items) {
+      if (row.length && rowWidth + it.w > src.width - 2 * pad) {
+        rows.push(row);
+        row = [];
+        rowWidth = 0;
+      }
+      row.push(it);
+      rowWidth += it.w;
+    }
+    if (row.length) rows.push(row);
+    const canvas = document.createElement('canvas');
+    canvas.width = src.width + 2 * pad;
+    canvas.height = pad + titleHeight + src.height + rows.length * rowHeight + pad;
+    const ctx = canvas.getContext('2d');
+    ctx.fillStyle = '#ffffff';
+    ctx.fillRect(0, 0, canvas.width, canvas.height);
+    if (this.title) {
+      ctx.fillStyle = '#1d1d1f';
+      ctx.font = `600 ${15 * ratio}px ${FONT_FAMILY}`;
+      ctx.textAlign = 'center';
+      ctx.textBaseline = 'middle';
+      ctx.fillText(this.title, canvas.width / 2, pad + titleHeight / 2);
+    }
+    ctx.drawImage(src, pad, pad + titleHeight);
+    ctx.font = `${13 * ratio}px ${FONT_FAMILY}`;
+    ctx.textAlign = 'left';
+    ctx.textBaseline = 'middle';
+    rows.forEach((r, ri) => {
+      let xPos = pad;
+      const y = pad + titleHeight + src.height + ri * rowHeight + rowHeight / 2;
+      for (const it of r) {
+        ctx.strokeStyle = it.colour;
+        ctx.lineWidth = it.width * ratio;
+        ctx.setLineDash(it.dash ? it.dash.map((d) => d * ratio) : []);
+        ctx.beginPath();
+        ctx.moveTo(xPos, y);
+        ctx.lineTo(xPos + sample, y);
+        ctx.stroke();
+        ctx.setLineDash([]);
+        ctx.fillStyle = '#1d1d1f';
+        ctx.fillText(it.name, xPos + sample + 8 * ratio, y);
+        xPos += it.w;
+      }
+    });
+    return canvas.toDataURL('image/png');
+  }
+
+  downloadCSV(filename) {
+    const blob = new Blob([this.csv()], { type: 'text/csv' });
+    const url = URL.createObjectURL(blob);
+    triggerDownload(filename, url);
+    setTimeout(() => URL.revokeObjectURL(url), 10000);
+  }
+
+  downloadPNG(filename) {
+    const url = this.pngDataURL();
+    if (url) triggerDownload(filename, url);
+  }
+}
+
+/**
+ * Makes a plot's data readable by the end-to-end tests (window.sinewDebug.plot(id), CONTRACT.md),
+ * through the shell's registry when it has one.
+ */
+export function registerPlot(app, id, getter) {
+  if (app && typeof app.registerPlot === 'function') {
+    app.registerPlot(id, getter);
+    return;
+  }
+  const debug = (window.sinewDebug = window.sinewDebug || {});
+  debug.plots = debug.plots || {};
+  debug.plots[id] = getter;
+  if (typeof debug.plot !== 'function') {
+    debug.plot = (name) => (debug.plots[name] ? debug.plots[name]() : null);
+  }
+}
+
+/** Safe file name from a plot's subject. */
+export function fileStem(text) {
+  return String(text).toLowerCase().replace(/[^a-z0-9]+/g, '-').replace(/^-+|-+$/g, '') || 'plot';
+}
