@@ -1,0 +1,125 @@
+// Sinew's browser front end: opens a session, loads the model, mounts the shell's panels, the 3D view
+// and the plot tools (tools/web/CONTRACT.md), and exposes window.sinewDebug for the end-to-end tests.
+
+import 'uplot/dist/uPlot.min.css';
+import './style.css';
+import { createApi } from './api.js';
+import { createApp } from './app.js';
+import { mountView } from './view/index.js';
+import { mountMuscleList } from './view/muscle-list.js';
+import { mountCoordinates, mountMomentPlot } from './panels/coordinates.js';
+import { mountMuscleEditor } from './panels/muscle-editor.js';
+import { mountPlayback } from './panels/playback.js';
+
+// The plot tools live in src/plots/ (their own owner); a build without them still runs, with a note
+// where each tool would be.
+const plotTools = import.meta.glob(['./plots/plot-maker.js', './plots/joint-editor.js', './plots/surgery.js'], { eager: true });
+
+const api = createApi();
+const app = createApp(api);
+
+const debug = {
+  ready: false,
+  frames: 0,
+  pathPoints: () => [],
+  plot: (id) => app.plotData(id),
+  plots: () => app.plotIds(),
+  app,
+};
+window.sinewDebug = debug;
+
+function mountStatus() {
+  const el = document.getElementById('status');
+  let timer = null;
+  const show = (text, isError) => {
+    el.textContent = text;
+    el.classList.toggle('error', isError);
+    el.hidden = !text;
+    clearTimeout(timer);
+    timer = setTimeout(() => { el.hidden = true; }, isError ? 12000 : 6000);
+  };
+  app.on('status', (t) => show(t, false));
+  app.on('error', (t) => show(t, true));
+  el.hidden = true;
+}
+
+function mountTool(file, fnName, id) {
+  const el = document.getElementById(id);
+  const mod = plotTools[file];
+  if (!mod || typeof mod[fnName] !== 'function') {
+    el.innerHTML = `<p class="hint">This build has no ${file.replace('./plots/', 'src/plots/')}.</p>`;
+    return;
+  }
+  try {
+    mod[fnName](el, app);
+  } catch (err) {
+    console.error(err);
+    el.innerHTML = `<p class="error">${id} failed to start: ${err.message}</p>`;
+  }
+}
+
+function mountHeader() {
+  const download = document.getElementById('download-model');
+  download.href = api.url('/api/model.yaml');
+  download.setAttribute('download', `${app.model.name}-edited.yaml`);
+  document.getElementById('model-name').innerHTML = `<b>${app.model.name}</b> · ${app.model.muscles.length} muscles · ${app.model.coordinates.length} coordinates`;
+  document.getElementById('save-model').addEventListener('click', async () => {
+    const name = window.prompt('Save the edited model as (letters, digits, - and _):', `${app.model.name}-edited`);
+    if (!name) return;
+    try {
+      const r = await api.post('/api/save', { name });
+      app.status(`Saved ${r.path}`);
+    } catch (err) {
+      app.report(err, 'save');
+    }
+  });
+  // the jump bar opens a collapsed tool before scrolling to it
+  document.querySelectorAll('.tool-tabs a').forEach((a) => a.addEventListener('click', (e) => {
+    const target = document.querySelector(a.getAttribute('href'));
+    if (!target) return;
+    e.preventDefault();
+    target.open = true;
+    target.scrollIntoView({ behavior: 'smooth', block: 'start' });
+  }));
+}
+
+async function main() {
+  mountStatus();
+  await api.open();
+  const view = mountView(document.getElementById('view'), app);
+  Object.defineProperty(debug, 'frames', { get: () => view.stage.stats.frames, enumerable: true });
+  debug.pathPoints = (name) => view.pathPoints(name);
+  debug.fps = () => view.stage.fps();
+  debug.poseUpdatesPerSecond = () => view.stream.updatesPerSecond();
+  debug.poseStats = () => ({ ...view.stream.stats, times: undefined });
+  debug.idle = () => view.stream.idle();
+  debug.bones = () => view.skeleton.summary();
+
+  await app.reloadModel();
+  mountHeader();
+  mountCoordinates(document.getElementById('coordinates'), app);
+  mountMomentPlot(document.getElementById('coordinate-moment'), app);
+  mountMuscleList(document.getElementById('muscles'), app);
+  mountMuscleEditor(document.getElementById('muscle-editor'), app);
+  mountPlayback(document.getElementById('playback'), app);
+  mountTool('./plots/plot-maker.js', 'mountPlotMaker', 'plot-maker');
+  mountTool('./plots/joint-editor.js', 'mountJointEditor', 'joint-editor');
+  mountTool('./plots/surgery.js', 'mountSurgery', 'surgery');
+  // Tools are mounted with app.model set; a tool that only listens for 'model-changed' draws now too.
+  app.emit('model-changed', app.model);
+
+  await view.start();
+  debug.ready = true;
+  document.body.dataset.ready = 'true';
+}
+
+main().catch((err) => {
+  console.error(err);
+  document.getElementById('model-name').textContent = 'not connected';
+  app.report(err, 'start');
+  const view = document.getElementById('view');
+  const p = document.createElement('p');
+  p.className = 'fatal';
+  p.textContent = `Could not load the model from the server: ${err.message}`;
+  view.appendChild(p);
+});

@@ -1,0 +1,117 @@
+// The 3D view: bones and muscle paths at the app's pose, mouse orbit, colouring legend, anatomical
+// camera presets, picking, and the selected muscle's draggable path points.
+
+import { createStage } from './scene.js';
+import { createSkeleton } from './bones.js';
+import { createMuscleLayer } from './muscles.js';
+import { createPoseStream } from './pose-stream.js';
+import { createPointHandles } from './point-drag.js';
+import { SCALES, cssGradient } from './colors.js';
+
+export function mountView(el, app) {
+  el.innerHTML = `
+    <div class="view-canvas"></div>
+    <div class="view-toolbar" role="toolbar" aria-label="Camera">
+      <span class="toolbar-label">View</span>
+      <button type="button" data-camera="anterior" title="From the front (+x)">Anterior</button>
+      <button type="button" data-camera="lateral" title="From the right side (+z)">Lateral</button>
+      <button type="button" data-camera="medial" title="From the left side (−z)">Medial</button>
+      <button type="button" data-camera="posterior" title="From behind (−x)">Posterior</button>
+      <button type="button" data-camera="oblique" title="Anterolateral, fitted to the bones">Fit</button>
+    </div>
+    <div class="view-legend" id="muscle-legend">
+      <label>Colour muscles by
+        <select id="muscle-color">
+          <option value="force">Tendon force</option>
+          <option value="fiber">Normalized fiber length</option>
+          <option value="none">Uniform</option>
+        </select>
+      </label>
+      <div class="legend-title"></div>
+      <div class="legend-bar"></div>
+      <div class="legend-ticks"></div>
+    </div>
+    <div class="view-hover" aria-live="polite"></div>
+    <div class="view-hud" title="Frames drawn per second, and pose answers per second with the last answer's round trip"></div>
+    <div class="view-hint">Drag: rotate · Right-drag or Shift-drag: pan · Wheel: zoom · Click a muscle to select it</div>`;
+  const stage = createStage(el.querySelector('.view-canvas'));
+  const skeleton = createSkeleton(stage, app);
+  const muscles = createMuscleLayer(stage, app);
+  const handles = createPointHandles(stage, app, muscles);
+  const stream = createPoseStream(app, (geometry) => {
+    skeleton.applyPose(geometry);
+    muscles.applyPose(geometry);
+    handles.rebuild();
+    stage.requestRender();
+  });
+
+  // Shift-drag pans too, for a one-button mouse or a trackpad.
+  stage.renderer.domElement.addEventListener('pointerdown', (e) => {
+    stage.controls.mouseButtons.LEFT = e.shiftKey ? 2 : 0; // THREE.MOUSE.PAN : ROTATE
+  }, true);
+
+  const legend = el.querySelector('#muscle-legend');
+  function drawLegend() {
+    const scale = SCALES[muscles.scale];
+    legend.querySelector('.legend-title').textContent = scale.ticks.length ? scale.label : '';
+    const bar = legend.querySelector('.legend-bar');
+    bar.style.background = cssGradient(scale);
+    bar.hidden = !scale.ticks.length;
+    const ticks = legend.querySelector('.legend-ticks');
+    ticks.innerHTML = '';
+    for (const [v, text] of scale.ticks) {
+      const s = document.createElement('span');
+      s.textContent = text;
+      s.style.left = `${(100 * (v - scale.min)) / (scale.max - scale.min)}%`;
+      ticks.appendChild(s);
+    }
+  }
+  legend.querySelector('#muscle-color').addEventListener('change', (e) => {
+    muscles.setScale(e.target.value);
+    drawLegend();
+  });
+  drawLegend();
+
+  el.querySelectorAll('[data-camera]').forEach((b) => b.addEventListener('click', () => {
+    stage.frameBox(skeleton.boundingBox(), b.dataset.camera);
+  }));
+
+  const hover = el.querySelector('.view-hover');
+  app.on('hover', (text) => { hover.textContent = text; hover.hidden = !text; });
+  hover.hidden = true;
+
+  const hud = el.querySelector('.view-hud');
+  setInterval(() => {
+    const ms = stream.stats.lastMs;
+    hud.textContent = `${stage.fps()} fps · ${stream.updatesPerSecond()} poses/s · ${ms ? ms.toFixed(0) : '–'} ms`;
+  }, 500);
+
+  app.on('pose', () => stream.request());
+  app.on('model-changed', (model) => {
+    skeleton.setModel(model);
+    stream.request();
+  });
+  app.on('muscle-selected', () => {
+    muscles.refreshSelection();
+    handles.rebuild();
+  });
+  app.on('point-selected', () => handles.rebuild());
+
+  // The first picture: wait for the meshes and the first pose, then frame the bones.
+  async function start() {
+    await skeleton.setModel(app.model);
+    stream.request();
+    await stream.idle();
+    await skeleton.settle();
+    stage.frameBox(skeleton.boundingBox(), 'oblique');
+  }
+
+  return {
+    start,
+    stage,
+    skeleton,
+    muscles,
+    stream,
+    pathPoints: (name) => muscles.pathPoints(name),
+  };
+}
