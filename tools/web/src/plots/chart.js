@@ -20,6 +20,14 @@ function formatNumber(v) {
   return a >= 100 ? v.toFixed(0) : a >= 10 ? v.toFixed(1) : v.toFixed(2);
 }
 
+/** Tick labels with the decimals their spacing needs: "20", "0", "-20", not "20.0", "0.00". */
+function tickValues(u, vals) {
+  const step = vals.length > 1 ? Math.abs(vals[1] - vals[0]) : 1;
+  if (!(step > 0)) return vals.map((v) => formatNumber(v));
+  const decimals = Math.max(0, Math.min(6, -Math.floor(Math.log10(step) + 1e-9)));
+  return vals.map((v) => (v == null ? '' : (Math.abs(v) < step * 1e-9 ? 0 : v).toFixed(decimals)));
+}
+
 function csvField(text) {
   const s = String(text);
   return /[",\n]/.test(s) ? `"${s.replace(/"/g, '""')}"` : s;
@@ -154,8 +162,8 @@ export class Chart {
       pxAlign: false,
       scales: { x: { time: false } },
       axes: [
-        axis(xLabel),
-        axis(yLabel, { size: 64, values: (u, vals) => vals.map((v) => formatNumber(v)) }),
+        axis(xLabel, { values: tickValues }),
+        axis(yLabel, { size: 64, values: tickValues }),
       ],
       series: [
         { label: xLabel.replace(/\s*\(.*$/, ''), value: (u, v) => formatNumber(v) },
@@ -232,7 +240,13 @@ export class Chart {
     ctx.fillRect(0, 0, canvas.width, canvas.height);
     if (this.title) {
       ctx.fillStyle = '#1d1d1f';
-      ctx.font = `600 ${15 * ratio}px ${FONT_FAMILY}`;
+      let size = 15;
+      ctx.font = `600 ${size * ratio}px ${FONT_FAMILY}`;
+      // A long title shrinks to the image's width rather than run off it.
+      while (size > 9 && ctx.measureText(this.title).width > canvas.width - 2 * pad) {
+        size -= 1;
+        ctx.font = `600 ${size * ratio}px ${FONT_FAMILY}`;
+      }
       ctx.textAlign = 'center';
       ctx.textBaseline = 'middle';
       ctx.fillText(this.title, canvas.width / 2, pad + titleHeight / 2);

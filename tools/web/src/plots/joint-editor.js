@@ -34,6 +34,13 @@ function fmt(v) {
   return a >= 100 ? v.toFixed(0) : a >= 10 ? v.toFixed(1) : v.toFixed(2);
 }
 
+/** Tick text with as many decimals as the step needs ("-20", not "-20.0"). */
+function tickText(v, all) {
+  const step = all.length > 1 ? Math.abs(all[1] - all[0]) : 1;
+  const decimals = Math.max(0, Math.min(4, -Math.floor(Math.log10(step) + 1e-9)));
+  return v.toFixed(decimals);
+}
+
 function axisName(axis) {
   const names = ['x', 'y', 'z'];
   const i = axis.findIndex((c) => Math.abs(Math.abs(c) - 1) < 1e-9);
@@ -75,15 +82,16 @@ export function mountJointEditor(el, app) {
   plotBox.append(functionSvg);
 
   el.append(
-    h('h2', { text: 'Joint editor' }),
-    h('div', { class: 'plots-row' },
+    h('div', { class: 'plots-row plots-row-2' },
       field('Joint', jointSelect),
-      field('Function', functionSelect),
-      field('Moment arm of', muscleSelect),
+      field('Function', functionSelect)),
+    plotBox,
+    h('div', { class: 'plots-row' },
+      field('Knot value', knotValue), knotLabel),
+    h('div', { class: 'plots-row' },
       h('label', { class: 'plots-check' }, follow, ' Show the joint at the dragged knot’s angle'),
       restore),
-    plotBox,
-    h('div', { class: 'plots-row' }, field('Knot value', knotValue), knotLabel),
+    h('div', { class: 'plots-row' }, field('Moment arm of', muscleSelect)),
     status,
   );
   const chart = new Chart(el, { title: '', height: 260 });
@@ -132,7 +140,10 @@ export function mountJointEditor(el, app) {
 
   function fillMuscles() {
     const names = (model().muscles || []).map((m) => m.name);
-    const want = muscleSelect.value || (names.includes('rect_fem_r') ? 'rect_fem_r' : app.selectedMuscle || names[0]);
+    // Biceps femoris short head crosses the knee alone and inserts on the shank, so it feels the tibia's
+    // translations; rectus femoris pulls through the patella, whose motion is a function of the angle only.
+    const preferred = ['bifemsh_r', 'semimem_r', 'rect_fem_r'].find((n) => names.includes(n));
+    const want = muscleSelect.value || preferred || app.selectedMuscle || names[0];
     fillSelect(muscleSelect, names.map((n) => ({ value: n, text: n })), want);
   }
 
@@ -198,18 +209,20 @@ export function mountJointEditor(el, app) {
     const plotBottom = HEIGHT - MARGIN.bottom;
     functionSvg.append(svg('rect', { x: MARGIN.left, y: MARGIN.top, width: plotRight - MARGIN.left,
       height: plotBottom - MARGIN.top, class: 'jf-frame' }));
-    for (const t of ticks(xRange[0], xRange[1])) {
+    const xTicks = ticks(xRange[0], xRange[1]);
+    for (const t of xTicks) {
       const x = sx(t);
       functionSvg.append(svg('line', { x1: x, x2: x, y1: MARGIN.top, y2: plotBottom, class: 'jf-grid' }));
       const text = svg('text', { x, y: plotBottom + 16, class: 'jf-tick', 'text-anchor': 'middle' });
-      text.textContent = fmt(t);
+      text.textContent = tickText(t, xTicks);
       functionSvg.append(text);
     }
-    for (const t of ticks(yRange[0], yRange[1], 5)) {
+    const yTicks = ticks(yRange[0], yRange[1], 5);
+    for (const t of yTicks) {
       const y = sy(t);
       functionSvg.append(svg('line', { x1: MARGIN.left, x2: plotRight, y1: y, y2: y, class: 'jf-grid' }));
       const text = svg('text', { x: MARGIN.left - 6, y: y + 4, class: 'jf-tick', 'text-anchor': 'end' });
-      text.textContent = fmt(t);
+      text.textContent = tickText(t, yTicks);
       functionSvg.append(text);
     }
     const coord = functionCoordinate();
@@ -438,6 +451,5 @@ export function mountJointEditor(el, app) {
   app.on('model-changed', refresh);
   new ResizeObserver(() => render()).observe(plotBox);
   registerPlot(app, 'joint-moment-arm', () => chart.data());
-  if (app.model) refresh();
   return { chart, refresh };
 }

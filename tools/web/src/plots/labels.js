@@ -34,15 +34,16 @@ export function coordinateAxisLabel(name, unit) {
   return inner ? `${coordinateName(name)} (${inner})` : coordinateName(name);
 }
 
+// text: the menu entry and titles; axis: the y-axis label, short enough to stand beside a plot 250 px high.
 export const QUANTITIES = [
-  { value: 'moment', text: 'Joint moment', needsAbout: true },
-  { value: 'tendon_force', text: 'Tendon force' },
-  { value: 'active_fiber_force', text: 'Active fiber force' },
-  { value: 'passive_fiber_force', text: 'Passive fiber force' },
-  { value: 'moment_arm', text: 'Moment arm', needsAbout: true },
-  { value: 'length', text: 'Musculotendon length' },
-  { value: 'fiber_length', text: 'Fiber length' },
-  { value: 'normalized_fiber_length', text: 'Normalized fiber length' },
+  { value: 'moment', text: 'Joint moment', axis: 'Moment', needsAbout: true },
+  { value: 'tendon_force', text: 'Tendon force', axis: 'Tendon force' },
+  { value: 'active_fiber_force', text: 'Active fiber force', axis: 'Active fiber force' },
+  { value: 'passive_fiber_force', text: 'Passive fiber force', axis: 'Passive fiber force' },
+  { value: 'moment_arm', text: 'Moment arm', axis: 'Moment arm', needsAbout: true },
+  { value: 'length', text: 'Musculotendon length', axis: 'Musculotendon length' },
+  { value: 'fiber_length', text: 'Fiber length', axis: 'Fiber length' },
+  { value: 'normalized_fiber_length', text: 'Normalized fiber length', axis: 'Fiber length' },
 ];
 
 export function quantityInfo(quantity) {
@@ -62,17 +63,26 @@ export function quantityDisplay(quantity, serverUnit, about) {
     scale = 1000;
   }
   if (quantity === 'normalized_fiber_length') unit = 'l / l₀';
-  let label = info.text;
   let hint = '';
+  let short = info.text;
   if (info.needsAbout && about) {
-    label = `${info.text} about ${coordinateName(about).toLowerCase()}`;
     const h = SIGN_HINTS[splitSide(about).base];
     if (h) hint = h.moment;
+    short = `${info.text} about ${coordinateName(about).toLowerCase()}`;
   }
   const inner = [unit, hint].filter(Boolean).join('; ');
-  return { label: inner ? `${label} (${inner})` : label, unit, scale, short: info.text };
+  const axis = info.axis || info.text;
+  return { label: inner ? `${axis} (${inner})` : axis, unit, scale, short };
 }
 
 export function muscleName(name) {
   return name.startsWith('group:') ? `${name.slice(6).replace(/_/g, ' ')} (group)` : name;
+}
+
+/** "Joint moment about ankle angle, right vs ankle angle, right" said once: "Joint moment vs ankle angle, right". */
+export function plotSubject(quantity, about, x) {
+  const info = quantityInfo(quantity);
+  const xs = coordinateName(x).toLowerCase();
+  if (info.needsAbout && about && about !== x) return `${info.text} about ${coordinateName(about).toLowerCase()} vs ${xs}`;
+  return `${info.text} vs ${xs}`;
 }

@@ -1,7 +1,9 @@
 // The plot maker (Delp et al. 1990's fourth tool): any muscle quantity against one coordinate, the
 // others held at the slider pose or at angles typed in, overlaid, with the previous curves held dashed.
 import { Chart, HELD_DASH, registerPlot, fileStem } from './chart.js';
-import { QUANTITIES, coordinateAxisLabel, coordinateName, quantityDisplay, quantityInfo, muscleName } from './labels.js';
+import {
+  QUANTITIES, coordinateAxisLabel, coordinateName, quantityDisplay, quantityInfo, muscleName, plotSubject,
+} from './labels.js';
 import {
   h, field, fillSelect, coordinateOptions, coordinateOf, fillMusclePicker, selectedValues, setSelected,
   debounce, poseWithout,
@@ -45,25 +47,26 @@ export function mountPlotMaker(el, app) {
 
   fillSelect(quantity, QUANTITIES.map((q) => ({ value: q.value, text: q.text })), 'moment');
 
-  const aboutField = field('About', about, 'the coordinate the moment acts on');
+  const aboutField = field('About', about);
+  about.title = 'The coordinate the moment or moment arm is taken about';
+  activation.title = 'Blank: each muscle’s own activation (muscle editor)';
+  muscles.title = 'Ctrl/⌘-click or Shift-click to choose several';
   el.append(
-    h('h2', { text: 'Plot maker' }),
-    h('div', { class: 'plots-grid' },
-      h('div', { class: 'plots-column' },
-        field('Quantity (y)', quantity),
-        field('Coordinate (x)', xSelect),
-        aboutField,
-        h('div', { class: 'plots-range' }, field('From', xMin), field('to', xMax)),
-        field('Activation', activation, 'blank: each muscle’s own (muscle editor)'),
-        h('label', { class: 'plots-check' }, total, ' Sum of the muscles (total)')),
-      h('div', { class: 'plots-column' },
-        field('Muscles or groups', muscles, 'Ctrl/⌘-click to choose several')),
-      h('div', { class: 'plots-column' },
-        h('fieldset', { class: 'plots-pose' },
-          h('legend', { text: 'Other joints' }),
-          h('label', { class: 'plots-check' }, followPose, ' at the slider pose'),
-          h('label', { class: 'plots-check' }, fixedPose, ' at these angles:'),
-          poseFields))),
+    h('div', { class: 'plots-row plots-row-3' },
+      field('Quantity (y)', quantity),
+      field('Coordinate (x)', xSelect),
+      aboutField),
+    h('div', { class: 'plots-row' },
+      h('div', { class: 'plots-range' }, field('From', xMin), field('to', xMax)),
+      field('Activation', activation),
+      h('label', { class: 'plots-check' }, total, ' Sum (total)')),
+    h('div', { class: 'plots-row plots-row-split' },
+      field('Muscles or groups', muscles, 'Ctrl/⌘-click to choose several'),
+      h('fieldset', { class: 'plots-pose' },
+        h('legend', { text: 'Other joints' }),
+        h('label', { class: 'plots-check' }, followPose, ' at the slider pose'),
+        h('label', { class: 'plots-check' }, fixedPose, ' at these angles:'),
+        poseFields)),
     h('div', { class: 'plots-actions' }, run, hold, clearHeld, exportCsv, exportPng),
     status,
   );
@@ -201,7 +204,7 @@ export function mountPlotMaker(el, app) {
       xName: result.x.name,
       xLabel,
       yLabel: display.label,
-      title: `${display.short} vs ${coordinateName(result.x.name).toLowerCase()}: ${who}`,
+      title: `${plotSubject(body.quantity, aboutName, result.x.name)}: ${who}`,
       series,
       summary: `${series.length} curve${series.length === 1 ? '' : 's'}, ${xs.length} poses, ${ms.toFixed(0)} ms.`,
     };
@@ -260,17 +263,16 @@ export function mountPlotMaker(el, app) {
     if (!followPose.checked || !current) return;
     if (JSON.stringify(otherPose()) !== lastPoseKey) plot();
   }, 250);
-  app.on('pose', onPose);
+  app.on('pose', (pose, info) => {
+    if (info && info.coordinate && info.coordinate === xSelect.value) return;
+    onPose();
+  });
   app.on('model-changed', () => {
     refreshControls();
     plot();
   });
 
+  // main.js emits 'model-changed' once every tool is mounted: the first plot is drawn then.
   registerPlot(app, 'plot-maker', () => chart.data());
-
-  if (app.model) {
-    refreshControls();
-    plot();
-  }
   return { plot, chart, hold: () => hold.click() };
 }

@@ -2,7 +2,7 @@
 // post-operative curves, as Delp et al. (1990, Figure 9) did for the Achilles lengthening with the
 // tibialis posterior transfer.
 import { Chart, HELD_DASH, registerPlot, fileStem } from './chart.js';
-import { QUANTITIES, coordinateAxisLabel, coordinateName, quantityDisplay, quantityInfo } from './labels.js';
+import { QUANTITIES, coordinateAxisLabel, quantityDisplay, quantityInfo, plotSubject } from './labels.js';
 import {
   h, field, fillSelect, coordinateOptions, fillMusclePicker, selectedValues, setSelected, poseWithout,
 } from './controls.js';
@@ -75,7 +75,7 @@ export function mountSurgery(el, app) {
   const quantity = h('select', { id: 'surgery-quantity' });
   const xSelect = h('select', { id: 'surgery-x' });
   const about = h('select', { id: 'surgery-about' });
-  const muscles = h('select', { id: 'surgery-muscles', multiple: true, size: 7 });
+  const muscles = h('select', { id: 'surgery-muscles', multiple: true, size: 6 });
   const total = h('input', { type: 'checkbox', id: 'surgery-total' });
   const activation = h('input', { type: 'number', id: 'surgery-activation', min: 0, max: 1, step: 0.05, value: 1 });
   const exportCsv = h('button', { type: 'button', id: 'surgery-export-csv', text: 'Export CSV' });
@@ -84,23 +84,24 @@ export function mountSurgery(el, app) {
 
   fillSelect(quantity, QUANTITIES.map((q) => ({ value: q.value, text: q.text })), 'moment');
   const aboutField = field('About', about);
-
+  muscles.title = 'Ctrl/⌘-click to choose several';
   el.append(
-    h('h2', { text: 'Surgery' }),
     h('div', { class: 'plots-row' },
-      field('Plan', planSelect),
-      field('or upload a plan (YAML)', fileInput),
+      h('div', { class: 'plots-grow' }, field('Plan', planSelect)),
       apply,
       download),
+    h('div', { class: 'plots-row' }, field('or upload a plan (YAML)', fileInput)),
     h('div', { class: 'surgery-plan-box' }, summary, operations),
-    h('div', { class: 'plots-row' },
+    h('div', { class: 'plots-row plots-row-3' },
       field('Quantity (y)', quantity),
       field('Coordinate (x)', xSelect),
-      aboutField,
-      field('Activation', activation),
-      h('label', { class: 'plots-check' }, total, ' Sum of the muscles (total)'),
+      aboutField),
+    h('div', { class: 'plots-row plots-row-split' },
       field('Muscles or groups', muscles),
-      h('div', { class: 'plots-actions' }, exportCsv, exportPng)),
+      h('div', { class: 'plots-column' },
+        field('Activation', activation),
+        h('label', { class: 'plots-check' }, total, ' Sum of the muscles (total)'),
+        h('div', { class: 'plots-actions' }, exportCsv, exportPng))),
     status,
   );
   const chart = new Chart(el, { title: '', height: 330, emptyText: 'Apply a plan to compare the muscles before and after.' });
@@ -140,8 +141,8 @@ export function mountSurgery(el, app) {
     summary.replaceChildren(h('strong', { text: result.name || 'plan' }),
       h('span', { class: 'plots-hint', text: ` changes ${(result.muscles || []).join(', ') || 'no muscle'}` }));
     operations.replaceChildren(...(result.operations || []).map((op) => h('li', { text: op })));
-    const id = sessionId(app);
-    download.href = `/api/surgery/model.yaml${id ? `?session=${encodeURIComponent(id)}` : ''}`;
+    download.href = typeof app.api.url === 'function' ? app.api.url('/api/surgery/model.yaml')
+      : `/api/surgery/model.yaml?session=${encodeURIComponent(sessionId(app))}`;
     download.setAttribute('download', `${fileStem(result.name || 'plan')}-postop.yaml`);
     download.classList.remove('disabled');
     download.removeAttribute('aria-disabled');
@@ -227,7 +228,7 @@ export function mountSurgery(el, app) {
       series.push({ name: 'total post-op', key: 'total', x: post.x.values, values: scale(post.total.values), width: 3.5 });
     }
     chart.set({
-      title: `${applied.result.name || 'Plan'}: ${display.short.toLowerCase()} vs ${coordinateName(pre.x.name).toLowerCase()}, before (dashed) and after (solid)`,
+      title: `${applied.result.name || 'Plan'}: ${plotSubject(q, aboutName, pre.x.name).toLowerCase()}`,
       xLabel: coordinateAxisLabel(pre.x.name, pre.x.unit),
       yLabel: display.label,
       series,
@@ -268,6 +269,5 @@ export function mountSurgery(el, app) {
   });
 
   registerPlot(app, 'surgery', () => chart.data());
-  if (app.model) refreshControls();
   return { chart, applyPlan };
 }
