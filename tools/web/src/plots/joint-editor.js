@@ -57,7 +57,7 @@ function functionInfo(joint, fn) {
     scale: isRotation ? 1 : 1000,
     unit: isRotation ? 'deg' : 'mm',
     label: `${joint.child} ${what}`,
-    optionText: `${fn.index + 1}: ${what} — ${fn.kind}${fn.coordinate ? ` of ${coordinateName(fn.coordinate).toLowerCase()}` : ''}${fn.editable ? '' : ' (fixed)'}`,
+    optionText: `${fn.index + 1}. ${what} (${fn.kind}${fn.editable ? '' : ', fixed'})`,
   };
 }
 
@@ -94,7 +94,7 @@ export function mountJointEditor(el, app) {
     h('div', { class: 'plots-row' }, field('Moment arm of', muscleSelect)),
     status,
   );
-  const chart = new Chart(el, { title: '', height: 260 });
+  const chart = new Chart(el, { title: '', height: 300 });
 
   let joint = null; // the joint as in app.model
   let fn = null; // the chosen function: {index, kind, coordinate, x, y (display units)}
@@ -438,7 +438,13 @@ export function mountJointEditor(el, app) {
     fillJoints();
     fillFunctions(jointSelect.value === keepJoint ? keepIndex : undefined);
     fillMuscles();
+    const knot = selectedKnot;
+    const knotCount = knots ? knots.x.length : 0;
     loadFunction();
+    if (knot >= 0 && knots && knots.x.length === knotCount && jointSelect.value === keepJoint) {
+      selectKnot(knot);
+      render();
+    }
     // Keep the function as it was before the first drag, drawn faint, until the joint is restored.
     if (fn && original && jointSelect.value === keepJoint && String(keepIndex) === functionSelect.value) {
       const same = original.y.length === knots.y.length && original.y.every((v, i) => Math.abs(v - knots.y[i]) < 1e-9);

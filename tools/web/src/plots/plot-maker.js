@@ -31,7 +31,7 @@ export function mountPlotMaker(el, app) {
   const muscles = h('select', { id: 'plot-muscles', multiple: true, size: 9 });
   const total = h('input', { type: 'checkbox', id: 'plot-total' });
   const activation = h('input', { type: 'number', id: 'plot-activation', min: 0, max: 1, step: 0.05,
-    placeholder: 'each muscle’s' });
+    placeholder: 'as set' });
   const xMin = h('input', { type: 'number', id: 'plot-x-min', step: 'any' });
   const xMax = h('input', { type: 'number', id: 'plot-x-max', step: 'any' });
   const followPose = h('input', { type: 'radio', name: 'plot-pose', id: 'plot-pose-follow', value: 'follow', checked: true });
@@ -167,7 +167,8 @@ export function mountPlotMaker(el, app) {
       }
     }
     chart.set({ title: current.title, xLabel: current.xLabel, yLabel: current.yLabel, series });
-    status.textContent = `${current.summary}${note}`;
+    const heldCount = held && !note ? held.series.length : 0;
+    status.textContent = `${current.summary}${heldCount ? ` ${heldCount} held (dashed).` : ''}${note}`;
   }
 
   async function plot() {
