@@ -94,6 +94,7 @@ async function main() {
   debug.poseStats = () => ({ ...view.stream.stats, times: undefined });
   debug.idle = () => view.stream.idle();
   debug.bones = () => view.skeleton.summary();
+  debug.view = view;
 
   await app.reloadModel();
   mountHeader();

@@ -34,7 +34,7 @@ export function mountCoordinates(el, app) {
                value="${app.pose[c.name]}" ${c.locked ? 'disabled' : ''} aria-label="${c.name} (${unitOf(c)})">
         <span class="coord-readout"><input type="number" data-coordinate-value="${c.name}" step="${c.unit === 'm' ? 0.1 : 0.5}"
                min="${c.min * k}" max="${c.max * k}" aria-label="${c.name} value (${unitOf(c)})"><span class="unit">${unitOf(c)}</span></span>
-        <span class="coord-range">${fmt(c.min * k)}</span><span class="coord-id">${c.name}</span><span class="coord-range right">${fmt(c.max * k)}</span>`;
+        <span class="coord-id">${c.name}</span><span class="coord-range">${fmt(c.min * k)} … ${fmt(c.max * k)} ${unitOf(c)}</span>`;
       const slider = row.querySelector('input[type=range]');
       const number = row.querySelector('input[type=number]');
       slider.addEventListener('input', () => app.setPose(c.name, Number(slider.value)));
@@ -155,7 +155,7 @@ export function mountMomentPlot(el, app) {
     const m = currentMoment();
     const v = app.pose[curve.coordinate];
     note.textContent = `At ${fmt(v)}${curve.unit === 'deg' ? '°' : ' ' + curve.unit}: ${Number.isFinite(m) ? m.toFixed(1) : '–'} ${curve.yUnit}`
-      + ` (activation as set per muscle)`;
+;
   }
 
   function plotOptions(xLabel, yUnit) {

@@ -12,11 +12,14 @@ export function mountPlayback(el, app) {
         <input type="file" id="motion-upload" accept=".mot,.sto,.txt" hidden>
       </label>
       <button type="button" id="motion-play" disabled aria-label="Play">▶ Play</button>
-      <input type="range" id="motion-time" min="0" max="1" step="0.001" value="0" disabled aria-label="Time (s)">
       <span class="motion-readout">t = – s</span>
       <label class="field-inline">Speed
         <select id="motion-speed"><option value="0.25">0.25×</option><option value="0.5">0.5×</option><option value="1" selected>1×</option><option value="2">2×</option></select>
       </label>
+    </div>
+    <div class="timeline">
+      <span class="timeline-label">Time</span>
+      <input type="range" id="motion-time" min="0" max="1" step="0.001" value="0" disabled aria-label="Time (s)">
       <label class="field-inline"><input type="checkbox" id="motion-loop" checked> Loop</label>
     </div>
     <div class="motion-info"></div>`;

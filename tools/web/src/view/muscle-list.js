@@ -62,8 +62,14 @@ export function mountMuscleList(el, app) {
       item.classList.toggle('selected', on);
       item.setAttribute('aria-selected', on ? 'true' : 'false');
     }
+    // scroll the list only, never the panel around it (scrollIntoView would move both)
     const sel = items.get(app.selectedMuscle);
-    if (sel) sel.scrollIntoView({ block: 'nearest' });
+    if (sel && !sel.hidden) {
+      const top = sel.offsetTop - list.offsetTop;
+      const head = 26; // the sticky group heading
+      if (top - head < list.scrollTop) list.scrollTop = top - head;
+      else if (top + sel.offsetHeight > list.scrollTop + list.clientHeight) list.scrollTop = top + sel.offsetHeight - list.clientHeight;
+    }
   }
 
   function applyFilter() {

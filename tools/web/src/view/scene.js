@@ -88,7 +88,11 @@ export function createStage(container) {
     const centre = box.getCenter(new THREE.Vector3());
     const size = box.getSize(new THREE.Vector3());
     const radius = 0.5 * size.length();
-    const dist = radius / Math.sin(THREE.MathUtils.degToRad(camera.fov / 2)) * 0.9;
+    // fit the box's sphere in the narrower of the two fields of view; the sphere overestimates a long,
+    // thin leg, hence 0.85
+    const vfov = THREE.MathUtils.degToRad(camera.fov);
+    const hfov = 2 * Math.atan(Math.tan(vfov / 2) * camera.aspect);
+    const dist = (radius / Math.sin(Math.min(vfov, hfov) / 2)) * 0.85;
     const dirs = {
       oblique: new THREE.Vector3(0.75, 0.15, 0.65),
       anterior: new THREE.Vector3(1, 0, 0),
@@ -106,23 +110,23 @@ export function createStage(container) {
     grid.position.y = box.min.y - 0.002;
     grid.position.x = centre.x;
     grid.position.z = centre.z;
-    axes.position.set(box.min.x - 0.05, box.min.y, box.min.z - 0.05);
+    axes.position.set(box.min.x - 0.08, box.min.y, box.min.z - 0.08);
     requestRender();
   }
 
   return { THREE, renderer, scene, camera, controls, requestRender, frameBox, fps, stats, beforeRender, grid };
 }
 
-// Ground axes, 10 cm long: red x (anterior), green y (up), blue z (lateral), so a person can read
+// Ground axes, 8 cm long: red x (anterior), green y (up), blue z (lateral), so a person can read
 // the model's frame and the orientation of any edit in x, y and z.
 function createAxesGizmo() {
   const group = new THREE.Group();
   const colors = [0xe0524a, 0x5cbf60, 0x4a8fe0];
   const dirs = [new THREE.Vector3(1, 0, 0), new THREE.Vector3(0, 1, 0), new THREE.Vector3(0, 0, 1)];
   dirs.forEach((d, i) => {
-    group.add(new THREE.ArrowHelper(d, new THREE.Vector3(), 0.1, colors[i], 0.02, 0.012));
+    group.add(new THREE.ArrowHelper(d, new THREE.Vector3(), 0.08, colors[i], 0.016, 0.01));
     const label = makeTextSprite('xyz'[i], colors[i]);
-    label.position.copy(d).multiplyScalar(0.125);
+    label.position.copy(d).multiplyScalar(0.1);
     group.add(label);
   });
   return group;
@@ -139,6 +143,6 @@ function makeTextSprite(text, color) {
   ctx.fillStyle = `#${color.toString(16).padStart(6, '0')}`;
   ctx.fillText(text, 32, 34);
   const sprite = new THREE.Sprite(new THREE.SpriteMaterial({ map: new THREE.CanvasTexture(canvas), depthTest: false }));
-  sprite.scale.set(0.035, 0.035, 0.035);
+  sprite.scale.set(0.028, 0.028, 0.028);
   return sprite;
 }
