@@ -135,7 +135,7 @@ export function mountMomentPlot(el, app) {
   function draw() {
     const c = app.coordinate(curve.coordinate);
     const xLabel = `${coordinateLabel(curve.coordinate)} (${curve.unit === 'deg' ? '°' : curve.unit})`;
-    title.innerHTML = `Total muscle moment about <b>${curve.coordinate}</b>`;
+    title.innerHTML = `<b>Joint moment</b> · all muscles about <code>${curve.coordinate}</code>`;
     const data = [curve.x, curve.y];
     if (!plot) {
       plot = new uPlot(plotOptions(xLabel, curve.yUnit), data, host);

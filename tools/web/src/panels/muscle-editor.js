@@ -123,6 +123,8 @@ export function mountMuscleEditor(el, app) {
     input.value = fmt(value * k);
     input.dataset.k = k;
     let timer = null;
+    // Enter fires both keydown and change: one edit per value
+    let sent = null;
     const commit = () => {
       clearTimeout(timer);
       const muscle = app.muscle(shownMuscle);
@@ -133,9 +135,11 @@ export function mountMuscleEditor(el, app) {
         return;
       }
       const now = key === 'activation' ? muscle.activation : muscle.parameters[key];
-      if (Math.abs(v - now) <= 1e-12 * Math.max(1, Math.abs(now))) return;
+      if (Math.abs(v - now) <= 1e-12 * Math.max(1, Math.abs(now)) || sent === v) return;
+      sent = v;
       const bodyJson = key === 'activation' ? { activation: v } : { parameters: { [key]: v } };
-      edit(() => `${muscle.name}: ${label} ${fmt(now * k)} → ${fmt(v * k)} ${unit}`, () => app.api.patch(url(muscle.name), bodyJson));
+      edit(() => `${muscle.name}: ${label} ${fmt(now * k)} → ${fmt(v * k)} ${unit}`, () => app.api.patch(url(muscle.name), bodyJson))
+        .finally(() => { sent = null; });
     };
     input.addEventListener('change', commit);
     input.addEventListener('keydown', (e) => { if (e.key === 'Enter') commit(); });
@@ -188,7 +192,7 @@ export function mountMuscleEditor(el, app) {
       muscle.path.forEach((point, i) => {
         const row = tbody.querySelector(`[data-point-index="${i}"]`);
         row.querySelectorAll('input[data-axis]').forEach((input, a) => {
-          if (document.activeElement !== input) input.value = fmt(point.location[a] * 1000);
+          if (document.activeElement !== input) input.value = fmtMm(point.location[a] * 1000);
         });
       });
     }
@@ -207,24 +211,26 @@ export function mountMuscleEditor(el, app) {
     tr.innerHTML = `<td class="idx">${index + 1}</td>
       <td class="pname"><span>${point.name}</span><small>${role}${kind !== 'fixed' ? ` · ${kind}` : ''}${kindNote ? `: ${kindNote}` : ''}</small></td>
       <td><select data-point-segment aria-label="${point.name} segment">${segments}</select></td>
-      ${['x', 'y', 'z'].map((axis, a) => `<td><input type="number" step="0.5" data-axis="${axis}" aria-label="${point.name} ${axis} (mm)" value="${fmt(point.location[a] * 1000)}" ${kind === 'moving' ? 'disabled' : ''}></td>`).join('')}`;
+      ${['x', 'y', 'z'].map((axis, a) => `<td><input type="number" step="0.5" data-axis="${axis}" aria-label="${point.name} ${axis} (mm)" value="${fmtMm(point.location[a] * 1000)}" ${kind === 'moving' ? 'disabled' : ''}></td>`).join('')}`;
     tr.addEventListener('click', () => { if (app.selectedPoint !== index) app.selectPoint(index); });
     tr.addEventListener('focusin', () => { if (app.selectedPoint !== index) app.selectPoint(index); });
-    for (const input of tr.querySelectorAll('input[data-axis]')) {
-      input.addEventListener('change', () => commitLocation(index, tr));
-    }
+    tr.querySelectorAll('input[data-axis]').forEach((input, a) => {
+      input.addEventListener('change', () => commitLocation(index, a, Number(input.value) / 1000));
+    });
     tr.querySelector('select').addEventListener('change', (e) => moveToSegment(index, e.target.value));
     return tr;
   }
 
-  function commitLocation(index, tr) {
+  // Only the edited axis changes: the other two keep their full precision, not the field's rounding.
+  function commitLocation(index, axis, value) {
     const muscle = app.muscle(shownMuscle);
-    const values = [...tr.querySelectorAll('input[data-axis]')].map((i) => Number(i.value) / 1000);
-    if (values.some((v) => !Number.isFinite(v))) {
+    if (!Number.isFinite(value)) {
       say('x, y and z must be numbers (mm)', true);
       return;
     }
     const point = muscle.path[index];
+    if (Math.abs(point.location[axis] - value) < 1e-9) return;
+    const values = point.location.map((v, a) => (a === axis ? value : v));
     const path = muscle.path.map((p, i) => (i === index ? { ...p, location: values } : p));
     edit(() => `${muscle.name}: ${point.name} at (${values.map((v) => fmt(v * 1000)).join(', ')}) mm in ${point.segment}`,
       () => app.api.patch(url(muscle.name), { path }));
@@ -316,7 +322,7 @@ export function mountMuscleEditor(el, app) {
   app.on('point-dragging', ({ muscle, index, location }) => {
     if (muscle !== shownMuscle) return;
     const row = tbody.querySelector(`[data-point-index="${index}"]`);
-    row?.querySelectorAll('input[data-axis]').forEach((input, a) => { input.value = fmt(location[a] * 1000); });
+    row?.querySelectorAll('input[data-axis]').forEach((input, a) => { input.value = fmtMm(location[a] * 1000); });
   });
 
   app.on('model-changed', (model) => {
@@ -335,4 +341,9 @@ function fmt(v) {
   if (!Number.isFinite(v)) return '';
   const r = Math.round(v * 1000) / 1000;
   return String(r);
+}
+
+// Path points to 0.1 mm: finer than a surgeon places a suture, coarser than the field's width.
+function fmtMm(v) {
+  return Number.isFinite(v) ? v.toFixed(1) : '';
 }

@@ -65,10 +65,11 @@ export function mountMuscleList(el, app) {
     // scroll the list only, never the panel around it (scrollIntoView would move both)
     const sel = items.get(app.selectedMuscle);
     if (sel && !sel.hidden) {
-      const top = sel.offsetTop - list.offsetTop;
+      const box = list.getBoundingClientRect();
+      const r = sel.getBoundingClientRect();
       const head = 26; // the sticky group heading
-      if (top - head < list.scrollTop) list.scrollTop = top - head;
-      else if (top + sel.offsetHeight > list.scrollTop + list.clientHeight) list.scrollTop = top + sel.offsetHeight - list.clientHeight;
+      if (r.top - box.top < head) list.scrollTop += r.top - box.top - head;
+      else if (r.bottom > box.bottom) list.scrollTop += r.bottom - box.bottom;
     }
   }
 
