@@ -208,19 +208,24 @@ export function mountMomentPlot(el, app) {
     };
   }
 
+  // A throttle, not a debounce: while a motion plays the other coordinates change every frame, and the
+  // curve must still follow.
   function schedule(delay) {
+    if (timer !== null && delay > 0) return;
     clearTimeout(timer);
-    timer = setTimeout(refresh, delay);
+    timer = setTimeout(() => {
+      timer = null;
+      refresh();
+    }, delay);
   }
 
   app.on('pose', (pose, info) => {
     const name = coordinateNow();
-    if (curve && curve.coordinate === name && curve.key === keyFor(name)) {
+    if (curve && curve.coordinate === name) {
       plot?.redraw(false, false);
       writeNote();
-    } else {
-      schedule(info?.source === 'coordinate' && curve?.coordinate !== name ? 0 : 150);
     }
+    if (!curve || curve.key !== keyFor(name)) schedule(info?.source === 'coordinate' && curve?.coordinate !== name ? 0 : 150);
   });
   app.on('model-changed', () => {
     modelVersion += 1;
