@@ -34,7 +34,7 @@ export function mountCoordinates(el, app) {
                value="${app.pose[c.name]}" ${c.locked ? 'disabled' : ''} aria-label="${c.name} (${unitOf(c)})">
         <span class="coord-readout"><input type="number" data-coordinate-value="${c.name}" step="${c.unit === 'm' ? 0.1 : 0.5}"
                min="${c.min * k}" max="${c.max * k}" aria-label="${c.name} value (${unitOf(c)})"><span class="unit">${unitOf(c)}</span></span>
-        <span class="coord-range">${fmt(c.min * k)}</span><span class="coord-id">${c.name}</span><span class="coord-range right">${fmt(c.max * k)}</span>`;
+        <span class="coord-id">${c.name}</span><span class="coord-range">${fmt(c.min * k)} … ${fmt(c.max * k)} ${unitOf(c)}</span>`;
       const slider = row.querySelector('input[type=range]');
       const number = row.querySelector('input[type=number]');
       slider.addEventListener('input', () => app.setPose(c.name, Number(slider.value)));
@@ -135,7 +135,7 @@ export function mountMomentPlot(el, app) {
   function draw() {
     const c = app.coordinate(curve.coordinate);
     const xLabel = `${coordinateLabel(curve.coordinate)} (${curve.unit === 'deg' ? '°' : curve.unit})`;
-    title.innerHTML = `Total muscle moment about <b>${curve.coordinate}</b>`;
+    title.innerHTML = `<b>Joint moment</b> · all muscles about <code>${curve.coordinate}</code>`;
     const data = [curve.x, curve.y];
     if (!plot) {
       plot = new uPlot(plotOptions(xLabel, curve.yUnit), data, host);
@@ -155,7 +155,7 @@ export function mountMomentPlot(el, app) {
     const m = currentMoment();
     const v = app.pose[curve.coordinate];
     note.textContent = `At ${fmt(v)}${curve.unit === 'deg' ? '°' : ' ' + curve.unit}: ${Number.isFinite(m) ? m.toFixed(1) : '–'} ${curve.yUnit}`
-      + ` (activation as set per muscle)`;
+;
   }
 
   function plotOptions(xLabel, yUnit) {
@@ -208,19 +208,24 @@ export function mountMomentPlot(el, app) {
     };
   }
 
+  // A throttle, not a debounce: while a motion plays the other coordinates change every frame, and the
+  // curve must still follow.
   function schedule(delay) {
+    if (timer !== null && delay > 0) return;
     clearTimeout(timer);
-    timer = setTimeout(refresh, delay);
+    timer = setTimeout(() => {
+      timer = null;
+      refresh();
+    }, delay);
   }
 
   app.on('pose', (pose, info) => {
     const name = coordinateNow();
-    if (curve && curve.coordinate === name && curve.key === keyFor(name)) {
+    if (curve && curve.coordinate === name) {
       plot?.redraw(false, false);
       writeNote();
-    } else {
-      schedule(info?.source === 'coordinate' && curve?.coordinate !== name ? 0 : 150);
     }
+    if (!curve || curve.key !== keyFor(name)) schedule(info?.source === 'coordinate' && curve?.coordinate !== name ? 0 : 150);
   });
   app.on('model-changed', () => {
     modelVersion += 1;

@@ -62,8 +62,15 @@ export function mountMuscleList(el, app) {
       item.classList.toggle('selected', on);
       item.setAttribute('aria-selected', on ? 'true' : 'false');
     }
+    // scroll the list only, never the panel around it (scrollIntoView would move both)
     const sel = items.get(app.selectedMuscle);
-    if (sel) sel.scrollIntoView({ block: 'nearest' });
+    if (sel && !sel.hidden) {
+      const box = list.getBoundingClientRect();
+      const r = sel.getBoundingClientRect();
+      const head = 26; // the sticky group heading
+      if (r.top - box.top < head) list.scrollTop += r.top - box.top - head;
+      else if (r.bottom > box.bottom) list.scrollTop += r.bottom - box.bottom;
+    }
   }
 
   function applyFilter() {
