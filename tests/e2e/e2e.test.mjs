@@ -199,9 +199,9 @@ function defineTests() {
     const frames1 = await page.evaluate(() => window.sinewDebug.frames);
     assert.ok(frames1 >= frames0 && frames0 > 0, `no frame rendered (${frames0}, ${frames1})`);
 
-    const model = await (await fetch(`${base}/api/model`, {
-      headers: { 'X-Sinew-Session': (await (await fetch(`${base}/api/sessions`, { method: 'POST' })).json()).session },
-    })).json();
+    const session = await (await fetch(`${base}/api/sessions`, { method: 'POST', body: '{}',
+      headers: { 'Content-Type': 'application/json' } })).json();
+    const model = await (await fetch(`${base}/api/model`, { headers: { 'X-Sinew-Session': session.session } })).json();
     const listed = await page.locator('#muscle-list [data-muscle]').evaluateAll((els) => els.map((e) => e.dataset.muscle));
     const unique = new Set(listed);
     assert.equal(unique.size, model.muscles.length, 'every muscle of the model is listed');

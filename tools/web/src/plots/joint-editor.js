@@ -171,7 +171,8 @@ export function mountJointEditor(el, app) {
   function evaluate(xv) {
     if (knots) return curveFor(fn.kind, knots.x, knots.y)(xv);
     if (fn.kind === 'constant') return (fn.value ?? (fn.y && fn.y[0]) ?? 0) * fn.info.scale;
-    return xv * (fn.info.isRotation ? 1 : fn.info.scale / 1000);
+    // linear: y = slope x + intercept, in the function's display units (deg, or m per deg)
+    return ((fn.slope ?? 1) * xv + (fn.intercept ?? 0)) * fn.info.scale;
   }
 
   function fitRanges() {
