@@ -180,9 +180,16 @@ function defineTests() {
   async function shot(page, name, selector) {
     const file = path.join(artifacts, `${name}.png`);
     if (selector) {
+      // The tools column scrolls inside a 100vh layout: a tool taller than the window is only painted
+      // where it shows, so the window grows to hold it for the picture.
       const el = page.locator(selector);
+      const size = page.viewportSize();
+      const { height } = await el.boundingBox();
+      if (height + 120 > size.height) await page.setViewportSize({ width: size.width, height: Math.ceil(height + 160) });
       await el.scrollIntoViewIfNeeded();
+      await sleep(300);
       await el.screenshot({ path: file });
+      await page.setViewportSize(size);
     } else {
       await page.screenshot({ path: file, fullPage: true });
     }
@@ -385,6 +392,16 @@ function defineTests() {
     const yaml = await page.evaluate(async (url) => (await fetch(url)).text(), href);
     assert.match(yaml, /tib_post_r-interosseous/, 'the post-operative model has the rerouted path');
     await shot(page, 'e2e-05-surgery', '#surgery');
+
+    // A plan uploaded as a file: the rectus femoris transfer is judged at the knee.
+    await page.setInputFiles('#surgery-file', path.join(path.dirname(modelFile), 'surgeries/rectus-femoris-transfer.yaml'));
+    await page.click('#surgery-apply');
+    const rf = await waitForPlot(page, 'surgery', (p) => p.series.some((s) => s.name === 'rect_fem_r post-op')
+      && !p.series.some((s) => s.name.startsWith('tib_post_r')), 'the rectus femoris transfer curves');
+    assert.equal(await page.inputValue('#surgery-x'), 'knee_angle_r');
+    assert.ok(maxAbsDifference(seriesNamed(rf, 'rect_fem_r pre-op'), seriesNamed(rf, 'rect_fem_r post-op')) > 1,
+      'the transfer changes rectus femoris\'s knee moment');
+    await shot(page, 'e2e-05-surgery-uploaded', '#surgery');
     assert.deepEqual(page.errors, []);
     await page.close();
   });

@@ -1,5 +1,6 @@
 // Small DOM helpers shared by the plot tools.
 import { coordinateName } from './labels.js';
+import { muscleLabel } from '../names.js';
 
 export function h(tag, attrs = {}, ...children) {
   const el = document.createElement(tag);
@@ -49,9 +50,15 @@ export function fillMusclePicker(select, model, chosen) {
     (model.groups || []).map((g) => h('option', { value: `group:${g.name}`,
       text: `${g.name.replace(/_/g, ' ')} (${g.muscles.length})` })));
   const muscles = h('optgroup', { label: 'Muscles' },
-    (model.muscles || []).map((m) => h('option', { value: m.name, text: m.name })));
+    (model.muscles || []).map((m) => h('option', { value: m.name, text: muscleText(m.name) })));
   select.replaceChildren(groups, muscles);
   for (const o of select.options) o.selected = keep.has(o.value);
+}
+
+/** "Soleus · soleus_r": the anatomical name, and the identifier the plans and the legend use. */
+export function muscleText(name) {
+  const label = muscleLabel(name);
+  return label && label.toLowerCase() !== name.toLowerCase() ? `${label} · ${name}` : name;
 }
 
 export function selectedValues(select) {

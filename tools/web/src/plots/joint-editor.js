@@ -3,7 +3,7 @@
 // arm of a chosen muscle is shown before (as loaded) and after the edit.
 import { Chart, HELD_DASH, registerPlot } from './chart.js';
 import { coordinateAxisLabel, coordinateName, quantityDisplay } from './labels.js';
-import { h, field, fillSelect, throttle, poseWithout } from './controls.js';
+import { h, field, fillSelect, throttle, poseWithout, muscleText } from './controls.js';
 import { curveFor } from './spline.js';
 
 const SVG_NS = 'http://www.w3.org/2000/svg';
@@ -144,7 +144,7 @@ export function mountJointEditor(el, app) {
     // translations; rectus femoris pulls through the patella, whose motion is a function of the angle only.
     const preferred = ['bifemsh_r', 'semimem_r', 'rect_fem_r'].find((n) => names.includes(n));
     const want = muscleSelect.value || preferred || app.selectedMuscle || names[0];
-    fillSelect(muscleSelect, names.map((n) => ({ value: n, text: n })), want);
+    fillSelect(muscleSelect, names.map((n) => ({ value: n, text: muscleText(n) })), want);
   }
 
   function loadFunction() {
@@ -411,7 +411,7 @@ export function mountJointEditor(el, app) {
         xLabel: coordinateAxisLabel(coordinate, after.x.unit),
         yLabel: display.label,
         series: [
-          { name: `${muscle} before (as loaded)`, key: muscle, x: before.x, values: before.values, dash: HELD_DASH, width: 1.5 },
+          { name: `${muscle} before (as loaded, dashed)`, key: muscle, x: before.x, values: before.values, dash: HELD_DASH, width: 1.5 },
           { name: `${muscle} after the edit`, key: muscle, x: after.x.values, values: values(after), width: 2.5 },
         ],
       });
