@@ -165,6 +165,8 @@ export function mountJointEditor(el, app) {
     selectedKnot = -1;
     knotValue.disabled = true;
     knotValue.value = '';
+    knotLabel.textContent = fn.editable ? 'Drag a knot up or down, or pick one and type its value.'
+      : `A ${fn.kind} function: shown, not editable.`;
     render();
   }
 
@@ -258,6 +260,11 @@ export function mountJointEditor(el, app) {
         c.append(title);
         functionSvg.append(c);
       });
+    }
+    if (fn.original) {
+      const key = svg('text', { x: plotRight - 8, y: plotBottom - 8, class: 'jf-note', 'text-anchor': 'end' });
+      key.textContent = 'solid: edited · dashed: before the edit';
+      functionSvg.append(key);
     }
     if (!fn.editable) {
       const note = svg('text', { x: plotRight - 8, y: MARGIN.top + 18, class: 'jf-note', 'text-anchor': 'end' });

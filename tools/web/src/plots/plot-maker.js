@@ -4,6 +4,7 @@ import { Chart, HELD_DASH, registerPlot, fileStem } from './chart.js';
 import {
   QUANTITIES, coordinateAxisLabel, coordinateName, quantityDisplay, quantityInfo, muscleName, plotSubject,
 } from './labels.js';
+import { coordinateLabel, muscleLabel } from '../names.js';
 import {
   h, field, fillSelect, coordinateOptions, coordinateOf, fillMusclePicker, selectedValues, setSelected,
   debounce, poseWithout,
@@ -38,6 +39,8 @@ export function mountPlotMaker(el, app) {
   const fixedPose = h('input', { type: 'radio', name: 'plot-pose', id: 'plot-pose-fixed', value: 'fixed' });
   const poseFields = h('div', { class: 'plots-pose-fields', id: 'plot-pose-fields', hidden: true });
   const run = h('button', { type: 'button', id: 'plot-run', class: 'primary', text: 'Plot' });
+  const addSelected = h('button', { type: 'button', id: 'plot-add-selected', text: 'Add the selected muscle', disabled: true,
+    title: 'Adds the muscle picked in the list or the 3D view to the curves' });
   const hold = h('button', { type: 'button', id: 'plot-hold', text: 'Hold curves',
     title: 'Keep the curves shown now, dashed, to compare with the next ones' });
   const clearHeld = h('button', { type: 'button', id: 'plot-clear-held', text: 'Clear held', disabled: true });
@@ -61,7 +64,7 @@ export function mountPlotMaker(el, app) {
       field('Activation', activation),
       h('label', { class: 'plots-check' }, total, ' Sum (total)')),
     h('div', { class: 'plots-row plots-row-split' },
-      field('Muscles or groups', muscles, 'Ctrl/⌘-click to choose several'),
+      h('div', { class: 'plots-column' }, field('Muscles or groups', muscles, 'Ctrl/⌘-click to choose several'), addSelected),
       h('fieldset', { class: 'plots-pose' },
         h('legend', { text: 'Other joints' }),
         h('label', { class: 'plots-check' }, followPose, ' at the slider pose'),
@@ -103,7 +106,7 @@ export function mountPlotMaker(el, app) {
       const input = h('input', { type: 'number', step: 'any', 'data-pose-coordinate': c.name,
         value: values[c.name] !== undefined ? values[c.name] : String(app.pose?.[c.name] ?? c.default ?? 0) });
       input.addEventListener('change', () => plot());
-      return field(`${coordinateName(c.name)} (${c.unit || ''})`, input);
+      return field(`${coordinateLabel(c.name)} (${c.unit === 'deg' ? '°' : c.unit || ''})`, input);
     }));
     for (const input of poseFields.querySelectorAll('input')) {
       input.disabled = input.dataset.poseCoordinate === xSelect.value;
@@ -240,6 +243,20 @@ export function mountPlotMaker(el, app) {
     });
   }
   run.addEventListener('click', () => plot());
+  const syncAddSelected = () => {
+    const name = app.selectedMuscle;
+    addSelected.disabled = !name || selectedValues(muscles).includes(name);
+    addSelected.textContent = name ? `Add ${muscleLabel(name)}` : 'Add the selected muscle';
+  };
+  app.on('muscle-selected', syncAddSelected);
+  muscles.addEventListener('change', syncAddSelected);
+  addSelected.addEventListener('click', () => {
+    const name = app.selectedMuscle;
+    if (!name) return;
+    setSelected(muscles, [...selectedValues(muscles), name]);
+    syncAddSelected();
+    plot();
+  });
   hold.addEventListener('click', () => {
     if (!current) return;
     held = {
