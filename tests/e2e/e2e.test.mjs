@@ -314,7 +314,7 @@ function defineTests() {
     const bytes = fs.readFileSync(await png.path());
     fs.writeFileSync(path.join(artifacts, 'e2e-03-plot-maker-export.png'), bytes);
     assert.equal(bytes.subarray(1, 4).toString('latin1'), 'PNG');
-    assert.ok(bytes.readUInt32BE(16) >= 400 && bytes.readUInt32BE(20) >= 300, 'exported PNG has the chart size');
+    assert.ok(bytes.readUInt32BE(16) >= 800 && bytes.readUInt32BE(20) >= 600, `exported PNG drawn at twice the chart size (${bytes.readUInt32BE(16)} x ${bytes.readUInt32BE(20)})`);
     await shot(page, 'e2e-03-plot-maker-held', '#plot-maker');
     assert.deepEqual(page.errors, []);
     await page.close();

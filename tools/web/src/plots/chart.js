@@ -90,6 +90,7 @@ export class Chart {
     this.titleEl.textContent = title;
     this.state = null;
     this.u = null;
+    this.marker = null;
     this.showMessage(emptyText);
     this.resizeObserver = new ResizeObserver(() => this.fitWidth());
     this.resizeObserver.observe(this.root);
@@ -145,42 +146,93 @@ export class Chart {
       this.u.destroy();
       this.u = null;
     }
-    const { xLabel, yLabel, x, columns, styled } = this.state;
+    this.u = new uPlot(this.options(1, this.width(), true), this.alignedData(), this.plotEl);
+  }
+
+  alignedData() {
+    return [this.state.x, ...this.state.columns];
+  }
+
+  /** A vertical line at x (the pose the sliders show), or null for none. */
+  setMarker(x) {
+    const value = Number.isFinite(x) ? x : null;
+    if (value === this.marker) return;
+    this.marker = value;
+    if (this.u) this.u.redraw(false, false);
+  }
+
+  /**
+   * uPlot options at k times the size (fonts, lines, gaps): k = 1 on screen; the PNG export draws
+   * at k = 2 so that a printed figure stays sharp.
+   */
+  options(k, width, interactive) {
+    const { xLabel, yLabel, styled } = this.state;
+    const font = (f) => f.replace(/(\d+)px/, (m, px) => `${Math.round(Number(px) * k)}px`);
     const axis = (label, extra) => ({
       label,
-      labelFont: LABEL_FONT,
-      labelSize: 22,
-      font: AXIS_FONT,
+      labelFont: font(LABEL_FONT),
+      labelSize: 22 * k,
+      labelGap: 2 * k,
+      font: font(AXIS_FONT),
       stroke: '#1d1d1f',
-      grid: { stroke: '#e3e6ea', width: 1 },
-      ticks: { stroke: '#b8bec6', width: 1 },
+      gap: 5 * k,
+      grid: { stroke: '#e3e6ea', width: k },
+      ticks: { stroke: '#b8bec6', width: k, size: 8 * k },
+      values: tickValues,
       ...extra,
     });
-    const opts = {
-      width: this.width(),
-      height: this.height,
+    const chart = this;
+    return {
+      width: width * k,
+      height: this.height * k,
       pxAlign: false,
-      scales: { x: { time: false } },
-      axes: [
-        axis(xLabel, { values: tickValues }),
-        axis(yLabel, { size: 64, values: tickValues }),
-      ],
+      // The sweep's ends carry float noise (-29.999999999999996 for -30 deg); rounded, the end ticks show.
+      scales: { x: { time: false, range: (u, min, max) => [Math.round(min * 1e6) / 1e6, Math.round(max * 1e6) / 1e6] } },
+      axes: [axis(xLabel, { size: 44 * k, space: 50 * k }), axis(yLabel, { size: 64 * k, space: 30 * k })],
       series: [
         { label: xLabel.replace(/\s*\(.*$/, ''), value: (u, v) => formatNumber(v) },
         ...styled.map((s) => ({
           label: s.name,
           stroke: s.colour,
-          width: s.width,
-          dash: s.dash || undefined,
+          width: s.width * k,
+          dash: s.dash ? s.dash.map((d) => d * k) : undefined,
           spanGaps: true,
           points: { show: false },
           value: (u, v) => formatNumber(v),
         })),
       ],
-      legend: { show: true, live: true },
-      cursor: { drag: { x: true, y: false, setScale: true } },
+      legend: {
+        show: interactive,
+        live: true,
+        markers: { width: 2, dash: (u, i) => (u.series[i].dash ? 'dashed' : 'solid') },
+      },
+      cursor: interactive ? { drag: { x: true, y: false, setScale: true } } : { show: false },
+      hooks: {
+        draw: [(u) => {
+          if (chart.marker == null) return;
+          const [lo, hi] = [u.scales.x.min, u.scales.x.max];
+          if (!(chart.marker >= lo && chart.marker <= hi)) return;
+          const px = u.ctx.canvas.width / u.width; // device pixels per CSS pixel
+          const xPos = u.valToPos(chart.marker, 'x', true);
+          const { ctx } = u;
+          ctx.save();
+          ctx.strokeStyle = '#b00020';
+          ctx.lineWidth = 1.25 * k * px;
+          ctx.setLineDash([4 * k * px, 3 * k * px]);
+          ctx.beginPath();
+          ctx.moveTo(xPos, u.bbox.top);
+          ctx.lineTo(xPos, u.bbox.top + u.bbox.height);
+          ctx.stroke();
+          ctx.setLineDash([]);
+          ctx.fillStyle = '#b00020';
+          ctx.font = font(`11px ${FONT_FAMILY}`).replace(/(\d+)px/, (m, p) => `${Math.round(Number(p) * px)}px`);
+          ctx.textAlign = xPos > u.bbox.left + u.bbox.width * 0.8 ? 'right' : 'left';
+          ctx.textBaseline = 'top';
+          ctx.fillText(` pose: ${chart.marker.toFixed(1)} `, xPos, u.bbox.top + 2 * k * px);
+          ctx.restore();
+        }],
+      },
     };
-    this.u = new uPlot(opts, [x, ...columns], this.plotEl);
   }
 
   /** What is plotted, in display units: {x, series: [{name, values}], xLabel, yLabel}. */
@@ -207,11 +259,34 @@ export class Chart {
     return `${lines.join('\n')}\n`;
   }
 
-  /** The chart as a PNG data URL: title, the uPlot canvas (axes and their labels) and a legend. */
-  pngDataURL() {
-    if (!this.u) return null;
-    const src = this.u.ctx.canvas;
-    const ratio = src.width / this.u.width;
+  /**
+   * The chart as a PNG data URL: title, the plot with its axes and their labels, and a legend, drawn
+   * again off screen at twice the size so that a printed figure stays sharp.
+   */
+  async pngDataURL() {
+    if (!this.u || !this.state) return null;
+    const base = this.u.width;
+    const k = Math.max(1, 2 / (window.devicePixelRatio || 1));
+    const host = document.createElement('div');
+    host.style.cssText = 'position:absolute;left:-100000px;top:0;';
+    document.body.appendChild(host);
+    const opts = this.options(k, base, false);
+    // uPlot sizes and draws its canvas after the constructor returns: wait for the first draw.
+    let drawn;
+    const ready = new Promise((resolve) => { drawn = resolve; });
+    opts.hooks.draw.push(() => drawn());
+    const off = new uPlot(opts, this.alignedData(), host);
+    try {
+      await Promise.race([ready, new Promise((resolve) => setTimeout(resolve, 2000))]);
+      return this.compose(off.ctx.canvas, off.ctx.canvas.width / base);
+    } finally {
+      off.destroy();
+      host.remove();
+    }
+  }
+
+  /** src: the drawn plot; ratio: its pixels per CSS pixel of the chart on screen. */
+  compose(src, ratio) {
     const pad = 12 * ratio;
     const titleHeight = this.title ? 28 * ratio : 0;
     const rowHeight = 20 * ratio;
@@ -282,8 +357,8 @@ export class Chart {
     setTimeout(() => URL.revokeObjectURL(url), 10000);
   }
 
-  downloadPNG(filename) {
-    const url = this.pngDataURL();
+  async downloadPNG(filename) {
+    const url = await this.pngDataURL();
     if (url) triggerDownload(filename, url);
   }
 }

@@ -422,6 +422,7 @@ export function mountJointEditor(el, app) {
           { name: `${muscle} after the edit`, key: muscle, x: after.x.values, values: values(after), width: 2.5 },
         ],
       });
+      chart.setMarker(app.pose?.[coordinate]);
     } catch (err) {
       if (mine === maSequence) chart.showMessage(`Moment arm: ${err.message}`, true);
     }
@@ -463,6 +464,7 @@ export function mountJointEditor(el, app) {
   }
 
   app.on('model-changed', refresh);
+  app.on('pose', (pose) => chart.setMarker(pose?.[functionCoordinate()]));
   new ResizeObserver(() => render()).observe(plotBox);
   registerPlot(app, 'joint-moment-arm', () => chart.data());
   return { chart, refresh };

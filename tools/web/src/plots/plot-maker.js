@@ -170,6 +170,7 @@ export function mountPlotMaker(el, app) {
       }
     }
     chart.set({ title: current.title, xLabel: current.xLabel, yLabel: current.yLabel, series });
+    chart.setMarker(app.pose?.[current.xName]);
     const heldCount = held && !note ? held.series.length : 0;
     status.textContent = `${current.summary}${heldCount ? ` ${heldCount} held (dashed).` : ''}${note}`;
   }
@@ -282,6 +283,7 @@ export function mountPlotMaker(el, app) {
     if (JSON.stringify(otherPose()) !== lastPoseKey) plot();
   }, 250);
   app.on('pose', (pose, info) => {
+    if (current) chart.setMarker(pose?.[current.xName]);
     if (info && info.coordinate && info.coordinate === xSelect.value) return;
     onPose();
   });

@@ -233,6 +233,7 @@ export function mountSurgery(el, app) {
       yLabel: display.label,
       series,
     });
+    chart.setMarker(app.pose?.[pre.x.name]);
     status.textContent = `Pre-operative dashed, post-operative solid; other joints at the slider pose${body.activation !== undefined ? `, activation ${body.activation}` : ''}.`;
   }
 
@@ -268,6 +269,7 @@ export function mountSurgery(el, app) {
     }
   });
 
+  app.on('pose', (pose) => chart.setMarker(pose?.[xSelect.value]));
   registerPlot(app, 'surgery', () => chart.data());
   return { chart, applyPlan };
 }
