@@ -95,6 +95,7 @@ async function main() {
   debug.idle = () => view.stream.idle();
   debug.bones = () => view.skeleton.summary();
   debug.view = view;
+  debug.gpu = view.stage.gpu;
 
   await app.reloadModel();
   mountHeader();

@@ -49,12 +49,15 @@ export function mountCoordinates(el, app) {
     sync();
   }
 
+  // Writes only what changed: each write to a field costs a layout while a slider is dragged.
   function sync() {
     for (const [name, { row, slider, number, c }] of rows) {
       const v = app.pose[name];
-      if (document.activeElement !== slider) slider.value = v;
-      if (document.activeElement !== number) number.value = fmt(v * scaleOf(c));
-      row.classList.toggle('last', name === app.lastCoordinate);
+      if (document.activeElement !== slider && Number(slider.value) !== v) slider.value = v;
+      const text = fmt(v * scaleOf(c));
+      if (document.activeElement !== number && number.value !== text) number.value = text;
+      const last = name === app.lastCoordinate;
+      if (row.classList.contains('last') !== last) row.classList.toggle('last', last);
     }
   }
 
@@ -219,12 +222,21 @@ export function mountMomentPlot(el, app) {
     }, delay);
   }
 
-  app.on('pose', (pose, info) => {
-    const name = coordinateNow();
-    if (curve && curve.coordinate === name) {
+  // The marker moves once per animation frame, however fast input events arrive.
+  let markerQueued = false;
+  function moveMarker() {
+    if (markerQueued) return;
+    markerQueued = true;
+    requestAnimationFrame(() => {
+      markerQueued = false;
       plot?.redraw(false, false);
       writeNote();
-    }
+    });
+  }
+
+  app.on('pose', (pose, info) => {
+    const name = coordinateNow();
+    if (curve && curve.coordinate === name) moveMarker();
     if (!curve || curve.key !== keyFor(name)) schedule(info?.source === 'coordinate' && curve?.coordinate !== name ? 0 : 150);
   });
   app.on('model-changed', () => {

@@ -89,11 +89,20 @@ export function mountMuscleList(el, app) {
 
   app.on('model-changed', build);
   app.on('muscle-selected', markSelected);
-  app.on('geometry', (g) => {
-    for (const [name, item] of items) {
-      const m = g.muscles?.[name];
-      item.querySelector('.muscle-force').textContent = m ? `${m.tendon_force.toFixed(0)} N` : '';
-    }
+  // Forces are read, not watched: four updates a second leave the frame budget to the 3D view.
+  let forceTimer = null;
+  app.on('geometry', () => {
+    if (forceTimer) return;
+    forceTimer = setTimeout(() => {
+      forceTimer = null;
+      const g = app.geometry;
+      for (const [name, item] of items) {
+        const m = g?.muscles?.[name];
+        const text = m ? `${m.tendon_force.toFixed(0)} N` : '';
+        const cell = item.querySelector('.muscle-force');
+        if (cell.textContent !== text) cell.textContent = text;
+      }
+    }, 250);
   });
   if (app.model) build(app.model);
 }

@@ -7,8 +7,13 @@ import * as THREE from 'three';
 import { OrbitControls } from 'three/examples/jsm/controls/OrbitControls.js';
 
 export function createStage(container) {
-  const renderer = new THREE.WebGLRenderer({ antialias: true, preserveDrawingBuffer: true });
-  renderer.setPixelRatio(Math.min(window.devicePixelRatio || 1, 2));
+  // Multisampling costs a software rasterizer (SwiftShader, llvmpipe: headless Chromium without a GPU)
+  // about half its frame rate; there the edges stay jagged and the view stays live. ?aa=0|1 overrides.
+  const gpu = describeGpu();
+  const aa = new URLSearchParams(window.location.search).get('aa');
+  const antialias = aa === null ? !gpu.software : aa !== '0';
+  const renderer = new THREE.WebGLRenderer({ antialias });
+  renderer.setPixelRatio(gpu.software ? 1 : Math.min(window.devicePixelRatio || 1, 2));
   renderer.outputColorSpace = THREE.SRGBColorSpace;
   container.appendChild(renderer.domElement);
 
@@ -114,7 +119,20 @@ export function createStage(container) {
     requestRender();
   }
 
-  return { THREE, renderer, scene, camera, controls, requestRender, frameBox, fps, stats, beforeRender, grid };
+  return { THREE, renderer, scene, camera, controls, requestRender, frameBox, fps, stats, beforeRender, grid, gpu: { ...gpu, antialias } };
+}
+
+function describeGpu() {
+  try {
+    const gl = document.createElement('canvas').getContext('webgl2') || document.createElement('canvas').getContext('webgl');
+    if (!gl) return { renderer: 'none', software: true };
+    const ext = gl.getExtension('WEBGL_debug_renderer_info');
+    const name = String(ext ? gl.getParameter(ext.UNMASKED_RENDERER_WEBGL) : gl.getParameter(gl.RENDERER));
+    gl.getExtension('WEBGL_lose_context')?.loseContext();
+    return { renderer: name, software: /swiftshader|llvmpipe|softpipe|software/i.test(name) };
+  } catch {
+    return { renderer: 'unknown', software: false };
+  }
 }
 
 // Ground axes, 8 cm long: red x (anterior), green y (up), blue z (lateral), so a person can read
