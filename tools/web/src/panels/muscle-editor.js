@@ -204,12 +204,12 @@ export function mountMuscleEditor(el, app) {
     tr.dataset.pointIndex = index;
     const kind = point.kind ?? 'fixed';
     let kindNote = '';
-    if (kind === 'conditional') kindNote = `active for ${point.coordinate} in ${fmt(point.range?.[0])}…${fmt(point.range?.[1])}°`;
+    if (kind === 'conditional') kindNote = `${point.coordinate} ${deg(point.range?.[0])}…${deg(point.range?.[1])}°`;
     if (kind === 'moving') kindNote = `moves with ${point.coordinate ?? 'a coordinate'}`;
     const role = index === 0 ? 'origin' : index === muscle.path.length - 1 ? 'insertion' : 'via';
     const segments = (app.model.segments ?? []).map((s) => `<option value="${s.name}" ${s.name === point.segment ? 'selected' : ''}>${s.name}</option>`).join('');
     tr.innerHTML = `<td class="idx">${index + 1}</td>
-      <td class="pname"><span>${point.name}</span><small>${role}${kind !== 'fixed' ? ` · ${kind}` : ''}${kindNote ? `: ${kindNote}` : ''}</small></td>
+      <td class="pname" title="${kind} point${kindNote ? `, active for ${kindNote}` : ''}"><span>${point.name}</span><small>${role}${kind !== 'fixed' ? ` · ${kind}` : ''}${kindNote ? `<br>${kindNote}` : ''}</small></td>
       <td><select data-point-segment aria-label="${point.name} segment">${segments}</select></td>
       ${['x', 'y', 'z'].map((axis, a) => `<td><input type="number" step="0.5" data-axis="${axis}" aria-label="${point.name} ${axis} (mm)" value="${fmtMm(point.location[a] * 1000)}" ${kind === 'moving' ? 'disabled' : ''}></td>`).join('')}`;
     tr.addEventListener('click', () => { if (app.selectedPoint !== index) app.selectPoint(index); });
@@ -346,4 +346,8 @@ function fmt(v) {
 // Path points to 0.1 mm: finer than a surgeon places a suture, coarser than the field's width.
 function fmtMm(v) {
   return Number.isFinite(v) ? v.toFixed(1) : '';
+}
+
+function deg(v) {
+  return Number.isFinite(v) ? v.toFixed(0).replace('-', '−') : '?';
 }

@@ -91,13 +91,6 @@ export function createStage(container) {
   function frameBox(box, direction = 'oblique') {
     if (box.isEmpty()) return;
     const centre = box.getCenter(new THREE.Vector3());
-    const size = box.getSize(new THREE.Vector3());
-    const radius = 0.5 * size.length();
-    // fit the box's sphere in the narrower of the two fields of view; the sphere overestimates a long,
-    // thin leg, hence 0.85
-    const vfov = THREE.MathUtils.degToRad(camera.fov);
-    const hfov = 2 * Math.atan(Math.tan(vfov / 2) * camera.aspect);
-    const dist = (radius / Math.sin(Math.min(vfov, hfov) / 2)) * 0.85;
     const dirs = {
       oblique: new THREE.Vector3(0.75, 0.15, 0.65),
       anterior: new THREE.Vector3(1, 0, 0),
@@ -107,6 +100,18 @@ export function createStage(container) {
       superior: new THREE.Vector3(0.001, 1, 0),
     };
     const dir = (dirs[direction] ?? dirs.oblique).clone().normalize();
+    // The distance at which every corner of the box is inside the frustum, with a 6 % margin: a
+    // bounding sphere would leave a long, thin leg small in the middle of the view.
+    const right = new THREE.Vector3().crossVectors(new THREE.Vector3(0, 1, 0), dir).normalize();
+    const up = new THREE.Vector3().crossVectors(dir, right);
+    const tanV = Math.tan(THREE.MathUtils.degToRad(camera.fov / 2)) * 0.94;
+    const tanH = tanV * camera.aspect;
+    let dist = 0;
+    for (let i = 0; i < 8; i++) {
+      const c = new THREE.Vector3(i & 1 ? box.max.x : box.min.x, i & 2 ? box.max.y : box.min.y, i & 4 ? box.max.z : box.min.z).sub(centre);
+      const toward = c.dot(dir);
+      dist = Math.max(dist, toward + Math.abs(c.dot(up)) / tanV, toward + Math.abs(c.dot(right)) / tanH);
+    }
     controls.target.copy(centre);
     camera.position.copy(centre).addScaledVector(dir, dist);
     camera.up.set(0, 1, 0);
