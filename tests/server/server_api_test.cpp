@@ -1,5 +1,6 @@
 // Every endpoint of docs/web-api.md against the engine called directly: the
 // server must answer what the engine computes, in display units.
+#include <chrono>
 #include <cmath>
 #include <fstream>
 #include <sstream>
@@ -78,6 +79,17 @@ TEST(ServerSessions, EachClientGetsItsOwnIdAndUnknownIdsAre404) {
     EXPECT_EQ(r.status, 404);
     EXPECT_NE(r.body.value("error", "").find("unknown session"), std::string::npos);
     EXPECT_EQ(s.get("/api/model?session=" + a).status, 200);
+}
+
+TEST(ServerSessions, TheLeastRecentlyUsedGoesBeyond32) {
+    TestServer& s = testServer();
+    const std::string oldest = s.newSession(), kept = s.newSession();
+    for (int i = 0; i < 31; ++i) {
+        s.newSession();
+        if (i == 15) ASSERT_EQ(s.get("/api/model", kept).status, 200);  // used: no longer among the oldest
+    }
+    EXPECT_EQ(s.get("/api/model", oldest).status, 404);
+    EXPECT_EQ(s.get("/api/model", kept).status, 200);
 }
 
 TEST(ServerModel, DescribesSegmentsJointsCoordinatesMusclesInDisplayUnits) {
@@ -244,6 +256,30 @@ TEST(ServerMuscleEdit, MovingAPathPointChangesTheLengthAsTheEngineDoes) {
     EXPECT_GT(std::abs(length - ws0.length(k)), 1e-3);
 }
 
+TEST(ServerMuscleEdit, ThePathAsServedComesBackUnchanged) {
+    TestServer& s = testServer();
+    const std::string id = s.newSession();
+    const Json before = s.post("/api/pose", Json::object(), id).body["muscles"];
+    const Json model = s.get("/api/model", id).body;
+    for (const auto& m : model["muscles"]) {
+        const Reply r = s.patch("/api/muscles/" + m["name"].get<std::string>(), {{"path", m["path"]}}, id);
+        ASSERT_EQ(r.status, 200) << m["name"] << ": " << r.text;
+        EXPECT_EQ(r.body["path"], m["path"]);
+    }
+    const Json after = s.post("/api/pose", Json::object(), id).body["muscles"];
+    for (auto it = before.begin(); it != before.end(); ++it)
+        EXPECT_NEAR(after[it.key()]["length"].get<double>(), it.value()["length"].get<double>(), 1e-15) << it.key();
+}
+
+TEST(ServerMuscleEdit, ARefusedValueIsNamedWithoutTheFilesLine) {
+    TestServer& s = testServer();
+    const Reply r = s.patch("/api/muscles/soleus_r", {{"parameters", {{"optimal_fiber_length", -0.01}}}}, s.newSession());
+    ASSERT_EQ(r.status, 400);
+    const std::string message = r.body["error"];
+    EXPECT_NE(message.find("muscle 'soleus_r': optimal_fiber_length must be > 0"), std::string::npos) << message;
+    EXPECT_EQ(message.find("model.yaml:"), std::string::npos) << message;  // the value came from the client
+}
+
 TEST(ServerJointEdit, MovingAKneeKnotChangesTheMomentArmAndBadKnotsChangeNothing) {
     TestServer& s = testServer();
     const std::string id = s.newSession();
@@ -295,7 +331,12 @@ TEST(ServerSurgery, ThePostoperativeCurveDiffersAndDownloads) {
                             seriesOf(s.post("/api/sweep", sweep, id).body, "soleus_r")), 1.0);
     const Reply file = s.get("/api/surgery/model.yaml?session=" + id);
     ASSERT_EQ(file.status, 200);
-    EXPECT_NE(file.text.find("muscles:"), std::string::npos);
+    // The download is the post-operative model: the Achilles tendon 1 cm longer.
+    const std::string copy = s.saveDir() + "/postop-download.yaml";
+    std::ofstream(copy) << file.text;
+    const ModelSpec post = readModelFile(copy);
+    EXPECT_NEAR(post.findMuscle("soleus_r")->parameters.at("tendon_slack_length"),
+                delp1990Spec().findMuscle("soleus_r")->parameters.at("tendon_slack_length") + 0.01, 1e-12);
 
     // The same plan sent as text gives the same operations.
     const std::string text = readText(std::string(SINEW_MODELS_DIR) + "/delp1990/surgeries/achilles-lengthening-tp-transfer.yaml");
@@ -369,6 +410,15 @@ TEST(ServerMesh, ServesTrianglesAndUnitNormals) {
     TestServer& s = testServer();
     EXPECT_EQ(s.get("/api/mesh?file=no_such.vtp").status, 404);
     EXPECT_EQ(s.get("/api/mesh?file=..%2Fmodel.yaml").status, 400);
+    EXPECT_EQ(s.get("/api/mesh?file=model.yaml").status, 404);  // in the model's folder, but not a mesh
+    const Reply binary = s.get("/api/mesh?file=binary.vtp");
+    EXPECT_EQ(binary.status, 404);  // the view draws a stand-in
+    EXPECT_NE(binary.body.value("error", "").find("ascii"), std::string::npos) << binary.text;
+    const Reply square = s.get("/api/mesh?file=square.vtp");  // from the second --geometry folder
+    ASSERT_EQ(square.status, 200) << square.text;
+    EXPECT_EQ(square.body["positions"], Json::parse("[0,0,0,1,0,0,1,1,0,0,1,0]"));
+    EXPECT_EQ(square.body["triangles"], Json::parse("[0,1,2,0,2,3]"));
+    EXPECT_EQ(square.body["normals"][2], 1);
     if (!s.hasMeshes()) GTEST_SKIP() << "reference meshes absent";
     const Reply r = s.get("/api/mesh?file=femur_r.vtp");
     ASSERT_EQ(r.status, 200);
@@ -389,13 +439,15 @@ TEST(ServerMesh, ServesTrianglesAndUnitNormals) {
 TEST(ServerMotion, ReadsUploadedAndListedMotionsInDegrees) {
     TestServer& s = testServer();
     const std::string id = s.newSession();
-    const std::string mot = "walk\nversion=1\nnRows=3\nnColumns=3\ninDegrees=no\nendheader\n"
-                            "time\tknee_angle_r\tnot_a_coordinate\n0\t0\t1\n0.5\t-0.5\t2\n1\t-1\t3\n";
+    const std::string mot = "walk\nversion=1\nnRows=3\nnColumns=4\ninDegrees=no\nendheader\n"
+                            "time\tknee_angle_r\tnot_a_coordinate\tmtp_angle_r\n0\t0\t1\t0\n0.5\t-0.5\t2\t0\n1\t-1\t3\t1\n";
     const Reply r = s.post("/api/motion", {{"text", mot}, {"name", "walk.mot"}}, id);
     ASSERT_EQ(r.status, 200) << r.text;
     EXPECT_EQ(r.body["time"].size(), 3u);
     EXPECT_NEAR(r.body["coordinates"]["knee_angle_r"][2].get<double>(), -1.0 / kDeg, 1e-9);
     EXPECT_FALSE(r.body["coordinates"].contains("not_a_coordinate"));
+    EXPECT_EQ(r.body["ignored"], Json::array({"not_a_coordinate"}));
+    EXPECT_EQ(r.body["out_of_range"], Json::array({"mtp_angle_r"}));  // 57 degrees, beyond its 30
     const Reply bad = s.post("/api/motion", {{"text", "time\tknee\n0\tx\n"}, {"name", "bad.mot"}}, id);
     EXPECT_EQ(bad.status, 400);
     EXPECT_NE(bad.body.value("error", "").find("bad.mot"), std::string::npos) << bad.text;
@@ -410,7 +462,7 @@ TEST(ServerStatic, ServesTheWebRootAndNothingElse) {
     EXPECT_NE(index.text.find("<title>Sinew</title>"), std::string::npos);
     EXPECT_NE(s.get("/app.js").text.find("answer"), std::string::npos);
     for (const char* path : {"/../secret.txt", "/..%2fsecret.txt", "/%2e%2e/secret.txt", "/a/../../secret.txt",
-                             "/..%5csecret.txt", "/nothing-here.js"}) {
+                             "/..%5csecret.txt", "/nothing-here.js", "/link.txt"}) {
         const Reply r = s.get(path);
         EXPECT_TRUE(r.status == 400 || r.status == 404) << path << ": " << r.status;
         EXPECT_EQ(r.text.find("outside the web root"), std::string::npos) << path;
@@ -436,6 +488,25 @@ TEST(ServerThreads, ConcurrentClientsAllGetAnswers) {
         });
     for (auto& t : threads) t.join();
     EXPECT_EQ(ok.load(), 40);
+}
+
+TEST(ServerThreads, IdleKeepAliveConnectionsDoNotStarveOthers) {
+    // Two browser tabs keep twelve connections open between requests.
+    TestServer& s = testServer();
+    const std::string id = s.newSession();
+    const auto start = std::chrono::steady_clock::now();
+    std::vector<std::unique_ptr<httplib::Client>> idle;
+    for (int i = 0; i < 12; ++i) {
+        idle.push_back(std::make_unique<httplib::Client>("127.0.0.1", s.port()));
+        idle.back()->set_keep_alive(true);
+        auto r = idle.back()->Post("/api/pose", {{"X-Sinew-Session", id}}, "{}", "application/json");
+        ASSERT_TRUE(r && r->status == 200);
+    }
+    httplib::Client fresh("127.0.0.1", s.port());
+    auto r = fresh.Post("/api/pose", {{"X-Sinew-Session", id}}, "{}", "application/json");
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    ASSERT_TRUE(r && r->status == 200);
+    EXPECT_LT(seconds, 2.0);  // none queued behind an idle connection's 5 s keep-alive
 }
 
 TEST(ServerMeshGeometry, SplitsQuadsAndFindsTheNearestPoint) {

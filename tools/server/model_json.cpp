@@ -8,6 +8,8 @@ namespace sinew::server {
 
 namespace {
 constexpr double kDegrees = 180.0 / M_PI;
+// Beyond this a value is a slip of the mouse, not a body (m).
+constexpr double kMaxLocation = 10.0;
 
 Json vec(const Vec3d& v) { return Json::array({v[0], v[1], v[2]}); }
 
@@ -144,7 +146,7 @@ Json modelJson(const Session& session, MeshCache& meshes, const ModelListing& li
         Json meshList = Json::array();
         for (const auto& file : s.meshes) {
             const bool plain = file.find('/') == std::string::npos && file.find('\\') == std::string::npos;
-            meshList.push_back({{"file", file}, {"available", plain && !meshes.locate(file).empty()}});
+            meshList.push_back({{"file", file}, {"available", plain && isMeshFileName(file) && !meshes.locate(file).empty()}});
         }
         segments.push_back({{"name", s.name}, {"parent", parent}, {"joint", jointName}, {"meshes", meshList},
                             {"mass", s.mass}});
@@ -182,6 +184,8 @@ void applyMusclePatch(const ModelSpec& spec, MuscleSpec& muscle, const Json& pat
                 throw badRequest(what + ": unknown parameter '" + it.key() + "'");
             const double v = toFiniteNumber(it.value(), what + ": " + it.key());
             muscle.parameters[it.key()] = v / parameterScale(it.key());
+            // Messages about the value must name the edit, not the file's line.
+            muscle.parameterWhere[it.key()] = SourceLocation{"edit", 0};
         }
     }
     if (patch.contains("rigid_tendon")) muscle.rigidTendon = toBool(patch["rigid_tendon"], what + ": rigid_tendon");
@@ -199,6 +203,7 @@ std::vector<PathPointSpec> pathFromJson(const ModelSpec& spec, const MuscleSpec&
         if (!j.is_object()) throw badRequest(at + ": expected an object");
         checkKeys(j, {"name", "kind", "segment", "location", "coordinate", "range", "moving"}, at);
         PathPointSpec p;
+        p.where = SourceLocation{"edit", 0};
         p.name = j.contains("name") ? toText(j["name"], at + ": name") : previous.name + "-P" + std::to_string(i + 1);
         const std::string kind = j.contains("kind") ? toText(j["kind"], at + ": kind") : "fixed";
         p.segment = toText(requireField(j, "segment", at), at + ": segment");
@@ -207,6 +212,8 @@ std::vector<PathPointSpec> pathFromJson(const ModelSpec& spec, const MuscleSpec&
         if (kind == "fixed" || kind == "conditional") {
             const auto loc = toNumberArray(requireField(j, "location", at), at + ": location");
             if (loc.size() != 3) throw badRequest(at + ": location needs 3 numbers (m)");
+            for (double v : loc)
+                if (std::abs(v) > kMaxLocation) throw badRequest(at + ": location is more than 10 m from the segment's origin");
             p.location = {loc[0], loc[1], loc[2]};
             p.kind = kind == "fixed" ? PathPointKind::Fixed : PathPointKind::Conditional;
         } else if (kind == "moving") {
@@ -222,16 +229,22 @@ std::vector<PathPointSpec> pathFromJson(const ModelSpec& spec, const MuscleSpec&
                 if (r.size() != 2) throw badRequest(at + ": range needs 2 numbers");
                 p.rangeMin = r[0] / s;
                 p.rangeMax = r[1] / s;
-            } else if (j.contains("moving")) {
-                throw badRequest(at + ": moving functions cannot be edited here; leave out 'moving' to keep them");
             } else {
                 const PathPointSpec* old = nullptr;
                 for (const auto& q : previous.path)
                     if (q.name == p.name && q.kind == PathPointKind::Moving) old = &q;
                 if (!old) throw badRequest(at + ": a new moving point needs functions; only existing ones can be kept");
-                p.moving = old->moving;
                 if (p.coordinate != old->coordinate)
                     throw badRequest(at + ": a moving point keeps its coordinate '" + old->coordinate + "'");
+                // The path as GET /api/model gave it may come back whole: unchanged
+                // functions are fine, changed ones are refused rather than ignored.
+                if (j.contains("moving")) {
+                    const Json& f = j["moving"];
+                    for (int k = 0; k < 3; ++k)
+                        if (!f.is_array() || f.size() != 3 || f[k] != functionJson(old->moving[k], s, 1))
+                            throw badRequest(at + ": moving functions cannot be edited here; send them unchanged or leave out 'moving'");
+                }
+                p.moving = old->moving;
             }
         }
         out.push_back(std::move(p));

@@ -7,8 +7,13 @@ import * as THREE from 'three';
 import { OrbitControls } from 'three/examples/jsm/controls/OrbitControls.js';
 
 export function createStage(container) {
-  const renderer = new THREE.WebGLRenderer({ antialias: true, preserveDrawingBuffer: true });
-  renderer.setPixelRatio(Math.min(window.devicePixelRatio || 1, 2));
+  // Multisampling costs a software rasterizer (SwiftShader, llvmpipe: headless Chromium without a GPU)
+  // about half its frame rate; there the edges stay jagged and the view stays live. ?aa=0|1 overrides.
+  const gpu = describeGpu();
+  const aa = new URLSearchParams(window.location.search).get('aa');
+  const antialias = aa === null ? !gpu.software : aa !== '0';
+  const renderer = new THREE.WebGLRenderer({ antialias });
+  renderer.setPixelRatio(gpu.software ? 1 : Math.min(window.devicePixelRatio || 1, 2));
   renderer.outputColorSpace = THREE.SRGBColorSpace;
   container.appendChild(renderer.domElement);
 
@@ -86,13 +91,6 @@ export function createStage(container) {
   function frameBox(box, direction = 'oblique') {
     if (box.isEmpty()) return;
     const centre = box.getCenter(new THREE.Vector3());
-    const size = box.getSize(new THREE.Vector3());
-    const radius = 0.5 * size.length();
-    // fit the box's sphere in the narrower of the two fields of view; the sphere overestimates a long,
-    // thin leg, hence 0.85
-    const vfov = THREE.MathUtils.degToRad(camera.fov);
-    const hfov = 2 * Math.atan(Math.tan(vfov / 2) * camera.aspect);
-    const dist = (radius / Math.sin(Math.min(vfov, hfov) / 2)) * 0.85;
     const dirs = {
       oblique: new THREE.Vector3(0.75, 0.15, 0.65),
       anterior: new THREE.Vector3(1, 0, 0),
@@ -102,6 +100,18 @@ export function createStage(container) {
       superior: new THREE.Vector3(0.001, 1, 0),
     };
     const dir = (dirs[direction] ?? dirs.oblique).clone().normalize();
+    // The distance at which every corner of the box is inside the frustum, with a 6 % margin: a
+    // bounding sphere would leave a long, thin leg small in the middle of the view.
+    const right = new THREE.Vector3().crossVectors(new THREE.Vector3(0, 1, 0), dir).normalize();
+    const up = new THREE.Vector3().crossVectors(dir, right);
+    const tanV = Math.tan(THREE.MathUtils.degToRad(camera.fov / 2)) * 0.94;
+    const tanH = tanV * camera.aspect;
+    let dist = 0;
+    for (let i = 0; i < 8; i++) {
+      const c = new THREE.Vector3(i & 1 ? box.max.x : box.min.x, i & 2 ? box.max.y : box.min.y, i & 4 ? box.max.z : box.min.z).sub(centre);
+      const toward = c.dot(dir);
+      dist = Math.max(dist, toward + Math.abs(c.dot(up)) / tanV, toward + Math.abs(c.dot(right)) / tanH);
+    }
     controls.target.copy(centre);
     camera.position.copy(centre).addScaledVector(dir, dist);
     camera.up.set(0, 1, 0);
@@ -114,7 +124,20 @@ export function createStage(container) {
     requestRender();
   }
 
-  return { THREE, renderer, scene, camera, controls, requestRender, frameBox, fps, stats, beforeRender, grid };
+  return { THREE, renderer, scene, camera, controls, requestRender, frameBox, fps, stats, beforeRender, grid, gpu: { ...gpu, antialias } };
+}
+
+function describeGpu() {
+  try {
+    const gl = document.createElement('canvas').getContext('webgl2') || document.createElement('canvas').getContext('webgl');
+    if (!gl) return { renderer: 'none', software: true };
+    const ext = gl.getExtension('WEBGL_debug_renderer_info');
+    const name = String(ext ? gl.getParameter(ext.UNMASKED_RENDERER_WEBGL) : gl.getParameter(gl.RENDERER));
+    gl.getExtension('WEBGL_lose_context')?.loseContext();
+    return { renderer: name, software: /swiftshader|llvmpipe|softpipe|software/i.test(name) };
+  } catch {
+    return { renderer: 'unknown', software: false };
+  }
 }
 
 // Ground axes, 8 cm long: red x (anterior), green y (up), blue z (lateral), so a person can read
