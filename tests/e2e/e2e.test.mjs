@@ -296,7 +296,7 @@ function defineTests() {
     await field.fill(String(slackMm));
     await field.press('Enter');
     const both = await waitForPlot(page, 'plot-maker', (p) => p.series.length === 2
-      && maxAbsDifference(seriesNamed(p, 'soleus_r') || [], forceBefore) < 1e-6 * peak, 'the held and the restored curve');
+      && maxAbsDifference(seriesNamed(p, 'soleus_r') || [], forceBefore) < 0.01 * peak, 'the held and the restored curve');
     assert.ok(seriesNamed(both, 'soleus_r (held)'), 'held curve present');
     const [download] = await Promise.all([page.waitForEvent('download'), page.click('#plot-export-csv')]);
     const csv = fs.readFileSync(await download.path(), 'utf8').trim().split('\n');

@@ -261,12 +261,7 @@ export function mountSurgery(el, app) {
   // stays "this model, operated".
   app.on('model-changed', () => {
     refreshControls();
-    if (applied) {
-      const chosen = selectedValues(muscles);
-      refreshControls();
-      setSelected(muscles, chosen);
-      applyPlan({ keepChoices: true });
-    }
+    if (applied) applyPlan({ keepChoices: true });
   });
 
   app.on('pose', (pose) => chart.setMarker(pose?.[xSelect.value]));
