@@ -1,123 +1,157 @@
-// Muscle paths drawn as tubes (a cylinder per span between active points, a sphere at each point) so
-// that they read at any zoom, unlike 1-pixel WebGL lines; coloured by a scale from colors.js.
+// Muscle paths drawn as tubes: a cylinder per span between active points and a sphere at each point,
+// so that they read at any zoom, unlike 1-pixel WebGL lines. All spans share two instanced meshes (one
+// draw call each): with a software rasterizer a draw call per span halved the frame rate. The selected
+// muscle has its own pair, drawn thicker, in the highlight colour and through the bones.
 
 import * as THREE from 'three';
 import { SCALES, HIGHLIGHT, colorFor } from './colors.js';
 
-const RADIUS = 0.0028;
-const SELECTED_RADIUS = 0.0048;
-const UNIT_CYLINDER = new THREE.CylinderGeometry(1, 1, 1, 10, 1, true);
-const UNIT_SPHERE = new THREE.SphereGeometry(1, 10, 8);
+const RADIUS = 0.0032;
+const SELECTED_RADIUS = 0.0055;
 const UP = new THREE.Vector3(0, 1, 0);
+
+class TubeBatch {
+  constructor(root, material, renderOrder = 0) {
+    this.root = root;
+    this.material = material;
+    this.renderOrder = renderOrder;
+    this.capacity = 0;
+    this.owners = { span: [], joint: [] };
+    this.allocate(512);
+  }
+
+  allocate(capacity) {
+    if (this.spans) {
+      this.root.remove(this.spans, this.joints);
+      this.spans.dispose();
+      this.joints.dispose();
+    }
+    this.capacity = capacity;
+    this.spans = new THREE.InstancedMesh(new THREE.CylinderGeometry(1, 1, 1, 8, 1, true), this.material, capacity);
+    this.joints = new THREE.InstancedMesh(new THREE.SphereGeometry(1, 8, 5), this.material, capacity);
+    for (const m of [this.spans, this.joints]) {
+      m.instanceMatrix.setUsage(THREE.DynamicDrawUsage);
+      m.setColorAt(0, new THREE.Color());
+      m.instanceColor.setUsage(THREE.DynamicDrawUsage);
+      m.renderOrder = this.renderOrder;
+      m.frustumCulled = false;
+      m.count = 0;
+      this.root.add(m);
+    }
+  }
+
+  // muscles: [{name, points, radius, color}]
+  fill(muscles) {
+    const needed = muscles.reduce((n, m) => n + m.points.length, 0);
+    if (needed > this.capacity) this.allocate(Math.max(needed, 2 * this.capacity));
+    const mat = new THREE.Matrix4();
+    const q = new THREE.Quaternion();
+    const a = new THREE.Vector3();
+    const b = new THREE.Vector3();
+    const d = new THREE.Vector3();
+    const mid = new THREE.Vector3();
+    const s = new THREE.Vector3();
+    let ns = 0;
+    let nj = 0;
+    this.owners.span.length = 0;
+    this.owners.joint.length = 0;
+    for (const m of muscles) {
+      const r = m.radius;
+      m.points.forEach((p, i) => {
+        a.fromArray(p);
+        mat.compose(a, q.identity(), s.set(r * 1.15, r * 1.15, r * 1.15));
+        this.joints.setMatrixAt(nj, mat);
+        this.joints.setColorAt(nj, m.color);
+        this.owners.joint[nj] = m.name;
+        nj += 1;
+        if (i + 1 >= m.points.length) return;
+        b.fromArray(m.points[i + 1]);
+        d.subVectors(b, a);
+        const len = d.length();
+        if (len < 1e-9) return;
+        q.setFromUnitVectors(UP, d.divideScalar(len));
+        mat.compose(mid.addVectors(a, b).multiplyScalar(0.5), q, s.set(r, len, r));
+        this.spans.setMatrixAt(ns, mat);
+        this.spans.setColorAt(ns, m.color);
+        this.owners.span[ns] = m.name;
+        ns += 1;
+      });
+    }
+    this.spans.count = ns;
+    this.joints.count = nj;
+    for (const m of [this.spans, this.joints]) {
+      m.instanceMatrix.needsUpdate = true;
+      m.instanceColor.needsUpdate = true;
+      m.computeBoundingSphere();
+    }
+  }
+
+  ownerOf(hit) {
+    if (hit.instanceId === undefined) return null;
+    return (hit.object === this.spans ? this.owners.span : this.owners.joint)[hit.instanceId] ?? null;
+  }
+}
 
 export function createMuscleLayer(stage, app) {
   const root = new THREE.Group();
   root.name = 'muscles';
   stage.scene.add(root);
 
-  const muscles = new Map(); // name -> {group, material, spans: [], joints: [], points}
+  const normal = new TubeBatch(root, new THREE.MeshPhongMaterial({ color: 0xffffff, shininess: 30 }));
+  const selected = new TubeBatch(root, new THREE.MeshPhongMaterial({
+    color: 0xffffff, emissive: 0x40103c, shininess: 40, depthTest: false, transparent: true, opacity: 0.95,
+  }), 5);
+
+  const muscles = new Map(); // name -> {points, state}
   let scaleName = 'force';
 
-  function entry(name) {
-    if (!muscles.has(name)) {
-      const group = new THREE.Group();
-      group.name = name;
-      root.add(group);
-      const material = new THREE.MeshPhongMaterial({ color: 0xc8453a, shininess: 30 });
-      muscles.set(name, { group, material, spans: [], joints: [], points: [], state: null });
+  function rebuild() {
+    const scale = SCALES[scaleName];
+    const list = [];
+    const highlight = [];
+    for (const [name, e] of muscles) {
+      if (name === app.selectedMuscle) {
+        highlight.push({ name, points: e.points, radius: SELECTED_RADIUS, color: HIGHLIGHT });
+      } else {
+        const color = colorFor(scale, e.state ? scale.value(e.state, app.muscle(name)) : NaN);
+        list.push({ name, points: e.points, radius: RADIUS, color });
+      }
     }
-    return muscles.get(name);
-  }
-
-  const a = new THREE.Vector3();
-  const b = new THREE.Vector3();
-  const d = new THREE.Vector3();
-
-  function draw(name, points) {
-    const e = entry(name);
-    e.points = points.map((p) => [p[0], p[1], p[2]]);
-    const selected = app.selectedMuscle === name;
-    const r = selected ? SELECTED_RADIUS : RADIUS;
-    const spans = Math.max(0, points.length - 1);
-    while (e.spans.length < spans) {
-      const mesh = new THREE.Mesh(UNIT_CYLINDER, e.material);
-      mesh.userData.muscle = name;
-      e.group.add(mesh);
-      e.spans.push(mesh);
-    }
-    while (e.joints.length < points.length) {
-      const mesh = new THREE.Mesh(UNIT_SPHERE, e.material);
-      mesh.userData.muscle = name;
-      e.group.add(mesh);
-      e.joints.push(mesh);
-    }
-    e.spans.forEach((mesh, i) => {
-      mesh.visible = i < spans;
-      if (!mesh.visible) return;
-      a.fromArray(points[i]);
-      b.fromArray(points[i + 1]);
-      d.subVectors(b, a);
-      const len = d.length();
-      mesh.position.addVectors(a, b).multiplyScalar(0.5);
-      if (len > 1e-9) mesh.quaternion.setFromUnitVectors(UP, d.divideScalar(len));
-      mesh.scale.set(r, Math.max(len, 1e-6), r);
-    });
-    e.joints.forEach((mesh, i) => {
-      mesh.visible = i < points.length;
-      if (!mesh.visible) return;
-      mesh.position.fromArray(points[i]);
-      mesh.scale.setScalar(r * 1.15);
-    });
-  }
-
-  function recolor(name) {
-    const e = muscles.get(name);
-    if (!e) return;
-    if (app.selectedMuscle === name) {
-      e.material.color.copy(HIGHLIGHT);
-      e.material.emissive.setHex(0x40103c);
-    } else {
-      const scale = SCALES[scaleName];
-      colorFor(scale, e.state ? scale.value(e.state, app.muscle(name)) : NaN, e.material.color);
-      e.material.emissive.setHex(0x000000);
-    }
+    normal.fill(list);
+    selected.fill(highlight);
+    stage.requestRender();
   }
 
   function applyPose(geometry) {
-    const seen = new Set();
+    const next = new Map();
     for (const [name, m] of Object.entries(geometry.muscles ?? {})) {
-      seen.add(name);
-      entry(name).state = m;
-      draw(name, m.points ?? []);
-      recolor(name);
+      next.set(name, { points: (m.points ?? []).map((p) => [p[0], p[1], p[2]]), state: m });
     }
-    for (const [name, e] of muscles) {
-      if (!seen.has(name)) {
-        root.remove(e.group);
-        muscles.delete(name);
-      }
-    }
+    muscles.clear();
+    for (const [k, v] of next) muscles.set(k, v);
+    rebuild();
   }
 
   // During a 3D drag the dragged point moves before the server answers.
   function drawPoints(name, points) {
-    draw(name, points);
-    recolor(name);
-    stage.requestRender();
+    const e = muscles.get(name);
+    if (!e) return;
+    e.points = points.map((p) => [p[0], p[1], p[2]]);
+    rebuild();
   }
 
   function setScale(name) {
     scaleName = SCALES[name] ? name : 'force';
-    for (const n of muscles.keys()) recolor(n);
-    stage.requestRender();
+    rebuild();
   }
 
-  function refreshSelection() {
-    for (const [name, e] of muscles) {
-      draw(name, e.points);
-      recolor(name);
+  function pick(raycaster) {
+    const hits = raycaster.intersectObjects([selected.spans, selected.joints, normal.spans, normal.joints], false);
+    for (const hit of hits) {
+      const owner = (hit.object === selected.spans || hit.object === selected.joints ? selected : normal).ownerOf(hit);
+      if (owner) return owner;
     }
-    stage.requestRender();
+    return null;
   }
 
   return {
@@ -126,9 +160,9 @@ export function createMuscleLayer(stage, app) {
     drawPoints,
     setScale,
     get scale() { return scaleName; },
-    refreshSelection,
+    refreshSelection: rebuild,
     pathPoints: (name) => (muscles.get(name)?.points ?? []).map((p) => [...p]),
     state: (name) => muscles.get(name)?.state ?? null,
-    pickables: () => [...muscles.values()].flatMap((e) => [...e.spans, ...e.joints].filter((m) => m.visible)),
+    pick,
   };
 }

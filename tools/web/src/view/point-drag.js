@@ -86,8 +86,7 @@ export function createPointHandles(stage, app, muscles) {
   }
 
   function hitMuscle(event) {
-    const hits = ray(event).intersectObjects(muscles.pickables(), false);
-    return hits.length ? hits[0].object.userData.muscle : null;
+    return muscles.pick(ray(event));
   }
 
   const canvas = stage.renderer.domElement;
