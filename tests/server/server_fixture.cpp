@@ -24,6 +24,9 @@ TestServer::TestServer() {
     std::ofstream(webRoot_ + "/index.html") << "<!doctype html><title>Sinew</title><div id=view></div>\n";
     std::ofstream(webRoot_ + "/app.js") << "export const answer = 42;\n";
     std::ofstream(scratch_ + "/secret.txt") << "outside the web root\n";
+    // A link inside the web root to a file outside it must not be served either.
+    if (::symlink((scratch_ + "/secret.txt").c_str(), (webRoot_ + "/link.txt").c_str()) != 0)
+        throw std::runtime_error("symlink failed");
 
     server::ServerConfig config;
     config.modelFile = shippedModel("delp1990");
@@ -34,6 +37,17 @@ TestServer::TestServer() {
         geometry_ = dir;
         config.geometryDirs.push_back(dir);
     }
+    // A second mesh folder of our own: a unit square as one quad, and a mesh with binary data.
+    const std::string meshes = scratch_ + "/meshes";
+    ::mkdir(meshes.c_str(), 0755);
+    const std::string head = "<?xml version=\"1.0\"?><VTKFile type=\"PolyData\"><PolyData><Piece NumberOfPoints=\"4\" NumberOfPolys=\"1\">";
+    const std::string polys = "<Polys><DataArray type=\"Int32\" Name=\"connectivity\" format=\"ascii\">0 1 2 3</DataArray>"
+                              "<DataArray type=\"Int32\" Name=\"offsets\" format=\"ascii\">4</DataArray></Polys></Piece></PolyData></VTKFile>";
+    std::ofstream(meshes + "/square.vtp") << head << "<Points><DataArray type=\"Float32\" NumberOfComponents=\"3\" format=\"ascii\">"
+                                             "0 0 0 1 0 0 1 1 0 0 1 0</DataArray></Points>" << polys;
+    std::ofstream(meshes + "/binary.vtp") << head << "<Points><DataArray type=\"Float32\" NumberOfComponents=\"3\" format=\"binary\">"
+                                             "AAAAAA==</DataArray></Points>" << polys;
+    config.geometryDirs.push_back(meshes);
     server_ = std::make_unique<server::Server>(spec, config);
     port_ = server_->bindToAnyPort("127.0.0.1");
     if (port_ <= 0) throw std::runtime_error("cannot bind a loopback port");
@@ -42,6 +56,7 @@ TestServer::TestServer() {
     client_ = std::make_unique<httplib::Client>("127.0.0.1", port_);
     client_->set_read_timeout(60, 0);
     client_->set_keep_alive(true);
+    client_->set_tcp_nodelay(true);
 }
 
 TestServer::~TestServer() {

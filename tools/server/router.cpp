@@ -5,6 +5,7 @@
 #include "plugin/registry.h"
 #include "server_state.h"
 #include "spec/model_error.h"
+#include "util/model_path.h"
 
 namespace sinew::server {
 
@@ -17,9 +18,14 @@ std::string folderOf(const std::string& file) {
     return slash == std::string::npos ? "." : slash == 0 ? "/" : path.substr(0, slash);
 }
 
-std::vector<std::string> meshFolders(const std::string& modelDir, const ServerConfig& config) {
+// <model folder>/geometry, then --geometry, then what every command searches
+// (the model folder, SINEW_GEOMETRY_PATH).
+std::vector<std::string> meshFolders(const std::string& modelDir, const ModelSpec& spec, const ServerConfig& config) {
     std::vector<std::string> folders = {modelDir + "/geometry"};
     for (const auto& d : config.geometryDirs) folders.push_back(d);
+    folders.push_back(modelDir);
+    const auto common = geometrySearchPath(spec);
+    for (size_t i = 2; i < common.size(); ++i) folders.push_back(common[i]);
     return folders;
 }
 
@@ -41,7 +47,7 @@ ServerState::ServerState(ModelSpec model, ServerConfig c)
       original(std::make_shared<const ModelSpec>(std::move(model))),
       originalModel(std::make_unique<Model>(*original, sessionModelOptions())),
       sessions(original, config.maxSessions),
-      meshes(meshFolders(modelDir, config)) {}
+      meshes(meshFolders(modelDir, *original, config)) {}
 
 std::shared_ptr<Session> requestSession(ServerState& state, const httplib::Request& req) {
     std::string id = req.get_header_value("X-Sinew-Session");
@@ -86,6 +92,22 @@ Server::Server(ModelSpec model, ServerConfig config)
     : state_(std::make_unique<ServerState>(std::move(model), std::move(config))) {
     httplib::Server& http = state_->http;
     http.set_payload_max_length(state_->config.maxBodyBytes);
+    // Headers and body go out in separate writes: without TCP_NODELAY, Nagle's
+    // algorithm and the peer's delayed ACK hold each answer back by 40 ms.
+    http.set_tcp_nodelay(true);
+    // A browser keeps up to six connections open, each holding a pool thread
+    // while idle (keep-alive): with httplib's default of 8 threads, two tabs
+    // would leave requests waiting for a connection to time out.
+    http.new_task_queue = [] { return new httplib::ThreadPool(32); };
+    http.set_keep_alive_max_count(1000);  // a dragged slider is many requests on one connection
+    // No compression: httplib compresses whatever the client accepts, and its
+    // Brotli (quality 11) takes 100 ms for one 20 kB pose answer, gzip 10 ms,
+    // against 3 ms to send it plain; a server on this machine gains nothing.
+    // The request is httplib's own non-const object, handed to us as const.
+    http.set_pre_routing_handler([](const httplib::Request& req, httplib::Response&) {
+        const_cast<httplib::Request&>(req).headers.erase("Accept-Encoding");
+        return httplib::Server::HandlerResponse::Unhandled;
+    });
     // Errors httplib finds itself (no route, body too large) get a JSON body too.
     http.set_error_handler(httplib::Server::HandlerWithResponse([](const httplib::Request& req, httplib::Response& res) {
         if (!res.body.empty()) return httplib::Server::HandlerResponse::Unhandled;
