@@ -84,6 +84,7 @@ export function mountMomentPlot(el, app) {
   let stale = false;
   let modelVersion = 0;
   let timer = null;
+  new ResizeObserver(() => plot?.setSize(sizeOf(host))).observe(host);
 
   const POINTS = 61;
 
@@ -136,19 +137,19 @@ export function mountMomentPlot(el, app) {
   }
 
   function draw() {
-    const c = app.coordinate(curve.coordinate);
     const xLabel = `${coordinateLabel(curve.coordinate)} (${curve.unit === 'deg' ? '°' : curve.unit})`;
     title.innerHTML = `<b>Joint moment</b> · all muscles about <code>${curve.coordinate}</code>`;
     const data = [curve.x, curve.y];
+    // Another coordinate means another axis (label, range): a new plot; the same one only new data.
+    if (plot && plot.sinewCoordinate !== curve.coordinate) {
+      plot.destroy();
+      plot = null;
+    }
     if (!plot) {
       plot = new uPlot(plotOptions(xLabel, curve.yUnit), data, host);
-      new ResizeObserver(() => plot.setSize(sizeOf(host))).observe(host);
+      plot.sinewCoordinate = curve.coordinate;
     } else {
-      plot.axes[0].label = xLabel;
       plot.setData(data);
-      plot.setScale('x', { min: c?.min ?? curve.x[0], max: c?.max ?? curve.x[curve.x.length - 1] });
-      // uPlot caches axis labels; a redraw of the axes picks up the new one.
-      plot.redraw(true, true);
     }
     writeNote();
   }

@@ -83,7 +83,8 @@ export function mountView(el, app) {
   const hud = el.querySelector('.view-hud');
   setInterval(() => {
     const ms = stream.stats.lastMs;
-    hud.textContent = `${stage.fps()} fps · ${stream.updatesPerSecond()} poses/s · ${ms ? ms.toFixed(0) : '–'} ms`;
+    const fps = stage.fps();
+    hud.textContent = fps ? `${fps} fps · ${stream.updatesPerSecond()} poses/s · pose ${ms ? ms.toFixed(0) : '–'} ms` : `idle · pose ${ms ? ms.toFixed(0) : '–'} ms`;
   }, 500);
 
   app.on('pose', () => stream.request());
