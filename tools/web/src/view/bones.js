@@ -3,7 +3,7 @@
 
 import * as THREE from 'three';
 
-const BONE = new THREE.MeshPhongMaterial({ color: 0xe6dcc3, specular: 0x2a2a2a, shininess: 18, side: THREE.DoubleSide });
+const BONE = new THREE.MeshPhongMaterial({ color: 0xe6dcc3, specular: 0x2a2a2a, shininess: 18 });
 // A stand-in must not be mistaken for anatomy: flat grey and see-through.
 const STAND_IN = new THREE.MeshPhongMaterial({ color: 0x8d97a5, transparent: true, opacity: 0.6, shininess: 5 });
 
