@@ -61,6 +61,8 @@ function mountTool(file, fnName, id) {
 function mountHeader() {
   const download = document.getElementById('download-model');
   download.href = api.url('/api/model.yaml');
+  // the session may have been replaced since (an expired one is renewed by api.js)
+  download.addEventListener('click', () => { download.href = api.url('/api/model.yaml'); });
   download.setAttribute('download', `${app.model.name}-edited.yaml`);
   document.getElementById('model-name').innerHTML = `<b>${app.model.name}</b> · ${app.model.muscles.length} muscles · ${app.model.coordinates.length} coordinates`;
   document.getElementById('save-model').addEventListener('click', async () => {
@@ -101,7 +103,7 @@ async function main() {
   mountHeader();
   mountCoordinates(document.getElementById('coordinates'), app);
   mountMomentPlot(document.getElementById('coordinate-moment'), app);
-  mountMuscleList(document.getElementById('muscles'), app);
+  mountMuscleList(document.getElementById('muscles'), app, { colorOf: (name) => view.muscles.colorOf(name) });
   mountMuscleEditor(document.getElementById('muscle-editor'), app);
   mountPlayback(document.getElementById('playback'), app);
   mountTool('./plots/plot-maker.js', 'mountPlotMaker', 'plot-maker');

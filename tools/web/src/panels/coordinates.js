@@ -170,7 +170,7 @@ export function mountMomentPlot(el, app) {
       scales: { x: { time: false } },
       axes: [
         { label: xLabel, labelSize: 18, size: 34, font: '12px system-ui, sans-serif', labelFont: '12px system-ui, sans-serif', stroke: '#30363f', grid: { stroke: '#e3e6ea' } },
-        { label: `Moment (${yUnit})`, labelSize: 18, size: 46, font: '12px system-ui, sans-serif', labelFont: '12px system-ui, sans-serif', stroke: '#30363f', grid: { stroke: '#e3e6ea' } },
+        { label: `Moment (${yUnit})`, labelSize: 18, size: 46, space: 22, font: '12px system-ui, sans-serif', labelFont: '12px system-ui, sans-serif', stroke: '#30363f', grid: { stroke: '#e3e6ea' } },
       ],
       series: [{}, { label: 'total', stroke: '#1f5fae', width: 2 }],
       hooks: {

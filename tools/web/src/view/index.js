@@ -69,6 +69,7 @@ export function mountView(el, app) {
   legend.querySelector('#muscle-color').addEventListener('change', (e) => {
     muscles.setScale(e.target.value);
     drawLegend();
+    if (app.geometry) app.emit('geometry', app.geometry); // the list's swatches follow
   });
   drawLegend();
 

@@ -12,7 +12,7 @@ export function primaryGroups(model) {
   return groups.filter((g) => g.muscles.length);
 }
 
-export function mountMuscleList(el, app) {
+export function mountMuscleList(el, app, { colorOf } = {}) {
   el.innerHTML = `<div class="list-filter"><input type="search" id="muscle-filter" placeholder="Filter muscles" aria-label="Filter muscles"></div><div id="muscle-list" role="listbox" aria-label="Muscles"></div>`;
   const list = el.querySelector('#muscle-list');
   const filter = el.querySelector('#muscle-filter');
@@ -44,7 +44,7 @@ export function mountMuscleList(el, app) {
         item.tabIndex = 0;
         const also = (all.get(name) ?? []).filter((x) => x !== g.name).map(groupLabel);
         item.title = `${name}${also.length ? `; also in: ${also.join(', ')}` : ''}`;
-        item.innerHTML = `<span class="swatch"></span><span class="muscle-name">${muscleLabel(name)}</span><span class="muscle-id">${name}</span><span class="muscle-force" title="Tendon force at the current pose"></span>`;
+        item.innerHTML = `<span class="swatch" title="Colour in the 3D view"></span><span class="muscle-name">${muscleLabel(name)}</span><span class="muscle-id">${name}</span><span class="muscle-force" title="Tendon force at the current pose"></span>`;
         item.addEventListener('click', () => app.selectMuscle(app.selectedMuscle === name ? null : name));
         item.addEventListener('keydown', (e) => { if (e.key === 'Enter' || e.key === ' ') { e.preventDefault(); item.click(); } });
         section.appendChild(item);
@@ -101,6 +101,7 @@ export function mountMuscleList(el, app) {
         const text = m ? `${m.tendon_force.toFixed(0)} N` : '';
         const cell = item.querySelector('.muscle-force');
         if (cell.textContent !== text) cell.textContent = text;
+        if (colorOf) item.querySelector('.swatch').style.background = colorOf(name);
       }
     }, 250);
   });

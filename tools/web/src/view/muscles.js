@@ -154,8 +154,16 @@ export function createMuscleLayer(stage, app) {
     return null;
   }
 
+  // The colour the current scale gives a muscle, for the list's swatches.
+  function colorOf(name) {
+    const e = muscles.get(name);
+    const scale = SCALES[scaleName];
+    return `#${colorFor(scale, e?.state ? scale.value(e.state, app.muscle(name)) : NaN).getHexString()}`;
+  }
+
   return {
     root,
+    colorOf,
     applyPose,
     drawPoints,
     setScale,
