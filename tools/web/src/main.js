@@ -75,6 +75,20 @@ function mountHeader() {
       app.report(err, 'save');
     }
   });
+  // The jump bar marks the tool at the top of the column.
+  const column = document.querySelector('.right-panel');
+  const tabs = [...document.querySelectorAll('.tool-tabs a')];
+  const markTab = () => {
+    const top = column.getBoundingClientRect().top + 48;
+    let current = tabs[0];
+    for (const a of tabs) {
+      const section = document.querySelector(a.getAttribute('href'));
+      if (section && section.getBoundingClientRect().top <= top) current = a;
+    }
+    for (const a of tabs) a.classList.toggle('active', a === current);
+  };
+  column.addEventListener('scroll', markTab, { passive: true });
+  markTab();
   // the jump bar opens a collapsed tool before scrolling to it
   document.querySelectorAll('.tool-tabs a').forEach((a) => a.addEventListener('click', (e) => {
     const target = document.querySelector(a.getAttribute('href'));

@@ -52,14 +52,17 @@ export function createPointHandles(stage, app, muscles) {
       stage.requestRender();
       return;
     }
-    const active = new Set(app.geometry.muscles?.[muscle.name]?.point_names ?? []);
+    const drawn = app.geometry.muscles?.[muscle.name];
+    const activeIndices = new Set(drawn?.point_indices ?? []);
+    const activeNames = new Set(drawn?.point_names ?? []);
+    const isActive = (point, index) => (drawn?.point_indices ? activeIndices.has(index) : activeNames.has(point.name));
     muscle.path.forEach((point, index) => {
       const g = worldOf(point);
       if (!g) return;
       const kind = point.kind ?? 'fixed';
       let material = materials.point;
       if (kind === 'moving') material = materials.moving;
-      else if (!active.has(point.name)) material = materials.inactive;
+      else if (!isActive(point, index)) material = materials.inactive;
       if (index === app.selectedPoint) material = materials.selected;
       const h = new THREE.Mesh(HANDLE, material);
       h.position.copy(g);
@@ -115,7 +118,8 @@ export function createPointHandles(stage, app, muscles) {
     const { point } = dragging.handle.userData;
     const drawn = app.geometry?.muscles?.[app.selectedMuscle];
     if (drawn) {
-      const i = (drawn.point_names ?? []).indexOf(point.name);
+      const { index } = dragging.handle.userData;
+      const i = drawn.point_indices ? drawn.point_indices.indexOf(index) : (drawn.point_names ?? []).indexOf(point.name);
       if (i >= 0) {
         const pts = drawn.points.map((p) => [...p]);
         pts[i] = [g.x, g.y, g.z];
