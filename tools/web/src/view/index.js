@@ -6,6 +6,7 @@ import { createSkeleton } from './bones.js';
 import { createMuscleLayer } from './muscles.js';
 import { createPoseStream } from './pose-stream.js';
 import { createPointHandles } from './point-drag.js';
+import * as THREE from 'three';
 import { SCALES, cssGradient } from './colors.js';
 
 export function mountView(el, app) {
@@ -73,8 +74,15 @@ export function mountView(el, app) {
   });
   drawLegend();
 
+  // Bones and muscle paths: with stand-ins for missing meshes the muscles reach beyond the bones.
+  function modelBox() {
+    const box = skeleton.boundingBox();
+    const v = new THREE.Vector3();
+    for (const m of Object.values(app.geometry?.muscles ?? {})) for (const p of m.points ?? []) box.expandByPoint(v.fromArray(p));
+    return box;
+  }
   el.querySelectorAll('[data-camera]').forEach((b) => b.addEventListener('click', () => {
-    stage.frameBox(skeleton.boundingBox(), b.dataset.camera);
+    stage.frameBox(modelBox(), b.dataset.camera);
   }));
 
   const hover = el.querySelector('.view-hover');
@@ -105,7 +113,7 @@ export function mountView(el, app) {
     stream.request();
     await stream.idle();
     await skeleton.settle();
-    stage.frameBox(skeleton.boundingBox(), 'oblique');
+    stage.frameBox(modelBox(), 'oblique');
   }
 
   return {
