@@ -61,6 +61,8 @@ function mountTool(file, fnName, id) {
 function mountHeader() {
   const download = document.getElementById('download-model');
   download.href = api.url('/api/model.yaml');
+  // the session may have been replaced since (an expired one is renewed by api.js)
+  download.addEventListener('click', () => { download.href = api.url('/api/model.yaml'); });
   download.setAttribute('download', `${app.model.name}-edited.yaml`);
   document.getElementById('model-name').innerHTML = `<b>${app.model.name}</b> · ${app.model.muscles.length} muscles · ${app.model.coordinates.length} coordinates`;
   document.getElementById('save-model').addEventListener('click', async () => {
@@ -73,6 +75,20 @@ function mountHeader() {
       app.report(err, 'save');
     }
   });
+  // The jump bar marks the tool at the top of the column.
+  const column = document.querySelector('.right-panel');
+  const tabs = [...document.querySelectorAll('.tool-tabs a')];
+  const markTab = () => {
+    const top = column.getBoundingClientRect().top + 48;
+    let current = tabs[0];
+    for (const a of tabs) {
+      const section = document.querySelector(a.getAttribute('href'));
+      if (section && section.getBoundingClientRect().top <= top) current = a;
+    }
+    for (const a of tabs) a.classList.toggle('active', a === current);
+  };
+  column.addEventListener('scroll', markTab, { passive: true });
+  markTab();
   // the jump bar opens a collapsed tool before scrolling to it
   document.querySelectorAll('.tool-tabs a').forEach((a) => a.addEventListener('click', (e) => {
     const target = document.querySelector(a.getAttribute('href'));
@@ -101,7 +117,7 @@ async function main() {
   mountHeader();
   mountCoordinates(document.getElementById('coordinates'), app);
   mountMomentPlot(document.getElementById('coordinate-moment'), app);
-  mountMuscleList(document.getElementById('muscles'), app);
+  mountMuscleList(document.getElementById('muscles'), app, { colorOf: (name) => view.muscles.colorOf(name) });
   mountMuscleEditor(document.getElementById('muscle-editor'), app);
   mountPlayback(document.getElementById('playback'), app);
   mountTool('./plots/plot-maker.js', 'mountPlotMaker', 'plot-maker');
