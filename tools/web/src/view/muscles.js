@@ -27,8 +27,8 @@ class TubeBatch {
       this.joints.dispose();
     }
     this.capacity = capacity;
-    this.spans = new THREE.InstancedMesh(new THREE.CylinderGeometry(1, 1, 1, 8, 1, true), this.material, capacity);
-    this.joints = new THREE.InstancedMesh(new THREE.SphereGeometry(1, 8, 5), this.material, capacity);
+    this.spans = new THREE.InstancedMesh(new THREE.CylinderGeometry(1, 1, 1, 6, 1, true), this.material, capacity);
+    this.joints = new THREE.InstancedMesh(new THREE.SphereGeometry(1, 6, 4), this.material, capacity);
     for (const m of [this.spans, this.joints]) {
       m.instanceMatrix.setUsage(THREE.DynamicDrawUsage);
       m.setColorAt(0, new THREE.Color());
