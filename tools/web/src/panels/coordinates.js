@@ -28,13 +28,12 @@ export function mountCoordinates(el, app) {
       row.innerHTML = `
         <label for="${id}" title="${c.name}: ${fmt(c.min * k)} to ${fmt(c.max * k)} ${unitOf(c)}">
           <span class="coord-name">${coordinateLabel(c.name)}</span>
-          <span class="coord-sign">${sign}</span>
         </label>
         <input type="range" id="${id}" data-coordinate="${c.name}" min="${c.min}" max="${c.max}" step="${step}"
                value="${app.pose[c.name]}" ${c.locked ? 'disabled' : ''} aria-label="${c.name} (${unitOf(c)})">
         <span class="coord-readout"><input type="number" data-coordinate-value="${c.name}" step="${c.unit === 'm' ? 0.1 : 0.5}"
                min="${c.min * k}" max="${c.max * k}" aria-label="${c.name} value (${unitOf(c)})"><span class="unit">${unitOf(c)}</span></span>
-        <span class="coord-id">${c.name}</span><span class="coord-range">${fmt(c.min * k)} … ${fmt(c.max * k)} ${unitOf(c)}</span>`;
+        <span class="coord-meta"><span class="coord-id">${c.name}</span><span class="coord-range">${sign ? `<span class="coord-sign">${sign}</span> · ` : ''}${fmt(c.min * k)} … ${fmt(c.max * k)} ${unitOf(c)}</span></span>`;
       const slider = row.querySelector('input[type=range]');
       const number = row.querySelector('input[type=number]');
       slider.addEventListener('input', () => app.setPose(c.name, Number(slider.value)));

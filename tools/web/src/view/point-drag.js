@@ -176,7 +176,10 @@ export function createPointHandles(stage, app, muscles) {
     }
     canvas.style.cursor = '';
     const name = hitMuscle(event);
-    app.emit('hover', name ? `${name} · click to select` : '');
+    const m = name ? app.geometry?.muscles?.[name] : null;
+    app.emit('hover', m
+      ? `${name} · tendon force ${m.tendon_force.toFixed(0)} N · l/l0 ${m.normalized_fiber_length.toFixed(2)} · length ${(m.length * 1000).toFixed(0)} mm · click to select`
+      : '');
   });
 
   return { rebuild, get dragging() { return !!dragging; } };
