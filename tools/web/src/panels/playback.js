@@ -68,7 +68,11 @@ export function mountPlayback(el, app) {
     play.disabled = false;
     t = data.time[0];
     const duration = data.time[data.time.length - 1] - data.time[0];
-    info.textContent = `${name}: ${data.time.length} frames, ${duration.toFixed(2)} s; drives ${names.join(', ')}`;
+    const clamped = (data.out_of_range ?? []).filter((c) => names.includes(c));
+    info.textContent = `${name}: ${data.time.length} frames, ${duration.toFixed(2)} s; drives ${names.join(', ')}`
+      + (clamped.length ? `. Held at their range: ${clamped.join(', ')}` : '')
+      + (data.ignored?.length ? `. Not in this model: ${data.ignored.length} column${data.ignored.length === 1 ? '' : 's'}` : '');
+    info.title = data.ignored?.length ? `Ignored: ${data.ignored.join(', ')}` : '';
     info.classList.remove('error');
     listMotions(app.model);
     fileSelect.value = uploaded ? `upload:${name}` : name;
