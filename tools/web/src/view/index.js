@@ -46,11 +46,6 @@ export function mountView(el, app) {
     stage.requestRender();
   });
 
-  // Shift-drag pans too, for a one-button mouse or a trackpad.
-  stage.renderer.domElement.addEventListener('pointerdown', (e) => {
-    stage.controls.mouseButtons.LEFT = e.shiftKey ? 2 : 0; // THREE.MOUSE.PAN : ROTATE
-  }, true);
-
   const legend = el.querySelector('#muscle-legend');
   function drawLegend() {
     const scale = SCALES[muscles.scale];

@@ -107,7 +107,7 @@ export function createPointHandles(stage, app, muscles) {
     stage.controls.enabled = false;
     canvas.setPointerCapture(event.pointerId);
     event.preventDefault();
-  });
+  }, { capture: true }); // before OrbitControls' own listener, so that a handle drag never orbits
 
   canvas.addEventListener('pointermove', (event) => {
     if (!dragging) return;
