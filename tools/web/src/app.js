@@ -10,6 +10,8 @@ export function createApp(api) {
     model: null,
     pose: {},
     selectedMuscle: null,
+    // Muscles the list's filter leaves in view (a Set), or null for all; event 'muscles-shown'.
+    shownMuscles: null,
     // Index into the selected muscle's path of the point the editor and the 3D handles work on.
     selectedPoint: 0,
     // The coordinate whose value a person changed last: the moment plot is drawn about it.

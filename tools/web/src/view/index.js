@@ -101,6 +101,7 @@ export function mountView(el, app) {
     handles.rebuild();
   });
   app.on('point-selected', () => handles.rebuild());
+  app.on('muscles-shown', () => muscles.refreshSelection());
 
   // The first picture: wait for the meshes and the first pose, then frame the bones.
   async function start() {

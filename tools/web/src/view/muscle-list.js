@@ -13,7 +13,7 @@ export function primaryGroups(model) {
 }
 
 export function mountMuscleList(el, app, { colorOf } = {}) {
-  el.innerHTML = `<div class="list-filter"><input type="search" id="muscle-filter" placeholder="Filter muscles" aria-label="Filter muscles"></div><div id="muscle-list" role="listbox" aria-label="Muscles"></div>`;
+  el.innerHTML = `<div class="list-filter"><input type="search" id="muscle-filter" placeholder="Filter muscles or groups (also in 3D)" aria-label="Filter muscles"></div><div id="muscle-list" role="listbox" aria-label="Muscles"></div>`;
   const list = el.querySelector('#muscle-list');
   const filter = el.querySelector('#muscle-filter');
   const items = new Map();
@@ -40,6 +40,7 @@ export function mountMuscleList(el, app, { colorOf } = {}) {
         const item = document.createElement('div');
         item.className = 'muscle-item';
         item.dataset.muscle = name;
+        item.dataset.groups = (all.get(name) ?? [g.name]).map(groupLabel).join(' ').toLowerCase();
         item.setAttribute('role', 'option');
         item.tabIndex = 0;
         const also = (all.get(name) ?? []).filter((x) => x !== g.name).map(groupLabel);
@@ -73,17 +74,24 @@ export function mountMuscleList(el, app, { colorOf } = {}) {
     }
   }
 
+  // The filter also thins the 3D view: a person looking for the hamstrings sees only them.
   function applyFilter() {
     const q = filter.value.trim().toLowerCase();
+    const shown = new Set();
     for (const section of list.children) {
       let visible = 0;
       for (const item of section.querySelectorAll('.muscle-item')) {
-        const show = !q || item.textContent.toLowerCase().includes(q);
+        const show = !q || item.textContent.toLowerCase().includes(q) || item.dataset.groups.includes(q);
         item.hidden = !show;
-        if (show) visible += 1;
+        if (show) {
+          visible += 1;
+          shown.add(item.dataset.muscle);
+        }
       }
       section.hidden = visible === 0;
     }
+    app.shownMuscles = q ? shown : null;
+    app.emit('muscles-shown', app.shownMuscles);
   }
   filter.addEventListener('input', applyFilter);
 

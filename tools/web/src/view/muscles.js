@@ -110,6 +110,7 @@ export function createMuscleLayer(stage, app) {
     const list = [];
     const highlight = [];
     for (const [name, e] of muscles) {
+      if (app.shownMuscles && !app.shownMuscles.has(name) && name !== app.selectedMuscle) continue;
       if (name === app.selectedMuscle) {
         highlight.push({ name, points: e.points, radius: SELECTED_RADIUS, color: HIGHLIGHT });
       } else {
