@@ -111,6 +111,42 @@ async function main() {
   debug.idle = () => view.stream.idle();
   debug.bones = () => view.skeleton.summary();
   debug.view = view;
+  // A hand on a slider, from inside the page: one input event per animation frame sweeping the
+  // coordinate through its range and back (a Playwright mouse.move per step would measure the
+  // DevTools round trip instead). Resolves to the frames drawn and pose answers per second.
+  debug.measureDrag = async (coordinate = 'knee_angle_r', seconds = 4) => {
+    const slider = document.querySelector(`input[type=range][data-coordinate="${coordinate}"]`);
+    const c = app.coordinate(coordinate);
+    if (!slider || !c) throw new Error(`no slider for ${coordinate}`);
+    const f0 = view.stage.stats.frames;
+    const p0 = view.stream.stats.applied;
+    const t0 = performance.now();
+    let events = 0;
+    await new Promise((resolve) => {
+      const step = () => {
+        const t = (performance.now() - t0) / 1000;
+        if (t >= seconds) return resolve();
+        const phase = 0.5 - 0.5 * Math.cos((2 * Math.PI * t) / 2); // 2 s per sweep
+        slider.value = c.min + phase * (c.max - c.min);
+        slider.dispatchEvent(new Event('input', { bubbles: true }));
+        events += 1;
+        requestAnimationFrame(step);
+      };
+      step();
+    });
+    const elapsed = (performance.now() - t0) / 1000;
+    await view.stream.idle();
+    const all = view.stream.stats.latencies; // the last 200 answers
+    const n = Math.min(view.stream.stats.applied - p0, all.length);
+    const lat = n > 0 ? all.slice(-n) : [];
+    return {
+      seconds: elapsed,
+      inputEventsPerSecond: events / elapsed,
+      framesPerSecond: (view.stage.stats.frames - f0) / elapsed,
+      poseAnswersPerSecond: (view.stream.stats.applied - p0) / elapsed,
+      meanPoseRoundTripMs: lat.length ? lat.reduce((a, b) => a + b, 0) / lat.length : NaN,
+    };
+  };
   debug.gpu = view.stage.gpu;
 
   await app.reloadModel();
