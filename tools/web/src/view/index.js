@@ -35,7 +35,18 @@ export function mountView(el, app) {
     <div class="view-hover" aria-live="polite"></div>
     <div class="view-hud" title="Frames drawn per second, and pose answers per second with the last answer's round trip"></div>
     <div class="view-hint">Drag: rotate · Right-drag or Shift-drag: pan · Wheel: zoom · Click a muscle to select it</div>`;
-  const stage = createStage(el.querySelector('.view-canvas'));
+  let stage;
+  try {
+    stage = createStage(el.querySelector('.view-canvas'));
+  } catch (err) {
+    // No WebGL: the panels, plots and editors still work on the server's numbers.
+    console.error(err);
+    stage = createBlindStage();
+    const p = document.createElement('p');
+    p.className = 'fatal';
+    p.textContent = `The 3D view needs WebGL, which this browser did not give (${err.message}). The other tools work.`;
+    el.appendChild(p);
+  }
   const skeleton = createSkeleton(stage, app);
   const muscles = createMuscleLayer(stage, app);
   const handles = createPointHandles(stage, app, muscles);
@@ -119,5 +130,23 @@ export function mountView(el, app) {
     muscles,
     stream,
     pathPoints: (name) => muscles.pathPoints(name),
+  };
+}
+
+// Stands in for the stage without WebGL: the same objects, never drawn.
+function createBlindStage() {
+  const camera = new THREE.PerspectiveCamera();
+  return {
+    THREE,
+    renderer: { domElement: document.createElement('canvas') },
+    scene: new THREE.Scene(),
+    camera,
+    controls: { enabled: true, target: new THREE.Vector3(), update() {}, addEventListener() {} },
+    requestRender() {},
+    frameBox() {},
+    fps: () => 0,
+    stats: { frames: 0, times: [] },
+    beforeRender: new Set(),
+    gpu: { renderer: 'none', software: true, antialias: false },
   };
 }
