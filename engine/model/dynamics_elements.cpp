@@ -16,12 +16,14 @@ namespace {
 // so the moment is continuous) and viscous damping.
 struct JointMoment {
     double moment = 0.0, energy = 0.0;
+    double stiffness = 0.0, damping = 0.0;  // -dM/dq, -dM/du
 };
 
 JointMoment jointMoment(const DynamicsSpec& d, const ModelCoordinate& c, double q, double u) {
     JointMoment j;
     if (c.motion != MotionType::Rotational) return j;
     j.moment = -d.jointDamping * u;
+    j.damping = d.jointDamping;
     if (!c.clamped || c.locked) return j;
     const double K = d.jointLimitStiffness, theta = d.jointLimitTransition;
     // M = -K (exp(e/theta) - 1) for e = q - q_max > 0; its potential is
@@ -31,10 +33,12 @@ JointMoment jointMoment(const DynamicsSpec& d, const ModelCoordinate& c, double 
         const double x = std::expm1(above / theta);
         j.moment -= K * x;
         j.energy = K * (theta * x - above);
+        j.stiffness = K * (x + 1) / theta;
     } else if (below > 0) {
         const double x = std::expm1(below / theta);
         j.moment += K * x;
         j.energy = K * (theta * x - below);
+        j.stiffness = K * (x + 1) / theta;
     }
     return j;
 }
@@ -188,6 +192,19 @@ std::vector<double> passiveJointMoments(const Model::Impl& m, const SimTK::State
         out.push_back(
             jointMoment(m.spec.dynamics, m.coordinates[c], s.getQ()[m.qIndex[c]], s.getU()[m.uIndex[c]]).moment);
     return out;
+}
+
+void passiveJointSlopes(const Model::Impl& m, const SimTK::State& s, std::vector<double>& stiffness,
+                        std::vector<double>& damping) {
+    const size_t n = m.coordinates.size();
+    stiffness.resize(n);
+    damping.resize(n);
+    for (size_t c = 0; c < n; ++c) {
+        const JointMoment j =
+            jointMoment(m.spec.dynamics, m.coordinates[c], s.getQ()[m.qIndex[c]], s.getU()[m.uIndex[c]]);
+        stiffness[c] = j.stiffness;
+        damping[c] = j.damping;
+    }
 }
 
 }  // namespace sinew

@@ -23,4 +23,11 @@ std::vector<double> prescribedForces(const Model::Impl& m, const SimTK::State& s
 /// coordinate; `state` realized to Velocity.
 std::vector<double> passiveJointMoments(const Model::Impl& m, const SimTK::State& state);
 
+/// The passive joint moment's slopes at each independent coordinate c:
+/// stiffness[c] = -dM/dq (N m/rad, >= 0: the limit springs) and damping[c] =
+/// -dM/du (N m s/rad), for linearly implicit integrators. Both sized to the
+/// number of coordinates.
+void passiveJointSlopes(const Model::Impl& m, const SimTK::State& state, std::vector<double>& stiffness,
+                        std::vector<double>& damping);
+
 }  // namespace sinew

@@ -37,6 +37,14 @@ struct MuscleDynamics {
     double activeFiberForce = 0.0;       ///< a * fl * fv * F0, along the fiber
     double passiveFiberForce = 0.0;      ///< (fp + damping) * F0, along the fiber
     double tendonForce = 0.0;
+    /// Rigid tendon: dT/dvMT, the tendon force's slope in the path's lengthening
+    /// speed at fixed length and activation (N s/m, >= 0): the muscle's damping,
+    /// for linearly implicit integrators. 0 if unknown.
+    double tendonForcePerPathSpeed = 0.0;
+    /// Compliant tendon: d(dlM/dt)/dlM at fixed path length and activation (1/s,
+    /// <= 0): the fiber state's own rate of decay, for linearly implicit
+    /// integrators. 0 if unknown.
+    double fiberVelocityPerFiberLength = 0.0;
 };
 
 /// One muscle's force model, built once per muscle from its MuscleSpec.

@@ -83,18 +83,21 @@ double MusculotendonForce::getExcitation(const SimTK::State& state) const {
 }
 
 double MusculotendonForce::pathAt(const SimTK::State& state, const PathPoses& pp, double* speed) const {
+    // One look-up of each thread-local (each costs a __tls_get_addr call in a shared library).
+    std::vector<ActivePoint>& pts = points;
+    std::vector<SimTK::Vec3>& dirs = directions;
     collectActivePoints(model_.paths[muscle_], PoseView{pp.q.data(), pp.R.data(), pp.p.data(), pp.driven.data()},
-                        points);
-    const double L = pathLengthAndDirections(points, directions);
+                        pts);
+    const double L = pathLengthAndDirections(pts, dirs);
     if (speed) {
         // dL/dt = sum_i g_i . v_i: each point's velocity is its body's at the
         // station plus its own motion along its coordinate (u = dq/dt).
         double v = 0.0;
-        for (size_t i = 0; i < points.size(); ++i) {
-            const ActivePoint& pt = points[i];
+        for (size_t i = 0; i < pts.size(); ++i) {
+            const ActivePoint& pt = pts[i];
             SimTK::Vec3 vi = pp.V[pt.body][1] + pp.V[pt.body][0] % (pt.p_G - pp.p[pt.body]);
             if (pt.coordinate >= 0) vi += pt.ds_G * state.getU()[model_.uIndex[pt.coordinate]];
-            v += SimTK::dot(directions[i], vi);
+            v += SimTK::dot(dirs[i], vi);
         }
         *speed = v;
     }
@@ -133,12 +136,16 @@ double MusculotendonForce::calcTendonForce(const SimTK::State& state) const {
 void MusculotendonForce::applyTension(double T, const PathPoses& pp, SimTK::Vector_<SimTK::SpatialVec>& bodyForces,
                                       SimTK::Vector& mobilityForces) const {
     if (T == 0.0) return;
-    for (size_t i = 0; i < points.size(); ++i) {
-        const ActivePoint& pt = points[i];
-        const SimTK::Vec3 f = -T * directions[i];
+    const std::vector<ActivePoint>& pts = points;
+    const std::vector<SimTK::Vec3>& dirs = directions;
+    // Simbody's force vectors are contiguous; their element access is out of line.
+    SimTK::SpatialVec* F = &bodyForces[0];
+    for (size_t i = 0; i < pts.size(); ++i) {
+        const ActivePoint& pt = pts[i];
+        const SimTK::Vec3 f = -T * dirs[i];
         // A force at a point of body B is, at B's origin, the force and its moment
         // (what MobilizedBody::applyForceToBodyPoint adds, without its lookups).
-        bodyForces[pt.body] += SimTK::SpatialVec((pt.p_G - pp.p[pt.body]) % f, f);
+        F[pt.body] += SimTK::SpatialVec((pt.p_G - pp.p[pt.body]) % f, f);
         // The point also moves on its body with its coordinate: that work is a
         // generalized force on the coordinate itself (u = dq/dt).
         if (pt.coordinate >= 0) mobilityForces[model_.uIndex[pt.coordinate]] += SimTK::dot(f, pt.ds_G);
@@ -167,6 +174,18 @@ void MusculotendonForce::setStateDerivatives(const SimTK::State& state, double f
     if (!rigidTendon_) zdot[fiberZ_] = fiberVelocity;
 }
 
+const MuscleDynamics& MusculotendonForce::findDynamics(const SimTK::State& state) const {
+    return SimTK::Value<std::vector<MuscleDynamics>>::downcast(forces_.getCacheEntry(state, dynamicsCache_))
+        .get()[muscle_];
+}
+
+double MusculotendonForce::calcActivationRateSlope(const SimTK::State& state) const {
+    // da/dt is linear in a on either side of a = u; a central difference of
+    // the model's own rate gives -1/tau without knowing its time constants.
+    const double u = getExcitation(state), a = getActivation(state), h = 1e-6;
+    return (muscleModel_.activationRate(u, a + h) - muscleModel_.activationRate(u, a - h)) / (2 * h);
+}
+
 MusculotendonForceSet::MusculotendonForceSet(const Model::Impl& model, const SimTK::GeneralForceSubsystem& forces,
                                              std::vector<std::unique_ptr<MusculotendonForce>> muscles)
     : model_(model), forces_(forces), muscles_(std::move(muscles)) {
@@ -175,25 +194,26 @@ MusculotendonForceSet::MusculotendonForceSet(const Model::Impl& model, const Sim
 
 void MusculotendonForceSet::realizeTopology(SimTK::State& state) const {
     for (const auto& m : muscles_) m->realizeTopology(state);
-    fiberVelocities_ = forces_.allocateCacheEntry(state, SimTK::Stage::Dynamics,
-                                                  new SimTK::Value<std::vector<double>>(std::vector<double>(muscles_.size(), 0.0)));
+    dynamics_ = forces_.allocateCacheEntry(
+        state, SimTK::Stage::Dynamics,
+        new SimTK::Value<std::vector<MuscleDynamics>>(std::vector<MuscleDynamics>(muscles_.size())));
+    for (const auto& m : muscles_) m->dynamicsCache_ = dynamics_;
 }
 
 void MusculotendonForceSet::calcForce(const SimTK::State& state, SimTK::Vector_<SimTK::SpatialVec>& bodyForces,
                                       SimTK::Vector_<SimTK::Vec3>&, SimTK::Vector& mobilityForces) const {
     thread_local PathPoses pp;
     pp.update(model_, state, needVelocities_);
-    std::vector<double>& v =
-        SimTK::Value<std::vector<double>>::updDowncast(forces_.updCacheEntry(state, fiberVelocities_));
-    for (size_t i = 0; i < muscles_.size(); ++i)
-        v[i] = muscles_[i]->applyDynamics(state, pp, bodyForces, mobilityForces).fiberVelocity;
+    std::vector<MuscleDynamics>& d =
+        SimTK::Value<std::vector<MuscleDynamics>>::updDowncast(forces_.updCacheEntry(state, dynamics_));
+    for (size_t i = 0; i < muscles_.size(); ++i) d[i] = muscles_[i]->applyDynamics(state, pp, bodyForces, mobilityForces);
 }
 
 void MusculotendonForceSet::realizeAcceleration(const SimTK::State& state) const {
-    const std::vector<double>& v =
-        SimTK::Value<std::vector<double>>::downcast(forces_.getCacheEntry(state, fiberVelocities_));
+    const std::vector<MuscleDynamics>& d =
+        SimTK::Value<std::vector<MuscleDynamics>>::downcast(forces_.getCacheEntry(state, dynamics_));
     SimTK::Vector& zdot = forces_.updZDot(state);
-    for (size_t i = 0; i < muscles_.size(); ++i) muscles_[i]->setStateDerivatives(state, v[i], zdot);
+    for (size_t i = 0; i < muscles_.size(); ++i) muscles_[i]->setStateDerivatives(state, d[i].fiberVelocity, zdot);
 }
 
 }  // namespace sinew

@@ -65,6 +65,14 @@ public:
                                  SimTK::Vector_<SimTK::SpatialVec>& bodyForces, SimTK::Vector& mobilityForces) const;
     /// With dynamics: da/dt (and dlM/dt, given the fiber velocity found with the force) into zdot.
     void setStateDerivatives(const SimTK::State& state, double fiberVelocity, SimTK::Vector& zdot) const;
+    /// With dynamics, the state realized to Dynamics: the muscle's state as the
+    /// force evaluation found it (no recomputation).
+    const MuscleDynamics& findDynamics(const SimTK::State& state) const;
+    /// d(da/dt)/da at the state (1/s): -1/tau of the active time constant.
+    double calcActivationRateSlope(const SimTK::State& state) const;
+    /// Simbody z indices of the activation and (hasFiberState()) fiber-length states.
+    SimTK::ZIndex activationZ() const { return activationZ_; }
+    SimTK::ZIndex fiberLengthZ() const { return fiberZ_; }
 
     void calcForce(const SimTK::State& state, SimTK::Vector_<SimTK::SpatialVec>& bodyForces,
                    SimTK::Vector_<SimTK::Vec3>& particleForces, SimTK::Vector& mobilityForces) const override;
@@ -86,6 +94,9 @@ private:
     std::shared_ptr<const ScalarFunction> excitation_;
     mutable SimTK::DiscreteVariableIndex activation_;
     mutable SimTK::ZIndex activationZ_, fiberZ_;
+    // Where the MusculotendonForceSet keeps every muscle's MuscleDynamics of an evaluation.
+    friend class MusculotendonForceSet;
+    mutable SimTK::CacheEntryIndex dynamicsCache_;
 };
 
 /// Every muscle of a model built for dynamics, as one force element: the body
@@ -106,7 +117,7 @@ private:
     const SimTK::GeneralForceSubsystem& forces_;
     std::vector<std::unique_ptr<MusculotendonForce>> muscles_;
     bool needVelocities_ = false;
-    mutable SimTK::CacheEntryIndex fiberVelocities_;  // per muscle, found with the forces
+    mutable SimTK::CacheEntryIndex dynamics_;  // per muscle, found with the forces
 };
 
 }  // namespace sinew

@@ -10,6 +10,7 @@
 #include "muscle/muscle_model.h"
 #include "muscle/musculotendon_force.h"
 #include "path/geometry_workspace.h"
+#include "simulation/rosenbrock_integrator.h"
 #include "spec/model_error.h"
 
 namespace sinew {
@@ -27,6 +28,7 @@ const IntegratorName kIntegrators[] = {
     {"cpodes", IntegratorKind::CPodes},
     {"semi-explicit-euler2", IntegratorKind::SemiExplicitEuler2},
     {"verlet", IntegratorKind::Verlet},
+    {"rosenbrock", IntegratorKind::Rosenbrock},
 };
 
 std::unique_ptr<SimTK::Integrator> makeIntegrator(IntegratorKind kind, const SimTK::System& system) {
@@ -40,6 +42,7 @@ std::unique_ptr<SimTK::Integrator> makeIntegrator(IntegratorKind kind, const Sim
             return std::make_unique<SimTK::CPodesIntegrator>(system, SimTK::CPodes::BDF, SimTK::CPodes::Newton);
         case IntegratorKind::SemiExplicitEuler2: return std::make_unique<SimTK::SemiExplicitEuler2Integrator>(system);
         case IntegratorKind::Verlet: return std::make_unique<SimTK::VerletIntegrator>(system);
+        case IntegratorKind::Rosenbrock: break;  // not a Simbody integrator: RosenbrockStepper
     }
     throw std::invalid_argument("unknown integrator");
 }
@@ -188,6 +191,59 @@ private:
     PathPoses poses_;
 };
 
+// What the report loop needs from an integrator: advance towards a report
+// time in bounded chunks, the state reached, and the failed trial on an error.
+class Stepper {
+public:
+    virtual ~Stepper() = default;
+    virtual void initialize(const SimTK::State& s) = 0;
+    /// Advances towards t, returning after at most `maxSteps` internal steps; throws on failure.
+    virtual void stepTo(double t, int maxSteps) = 0;
+    virtual const SimTK::State& getState() const = 0;
+    virtual const SimTK::State& getTrialState() const = 0;
+    virtual double getTrialTime() const = 0;
+    virtual int getNumStepsTaken() const = 0;
+};
+
+// A Simbody integrator driven by a TimeStepper (events handled by Simbody).
+class SimbodyStepper final : public Stepper {
+public:
+    SimbodyStepper(IntegratorKind kind, const SimTK::System& system, double accuracy)
+        : integrator_(makeIntegrator(kind, system)), stepper_(system, *integrator_) {
+        integrator_->setAccuracy(accuracy);
+    }
+    void initialize(const SimTK::State& s) override {
+        stepper_.initialize(s);
+        stepper_.setReportAllSignificantStates(true);
+    }
+    void stepTo(double t, int maxSteps) override {
+        integrator_->setInternalStepLimit(maxSteps);
+        stepper_.stepTo(t);
+    }
+    const SimTK::State& getState() const override { return stepper_.getState(); }
+    const SimTK::State& getTrialState() const override { return integrator_->getAdvancedState(); }
+    double getTrialTime() const override { return integrator_->getTime(); }
+    int getNumStepsTaken() const override { return integrator_->getNumStepsTaken(); }
+
+private:
+    std::unique_ptr<SimTK::Integrator> integrator_;
+    SimTK::TimeStepper stepper_;
+};
+
+class RosenbrockStepper final : public Stepper {
+public:
+    RosenbrockStepper(const Model& model, double accuracy) : integrator_(model, accuracy) {}
+    void initialize(const SimTK::State& s) override { integrator_.initialize(s); }
+    void stepTo(double t, int maxSteps) override { integrator_.stepTo(t, maxSteps); }
+    const SimTK::State& getState() const override { return integrator_.getState(); }
+    const SimTK::State& getTrialState() const override { return integrator_.getTrialState(); }
+    double getTrialTime() const override { return integrator_.getTrialState().getTime(); }
+    int getNumStepsTaken() const override { return integrator_.getNumStepsTaken(); }
+
+private:
+    RosenbrockIntegrator integrator_;
+};
+
 }  // namespace
 
 IntegratorKind parseIntegrator(const std::string& name) {
@@ -196,7 +252,9 @@ IntegratorKind parseIntegrator(const std::string& name) {
     throw std::invalid_argument("unknown integrator '" + name + "' (expected one of: " + integratorNames() + ")");
 }
 
-const char* integratorNames() { return "rk-merson, rk3, rk-feldberg, cpodes, semi-explicit-euler2, verlet"; }
+const char* integratorNames() {
+    return "rk-merson, rk3, rk-feldberg, cpodes, semi-explicit-euler2, verlet, rosenbrock";
+}
 
 SimulationResult simulate(const ModelSpec& spec, const SimulationOptions& o) {
     const SourceLocation file{spec.sourceFile, 0};
@@ -273,39 +331,37 @@ SimulationResult simulate(const ModelSpec& spec, const SimulationOptions& o) {
 
     SimulationResult r;
     Recorder recorder(model, r);
-    std::unique_ptr<SimTK::Integrator> integrator = makeIntegrator(o.integrator, m.system);
-    integrator->setAccuracy(o.accuracy);
-    SimTK::TimeStepper stepper(m.system, *integrator);
+    std::unique_ptr<Stepper> stepper;
+    if (o.integrator == IntegratorKind::Rosenbrock) stepper = std::make_unique<RosenbrockStepper>(model, o.accuracy);
+    else stepper = std::make_unique<SimbodyStepper>(o.integrator, m.system, o.accuracy);
     const auto start = std::chrono::steady_clock::now();
     const auto wall = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); };
     try {
-        stepper.initialize(s);
+        stepper->initialize(s);
     } catch (const std::exception& e) {
         throw std::runtime_error("the initial state cannot be integrated: " + std::string(e.what()));
     }
-    recorder.record(stepper.getState());
+    recorder.record(stepper->getState());
     // The integrator returns after at most kStepsPerCheck internal steps (and
     // at each event), so that a run whose step size collapses, or that turns
     // non-finite between reports, is stopped by the wall-time and finiteness
     // checks instead of stalling inside one stepTo().
     constexpr int kStepsPerCheck = 200;
-    integrator->setInternalStepLimit(kStepsPerCheck);
-    stepper.setReportAllSignificantStates(true);
     const long reports = static_cast<long>(std::ceil(o.duration / o.reportInterval - 1e-9));
     for (long k = 1; k <= reports && r.failure.empty(); ++k) {
         const double t = std::min(o.duration, k * o.reportInterval);
-        while (r.failure.empty() && stepper.getState().getTime() < t) {
+        while (r.failure.empty() && stepper->getState().getTime() < t) {
             try {
-                stepper.stepTo(t);
+                stepper->stepTo(t, kStepsPerCheck);
             } catch (const std::exception& e) {
                 // Say what turned non-finite if that is why, else the integrator's own words.
-                const std::string bad = recorder.firstNonFiniteAfter(stepper.getState(), integrator->getAdvancedState());
+                const std::string bad = recorder.firstNonFiniteAfter(stepper->getState(), stepper->getTrialState());
                 const std::string why = simbodyReason(e.what());
-                r.failure = bad.empty() ? "the integrator failed at " + timeText(integrator->getTime()) + ": " + why
+                r.failure = bad.empty() ? "the integrator failed at " + timeText(stepper->getTrialTime()) + ": " + why
                                         : "the simulation diverged at " + bad + " is not finite";
                 break;
             }
-            const SimTK::State& now = stepper.getState();
+            const SimTK::State& now = stepper->getState();
             const std::string bad = recorder.firstNonFinite(now);
             if (!bad.empty())
                 r.failure = "the simulation diverged at " + timeText(now.getTime()) + ": " + bad + " is not finite";
@@ -314,12 +370,12 @@ SimulationResult simulate(const ModelSpec& spec, const SimulationOptions& o) {
                             numberText(o.maxWallTime) + " s";
         }
         if (!r.failure.empty()) break;
-        recorder.record(stepper.getState());
-        r.simulatedTime = stepper.getState().getTime();
+        recorder.record(stepper->getState());
+        r.simulatedTime = stepper->getState().getTime();
         if (o.progress) o.progress(r.simulatedTime, o.duration);
     }
     r.wallTime = wall();
-    r.steps = integrator->getNumStepsTaken();
+    r.steps = stepper->getNumStepsTaken();
     r.completed = r.failure.empty();
     return r;
 }

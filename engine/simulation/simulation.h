@@ -15,9 +15,18 @@
 
 namespace sinew {
 
-enum class IntegratorKind { RungeKuttaMerson, RungeKutta3, RungeKuttaFeldberg, CPodes, SemiExplicitEuler2, Verlet };
+enum class IntegratorKind {
+    RungeKuttaMerson,
+    RungeKutta3,
+    RungeKuttaFeldberg,
+    CPodes,
+    SemiExplicitEuler2,
+    Verlet,
+    Rosenbrock
+};
 /// "rk-merson", "rk3", "rk-feldberg", "cpodes" (BDF, for stiff systems),
-/// "semi-explicit-euler2", "verlet"; throws std::invalid_argument naming them.
+/// "semi-explicit-euler2", "verlet", "rosenbrock" (ROS2, linearly implicit in
+/// the muscles' damping: rosenbrock_integrator.h); throws std::invalid_argument naming them.
 IntegratorKind parseIntegrator(const std::string& name);
 const char* integratorNames();
 

@@ -68,17 +68,36 @@ MuscleDynamics ZajacMuscle::fiberDynamics(double lMT, double lM, double a) const
     d.tendonLength = lMT - x;
     int hint = -1;
     const double strain = (d.tendonLength - p_.tendonSlackLength) * inverseTendonSlackLength_;
-    const double ft = strain > 0 ? std::max(0.0, tendon_.value(strain, hint)) : 0.0;
+    double dft = 0.0, dfl = 0.0, dfp = 0.0, dfv = 0.0;
+    double ft = strain > 0 ? tendon_.value(strain, hint, dft) : 0.0;
+    if (!(ft > 0)) ft = dft = 0.0;
     d.tendonForce = ft * F0;
     const double n = l * inverseOptimalFiberLength_;
-    const double fl = std::max(0.0, active_.value(n, hint = -1));
-    const double fp = std::max(0.0, passive_.value(n, hint = -1));
+    double fl = active_.value(n, hint = -1, dfl);
+    if (!(fl > 0)) fl = dfl = 0.0;
+    double fp = passive_.value(n, hint = -1, dfp);
+    if (!(fp > 0)) fp = dfp = 0.0;
     double v = balancingVelocity(a * fl, ft / cosAlpha - fp);
-    if (lM <= minimumFiberLength_ && v < 0) v = 0.0;
+    const bool held = lM <= minimumFiberLength_ && v < 0;
+    if (held) v = 0.0;
     d.fiberVelocity = v * maxVelocity_;
-    double fv = std::max(0.0, forceVelocity_.value(v, hint = -1));
+    double fv = forceVelocity_.value(v, hint = -1, dfv);
+    if (!(fv > 0)) fv = dfv = 0.0;
     d.activeFiberForce = a * fl * fv * F0;
     d.passiveFiberForce = (fp + damping_ * v) * F0;
+    // The fiber state's decay rate, by implicit differentiation of the balance
+    // h(v, lM) = a fl fv(v) + beta v + fp - ft / cos(alpha) = 0 at fixed lMT:
+    // dv/dlM = -(dh/dlM) / (dh/dv), with dstrain/dlM = -1 / (cos(alpha) lTs)
+    // (dx/dlM = 1/cos(alpha)) and dcos(alpha)/dlM = w^2 / (x lM^2). The tendon
+    // term ft' / (cos^2(alpha) lTs) over the damping a fl fv' + beta is the stiff
+    // one: a short, stiff tendon against a weakly damped fiber.
+    if (!held && x > 0) {
+        const double dhdv = a * fl * dfv + damping_;
+        const double dhdl = (a * dfl * fv + dfp) * inverseOptimalFiberLength_ +
+                            dft * inverseTendonSlackLength_ / (cosAlpha * cosAlpha) +
+                            ft * width_ * width_ / (cosAlpha * cosAlpha * x * l * l);
+        d.fiberVelocityPerFiberLength = -maxVelocity_ * dhdl / dhdv;
+    }
     return d;
 }
 
@@ -105,11 +124,17 @@ MuscleDynamics ZajacMuscle::rigidTendonDynamics(double lMT, double vMT, double a
     const double n = l * inverseOptimalFiberLength_;
     const double fl = std::max(0.0, active_.value(n, hint));
     const double fp = std::max(0.0, passive_.value(n, hint = -1));
-    const double fv = std::max(0.0, forceVelocity_.value(v, hint = -1));
+    double dfv = 0.0;
+    double fv = forceVelocity_.value(v, hint = -1, dfv);
+    if (!(fv > 0)) fv = dfv = 0.0;
     d.activeFiberForce = a * fl * fv * F0;
     d.passiveFiberForce = (fp + damping_ * v) * F0;
     // A tendon cannot push: a fast-shortening damped fiber gives no force, not a negative one.
-    d.tendonForce = std::max(0.0, (d.activeFiberForce + d.passiveFiberForce) * cosAlpha);
+    const double T = (d.activeFiberForce + d.passiveFiberForce) * cosAlpha;
+    d.tendonForce = std::max(0.0, T);
+    // The muscle's damping: T = F0 (a fl fv(v) + fp + beta v) cos(alpha) with
+    // v = cos(alpha) vMT / (vmax l0), so dT/dvMT = F0 cos^2(alpha) (a fl fv' + beta) / (vmax l0).
+    if (T > 0) d.tendonForcePerPathSpeed = F0 * cosAlpha * cosAlpha * (a * fl * dfv + damping_) / maxVelocity_;
     return d;
 }
 

@@ -130,9 +130,10 @@ void expectLockedCoordinatesStill(const ModelSpec& spec, const SimulationResult&
     }
 }
 
-TEST(Simulation, PassiveLegInsideItsRangeConservesEnergy) {
+void swingInsideTheRange(IntegratorKind integrator) {
     const ModelSpec spec = passiveLeg();
     SimulationOptions o;
+    o.integrator = integrator;
     o.duration = 2.0;
     o.accuracy = 1e-8;
     o.initialValues["hip_flexion_r"] = 8 * kDeg;  // swings within [-11, 95] deg: no limit spring acts
@@ -147,6 +148,14 @@ TEST(Simulation, PassiveLegInsideItsRangeConservesEnergy) {
     EXPECT_LT(d.hipMin, -4 * kDeg);  // it did swing through
     EXPECT_GT(d.maxKinetic, 0.1);
     expectLockedCoordinatesStill(spec, r);
+}
+
+TEST(Simulation, PassiveLegInsideItsRangeConservesEnergy) { swingInsideTheRange(IntegratorKind::RungeKuttaMerson); }
+
+// The linearly implicit integrator, with the hip's locked rotations held by
+// constraints it projects onto after each step.
+TEST(Simulation, PassiveLegInsideItsRangeConservesEnergyWithRosenbrock) {
+    swingInsideTheRange(IntegratorKind::Rosenbrock);
 }
 
 // Past the lower end (from 40 deg at rest) and past the upper end (thrown up
@@ -328,10 +337,12 @@ struct PulleyOde {
     }
 };
 
-void liftAgainstTheOde(bool compliant) {
+void liftAgainstTheOde(bool compliant, IntegratorKind integrator = IntegratorKind::RungeKuttaMerson) {
     SimulationOptions o;
+    o.integrator = integrator;
     o.duration = 0.5;
-    o.accuracy = 1e-10;
+    // Order 2 needs many more steps than RK-Merson's 4 for the same accuracy.
+    o.accuracy = integrator == IntegratorKind::Rosenbrock ? 1e-8 : 1e-10;
     const auto u = parseExcitation("sin:0.4:0.3:3");
     o.excitations["lifter"] = u;
     const SimulationResult r = simulate(pulleyModel(!compliant), o);
@@ -369,7 +380,13 @@ void liftAgainstTheOde(bool compliant) {
     EXPECT_LT(worstA, 1e-6);
     EXPECT_LT(worstFiber, 1e-6);
     EXPECT_LT(worstFiberVelocity, 1e-5);
-    EXPECT_LT(worstT, 1e-5);
+    // ROS2 runs at 1e-8 (order 2: 100x RK-Merson's steps already): the tension
+    // then follows lM and v to what the tendon's stiffness F0 ft'/lTs (60 kN/m)
+    // or the fiber's damping makes of their 1e-6 m and 1e-5 m/s.
+    const double tensionTolerance = integrator != IntegratorKind::Rosenbrock ? 1e-5
+                                    : compliant ? kF0 * kTendonSlope / kTendonSlack * 1e-6
+                                                : 1e-4;
+    EXPECT_LT(worstT, tensionTolerance);
     EXPECT_GT(yMax - yMin, 0.01);  // the load did move
 }
 
@@ -377,11 +394,21 @@ TEST(Simulation, MuscleLiftingAMassFollowsTheScalarOde) { liftAgainstTheOde(fals
 
 TEST(Simulation, CompliantMuscleLiftingAMassFollowsTheScalarOde) { liftAgainstTheOde(true); }
 
+TEST(Simulation, MuscleLiftingAMassFollowsTheScalarOdeWithRosenbrock) {
+    liftAgainstTheOde(false, IntegratorKind::Rosenbrock);
+}
+
+TEST(Simulation, CompliantMuscleLiftingAMassFollowsTheScalarOdeWithRosenbrock) {
+    liftAgainstTheOde(true, IntegratorKind::Rosenbrock);
+}
+
 // ---------------------------------------------------------------------------
 // 3. Activation after a step in excitation, with the load held still.
 
-double activationError(const std::string& excitation, double u0, double u1, double at, double tau) {
+double activationError(const std::string& excitation, double u0, double u1, double at, double tau,
+                       IntegratorKind integrator = IntegratorKind::RungeKuttaMerson) {
     SimulationOptions o;
+    o.integrator = integrator;
     o.duration = 0.25;
     o.reportInterval = 0.005;
     o.accuracy = 1e-8;
@@ -403,6 +430,15 @@ TEST(Simulation, ActivationFollowsTheFirstOrderStepResponse) {
     const double up = activationError("step:0.2:1.0@0.02", 0.2, 1.0, 0.02, kTauAct);
     const double down = activationError("step:0.9:0.1@0.03", 0.9, 0.1, 0.03, kTauDeact);
     std::printf("activation: |a - a_exact| <= %.3g (rising, tau 10 ms), %.3g (falling, tau 40 ms)\n", up, down);
+    EXPECT_LT(up, 1e-6);
+    EXPECT_LT(down, 1e-6);
+}
+
+// The load is prescribed (a Motion): the integrator applies it at every stage.
+TEST(Simulation, ActivationFollowsTheFirstOrderStepResponseWithRosenbrock) {
+    const double up = activationError("step:0.2:1.0@0.02", 0.2, 1.0, 0.02, kTauAct, IntegratorKind::Rosenbrock);
+    const double down = activationError("step:0.9:0.1@0.03", 0.9, 0.1, 0.03, kTauDeact, IntegratorKind::Rosenbrock);
+    std::printf("activation, rosenbrock: |a - a_exact| <= %.3g (rising), %.3g (falling)\n", up, down);
     EXPECT_LT(up, 1e-6);
     EXPECT_LT(down, 1e-6);
 }
@@ -487,7 +523,7 @@ TEST(Simulation, PrescribedMotionGivesTheStaticMuscleLengths) {
 // moves freely. The run finishes, every row's length is the static one at its pose,
 // and the one large step in length is between the two rows around the
 // crossing, as large as the static jump there.
-TEST(Simulation, ConditionalPathPointSwitchesAtTheCrossing) {
+void switchAtTheCrossing(IntegratorKind integrator) {
     const ModelSpec& spec = delp1990();
     const MuscleSpec& gas = *spec.findMuscle("lat_gas_r");
     const PathPointSpec* conditional = nullptr;
@@ -498,6 +534,7 @@ TEST(Simulation, ConditionalPathPointSwitchesAtTheCrossing) {
     const double q0 = -46 * kDeg, rate = 20 * kDeg;   // rad, rad/s
     const double crossing = (end - q0) / rate;         // s
     SimulationOptions o;
+    o.integrator = integrator;
     o.duration = 0.15;
     o.reportInterval = 0.0005;
     o.rigidTendon = true;
@@ -537,6 +574,13 @@ TEST(Simulation, ConditionalPathPointSwitchesAtTheCrossing) {
     EXPECT_GT(std::abs(staticJump), 5e-5);
     EXPECT_NEAR(jump, staticJump, largestOtherStep);
     EXPECT_GT(std::abs(jump), 10 * largestOtherStep);
+}
+
+TEST(Simulation, ConditionalPathPointSwitchesAtTheCrossing) { switchAtTheCrossing(IntegratorKind::RungeKuttaMerson); }
+
+// ROS2 finds the crossing from the event witnesses itself.
+TEST(Simulation, ConditionalPathPointSwitchesAtTheCrossingWithRosenbrock) {
+    switchAtTheCrossing(IntegratorKind::Rosenbrock);
 }
 
 

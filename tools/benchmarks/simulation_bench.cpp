@@ -1,6 +1,7 @@
 // Forward dynamics on delp1990: the pelvis fixed (welded in the model), the
 // seven leg coordinates free from the standing (default) pose, all 43 muscles
-// at constant excitation 0.3, 1 s at accuracy 1e-4 with RK-Merson, one thread.
+// at constant excitation 0.3, 1 s at accuracy 1e-4, one thread: ROS2
+// (rosenbrock_integrator.h) against Simbody's RK-Merson and CPodes in the same run.
 // Reported: real_time_factor = simulated time / wall time of the integration
 // (model building excluded), with compliant and with rigid tendons, and the
 // integrator's step count.
@@ -22,14 +23,14 @@ const ModelSpec& delp1990Spec() {
     return spec;
 }
 
-void BM_Simulate(benchmark::State& state) {
+void BM_Simulate(benchmark::State& state, bool rigidTendon, IntegratorKind integrator) {
     const ModelSpec& spec = delp1990Spec();
     SimulationOptions o;
     o.duration = 1.0;
     o.reportInterval = 0.1;
     o.accuracy = 1e-4;
-    o.rigidTendon = state.range(0) != 0;
-    o.integrator = state.range(1) != 0 ? IntegratorKind::CPodes : IntegratorKind::RungeKuttaMerson;
+    o.rigidTendon = rigidTendon;
+    o.integrator = integrator;
     const auto u = std::shared_ptr<const ScalarFunction>(makeConstant(0.3));
     for (const auto& m : spec.muscles) o.excitations[m.name] = u;
     double wall = 0.0, simulated = 0.0;
@@ -44,12 +45,17 @@ void BM_Simulate(benchmark::State& state) {
     state.counters["real_time_factor"] = wall > 0 ? simulated / wall : 0.0;
     state.counters["steps"] = steps;
 }
-BENCHMARK(BM_Simulate)
-    ->Name("Simulate/rigid/cpodes")
-    ->Args({0, 0})
-    ->Args({1, 0})
-    ->Args({0, 1})
-    ->Unit(benchmark::kMillisecond)
-    ->Iterations(1);
+// Rows: tendons (compliant: short ones rigid, the default; or all rigid), integrator.
+// RK-Merson (the default) first; ROS2 and CPodes for the ratio in the same run.
+BENCHMARK_CAPTURE(BM_Simulate, compliant/rk-merson, false, IntegratorKind::RungeKuttaMerson)
+    ->Unit(benchmark::kMillisecond)->Iterations(3);
+BENCHMARK_CAPTURE(BM_Simulate, rigid/rk-merson, true, IntegratorKind::RungeKuttaMerson)
+    ->Unit(benchmark::kMillisecond)->Iterations(3);
+BENCHMARK_CAPTURE(BM_Simulate, compliant/rosenbrock, false, IntegratorKind::Rosenbrock)
+    ->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK_CAPTURE(BM_Simulate, rigid/rosenbrock, true, IntegratorKind::Rosenbrock)
+    ->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK_CAPTURE(BM_Simulate, compliant/cpodes, false, IntegratorKind::CPodes)
+    ->Unit(benchmark::kMillisecond)->Iterations(1);
 
 }  // namespace
