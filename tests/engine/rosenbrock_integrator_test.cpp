@@ -3,6 +3,8 @@
 //   state derivatives Simbody computes: d(udot)/du (muscle damping through the
 //   moment arms, joint damping), d(zdot)/dz on the diagonal (activation -1/tau,
 //   compliant fibers' decay), on delp1990 in motion;
+// - the joint-limit springs' stiffness and the damping it uses equal central
+//   differences of the passive joint moment, inside and beyond the ranges;
 // - on the benchmark's scenario (delp1990, 43 muscles at 0.3, 1 s from
 //   standing) its state at 1 s at accuracy 1e-4 agrees with RK-Merson at 1e-8
 //   within 4x what RK-Merson at 1e-4 achieves (the figures are printed: it is
@@ -13,6 +15,7 @@
 #include <cstdio>
 
 #include "math/scalar_function.h"
+#include "model/dynamics_elements.h"
 #include "model/model_impl.h"
 #include "muscle/muscle_model.h"
 #include "muscle/musculotendon_force.h"
@@ -118,6 +121,42 @@ TEST(RosenbrockIntegrator, MuscleStateDiagonalIsActivationAndFiberDecay) {
         EXPECT_LT(J(z, z), 0.0) << leg.model->muscleName(i);
     }
     EXPECT_GT(fibers, 10);
+}
+
+TEST(RosenbrockIntegrator, PassiveJointSlopesAreTheMomentsDerivatives) {
+    ModelOptions mo;
+    mo.dynamics = true;
+    const Model model(delp1990Spec(), mo);
+    const Model::Impl& m = model.impl();
+    SimTK::State s = m.defaultState;
+    // Every free coordinate 3 deg beyond its upper end (then its lower), moving.
+    for (double side : {1.0, -1.0}) {
+        std::vector<double> pose = model.defaultPose();
+        for (size_t c = 0; c < pose.size(); ++c) {
+            const ModelCoordinate& mc = model.coordinates()[c];
+            if (mc.clamped && !mc.locked) pose[c] = (side > 0 ? mc.rangeMax : mc.rangeMin) + side * 3 * M_PI / 180;
+        }
+        m.setCoordinateValues(s, pose);
+        for (size_t c = 0; c < pose.size(); ++c) s.updU()[m.uIndex[c]] = 0.5;
+        std::vector<double> stiffness, damping;
+        passiveJointSlopes(m, s, stiffness, damping);
+        int springs = 0;
+        for (size_t c = 0; c < pose.size(); ++c) {
+            const double h = 1e-6;
+            const auto momentAt = [&](double dq, double du) {
+                SimTK::State p = s;
+                p.updQ()[m.qIndex[c]] += dq;
+                p.updU()[m.uIndex[c]] += du;
+                return passiveJointMoments(m, p)[c];
+            };
+            const double k = -(momentAt(h, 0) - momentAt(-h, 0)) / (2 * h);
+            const double d = -(momentAt(0, h) - momentAt(0, -h)) / (2 * h);
+            EXPECT_NEAR(stiffness[c], k, 1e-6 * (1 + std::abs(k))) << model.coordinates()[c].name;
+            EXPECT_NEAR(damping[c], d, 1e-6 * (1 + std::abs(d))) << model.coordinates()[c].name;
+            springs += stiffness[c] > 0;
+        }
+        EXPECT_GT(springs, 3);
+    }
 }
 
 // Largest differences of the coordinates (rad), speeds (rad/s) and muscle
