@@ -94,6 +94,33 @@ export class Chart {
     this.showMessage(emptyText);
     this.resizeObserver = new ResizeObserver(() => this.fitWidth());
     this.resizeObserver.observe(this.root);
+    // A dragged slider moves the marker of every tool's plot at every input event, and each redraw
+    // takes the main thread from the 3D view: a plot scrolled out of view is redrawn only when it
+    // comes back (tools/web/README.md, speed).
+    this.visible = true;
+    this.stale = false;
+    this.redrawQueued = false;
+    this.visibilityObserver = new IntersectionObserver((entries) => {
+      this.visible = entries[entries.length - 1].isIntersecting;
+      if (this.visible && this.stale) this.redrawSoon();
+    });
+    this.visibilityObserver.observe(this.root);
+  }
+
+  /** Redraws at most once per animation frame, and not while out of view. */
+  redrawSoon() {
+    if (!this.u) return;
+    if (!this.visible) {
+      this.stale = true;
+      return;
+    }
+    this.stale = false;
+    if (this.redrawQueued) return;
+    this.redrawQueued = true;
+    requestAnimationFrame(() => {
+      this.redrawQueued = false;
+      this.u?.redraw(false, false);
+    });
   }
 
   width() {
@@ -158,7 +185,7 @@ export class Chart {
     const value = Number.isFinite(x) ? x : null;
     if (value === this.marker) return;
     this.marker = value;
-    if (this.u) this.u.redraw(false, false);
+    this.redrawSoon();
   }
 
   /**

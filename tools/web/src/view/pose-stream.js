@@ -1,17 +1,25 @@
-// POST /api/pose with at most one request in flight: while one is out, later poses only mark the
-// stream dirty, and the newest pose is sent when the answer arrives. A slider therefore never queues a
-// backlog of stale poses, and the view follows the hand at the server's rate.
+// POST /api/pose with at most two requests in flight: while both are out, later poses only mark the
+// stream dirty, and the newest pose is sent when an answer arrives. A slider therefore never queues a
+// backlog of stale poses. Two, not one, because most of a round trip is the browser's own latency
+// (its network process, the main thread busy drawing), not the server's 1-2 ms: a second request
+// overlaps that wait, and answers arriving out of order are dropped (newest wins).
+
+// ?inflight=1 restores the single request, to measure against.
+const MAX_IN_FLIGHT = Number(new URLSearchParams(window.location.search).get('inflight')) || 2;
 
 export function createPoseStream(app, onGeometry) {
-  let inFlight = false;
+  let inFlight = 0;
   let dirty = false;
+  let sent = 0;       // sequence number of the newest request
+  let shown = 0;      // sequence number of the newest answer applied
   let idleWaiters = [];
-  const stats = { requests: 0, applied: 0, lastMs: 0, times: [], latencies: [] };
+  const stats = { requests: 0, applied: 0, dropped: 0, lastMs: 0, times: [], latencies: [] };
 
   async function send() {
-    inFlight = true;
+    inFlight += 1;
     dirty = false;
     const pose = { ...app.pose };
+    const seq = ++sent;
     const t0 = performance.now();
     stats.requests += 1;
     try {
@@ -20,20 +28,25 @@ export function createPoseStream(app, onGeometry) {
       stats.lastMs = now - t0;
       stats.latencies.push(stats.lastMs);
       if (stats.latencies.length > 200) stats.latencies.shift();
-      stats.times.push(now);
-      while (stats.times.length && now - stats.times[0] > 2000) stats.times.shift();
-      stats.applied += 1;
-      geometry.pose = pose;
-      app.geometry = geometry;
-      onGeometry(geometry);
-      app.emit('geometry', geometry);
+      if (seq < shown) {
+        stats.dropped += 1;
+      } else {
+        shown = seq;
+        stats.times.push(now);
+        while (stats.times.length && now - stats.times[0] > 2000) stats.times.shift();
+        stats.applied += 1;
+        geometry.pose = pose;
+        app.geometry = geometry;
+        onGeometry(geometry);
+        app.emit('geometry', geometry);
+      }
     } catch (err) {
       app.report(err, 'pose');
     } finally {
-      inFlight = false;
+      inFlight -= 1;
       if (dirty) {
         send();
-      } else {
+      } else if (inFlight === 0) {
         const waiters = idleWaiters;
         idleWaiters = [];
         waiters.forEach((fn) => fn());
@@ -42,7 +55,7 @@ export function createPoseStream(app, onGeometry) {
   }
 
   function request() {
-    if (inFlight) {
+    if (inFlight >= MAX_IN_FLIGHT) {
       dirty = true;
       return;
     }
@@ -51,7 +64,7 @@ export function createPoseStream(app, onGeometry) {
 
   // Resolves once the view shows the newest pose (tests and playback wait on it).
   function idle() {
-    if (!inFlight && !dirty) return Promise.resolve();
+    if (inFlight === 0 && !dirty) return Promise.resolve();
     return new Promise((resolve) => idleWaiters.push(resolve));
   }
 

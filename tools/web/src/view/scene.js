@@ -13,7 +13,15 @@ export function createStage(container) {
   const aa = new URLSearchParams(window.location.search).get('aa');
   const antialias = aa === null ? !gpu.software : aa !== '0';
   const renderer = new THREE.WebGLRenderer({ antialias });
-  renderer.setPixelRatio(gpu.software ? 1 : Math.min(window.devicePixelRatio || 1, 2));
+  // A software rasterizer's cost is its fill rate: frames drawn while the pose or the camera keeps
+  // changing (a dragged slider, an orbit) use half the pixels in each direction, a quarter of the
+  // work, and one full-resolution frame follows once the view has rested for 200 ms (the adaptive
+  // resolution of CAD and point-cloud viewers). With a GPU every frame is drawn at
+  // full resolution.
+  const fullRatio = gpu.software ? 1 : Math.min(window.devicePixelRatio || 1, 2);
+  const lowres = new URLSearchParams(window.location.search).get('lowres');  // ?lowres=0|1 overrides
+  const movingRatio = (lowres === null ? gpu.software : lowres !== '0') ? 0.5 * fullRatio : fullRatio;
+  renderer.setPixelRatio(fullRatio);
   renderer.outputColorSpace = THREE.SRGBColorSpace;
   container.appendChild(renderer.domElement);
 
@@ -46,12 +54,32 @@ export function createStage(container) {
   const axes = createAxesGizmo();
   scene.add(axes);
 
-  const stats = { frames: 0, times: [] };
+  const stats = { frames: 0, times: [], reducedFrames: 0 };
   let pending = false;
   const beforeRender = new Set();
+  let ratio = fullRatio;
+  let lastFrame = -Infinity;
+  let restTimer = null;
+
+  function setRatio(r) {
+    if (r === ratio) return;
+    ratio = r;
+    renderer.setPixelRatio(r);
+    renderer.setSize(Math.max(1, container.clientWidth), Math.max(1, container.clientHeight), false);
+  }
 
   function render() {
     pending = false;
+    const now0 = performance.now();
+    // Moving: this frame follows the previous one closely.
+    if (movingRatio !== fullRatio) {
+      const moving = now0 - lastFrame < 150;
+      setRatio(moving ? movingRatio : fullRatio);
+      if (moving) stats.reducedFrames += 1;
+      clearTimeout(restTimer);
+      if (moving) restTimer = setTimeout(() => { lastFrame = -Infinity; requestRender(); }, 200);
+    }
+    lastFrame = now0;
     for (const fn of beforeRender) fn();
     renderer.render(scene, camera);
     stats.frames += 1;
@@ -69,7 +97,7 @@ export function createStage(container) {
   function resize() {
     const w = Math.max(1, container.clientWidth);
     const h = Math.max(1, container.clientHeight);
-    renderer.setSize(w, h, false);
+    renderer.setSize(w, h, false);  // at the current pixel ratio
     renderer.domElement.style.width = `${w}px`;
     renderer.domElement.style.height = `${h}px`;
     camera.aspect = w / h;
