@@ -717,14 +717,16 @@ SurgeryPlan PlanReader::read(const YAML::Node& root) {
 
 }  // namespace
 
-SurgeryPlan readSurgeryPlan(const std::string& path) {
-    PlanReader reader(path);
+namespace {
+// Reads a plan from what `load` parses (a file or text), reporting every problem at once, by line.
+template <class Load>
+SurgeryPlan readPlan(const std::string& name, Load load) {
+    PlanReader reader(name);
     SurgeryPlan plan;
     try {
-        const YAML::Node root = YAML::LoadFile(path);
-        plan = reader.read(root);
+        plan = reader.read(load());
     } catch (const YAML::BadFile&) {
-        reader.add({path, 0}, "", "cannot open surgery plan file");
+        reader.add({name, 0}, "", "cannot open surgery plan file");
     } catch (const YAML::Exception& e) {
         reader.add(reader.loc(e.mark), "", "malformed YAML: " + e.msg);
     }
@@ -736,25 +738,15 @@ SurgeryPlan readSurgeryPlan(const std::string& path) {
     }
     return plan;
 }
+}  // namespace
 
-// The same as readSurgeryPlan for a plan held in memory (a plan a browser
-// sends); `name` stands for the file in messages.
+SurgeryPlan readSurgeryPlan(const std::string& path) {
+    return readPlan(path, [&] { return YAML::LoadFile(path); });
+}
+
+// The same for a plan held in memory (a plan a browser sends); `name` stands for the file in messages.
 SurgeryPlan readSurgeryPlanText(const std::string& text, const std::string& name) {
-    PlanReader reader(name);
-    SurgeryPlan plan;
-    try {
-        const YAML::Node root = YAML::Load(text);
-        plan = reader.read(root);
-    } catch (const YAML::Exception& e) {
-        reader.add(reader.loc(e.mark), "", "malformed YAML: " + e.msg);
-    }
-    auto& found = reader.problems();
-    if (!found.empty()) {
-        std::stable_sort(found.begin(), found.end(),
-                         [](const Diagnostic& a, const Diagnostic& b) { return a.where.line < b.where.line; });
-        throw ModelError(std::move(found));
-    }
-    return plan;
+    return readPlan(name, [&] { return YAML::Load(text); });
 }
 
 }  // namespace sinew

@@ -3,6 +3,7 @@
 #include <chrono>
 #include <cmath>
 #include <fstream>
+#include <set>
 #include <sstream>
 #include <thread>
 
@@ -268,6 +269,49 @@ TEST(ServerMuscleEdit, MovingAPathPointChangesTheLengthAsTheEngineDoes) {
     EXPECT_GT(std::abs(length - ws0.length(k)), 1e-3);
 }
 
+// The muscle editor's add and delete: a point inserted without a name gets one of its own (not a
+// later point's), the length is the engine's for the new path, and deleting it gives the original back.
+TEST(ServerMuscleEdit, InsertingAndDeletingPointsChangesThePathAsTheEngineDoes) {
+    TestServer& s = testServer();
+    const std::string id = s.newSession();
+    const int k = referenceModel().findMuscle("rect_fem_r");
+    const Json original = s.get("/api/model", id).body["muscles"][k]["path"];
+    ASSERT_GE(original.size(), 3u);
+    Json path = original;
+    const Json inserted = {{"segment", "femur_r"}, {"location", {0.05, -0.25, 0.0}}};
+    path.insert(path.begin() + 1, inserted);
+    const Reply added = s.patch("/api/muscles/rect_fem_r", {{"path", path}}, id);
+    ASSERT_EQ(added.status, 200) << added.text;
+    ASSERT_EQ(added.body["path"].size(), original.size() + 1);
+    std::set<std::string> names;
+    for (const auto& p : added.body["path"]) names.insert(p["name"].get<std::string>());
+    EXPECT_EQ(names.size(), original.size() + 1) << "every point keeps a distinct name";
+    for (size_t i = 0; i < original.size(); ++i)
+        EXPECT_EQ(added.body["path"][i < 1 ? i : i + 1]["name"], original[i]["name"]);
+    const double length = s.post("/api/pose", Json::object(), id).body["muscles"]["rect_fem_r"]["length"].get<double>();
+
+    ModelSpec edited = delp1990Spec();
+    PathPointSpec point;
+    point.name = "new";
+    point.segment = "femur_r";
+    point.location = {0.05, -0.25, 0.0};
+    edited.muscles[k].path.insert(edited.muscles[k].path.begin() + 1, point);
+    const Model built(edited, withForces());
+    GeometryWorkspace ws(built);
+    ws.setPose(built.defaultPose());
+    EXPECT_NEAR(length, ws.length(k), 1e-12);
+
+    Json removed = added.body["path"];
+    removed.erase(removed.begin() + 1);
+    const Reply back = s.patch("/api/muscles/rect_fem_r", {{"path", removed}}, id);
+    ASSERT_EQ(back.status, 200) << back.text;
+    EXPECT_EQ(back.body["path"], original);
+    GeometryWorkspace ws0(referenceModel());
+    ws0.setPose(referenceModel().defaultPose());
+    EXPECT_NEAR(s.post("/api/pose", Json::object(), id).body["muscles"]["rect_fem_r"]["length"].get<double>(),
+                ws0.length(k), 1e-15);
+}
+
 TEST(ServerMuscleEdit, ThePathAsServedComesBackUnchanged) {
     TestServer& s = testServer();
     const std::string id = s.newSession();
@@ -465,6 +509,20 @@ TEST(ServerMotion, ReadsUploadedAndListedMotionsInDegrees) {
     EXPECT_NE(bad.body.value("error", "").find("bad.mot"), std::string::npos) << bad.text;
     EXPECT_EQ(bad.body.value("error", "").find("/tmp"), std::string::npos) << bad.text;
     EXPECT_EQ(s.get("/api/motion?file=absent.mot", id).status, 404);
+}
+
+// A `sinew simulate` states.sto: version-3 header, radians, OpenSim's path-style labels.
+TEST(ServerMotion, ReadsASimulationStatesFileWithPathStyleLabels) {
+    TestServer& s = testServer();
+    const std::string id = s.newSession();
+    const std::string sto = "states\nversion=1\nnRows=2\nnColumns=3\ninDegrees=no\nendheader\n"
+                            "time\t/jointset/knee_r/knee_angle_r/value\t/jointset/knee_r/knee_angle_r/speed\n"
+                            "0\t-0.5\t0\n0.01\t-0.6\t-10\n";
+    const Reply r = s.post("/api/motion", {{"text", sto}, {"name", "states.sto"}}, id);
+    ASSERT_EQ(r.status, 200) << r.text;
+    ASSERT_TRUE(r.body["coordinates"].contains("knee_angle_r")) << r.text;
+    EXPECT_NEAR(r.body["coordinates"]["knee_angle_r"][1].get<double>(), -0.6 / kDeg, 1e-9);
+    EXPECT_NEAR(r.body["time"][1].get<double>(), 0.01, 1e-15);
 }
 
 TEST(ServerStatic, ServesTheWebRootAndNothingElse) {

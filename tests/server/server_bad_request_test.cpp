@@ -18,7 +18,16 @@ struct BadRequest {
     std::string body;
     int status;
     const char* mentions;  ///< a word the message must hold ("" : any message)
+    const char* contentType = "application/json";
+    const char* host = nullptr;  ///< a Host header other than the client's own
 };
+
+// 400 000 nested arrays: 800 kB, under the body cap; dumping such a value (for a message) would
+// recurse until the stack overflows.
+std::string deepBody(const std::string& before, const std::string& after) {
+    const size_t depth = 400000;
+    return before + std::string(depth, '[') + std::string(depth, ']') + after;
+}
 
 std::string hugeBody() { return "{\"pose\": {}, \"pad\": \"" + std::string(2 << 20, 'x') + "\"}"; }
 
@@ -64,6 +73,13 @@ std::vector<BadRequest> corpus() {
         {"unknown endpoint", "GET", "/api/nothing", "", 404, "unknown endpoint"},
         {"unknown method", "DELETE", "/api/model", "", 404, "unknown endpoint"},
         {"body too large", "POST", "/api/pose", hugeBody(), 413, "1 MiB"},
+        {"deeply nested value in a field", "POST", "/api/pose", deepBody("{\"pose\": {\"knee_angle_r\": ", "}}"), 400, "deeper"},
+        {"deeply nested body", "PATCH", "/api/muscles/soleus_r", deepBody("{\"parameters\": ", "}"), 400, "deeper"},
+        {"a 100 kB field name", "POST", "/api/pose", "{\"" + std::string(100000, 'k') + "\": 1}", 400, "unknown field"},
+        {"a form post (no CORS preflight from another site)", "POST", "/api/sessions", "a=1", 415, "application/json",
+         "application/x-www-form-urlencoded"},
+        {"a text/plain post", "POST", "/api/surgery", "{\"plan\": \"hamstring-lengthening.yaml\"}", 415, "application/json", "text/plain"},
+        {"a DNS-rebinding Host", "GET", "/api/model", "", 403, "evil.example", "application/json", "evil.example:8080"},
     };
 }
 
@@ -75,7 +91,10 @@ TEST(ServerBadRequests, EachGetsAnErrorAndTheServerKeepsAnswering) {
     const auto cases = corpus();
     ASSERT_GE(cases.size(), 15u);
     for (const auto& c : cases) {
-        const Reply r = s.send(c.method, c.path, c.body, id);
+        httplib::Headers extra;
+        if (c.host) extra.emplace("Host", c.host);
+        const Reply r = s.send(c.method, c.path, c.body, id, c.contentType, extra);
+        EXPECT_LT(r.text.size(), 2000u) << c.name << ": an error message must not echo the request";
         EXPECT_EQ(r.status, c.status) << c.name << ": " << r.text.substr(0, 300);
         ASSERT_TRUE(r.body.is_object() && r.body.contains("error")) << c.name << ": " << r.text.substr(0, 300);
         const std::string message = r.body["error"];

@@ -91,10 +91,9 @@ Reply TestServer::get(const std::string& path, const std::string& session) {
 }
 
 Reply TestServer::send(const std::string& method, const std::string& path, const std::string& body,
-                       const std::string& session) {
-    httplib::Headers headers;
+                       const std::string& session, const char* type, const httplib::Headers& extraHeaders) {
+    httplib::Headers headers = extraHeaders;
     if (!session.empty()) headers.emplace("X-Sinew-Session", session);
-    const char* type = "application/json";
     if (method == "POST") return toReply(client_->Post(path.c_str(), headers, body, type));
     if (method == "PATCH") return toReply(client_->Patch(path.c_str(), headers, body, type));
     if (method == "PUT") return toReply(client_->Put(path.c_str(), headers, body, type));

@@ -38,7 +38,8 @@ public:
     std::string newSession();
     Reply get(const std::string& path, const std::string& session = "");
     Reply send(const std::string& method, const std::string& path, const std::string& body,
-               const std::string& session = "");
+               const std::string& session = "", const char* contentType = "application/json",
+               const httplib::Headers& extraHeaders = {});
     Reply post(const std::string& path, const Json& body, const std::string& session) {
         return send("POST", path, body.dump(), session);
     }

@@ -1,5 +1,7 @@
 #include "model_json.h"
 
+#include <set>
+
 #include <cmath>
 
 #include "mesh.h"
@@ -204,7 +206,7 @@ std::vector<PathPointSpec> pathFromJson(const ModelSpec& spec, const MuscleSpec&
         checkKeys(j, {"name", "kind", "segment", "location", "coordinate", "range", "moving"}, at);
         PathPointSpec p;
         p.where = SourceLocation{"edit", 0};
-        p.name = j.contains("name") ? toText(j["name"], at + ": name") : previous.name + "-P" + std::to_string(i + 1);
+        if (j.contains("name")) p.name = toText(j["name"], at + ": name");  // unnamed: named below
         const std::string kind = j.contains("kind") ? toText(j["kind"], at + ": kind") : "fixed";
         p.segment = toText(requireField(j, "segment", at), at + ": segment");
         if (!spec.findSegment(p.segment) && p.segment != "ground")
@@ -248,6 +250,21 @@ std::vector<PathPointSpec> pathFromJson(const ModelSpec& spec, const MuscleSpec&
             }
         }
         out.push_back(std::move(p));
+    }
+    // A point added without a name gets NAME-P<k>, k from its position upwards, skipping every name the
+    // path already uses: a point inserted before others must not take a later point's name.
+    std::set<std::string> used;
+    for (const auto& p : out)
+        if (!p.name.empty()) used.insert(p.name);
+    for (size_t i = 0; i < out.size(); ++i) {
+        if (!out[i].name.empty()) continue;
+        for (size_t k = i + 1;; ++k) {
+            std::string name = previous.name + "-P" + std::to_string(k);
+            if (used.insert(name).second) {
+                out[i].name = std::move(name);
+                break;
+            }
+        }
     }
     return out;
 }

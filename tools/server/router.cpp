@@ -1,4 +1,5 @@
 // The Server: routes, the error policy, and the state every endpoint shares.
+#include <cctype>
 #include <climits>
 #include <cstdlib>
 
@@ -27,6 +28,38 @@ std::vector<std::string> meshFolders(const std::string& modelDir, const ModelSpe
     const auto common = geometrySearchPath(spec);
     for (size_t i = 2; i < common.size(); ++i) folders.push_back(common[i]);
     return folders;
+}
+
+bool isLoopbackName(std::string host) {
+    for (char& c : host) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    return host == "localhost" || host == "::1" || host.rfind("127.", 0) == 0;
+}
+
+// The host part of a Host header: "127.0.0.1:8080" -> 127.0.0.1, "[::1]:8080" -> ::1.
+std::string hostOfHeader(const std::string& header) {
+    if (!header.empty() && header[0] == '[') return header.substr(1, header.find(']') - 1);
+    const size_t colon = header.find(':');
+    return colon == std::string::npos || header.find(':', colon + 1) != std::string::npos ? header
+                                                                                          : header.substr(0, colon);
+}
+
+// Requests a page of another site can make a browser send. A server on loopback answers only requests
+// naming a loopback Host: a DNS-rebinding page (evil.example resolving to 127.0.0.1) names its own.
+// And a body must be declared JSON: a form or text/plain POST needs no CORS preflight, so another
+// site could otherwise open sessions (evicting this user's) or run plans; a JSON body can only come
+// from this page or a client that is not a browser. Every session request also needs the
+// X-Sinew-Session header, which forces a preflight that this server never grants.
+std::string refusedOrigin(const ServerState& state, const httplib::Request& req) {
+    if (state.loopbackOnly && req.has_header("Host") && !isLoopbackName(hostOfHeader(req.get_header_value("Host"))))
+        return "Host '" + req.get_header_value("Host").substr(0, 100) +
+               "' is not this server's: it answers 127.0.0.1, localhost and [::1] only";
+    const bool hasBody = req.has_header("Content-Length") ? req.get_header_value("Content-Length") != "0"
+                                                          : req.has_header("Transfer-Encoding");
+    if ((req.method == "POST" || req.method == "PUT" || req.method == "PATCH") && hasBody &&
+        req.get_header_value("Content-Type").rfind("application/json", 0) != 0)
+        return "the body must be sent as Content-Type: application/json, not '" +
+               req.get_header_value("Content-Type").substr(0, 100) + "'";
+    return "";
 }
 
 const char* statusMessage(int status) {
@@ -104,9 +137,12 @@ Server::Server(ModelSpec model, ServerConfig config)
     // Brotli (quality 11) takes 100 ms for one 20 kB pose answer, gzip 10 ms,
     // against 3 ms to send it plain; a server on this machine gains nothing.
     // The request is httplib's own non-const object, handed to us as const.
-    http.set_pre_routing_handler([](const httplib::Request& req, httplib::Response&) {
+    http.set_pre_routing_handler([state = state_.get()](const httplib::Request& req, httplib::Response& res) {
         const_cast<httplib::Request&>(req).headers.erase("Accept-Encoding");
-        return httplib::Server::HandlerResponse::Unhandled;
+        const std::string refused = refusedOrigin(*state, req);
+        if (refused.empty()) return httplib::Server::HandlerResponse::Unhandled;
+        sendJson(res, {{"error", refused}}, refused.rfind("Host", 0) == 0 ? 403 : 415);
+        return httplib::Server::HandlerResponse::Handled;
     });
     // Errors httplib finds itself (no route, body too large) get a JSON body too.
     http.set_error_handler(httplib::Server::HandlerWithResponse([](const httplib::Request& req, httplib::Response& res) {
@@ -136,8 +172,14 @@ Server::Server(ModelSpec model, ServerConfig config)
 
 Server::~Server() { stop(); }
 
-bool Server::bind(const std::string& host, int port) { return state_->http.bind_to_port(host, port); }
-int Server::bindToAnyPort(const std::string& host) { return state_->http.bind_to_any_port(host); }
+bool Server::bind(const std::string& host, int port) {
+    state_->loopbackOnly = isLoopbackName(host);
+    return state_->http.bind_to_port(host, port);
+}
+int Server::bindToAnyPort(const std::string& host) {
+    state_->loopbackOnly = isLoopbackName(host);
+    return state_->http.bind_to_any_port(host);
+}
 bool Server::listenAfterBind() { return state_->http.listen_after_bind(); }
 void Server::stop() {
     if (state_->http.is_running()) state_->http.stop();

@@ -2,6 +2,8 @@
 // sessions and the mesh cache; and the helpers that find a request's session.
 #pragma once
 
+#include <atomic>
+
 #include <memory>
 #include <mutex>
 #include <string>
@@ -23,6 +25,8 @@ struct ServerState {
     SessionStore sessions;
     MeshCache meshes;
     std::mutex saveMutex;                       ///< one save at a time: "never overwrites" holds
+    /// Bound to a loopback address: requests must then name a loopback Host (router.cpp).
+    std::atomic<bool> loopbackOnly{true};
     httplib::Server http;
 
     ServerState(ModelSpec model, ServerConfig config);
