@@ -87,7 +87,9 @@ TEST(ServerSessions, TheLeastRecentlyUsedGoesBeyond32) {
     const std::string oldest = s.newSession(), kept = s.newSession();
     for (int i = 0; i < 31; ++i) {
         s.newSession();
-        if (i == 15) ASSERT_EQ(s.get("/api/model", kept).status, 200);  // used: no longer among the oldest
+        if (i == 15) {
+            ASSERT_EQ(s.get("/api/model", kept).status, 200);  // used: no longer among the oldest
+        }
     }
     EXPECT_EQ(s.get("/api/model", oldest).status, 404);
     EXPECT_EQ(s.get("/api/model", kept).status, 200);
@@ -130,7 +132,9 @@ TEST(ServerModel, DescribesSegmentsJointsCoordinatesMusclesInDisplayUnits) {
             EXPECT_EQ(mu["path"].size(), soleus->path.size());
         }
     for (const auto& seg : m["segments"])
-        if (seg["name"] == "femur_r") EXPECT_EQ(seg["meshes"][0]["available"].get<bool>(), s.hasMeshes());
+        if (seg["name"] == "femur_r") {
+            EXPECT_EQ(seg["meshes"][0]["available"].get<bool>(), s.hasMeshes());
+        }
     EXPECT_FALSE(m["surgeries"].empty());
 }
 
@@ -201,6 +205,53 @@ TEST(ServerSweep, EqualsSweepMusclesAndSumsTheTotal) {
     ASSERT_EQ(arm.status, 200) << arm.text;
     EXPECT_LT(maxDifference(seriesOf(arm.body, "rect_fem_r"),
                             directSweep(model, "knee_angle_r", "rect_fem_r", "moment_arm:knee_angle_r")), 1e-12);
+}
+
+// Every quantity of the plot maker, with another joint away from its default and the moment taken
+// about a second coordinate, equals the engine's sweep column at the same poses.
+TEST(ServerSweep, EveryQuantityAtAnotherJointsAngleEqualsTheEngine) {
+    TestServer& s = testServer();
+    const std::string id = s.newSession();
+    const Model& model = referenceModel();
+    const int knee = model.coordinateIndex("knee_angle_r"), hip = model.coordinateIndex("hip_flexion_r");
+    PoseGrid grid;
+    grid.base = model.defaultPose();
+    grid.base[hip] = 40.0 * kDeg;
+    PoseGrid::Axis axis;
+    axis.coordinate = knee;
+    const auto& coord = model.coordinates()[knee];
+    for (int i = 0; i < 50; ++i) axis.values.push_back(coord.rangeMin + (coord.rangeMax - coord.rangeMin) * i / 49);
+    grid.axes.push_back(axis);
+    MuscleSweepOptions options;
+    options.threads = 1;
+    options.activation = 0.6;
+    const MuscleSweep direct = sweepMuscles(model, grid, {model.findMuscle("rect_fem_r")}, options);
+    const struct { const char* quantity; std::string column; } cases[] = {
+        {"tendon_force", "tendon_force"}, {"active_fiber_force", "active_fiber_force"},
+        {"passive_fiber_force", "passive_fiber_force"}, {"moment", "moment:hip_flexion_r"},
+        {"moment_arm", "moment_arm:hip_flexion_r"}, {"length", "mt_length"},
+        {"fiber_length", "fiber_length"}, {"normalized_fiber_length", "normalized_fiber_length"},
+        {"tendon_length", "tendon_length"}, {"pennation_angle", "pennation_angle"}};
+    std::vector<double> hipAt40;
+    for (const auto& c : cases) {
+        const Reply r = s.post("/api/sweep", {{"x", "knee_angle_r"}, {"points", 50}, {"quantity", c.quantity},
+                                              {"about", "hip_flexion_r"}, {"muscles", "rect_fem_r"},
+                                              {"pose", {{"hip_flexion_r", 40}}}, {"activation", 0.6}}, id);
+        ASSERT_EQ(r.status, 200) << c.quantity << ": " << r.text;
+        std::vector<double> expected;
+        const int col = direct.muscles.findColumn(c.column);
+        ASSERT_GE(col, 0) << c.column;
+        for (size_t row = 0; row < direct.muscles.numRows(); ++row) expected.push_back(direct.muscles.number(row, col));
+        double scale = 1e-12;
+        for (double v : expected) scale = std::max(scale, std::abs(v));
+        EXPECT_LT(maxDifference(seriesOf(r.body, "rect_fem_r"), expected), 1e-10 * scale) << c.quantity;
+        if (std::string(c.quantity) == "moment") hipAt40 = seriesOf(r.body, "rect_fem_r");
+    }
+    // The other joint's angle matters: rectus femoris crosses the hip.
+    const Reply at0 = s.post("/api/sweep", {{"x", "knee_angle_r"}, {"points", 50}, {"quantity", "moment"},
+                                            {"about", "hip_flexion_r"}, {"muscles", "rect_fem_r"}, {"activation", 0.6}}, id);
+    ASSERT_EQ(at0.status, 200) << at0.text;
+    EXPECT_GT(maxDifference(seriesOf(at0.body, "rect_fem_r"), hipAt40), 1.0);  // N·m
 }
 
 TEST(ServerMuscleEdit, TendonSlackLengthShiftsTheSoleusForceCurveAndRestoreUndoesIt) {
