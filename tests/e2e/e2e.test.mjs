@@ -9,22 +9,18 @@ import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
 import { spawn } from 'node:child_process';
 import fs from 'node:fs';
-import net from 'node:net';
 import os from 'node:os';
 import path from 'node:path';
-import { fileURLToPath } from 'node:url';
 
-const here = path.dirname(fileURLToPath(import.meta.url));
-const root = path.resolve(here, '../..');
-const bin = process.env.SINEW_BIN || path.join(root, 'build/bin/sinew');
-const modelFile = process.env.SINEW_MODEL || path.join(root, 'models/delp1990/model.yaml');
-const webRoot = process.env.SINEW_WEB_ROOT || path.join(root, 'tools/web/dist');
-const geometry = process.env.SINEW_GEOMETRY || path.resolve(root, '../shared/reference/geometry');
+import { CHROMIUM_FLAGS, bin, chromiumPath, freePort, geometry, here, modelFile, root, sleep, waitForServer,
+  webRoot } from './harness.mjs';
+
 const artifacts = process.env.SINEW_ARTIFACTS || path.join(root, 'build/test-artifacts');
-const chromiumPath = process.env.SINEW_CHROMIUM || '/usr/bin/chromium';
 
-const CHROMIUM_FLAGS = ['--headless', '--no-sandbox', '--disable-gpu', '--no-first-run',
-  '--disable-background-networking', '--disable-component-update', '--disable-sync'];
+// The motion the playback test plays (legacy OpenSim header, degrees): the knee flexes to -90 deg and
+// comes back to -30 over 2 s.
+const MOTION = { time: [0, 0.5, 1, 1.5, 2], knee: [0, -45, -90, -60, -30] };
+const MOTION_FILE = 'e2e-knee-flexion.mot';
 
 // What is missing is named, with the command that installs it: a CI without chromium or the npm
 // packages fails here instead of passing by running nothing.
@@ -47,35 +43,6 @@ if (problems.length) {
   });
 } else {
   defineTests();
-}
-
-function freePort() {
-  return new Promise((resolve, reject) => {
-    const srv = net.createServer();
-    srv.unref();
-    srv.on('error', reject);
-    srv.listen(0, '127.0.0.1', () => {
-      const { port } = srv.address();
-      srv.close(() => resolve(port));
-    });
-  });
-}
-
-const sleep = (ms) => new Promise((r) => setTimeout(r, ms));
-
-async function waitForServer(base, child, log, timeoutMs = 90000) {
-  const t0 = Date.now();
-  while (Date.now() - t0 < timeoutMs) {
-    if (child.exitCode !== null) throw new Error(`sinew serve exited with ${child.exitCode}:\n${log()}`);
-    try {
-      const r = await fetch(`${base}/index.html`);
-      if (r.ok) return;
-    } catch {
-      // not listening yet
-    }
-    await sleep(200);
-  }
-  throw new Error(`sinew serve did not answer at ${base} within ${timeoutMs} ms:\n${log()}`);
 }
 
 /** Largest distance (m) between two drawn paths, point by point; Infinity when their counts differ. */
@@ -111,19 +78,57 @@ function valueAt(plot, values, x) {
   return null;
 }
 
+/** Polls check() (async, returns a truthy value when done) until it holds; returns that value. */
+async function waitUntil(check, what, timeoutMs = 20000) {
+  const t0 = Date.now();
+  let last;
+  while (Date.now() - t0 < timeoutMs) {
+    last = await check();
+    if (last) return last;
+    await sleep(100);
+  }
+  throw new Error(`timed out after ${timeoutMs} ms waiting for ${what}`);
+}
+
+function motionText() {
+  const rows = MOTION.time.map((t, i) => `${t.toFixed(4)}\t${MOTION.knee[i].toFixed(4)}`);
+  return [MOTION_FILE.replace('.mot', ''), 'version=1', `nRows=${rows.length}`, 'nColumns=2', 'inDegrees=yes',
+    'endheader', 'time\tknee_angle_r', ...rows, ''].join('\n');
+}
+/** The file's knee angle at time t (linear between rows, as a player should interpolate). */
+function motionKneeAt(t) {
+  const { time, knee } = MOTION;
+  if (t <= time[0]) return knee[0];
+  for (let i = 1; i < time.length; i++) {
+    if (t <= time[i]) return knee[i - 1] + ((t - time[i - 1]) / (time[i] - time[i - 1])) * (knee[i] - knee[i - 1]);
+  }
+  return knee[knee.length - 1];
+}
+
+/** '#rrggbb' → [r, g, b] in 0..255. */
+function rgb(hex) {
+  const n = parseInt(hex.slice(1), 16);
+  return [(n >> 16) & 255, (n >> 8) & 255, n & 255];
+}
+
 function defineTests() {
   let server;
   let serverLog = '';
   let base;
   let context;
   let profile;
+  let motionDir;
+  const haveGeometry = fs.existsSync(geometry);
 
   before(async () => {
     fs.mkdirSync(artifacts, { recursive: true });
+    motionDir = fs.mkdtempSync(path.join(os.tmpdir(), 'sinew-e2e-motion-'));
+    fs.writeFileSync(path.join(motionDir, MOTION_FILE), motionText());
     const port = await freePort();
     base = `http://127.0.0.1:${port}`;
-    const args = ['serve', modelFile, '--port', String(port), '--web-root', webRoot];
-    if (fs.existsSync(geometry)) args.push('--geometry', geometry);
+    const args = ['serve', modelFile, '--port', String(port), '--web-root', webRoot,
+      '--motion', path.join(motionDir, MOTION_FILE)];
+    if (haveGeometry) args.push('--geometry', geometry);
     server = spawn(bin, args, { stdio: ['ignore', 'pipe', 'pipe'] });
     const keep = (d) => { serverLog += d.toString(); };
     server.stdout.on('data', keep);
@@ -150,7 +155,20 @@ function defineTests() {
     }
     fs.writeFileSync(path.join(artifacts, 'e2e-serve.log'), serverLog);
     if (profile) fs.rmSync(profile, { recursive: true, force: true });
+    if (motionDir) fs.rmSync(motionDir, { recursive: true, force: true });
   });
+
+  /** GET /api/model of the page's own session, asked by the page's api client (session header). */
+  const serverModel = (page) => page.evaluate(() => window.sinewDebug.api.get('/api/model'));
+  const serverMuscle = async (page, name) => (await serverModel(page)).muscles.find((m) => m.name === name);
+  /** What the page's app knows of a muscle (app.model, reloaded after every edit). */
+  const appMuscle = (page, name) => page.evaluate((n) => window.sinewDebug.app.muscle(n), name);
+  /** Drawn points of a muscle with, for each, the index of the path point it is (-1: wrap tangent). */
+  const drawnPath = (page, name) => page.evaluate((n) => ({
+    points: window.sinewDebug.pathPoints(n),
+    indices: window.sinewDebug.app.geometry?.muscles?.[n]?.point_indices ?? [],
+  }), name);
+  const editorIdle = (page) => page.waitForFunction(() => document.querySelector('#muscle-editor').dataset.state === 'idle');
 
   /** A fresh page (its own server session), loaded and ready. */
   async function openPage() {
@@ -201,10 +219,23 @@ function defineTests() {
     await canvas.waitFor({ state: 'visible' });
     const box = await canvas.boundingBox();
     assert.ok(box.width > 200 && box.height > 200, `3D canvas too small: ${JSON.stringify(box)}`);
+    // Frames are drawn on demand: rotating the view with the mouse must draw new ones.
     const frames0 = await page.evaluate(() => window.sinewDebug.frames);
-    await sleep(500);
-    const frames1 = await page.evaluate(() => window.sinewDebug.frames);
-    assert.ok(frames1 >= frames0 && frames0 > 0, `no frame rendered (${frames0}, ${frames1})`);
+    assert.ok(frames0 > 0, `a first frame was drawn (${frames0})`);
+    const camera0 = await page.evaluate(() => window.sinewDebug.view.stage.camera.position.toArray());
+    const cx = box.x + box.width / 2;
+    const cy = box.y + box.height / 2;
+    await page.mouse.move(cx, cy);
+    await page.mouse.down();
+    await page.mouse.move(cx + 120, cy + 20, { steps: 10 });
+    await page.mouse.up();
+    const frames1 = await waitUntil(async () => {
+      const f = await page.evaluate(() => window.sinewDebug.frames);
+      return f > frames0 ? f : null;
+    }, 'a new frame after rotating the view');
+    assert.ok(frames1 > frames0, `a new frame drawn after the orbit drag (${frames0} → ${frames1})`);
+    const camera1 = await page.evaluate(() => window.sinewDebug.view.stage.camera.position.toArray());
+    assert.ok(Math.hypot(...camera1.map((v, i) => v - camera0[i])) > 0.01, `the drag rotated the camera (${camera0} → ${camera1})`);
 
     const session = await (await fetch(`${base}/api/sessions`, { method: 'POST', body: '{}',
       headers: { 'Content-Type': 'application/json' } })).json();
@@ -248,10 +279,20 @@ function defineTests() {
       await sleep(100);
     }
     assert.ok(pathChange(before, after) > 0.01, `rect_fem_r's drawn path moved by more than 1 cm (${pathChange(before, after)} m)`);
+    // The moment plot is against knee angle, over the slider's whole range, with its pose marker
+    // drawn at the slider's new value, on the curve.
     const momentAfter = await waitForPlot(page, 'coordinate-moment',
-      (p) => JSON.stringify(p) !== JSON.stringify(momentBefore) && p.x.length > 1, 'a change after the knee moved');
-    assert.ok(momentAfter.x.some((v) => v < -90) && momentAfter.x.some((v) => v > -10),
-      `the moment plot spans the knee's range (x from ${Math.min(...momentAfter.x)} to ${Math.max(...momentAfter.x)})`);
+      (p) => p.coordinate === 'knee_angle_r' && p.marker && Math.abs(p.marker.x - value1) < 1e-9 && p.x.length > 1,
+      `the marker at the new knee angle ${value1} deg`);
+    assert.notDeepEqual(momentAfter.marker, momentBefore?.marker, 'the marker moved');
+    assert.equal(momentAfter.coordinate, 'knee_angle_r', 'the curve is against knee angle');
+    assert.ok(Math.abs(momentAfter.x[0] - min) < 1e-6 && Math.abs(momentAfter.x[momentAfter.x.length - 1] - max) < 1e-6,
+      `the moment plot spans the knee's range ${min}…${max} (x from ${momentAfter.x[0]} to ${momentAfter.x[momentAfter.x.length - 1]})`);
+    const onCurve = valueAt(momentAfter, momentAfter.series[0].values, value1);
+    assert.ok(Math.abs(momentAfter.marker.y - onCurve) < 1e-6 * Math.max(1, Math.abs(onCurve)),
+      `the marker sits on the curve (${momentAfter.marker.y} vs ${onCurve} N·m)`);
+    const kneeLabel = await page.locator('#coordinate-moment .plot-title').textContent();
+    assert.match(kneeLabel, /knee_angle_r/);
     await shot(page, 'e2e-02-knee-flexed');
     await shot(page, 'e2e-02-coordinate-moment', '#coordinate-moment');
     assert.deepEqual(page.errors, []);
@@ -402,6 +443,364 @@ function defineTests() {
     assert.ok(maxAbsDifference(seriesNamed(rf, 'rect_fem_r pre-op'), seriesNamed(rf, 'rect_fem_r post-op')) > 1,
       'the transfer changes rectus femoris\'s knee moment');
     await shot(page, 'e2e-05-surgery-uploaded', '#surgery');
+    assert.deepEqual(page.errors, []);
+    await page.close();
+  });
+
+  test('the view draws the .vtp bone meshes and colours the muscles by the chosen scale', async () => {
+    const page = await openPage();
+    const model = await serverModel(page);
+    const bones = await page.evaluate(() => window.sinewDebug.bones());
+    assert.equal(bones.length, model.segments.length, 'one entry per segment');
+    if (haveGeometry) {
+      // With the reference geometry folder every segment is drawn from its own .vtp files, none as a
+      // stand-in, with exactly the vertices and triangles GET /api/mesh gives.
+      for (const spec of model.segments) {
+        const drawn = bones.find((b) => b.segment === spec.name);
+        const files = (spec.meshes ?? []).filter((m) => m.available).map((m) => m.file);
+        assert.ok(files.length > 0, `${spec.name} has a mesh available in ${geometry}`);
+        assert.deepEqual([...drawn.meshes].sort(), [...files].sort(), `${spec.name} draws its meshes`);
+        assert.equal(drawn.standIn, false, `${spec.name} is not a stand-in`);
+        assert.ok(drawn.visible, `${spec.name} placed at the pose`);
+        let vertices = 0;
+        let triangles = 0;
+        for (const f of files) {
+          const mesh = await (await fetch(`${base}/api/mesh?file=${encodeURIComponent(f)}`)).json();
+          vertices += mesh.positions.length / 3;
+          triangles += mesh.triangles.length / 3;
+        }
+        assert.ok(vertices > 30 && triangles > 30, `${spec.name}: a real surface (${vertices} vertices, ${triangles} triangles)`);
+        assert.equal(drawn.vertices, vertices, `${spec.name}: the drawn vertices are the .vtp's`);
+        assert.equal(drawn.triangles, triangles, `${spec.name}: the drawn triangles are the .vtp's`);
+      }
+    } else {
+      for (const b of bones) assert.ok(b.standIn && b.meshes.length === 0, `${b.segment}: a stand-in without meshes`);
+    }
+
+    // Colour by tendon force (the default), by normalized fiber length, then uniformly: each time a
+    // new frame is drawn, the muscles' drawn colours follow the legend's scale.
+    const colours = () => page.evaluate(() => {
+      const g = window.sinewDebug.app.geometry.muscles;
+      const out = {};
+      for (const [name, m] of Object.entries(g)) {
+        const spec = window.sinewDebug.app.muscle(name);
+        out[name] = { colour: window.sinewDebug.muscleColour(name), force: m.tendon_force / spec.parameters.max_isometric_force, fiber: m.normalized_fiber_length };
+      }
+      return out;
+    });
+    const byForce = await colours();
+    const names = Object.keys(byForce);
+    assert.equal(names.length, model.muscles.length, 'every muscle drawn');
+    assert.equal(await page.inputValue('#muscle-color'), 'force');
+    // stops: blue at 0, red at >= 100 % of F0; blue below l0 (0.5), red above (1.5)
+    const checkScale = (table, key, low, high) => {
+      let checked = 0;
+      for (const [name, e] of Object.entries(table)) {
+        const [r, , b] = rgb(e.colour);
+        if (e[key] <= low) { assert.ok(b > r, `${name}: ${key} ${e[key].toFixed(2)} drawn bluish (${e.colour})`); checked += 1; }
+        if (e[key] >= high) { assert.ok(r > b, `${name}: ${key} ${e[key].toFixed(2)} drawn reddish (${e.colour})`); checked += 1; }
+      }
+      return checked;
+    };
+    assert.ok(checkScale(byForce, 'force', 0.3, 0.7) >= 3, 'force scale checked on at least three muscles');
+
+    for (const [scale, key, low, high] of [['fiber', 'fiber', 0.85, 1.15], ['none']]) {
+      const frames0 = await page.evaluate(() => window.sinewDebug.frames);
+      await page.selectOption('#muscle-color', scale);
+      await waitUntil(async () => (await page.evaluate(() => window.sinewDebug.frames)) > frames0, `a frame drawn with the ${scale} scale`);
+      const table = await colours();
+      const changed = names.filter((n) => table[n].colour !== byForce[n].colour);
+      assert.ok(changed.length > names.length / 2, `${scale}: most muscles change colour (${changed.length} of ${names.length})`);
+      if (key) {
+        assert.ok(checkScale(table, key, low, high) >= 3, `${scale} scale checked on at least three muscles`);
+        assert.match(await page.locator('#muscle-legend .legend-title').textContent(), /fiber length/i);
+        // the muscle list's swatches follow the scale too
+        const probe = names.find((n) => changed.includes(n));
+        await waitUntil(() => page.evaluate(({ n, hex }) => {
+          const sw = document.querySelector(`#muscle-list [data-muscle="${n}"] .swatch`);
+          const [r, g, b] = [1, 3, 5].map((i) => parseInt(hex.slice(i, i + 2), 16));
+          return sw && getComputedStyle(sw).backgroundColor === `rgb(${r}, ${g}, ${b})`;
+        }, { n: probe, hex: table[probe].colour }), `${probe}'s swatch in the list drawn ${table[probe].colour}`);
+        await shot(page, 'e2e-06-fiber-colours');
+      } else {
+        assert.equal(new Set(names.map((n) => table[n].colour)).size, 1, 'uniform: one colour for all');
+      }
+    }
+    assert.deepEqual(page.errors, []);
+    await page.close();
+  });
+
+  test('the muscle editor moves, adds, deletes, snaps and restores path points, and drags one in 3D', async () => {
+    const page = await openPage();
+    const name = 'rect_fem_r';
+    await page.locator('#muscle-editor').scrollIntoViewIfNeeded();
+
+    // The menu is grouped by function: one optgroup per group, and rectus femoris under one of its own.
+    const groups = await page.evaluate(() => [...document.querySelectorAll('#muscle-select optgroup')]
+      .map((g) => ({ label: g.label, muscles: [...g.querySelectorAll('option')].map((o) => o.value) })));
+    const model = await serverModel(page);
+    assert.ok(groups.length >= 8, `the menu has a group per function (${groups.map((g) => g.label)})`);
+    assert.equal(groups.flatMap((g) => g.muscles).length, model.muscles.length, 'every muscle once in the menu');
+    const spec = model.muscles.find((m) => m.name === name);
+    const home = groups.find((g) => g.muscles.includes(name));
+    assert.ok(spec.groups.some((g) => g.replace(/_/g, ' ').toLowerCase() === home.label.toLowerCase()),
+      `${name} is under one of its groups (${home.label}; groups ${spec.groups})`);
+    for (const g of groups) {
+      const group = model.groups.find((mg) => mg.name.replace(/_/g, ' ').toLowerCase() === g.label.toLowerCase());
+      if (group) for (const m of g.muscles) assert.ok(group.muscles.includes(m), `${m} belongs to ${group.name}`);
+    }
+
+    await page.selectOption('#muscle-select', name);
+    await page.waitForFunction((n) => window.sinewDebug.app.selectedMuscle === n, name);
+    const rows = page.locator('#muscle-editor tr[data-point-index]');
+    await rows.first().waitFor();
+    const original = spec.path;
+    assert.equal(await rows.count(), original.length, 'one row per path point');
+    assert.equal(await page.evaluate((n) => window.sinewDebug.muscleColour(n), name), '#ff3df0', 'drawn highlighted');
+    const drawn0 = await drawnPath(page, name);
+
+    // 1. The origin's x field, +10 mm: the point moves 10 mm along the pelvis's x axis in ground.
+    const i0 = 0;
+    const k0 = drawn0.indices.indexOf(i0);
+    assert.ok(k0 >= 0, 'the origin is drawn');
+    await rows.nth(i0).locator('td.idx').click();
+    const xField = rows.nth(i0).locator('input[data-axis="x"]');
+    const x0 = Number(await xField.inputValue());
+    assert.ok(Math.abs(x0 - original[i0].location[0] * 1000) < 0.051, `x shown in mm (${x0})`);
+    await xField.fill(String(x0 + 10));
+    await xField.press('Enter');
+    await waitUntil(async () => {
+      const m = await appMuscle(page, name);
+      return Math.abs(m.path[i0].location[0] - (x0 + 10) / 1000) < 1e-9;
+    }, 'the origin x in app.model after the edit');
+    const moved = await waitUntil(async () => {
+      const d = await drawnPath(page, name);
+      return pathChange([d.points[k0]], [drawn0.points[k0]]) > 0.005 ? d : null;
+    }, 'the drawn origin to move');
+    const R = await page.evaluate((seg) => window.sinewDebug.app.geometry.segments[seg].R, original[i0].segment);
+    const expected = drawn0.points[k0].map((v, a) => v + R[3 * a] * 0.01);
+    assert.ok(pathChange([moved.points[k0]], [expected]) < 2e-4, `the origin moved 10 mm along the segment's x in ground (${moved.points[k0]} vs ${expected})`);
+    moved.points.forEach((p, k) => { if (k !== k0) assert.ok(pathChange([p], [drawn0.points[k]]) < 1e-9, `drawn point ${k} stayed`); });
+    const afterX = await serverMuscle(page, name);
+    assert.ok(Math.abs(afterX.path[i0].location[0] - (x0 + 10) / 1000) < 1e-9, 'the server has the new x');
+    assert.deepEqual(afterX.path[i0].location.slice(1), original[i0].location.slice(1), 'y and z kept at full precision');
+
+    // 2. Add a point after the origin, then delete it: the path, the rows, the drawing and the server agree.
+    await editorIdle(page);
+    await page.click('#add-point');
+    await waitUntil(async () => (await appMuscle(page, name)).path.length === original.length + 1, 'a point added');
+    await waitUntil(async () => (await rows.count()) === original.length + 1, 'a row added');
+    const added = await serverMuscle(page, name);
+    assert.equal(added.path.length, original.length + 1, 'the server has the added point');
+    assert.equal(added.path[1].kind, 'fixed');
+    const drawnAdded = await waitUntil(async () => {
+      const d = await drawnPath(page, name);
+      return d.points.length === drawn0.points.length + 1 ? d : null;
+    }, 'the added point drawn');
+    assert.ok(drawnAdded.indices.includes(1), `the new point (index 1) is drawn: ${drawnAdded.indices}`);
+    assert.equal(await page.evaluate(() => window.sinewDebug.app.selectedPoint), 1, 'the new point is selected');
+    await editorIdle(page);
+    await page.click('#delete-point');
+    await waitUntil(async () => (await appMuscle(page, name)).path.length === original.length, 'the point deleted');
+    const deleted = await serverMuscle(page, name);
+    assert.deepEqual(deleted.path.map((p) => p.name), original.map((p) => p.name), 'the server has the original points again');
+    await waitUntil(async () => (await drawnPath(page, name)).points.length === drawn0.points.length, 'the drawing back to its point count');
+
+    // 3. Snap the origin to the pelvis: it moves onto the bone by the distance the status line shows.
+    await editorIdle(page);
+    await rows.nth(i0).locator('td.idx').click();
+    const beforeSnap = (await appMuscle(page, name)).path[i0].location;
+    await page.click('#snap-point');
+    await editorIdle(page);
+    const status = page.locator('#muscle-editor .editor-status');
+    if (haveGeometry) {
+      const text = await waitUntil(async () => {
+        const t = await status.textContent();
+        return /snapped/.test(t) ? t : null;
+      }, 'the snap status');
+      const shown = Number(/moved ([\d.]+) mm/.exec(text)?.[1]);
+      const snapped = (await serverMuscle(page, name)).path[i0].location;
+      const distance = 1000 * Math.hypot(...snapped.map((v, a) => v - beforeSnap[a]));
+      assert.ok(distance > 0.01, `the point moved (${distance} mm)`);
+      assert.ok(Math.abs(shown - distance) < 0.002, `the status shows the distance moved (${text}; ${distance} mm)`);
+      assert.deepEqual((await appMuscle(page, name)).path[i0].location, snapped, 'the page shows the snapped point');
+      // On the surface now: a second snap moves it by (almost) nothing.
+      await page.click('#snap-point');
+      await editorIdle(page);
+      await waitUntil(async () => (await status.textContent()) !== text, 'the second snap status');
+      const again = (await serverMuscle(page, name)).path[i0].location;
+      assert.ok(1000 * Math.hypot(...again.map((v, a) => v - snapped[a])) < 0.01, 'a snapped point stays');
+    } else {
+      await waitUntil(async () => page.locator('#muscle-editor .editor-status.error').count(), 'a snap error without meshes');
+    }
+
+    // 4. Restore: the path as loaded, on the server, in the page and in the drawing.
+    await page.click('#restore-muscle');
+    await editorIdle(page);
+    await waitUntil(async () => JSON.stringify((await appMuscle(page, name)).path) === JSON.stringify(original), 'the restored path');
+    assert.deepEqual((await serverMuscle(page, name)).path, original, 'the server restored the path');
+    const restored = await waitUntil(async () => {
+      const d = await drawnPath(page, name);
+      return pathChange(d.points, drawn0.points) < 1e-9 ? d : null;
+    }, 'the drawn path as at the start');
+    assert.deepEqual(restored.indices, drawn0.indices);
+    assert.equal(Number(await rows.nth(i0).locator('input[data-axis="x"]').inputValue()), x0, 'the field shows the original x');
+
+    // 5. Drag a handle with the mouse: the point follows it, on the plane facing the camera.
+    const canvasBox = await page.locator('#view canvas').first().boundingBox();
+    const handle = await waitUntil(() => page.evaluate((n) => {
+      const d = window.sinewDebug;
+      const path = d.app.muscle(n).path;
+      const all = path.map((_, i) => d.handleScreenPosition(i)).filter(Boolean);
+      const canvas = document.querySelector('#view canvas');
+      return all.find((h) => h.draggable && h.inCanvas && document.elementFromPoint(h.x, h.y) === canvas
+        && all.every((o) => o === h || Math.hypot(o.x - h.x, o.y - h.y) > 30)) ?? null;
+    }, name), 'a handle clear of the others and of the overlays');
+    const target = { x: handle.x + 45, y: handle.y - 35 };
+    assert.ok(target.x > canvasBox.x && target.x < canvasBox.x + canvasBox.width && target.y > canvasBox.y && target.y < canvasBox.y + canvasBox.height, 'the target is in the view');
+    const locationBefore = (await appMuscle(page, name)).path[handle.index].location;
+    await page.mouse.move(handle.x, handle.y);
+    await page.mouse.down();
+    await page.mouse.move(target.x, target.y, { steps: 12 });
+    await page.mouse.up();
+    await waitUntil(async () => {
+      const m = await appMuscle(page, name);
+      return Math.hypot(...m.path[handle.index].location.map((v, a) => v - locationBefore[a])) > 0.005;
+    }, 'the dragged point to move in the model');
+    await page.evaluate(() => window.sinewDebug.idle());
+    const landed = await waitUntil(async () => {
+      const h = await page.evaluate((i) => window.sinewDebug.handleScreenPosition(i), handle.index);
+      return h && Math.hypot(h.x - handle.x, h.y - handle.y) > 20 ? h : null;
+    }, 'the handle drawn where it was dropped');
+    assert.ok(Math.hypot(landed.x - target.x, landed.y - target.y) < 3, `the handle is under the mouse (${landed.x}, ${landed.y} vs ${target.x}, ${target.y})`);
+    const draggedServer = (await serverMuscle(page, name)).path[handle.index].location;
+    assert.deepEqual(draggedServer, (await appMuscle(page, name)).path[handle.index].location, 'the server has the dragged point');
+    const dragged = await drawnPath(page, name);
+    const kd = dragged.indices.indexOf(handle.index);
+    assert.ok(kd >= 0 && pathChange([dragged.points[kd]], [landed.ground]) < 1e-6, 'the drawn path goes through the dropped handle');
+    await shot(page, 'e2e-07-muscle-editor', '#muscle-editor');
+    assert.deepEqual(page.errors, []);
+    await page.close();
+  });
+
+  test('a motion plays: the knee follows the file, and the timeline poses it', async () => {
+    const page = await openPage();
+    const knee = page.locator('input[type=range][data-coordinate="knee_angle_r"]');
+    const options = await page.locator('#motion-file option').evaluateAll((els) => els.map((o) => o.value));
+    assert.ok(options.includes(MOTION_FILE), `the --motion file is offered: ${options}`);
+    assert.equal(await page.getAttribute('#motion-upload', 'accept'), '.mot,.sto,.csv');
+    await page.locator('#playback').scrollIntoViewIfNeeded();
+    await page.selectOption('#motion-file', MOTION_FILE);
+    await page.waitForFunction(() => !document.querySelector('#motion-play').disabled);
+    assert.equal(Number(await page.getAttribute('#motion-time', 'min')), 0);
+    assert.equal(Number(await page.getAttribute('#motion-time', 'max')), 2);
+    await page.uncheck('#motion-loop');
+
+    // While it plays, the pose is the file's knee angle at the time the timeline shows.
+    const sample = () => page.evaluate(() => ({
+      t: Number(document.querySelector('#motion-time').value),
+      pose: window.sinewDebug.app.pose.knee_angle_r,
+      slider: Number(document.querySelector('input[type=range][data-coordinate="knee_angle_r"]').value),
+      playing: document.querySelector('#playback').dataset.playing,
+    }));
+    await page.click('#motion-play');
+    assert.equal(await page.getAttribute('#playback', 'data-playing'), 'true');
+    const samples = [];
+    while (samples.length < 40) {
+      const s = await sample();
+      if (s.playing !== 'true') break;
+      samples.push(s);
+      await sleep(40);
+    }
+    const distinct = new Set(samples.map((s) => s.t.toFixed(2)));
+    assert.ok(distinct.size >= 5, `the timeline advanced while playing (${[...distinct]})`);
+    for (const s of samples) {
+      assert.ok(Math.abs(s.pose - motionKneeAt(s.t)) < 0.5, `at t = ${s.t} s the knee is ${s.pose} deg, the file says ${motionKneeAt(s.t)}`);
+      assert.ok(Math.abs(s.slider - s.pose) <= 0.5, `the knee slider shows the pose (${s.slider} vs ${s.pose})`);
+    }
+    assert.ok(Math.min(...samples.map((s) => s.pose)) < -30, 'the knee flexed during playback');
+    // Without loop it stops at the end, on the last frame.
+    await page.waitForFunction(() => document.querySelector('#playback').dataset.playing === 'false', null, { timeout: 20000 });
+    const end = await sample();
+    assert.equal(end.t, 2);
+    assert.ok(Math.abs(end.pose - MOTION.knee[MOTION.knee.length - 1]) < 1e-6, `stopped on the last frame (${end.pose})`);
+
+    // The timeline, set by hand: the pose, the slider, the drawn geometry and the moment marker follow.
+    const drawnBefore = await page.evaluate(() => window.sinewDebug.pathPoints('rect_fem_r'));
+    await page.locator('#motion-time').fill('1.25');
+    const want = motionKneeAt(1.25);
+    const at = await sample();
+    assert.ok(Math.abs(at.pose - want) < 0.5, `at 1.25 s the knee is ${at.pose} deg, the file says ${want}`);
+    assert.ok(Math.abs(Number(await knee.inputValue()) - want) <= 0.5, 'the knee slider shows it');
+    await page.evaluate(() => window.sinewDebug.idle());
+    const drawnPose = await page.evaluate(() => window.sinewDebug.app.geometry.pose.knee_angle_r);
+    assert.ok(Math.abs(drawnPose - want) < 0.5, `the view draws the knee at ${drawnPose} deg`);
+    assert.ok(pathChange(drawnBefore, await page.evaluate(() => window.sinewDebug.pathPoints('rect_fem_r'))) > 0.005, 'rectus femoris drawn at the new pose');
+    assert.match(await page.locator('.motion-readout').textContent(), /t = 1\.250 s/);
+
+    // A .csv opened from disk plays too (radians, as sinew writes them; no header).
+    const csv = path.join(motionDir, 'e2e-upload.csv');
+    fs.writeFileSync(csv, 'time,knee_angle_r\n0,0\n1,-1.0\n');
+    await page.setInputFiles('#motion-upload', csv);
+    await page.waitForFunction(() => /e2e-upload\.csv/.test(document.querySelector('.motion-info').textContent));
+    await page.locator('#motion-time').fill('1');
+    const fromCsv = await sample();
+    assert.ok(Math.abs(fromCsv.pose - (-180 / Math.PI)) < 0.5, `the csv's -1 rad shown as ${fromCsv.pose} deg`);
+    await shot(page, 'e2e-08-playback');
+    assert.deepEqual(page.errors, []);
+    await page.close();
+  });
+
+  test("a dropped session is renewed, the model reloaded, and the person told", async () => {
+    const page = await openPage();
+    const session0 = await page.evaluate(() => window.sinewDebug.session);
+    // An edit in this tab: soleus's tendon 20 mm longer.
+    await page.selectOption('#muscle-select', 'soleus_r');
+    const field = page.locator('#muscle-editor [data-param="tendon_slack_length"]');
+    await field.waitFor();
+    const slackMm = Number(await field.inputValue());
+    await field.fill(String(slackMm + 20));
+    await field.press('Enter');
+    await waitUntil(async () => Math.abs((await serverMuscle(page, 'soleus_r')).parameters.tendon_slack_length * 1000 - (slackMm + 20)) < 1e-6, 'the edit on the server');
+    await editorIdle(page);
+    assert.equal(await page.locator('#session-banner').isVisible(), false, 'no banner before');
+
+    // 32 other sessions: the server drops this tab's (the least recently used). The page must be quiet
+    // meanwhile (a request would make its session recent again), and asking whether the session is
+    // still there touches it too: so a round of 32 more if it survived one.
+    await page.evaluate(() => window.sinewDebug.idle());
+    await sleep(1000);
+    let gone = null;
+    for (let round = 0; round < 3 && gone !== 404; round++) {
+      for (let i = 0; i < 32; i++) {
+        const r = await fetch(`${base}/api/sessions`, { method: 'POST', body: '{}', headers: { 'Content-Type': 'application/json' } });
+        assert.equal(r.status, 200);
+      }
+      gone = (await fetch(`${base}/api/model`, { headers: { 'X-Sinew-Session': session0 } })).status;
+    }
+    assert.equal(gone, 404, "the tab's session was dropped");
+    assert.equal(await page.evaluate(() => window.sinewDebug.sessionRenewals), 0, 'the page has not noticed yet');
+
+    // The next request (the knee moved with the keyboard) finds it gone: one new session, a banner,
+    // and the page shows the model as loaded.
+    const knee = page.locator('input[type=range][data-coordinate="knee_angle_r"]');
+    await knee.focus();
+    for (let i = 0; i < 6; i++) await page.keyboard.press('ArrowLeft');
+    const banner = page.locator('#session-banner');
+    await banner.waitFor({ state: 'visible' });
+    assert.match(await banner.textContent(), /dropped this tab's session \(more than 32 open\).*reloaded as loaded.*edits here are gone/);
+    await page.evaluate(() => window.sinewDebug.idle());
+    const session1 = await page.evaluate(() => window.sinewDebug.session);
+    assert.notEqual(session1, session0, 'a new session');
+    await waitUntil(async () => Math.abs((await appMuscle(page, 'soleus_r')).parameters.tendon_slack_length * 1000 - slackMm) < 1e-6, 'the page reloaded the model as loaded');
+    assert.ok(Math.abs((await serverMuscle(page, 'soleus_r')).parameters.tendon_slack_length * 1000 - slackMm) < 1e-6, 'the new session has the model as loaded');
+    await waitUntil(async () => Math.abs(Number(await field.inputValue()) - slackMm) < 0.051, 'the editor shows the loaded tendon slack length');
+    assert.match(await page.locator('#muscle-editor .editor-status').textContent(), /back as loaded/, "the editor's status says so too");
+    assert.equal(await page.evaluate(() => window.sinewDebug.sessionRenewals), 1, 'exactly one new session, however many requests found the old one gone');
+    assert.equal(await page.evaluate(() => window.sinewDebug.app.geometry.pose.knee_angle_r), await page.evaluate(() => window.sinewDebug.app.pose.knee_angle_r), 'the view draws the new pose');
+    await shot(page, 'e2e-09-session-dropped');
+    await page.click('#session-banner button');
+    assert.equal(await banner.isVisible(), false, 'the banner can be dismissed');
     assert.deepEqual(page.errors, []);
     await page.close();
   });

@@ -43,6 +43,32 @@ function mountStatus() {
   el.hidden = true;
 }
 
+// The server keeps the 32 sessions used last. When it dropped this tab's, api.js opened a new one,
+// which holds the model as loaded: say so where it cannot be missed, and reload the model so that
+// what the page shows is what the new session has.
+const SESSION_DROPPED = "The server dropped this tab's session (more than 32 open); the model was reloaded as loaded, and your edits here are gone.";
+
+function mountSessionBanner() {
+  const banner = document.createElement('div');
+  banner.id = 'session-banner';
+  banner.className = 'session-banner';
+  banner.setAttribute('role', 'alert');
+  banner.hidden = true;
+  banner.innerHTML = '<span class="session-banner-text"></span><button type="button" class="session-banner-close" aria-label="Dismiss">×</button>';
+  banner.querySelector('button').addEventListener('click', () => { banner.hidden = true; });
+  document.body.appendChild(banner);
+  debug.sessionRenewals = 0;
+  api.onRenewed(() => {
+    debug.sessionRenewals += 1;
+    banner.querySelector('.session-banner-text').textContent = SESSION_DROPPED;
+    banner.hidden = false;
+    app.report(SESSION_DROPPED);
+    app.emit('session-renewed', api.session);
+    // not awaited: the request that found the session gone retries once this returns
+    if (app.model) app.reloadModel().catch((err) => app.report(err, 'reload after the session was dropped'));
+  });
+}
+
 function mountTool(file, fnName, id) {
   const el = document.getElementById(id);
   const mod = plotTools[file];
@@ -101,6 +127,7 @@ function mountHeader() {
 
 async function main() {
   mountStatus();
+  mountSessionBanner();
   await api.open();
   const view = mountView(document.getElementById('view'), app);
   Object.defineProperty(debug, 'frames', { get: () => view.stage.stats.frames, enumerable: true });
@@ -110,6 +137,15 @@ async function main() {
   debug.poseStats = () => ({ ...view.stream.stats, times: undefined });
   debug.idle = () => view.stream.idle();
   debug.bones = () => view.skeleton.summary();
+  // '#rrggbb' of a muscle's tube as drawn now (by the colour scale of select#muscle-color; the
+  // highlight for the selected muscle), or null when it is not drawn
+  debug.muscleColour = (name) => view.muscles.drawnColor(name);
+  // The selected muscle's path point `i` handle on the page: {x, y (client px), inCanvas, draggable,
+  // ground}, or null
+  debug.handleScreenPosition = (i) => view.handles.screenPosition(i);
+  // The app's HTTP client (session header included) and the session id, for tests that ask the server
+  debug.api = api;
+  Object.defineProperty(debug, 'session', { get: () => api.session, enumerable: true });
   debug.view = view;
   // A hand on a slider, from inside the page: one input event per animation frame sweeping the
   // coordinate through its range and back (a Playwright mouse.move per step would measure the

@@ -78,6 +78,7 @@ export function mountMomentPlot(el, app) {
   const host = el.querySelector('.plot-host');
   const note = el.querySelector('.plot-note');
   let curve = null; // {coordinate, unit, x, y, key}
+  let drawnMarker = null; // {x, y} where the marker was drawn last (the plot's 'marker')
   let plot = null;
   let inFlight = false;
   let stale = false;
@@ -179,6 +180,7 @@ export function mountMomentPlot(el, app) {
           const m = currentMoment();
           const ctx = u.ctx;
           const x = u.valToPos(v, 'x', true);
+          drawnMarker = { x: v, y: m, coordinate: curve.coordinate };
           ctx.save();
           ctx.strokeStyle = '#d0342c';
           ctx.lineWidth = 1.5 * devicePixelRatio;
@@ -244,7 +246,7 @@ export function mountMomentPlot(el, app) {
     schedule(0);
   });
   app.registerPlot('coordinate-moment', () => (curve
-    ? { x: [...curve.x], series: [{ name: 'total', values: [...curve.y] }], coordinate: curve.coordinate, unit: curve.yUnit, marker: { x: app.pose[curve.coordinate], y: currentMoment() } }
+    ? { x: [...curve.x], series: [{ name: 'total', values: [...curve.y] }], coordinate: curve.coordinate, unit: curve.yUnit, marker: drawnMarker?.coordinate === curve.coordinate ? { x: drawnMarker.x, y: drawnMarker.y } : null }
     : null));
   if (app.model) schedule(0);
 }

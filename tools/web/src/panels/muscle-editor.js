@@ -330,6 +330,8 @@ export function mountMuscleEditor(el, app) {
     render();
   });
   app.on('muscle-selected', () => render());
+  // a new session holds the model as loaded: the last edit's status line no longer holds
+  app.on('session-renewed', () => say('The server dropped the session: every muscle is back as loaded.', true));
   app.on('point-selected', markPoint);
   if (app.model) {
     buildSelect(app.model);

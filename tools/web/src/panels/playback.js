@@ -1,4 +1,4 @@
-// Motion playback: a .mot/.sto listed by the model (GET /api/motion) or uploaded (POST /api/motion),
+// Motion playback: a .mot/.sto/.csv listed by the model (GET /api/motion) or uploaded (POST /api/motion),
 // played against the wall clock with a timeline. Poses between frames are interpolated linearly; the
 // view's pose stream drops the poses it cannot draw in time, so playback never lags behind the clock.
 
@@ -8,8 +8,8 @@ export function mountPlayback(el, app) {
       <label class="field-inline">Motion
         <select id="motion-file" aria-label="Motion file"><option value="">— choose a motion —</option></select>
       </label>
-      <label class="file-button" title="Open a .mot or .sto file (OpenSim, or a sinew simulate states.sto)">Open file…
-        <input type="file" id="motion-upload" accept=".mot,.sto,.txt" hidden>
+      <label class="file-button" title="Open a .mot, .sto or .csv file (OpenSim, or a sinew simulate states.sto)">Open file…
+        <input type="file" id="motion-upload" accept=".mot,.sto,.csv" hidden>
       </label>
       <button type="button" id="motion-play" disabled aria-label="Play">▶ Play</button>
       <span class="motion-readout">t = – s</span>

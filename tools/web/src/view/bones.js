@@ -140,7 +140,15 @@ export function createSkeleton(stage, app) {
   }
 
   function summary() {
-    return [...segments.values()].map((s) => ({ segment: s.spec.name, meshes: s.meshes.map((m) => m.name), standIn: !!s.standIn }));
+    return [...segments.values()].map((s) => ({
+      segment: s.spec.name,
+      meshes: s.meshes.map((m) => m.name),
+      // vertices and triangles drawn from the meshes (GET /api/mesh), so a test can compare them
+      vertices: s.meshes.reduce((n, m) => n + m.geometry.getAttribute('position').count, 0),
+      triangles: s.meshes.reduce((n, m) => n + (m.geometry.index ? m.geometry.index.count / 3 : m.geometry.getAttribute('position').count / 3), 0),
+      standIn: !!s.standIn,
+      visible: s.group.visible,
+    }));
   }
 
   return { root, setModel, settle, applyPose, boundingBox, segmentTransform, pickables, summary };

@@ -129,6 +129,7 @@ export function mountView(el, app) {
     skeleton,
     muscles,
     stream,
+    handles,
     pathPoints: (name) => muscles.pathPoints(name),
   };
 }

@@ -103,19 +103,23 @@ export function createMuscleLayer(stage, app) {
   }), 5);
 
   const muscles = new Map(); // name -> {points, state}
+  const drawnColors = new Map(); // name -> '#rrggbb' of the tube drawn last (the highlight when selected)
   let scaleName = 'force';
 
   function rebuild() {
     const scale = SCALES[scaleName];
     const list = [];
     const highlight = [];
+    drawnColors.clear();
     for (const [name, e] of muscles) {
       if (app.shownMuscles && !app.shownMuscles.has(name) && name !== app.selectedMuscle) continue;
       if (name === app.selectedMuscle) {
         highlight.push({ name, points: e.points, radius: SELECTED_RADIUS, color: HIGHLIGHT });
+        drawnColors.set(name, `#${HIGHLIGHT.getHexString()}`);
       } else {
         const color = colorFor(scale, e.state ? scale.value(e.state, app.muscle(name)) : NaN);
         list.push({ name, points: e.points, radius: RADIUS, color });
+        drawnColors.set(name, `#${color.getHexString()}`);
       }
     }
     normal.fill(list);
@@ -171,6 +175,8 @@ export function createMuscleLayer(stage, app) {
     get scale() { return scaleName; },
     refreshSelection: rebuild,
     pathPoints: (name) => (muscles.get(name)?.points ?? []).map((p) => [...p]),
+    // The colour the muscle's tube was last drawn in ('#rrggbb'), or null when it is not drawn.
+    drawnColor: (name) => drawnColors.get(name) ?? null,
     state: (name) => muscles.get(name)?.state ?? null,
     pick,
   };

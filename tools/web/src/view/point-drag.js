@@ -98,9 +98,11 @@ export function createPointHandles(stage, app, muscles) {
   canvas.addEventListener('pointerdown', (event) => {
     if (event.button !== 0) return;
     down = { x: event.clientX, y: event.clientY };
-    const h = hitHandle(event);
-    if (!h) return;
-    app.selectPoint(h.userData.index);
+    const hit = hitHandle(event);
+    if (!hit) return;
+    app.selectPoint(hit.userData.index);
+    // selecting rebuilds the handles (the selected one turns yellow): drag the new one
+    const h = handles.find((hh) => hh.userData.index === hit.userData.index) ?? hit;
     if (!h.userData.draggable) return;
     const normal = stage.camera.getWorldDirection(new THREE.Vector3());
     dragging = { handle: h, plane: new THREE.Plane().setFromNormalAndCoplanarPoint(normal, h.position), moved: false };
@@ -182,5 +184,24 @@ export function createPointHandles(stage, app, muscles) {
       : '');
   });
 
-  return { rebuild, get dragging() { return !!dragging; } };
+  // Where path point `index`'s handle is on the page (client pixels, as a mouse event's clientX/Y),
+  // or null when the selected muscle has no handle for it. `inCanvas`: inside the canvas's rectangle.
+  function screenPosition(index) {
+    const h = handles.find((hh) => hh.userData.index === index);
+    if (!h) return null;
+    const rect = canvas.getBoundingClientRect();
+    const v = h.position.clone().project(stage.camera);
+    const x = rect.left + ((v.x + 1) / 2) * rect.width;
+    const y = rect.top + ((1 - v.y) / 2) * rect.height;
+    return {
+      index,
+      x,
+      y,
+      draggable: h.userData.draggable,
+      inCanvas: v.z > -1 && v.z < 1 && x >= rect.left && x <= rect.right && y >= rect.top && y <= rect.bottom,
+      ground: h.position.toArray(),
+    };
+  }
+
+  return { rebuild, screenPosition, get dragging() { return !!dragging; } };
 }
