@@ -298,6 +298,30 @@ TEST(ServerMuscleEdit, ActivationScalesTheActiveForceAtAPose) {
     EXPECT_EQ(s.get("/api/model", id).body["muscles"][model.findMuscle("vas_int_r")]["activation"], 0.25);
 }
 
+// Pennation comes in degrees, as GET gives it, and reaches the engine in radians: the force at a pose
+// equals a model built with the same angle, and differs from the original's.
+TEST(ServerMuscleEdit, PennationIsSentInDegrees) {
+    TestServer& s = testServer();
+    const std::string id = s.newSession();
+    const Reply p = s.patch("/api/muscles/soleus_r", {{"parameters", {{"pennation_angle", 20.0}}}}, id);
+    ASSERT_EQ(p.status, 200) << p.text;
+    EXPECT_NEAR(p.body["parameters"]["pennation_angle"].get<double>(), 20.0, 1e-12);
+    const double force =
+        s.post("/api/pose", {{"pose", {{"ankle_angle_r", 10}}}}, id).body["muscles"]["soleus_r"]["tendon_force"].get<double>();
+    ModelSpec edited = delp1990Spec();
+    const int k = referenceModel().findMuscle("soleus_r");
+    edited.muscles[k].parameters["pennation_angle"] = 20.0 * kDeg;
+    const Model built(edited, withForces());
+    GeometryWorkspace ws(built);
+    std::vector<double> pose = built.defaultPose();
+    pose[built.coordinateIndex("ankle_angle_r")] = 10.0 * kDeg;
+    ws.setPose(pose);
+    EXPECT_NEAR(force, built.muscleModel(k).equilibrium(ws.length(k), 1.0).tendonForce, 1e-9);
+    GeometryWorkspace ws0(referenceModel());
+    ws0.setPose(pose);
+    EXPECT_GT(std::abs(force - referenceModel().muscleModel(k).equilibrium(ws0.length(k), 1.0).tendonForce), 1.0);
+}
+
 TEST(ServerMuscleEdit, MovingAPathPointChangesTheLengthAsTheEngineDoes) {
     TestServer& s = testServer();
     const std::string id = s.newSession();
