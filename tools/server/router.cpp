@@ -30,6 +30,9 @@ std::vector<std::string> meshFolders(const std::string& modelDir, const ModelSpe
     return folders;
 }
 
+// Set by the pre-routing handler on a request from an origin this server refuses (refusedOrigin).
+constexpr const char* kRefusedHeader = "X-Sinew-Refused-Origin";
+
 bool isLoopbackName(std::string host) {
     for (char& c : host) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
     return host == "localhost" || host == "::1" || host.rfind("127.", 0) == 0;
@@ -102,6 +105,10 @@ httplib::Server::Handler guarded(Handler handler) {
         int status = 400;
         std::string message;
         try {
+            if (req.has_header(kRefusedHeader)) {
+                const std::string refused = req.get_header_value(kRefusedHeader);
+                throw HttpError(refused.rfind("Host", 0) == 0 ? 403 : 415, refused);
+            }
             handler(req, res);
             return;
         } catch (const HttpError& e) {
@@ -137,12 +144,16 @@ Server::Server(ModelSpec model, ServerConfig config)
     // Brotli (quality 11) takes 100 ms for one 20 kB pose answer, gzip 10 ms,
     // against 3 ms to send it plain; a server on this machine gains nothing.
     // The request is httplib's own non-const object, handed to us as const.
-    http.set_pre_routing_handler([state = state_.get()](const httplib::Request& req, httplib::Response& res) {
-        const_cast<httplib::Request&>(req).headers.erase("Accept-Encoding");
+    // A refused origin is only marked here and answered by `guarded`: pre-routing runs before httplib
+    // reads the body, and answering then would leave the body in the connection, where it would be
+    // parsed as the next request on that keep-alive connection.
+    http.set_pre_routing_handler([state = state_.get()](const httplib::Request& req, httplib::Response&) {
+        auto& headers = const_cast<httplib::Request&>(req).headers;
+        headers.erase("Accept-Encoding");
+        headers.erase(kRefusedHeader);  // only this server sets it
         const std::string refused = refusedOrigin(*state, req);
-        if (refused.empty()) return httplib::Server::HandlerResponse::Unhandled;
-        sendJson(res, {{"error", refused}}, refused.rfind("Host", 0) == 0 ? 403 : 415);
-        return httplib::Server::HandlerResponse::Handled;
+        if (!refused.empty()) headers.emplace(kRefusedHeader, refused);
+        return httplib::Server::HandlerResponse::Unhandled;
     });
     // Errors httplib finds itself (no route, body too large) get a JSON body too.
     http.set_error_handler(httplib::Server::HandlerWithResponse([](const httplib::Request& req, httplib::Response& res) {
