@@ -128,11 +128,16 @@ double GeometryWorkspace::lengthAndMomentArms(int muscle, double* momentArms) co
     return L;
 }
 
-std::vector<std::array<double, 3>> GeometryWorkspace::activePointsInGround(int muscle) const {
+std::vector<std::array<double, 3>> GeometryWorkspace::activePointsInGround(int muscle,
+                                                                          std::vector<int>* pathIndices) const {
     impl_->evaluatePoints(muscle);
     std::vector<std::array<double, 3>> out;
-    for (const auto& p : impl_->points)
-        if (!p.extra) out.push_back({p.p_G[0], p.p_G[1], p.p_G[2]});
+    if (pathIndices) pathIndices->clear();
+    for (const auto& p : impl_->points) {
+        if (p.extra) continue;
+        out.push_back({p.p_G[0], p.p_G[1], p.p_G[2]});
+        if (pathIndices) pathIndices->push_back(p.wrap >= 0 ? -1 : p.pathIndex);
+    }
     return out;
 }
 

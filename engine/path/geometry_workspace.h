@@ -39,7 +39,9 @@ public:
     double lengthAndMomentArms(int muscle, double* momentArms) const;
 
     /// The active path points in ground (m), for drawing and tests.
-    std::vector<std::array<double, 3>> activePointsInGround(int muscle) const;
+    /// With `pathIndices`, also which path point each one is (an index into the
+    /// muscle's MuscleSpec::path), -1 for a wrap's tangent points.
+    std::vector<std::array<double, 3>> activePointsInGround(int muscle, std::vector<int>* pathIndices = nullptr) const;
 
     /// Pose of a segment's frame in ground: rotation (row-major 3x3) and origin (m).
     void segmentPose(const std::string& segment, std::array<double, 9>& R_GS, std::array<double, 3>& p_GS) const;

@@ -27,23 +27,6 @@ std::vector<double> poseFromJson(const Model& model, const Json* pose, const std
     return q;
 }
 
-namespace {
-// Which path points are active at pose q, by the rule of PathPointSpec
-// (conditional points only inside their range, with OpenSim's 1e-5 slack).
-std::vector<int> activePointIndices(const Model& model, const MuscleSpec& m, const std::vector<double>& q) {
-    std::vector<int> out;
-    for (size_t i = 0; i < m.path.size(); ++i) {
-        const PathPointSpec& p = m.path[i];
-        if (p.kind == PathPointKind::Conditional) {
-            const int c = model.findCoordinate(p.coordinate);
-            if (c >= 0 && (q[c] < p.rangeMin - 1e-5 || q[c] > p.rangeMax + 1e-5)) continue;
-        }
-        out.push_back(static_cast<int>(i));
-    }
-    return out;
-}
-}  // namespace
-
 Json poseJson(const Session& s, const std::vector<double>& q) {
     const Model& model = *s.model;
     GeometryWorkspace& ws = *s.workspace;
@@ -58,20 +41,16 @@ Json poseJson(const Session& s, const std::vector<double>& q) {
     Json muscles = Json::object();
     for (int k = 0; k < model.numMuscles(); ++k) {
         const MuscleSpec& spec = s.current.muscles[k];
-        const auto points = ws.activePointsInGround(k);
+        std::vector<int> indices;
+        const auto points = ws.activePointsInGround(k, &indices);
         const double length = ws.length(k);
         const MuscleEquilibrium e = model.muscleModel(k).equilibrium(length, s.activationOf(spec.name));
-        const auto indices = activePointIndices(model, spec, q);
-        Json names = Json::array(), index = Json::array();
-        // Wrap tangent points have no name in the path: label them so.
-        const bool labelled = indices.size() == points.size();
-        for (size_t i = 0; i < points.size(); ++i) {
-            names.push_back(labelled ? spec.path[indices[i]].name : std::string());
-            index.push_back(labelled ? indices[i] : -1);
-        }
+        // Wrap tangent points are not points of the path: no name, index -1.
+        Json names = Json::array();
+        for (int i : indices) names.push_back(i >= 0 ? spec.path[i].name : std::string());
         muscles[model.muscleName(k)] = {{"points", points},
                                         {"point_names", names},
-                                        {"point_indices", index},
+                                        {"point_indices", indices},
                                         {"length", length},
                                         {"tendon_force", e.tendonForce},
                                         {"active_fiber_force", e.activeFiberForce},
