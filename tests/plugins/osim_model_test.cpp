@@ -191,6 +191,23 @@ TEST_F(osim_model, MalformedXmlNamesTheLine) {
     EXPECT_NE(e.find("model.osim:" + std::to_string(lineOf(text, "</Bod>")) + ": malformed XML"), std::string::npos) << e;
 }
 
+// OpenSim reads length_units "meters" and "m" alike; any other unit is refused
+// on its line (Sinew's models are in meters inside).
+TEST_F(osim_model, LengthUnitsMetersOrMOnly) {
+    for (const std::string units : {"meters", "m"}) {
+        std::string text = model4("PinJoint", "q0");
+        text.replace(text.find("<Ground"), 0, "<length_units>" + units + "</length_units>\n");
+        EXPECT_EQ(errorOf(text), "") << units;
+    }
+    std::string text = model4("PinJoint", "q0");
+    text.replace(text.find("<Ground"), 0, "<length_units>millimeters</length_units>\n");
+    const std::string e = errorOf(text);
+    EXPECT_NE(e.find("model.osim:" + std::to_string(lineOf(text, "<length_units>")) +
+                     ": Model 'm': length_units must be meters, got 'millimeters'"),
+              std::string::npos)
+        << e;
+}
+
 TEST_F(osim_model, UnknownBodyInASocket) {
     std::string text = model4("PinJoint", "q0");
     text.replace(text.find("<socket_parent>/bodyset/b<"), 26, "<socket_parent>/bodyset/c<");
@@ -464,17 +481,24 @@ TEST_F(osim_model, ReferenceModelsBuildWithExactMomentArms) {
         dir + "/gait10dof18musc.osim",        dir + "/gait2354_simbody.osim",
         dir + "/gait2392_millard2012muscle.osim", dir + "/gait2392_thelen2003muscle.osim",
         dir + "/leg39.osim",                  dir + "/leg6dof9musc.osim",
+        dir + "/bouncing_block.osim",
         outputs + "/bothlegs_plotter/BothLegs.osim", outputs + "/gait1018_lengths/walk_gait1018_subject01.osim"};
+    // Models without muscles: imported and built, no moment arms to check.
+    const std::vector<std::string> withoutMuscles = {dir + "/bouncing_block.osim"};
     // Every .osim of the folder is in the list (a new reference model must be added here).
-    for (const auto& entry : std::filesystem::directory_iterator(dir))
-        if (entry.path().extension() == ".osim")
+    for (const auto& entry : std::filesystem::directory_iterator(dir)) {
+        if (entry.path().extension() == ".osim") {
             EXPECT_NE(std::find(files.begin(), files.end(), dir + "/" + entry.path().filename().string()), files.end())
                 << entry.path() << " is not checked";
+        }
+    }
     int built = 0;
     for (const auto& file : files) {
         SCOPED_TRACE(file);
         const ModelSpec spec = readModelFile(file);  // every file imports
-        EXPECT_GT(spec.muscles.size(), 0u);
+        const bool muscled =
+            std::find(withoutMuscles.begin(), withoutMuscles.end(), file) == withoutMuscles.end();
+        EXPECT_EQ(spec.muscles.size() > 0, muscled);
         std::unique_ptr<Model> model;
         try {
             model = std::make_unique<Model>(spec);
@@ -483,6 +507,7 @@ TEST_F(osim_model, ReferenceModelsBuildWithExactMomentArms) {
             continue;
         }
         ++built;
+        if (!muscled) continue;
         const MomentArmCheck c = checkMomentArms(*model, 8, 7);
         std::printf("%s: %d muscles, %d coordinates, moment arms vs central differences: max error %.2g m over %ld "
                     "comparisons\n",
