@@ -64,6 +64,9 @@ MotionTable readMotionFile(const std::string& path) {
     int lineNumber = 0;
     auto fail = [&](const std::string& message) { throw ModelError({path, lineNumber}, "", message); };
 
+    // The legacy header's counts (nColumns includes time), to compare with the data.
+    long headerRows = -1, headerColumns = -1;
+    int headerRowsLine = 0, headerColumnsLine = 0;
     if (!csv) {
         // Header: free text and key=value lines up to `endheader`.
         bool ended = false;
@@ -81,6 +84,14 @@ MotionTable readMotionFile(const std::string& path) {
                 if (value == "yes") m.inDegrees = true;
                 else if (value == "no") m.inDegrees = false;
                 else fail("inDegrees must be yes or no, got '" + value + "'");
+            } else if (key == "nRows" || key == "nColumns") {
+                char* end = nullptr;
+                const long n = std::strtol(value.c_str(), &end, 10);
+                // Only a count is compared; other text is free as the rest of the header is.
+                if (!value.empty() && *end == '\0' && n >= 0) {
+                    (key == "nRows" ? headerRows : headerColumns) = n;
+                    (key == "nRows" ? headerRowsLine : headerColumnsLine) = lineNumber;
+                }
             }
         }
         if (!ended) fail("no 'endheader' line: not an OpenSim .mot/.sto file");
@@ -93,6 +104,7 @@ MotionTable readMotionFile(const std::string& path) {
         if (!trimmed(line).empty()) labels = fields(line, separator);
     }
     if (labels.empty()) fail("no column labels");
+    m.labelLine = lineNumber;
     size_t timeColumn = labels.size();
     for (size_t j = 0; j < labels.size(); ++j)
         if (labels[j] == "time") timeColumn = j;
@@ -126,8 +138,17 @@ MotionTable readMotionFile(const std::string& path) {
             }
         }
         m.rows.push_back(std::move(row));
+        m.lines.push_back(lineNumber);
     }
     if (m.rows.empty()) fail("no rows of data");
+    const auto disagree = [&](int line, const char* key, long header, size_t data, const char* what) {
+        if (header < 0 || static_cast<size_t>(header) == data) return;
+        m.warnings.push_back(path + ":" + std::to_string(line) + ": the header says " + key + "=" +
+                             std::to_string(header) + " but the file has " + std::to_string(data) + " " + what +
+                             " (OpenSim would trust the header; Sinew reads all " + std::to_string(data) + ")");
+    };
+    disagree(headerRowsLine, "nRows", headerRows, m.rows.size(), "rows of data");
+    disagree(headerColumnsLine, "nColumns", headerColumns, labels.size(), "columns (time included)");
     return m;
 }
 

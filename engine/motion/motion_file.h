@@ -24,12 +24,19 @@ struct MotionTable {
     std::vector<std::vector<double>> rows;      ///< rows[i][j]: value of labels[j] at time[i]
     bool inDegrees = false;                     ///< rotational values are in degrees (`inDegrees=yes`)
     std::string file;                           ///< path as given
+    int labelLine = 0;                          ///< line (from 1) of the column labels
+    std::vector<int> lines;                     ///< lines[i]: line (from 1) of row i, for messages
+    /// What the reader noticed but read past, each naming the file and line:
+    /// a header `nRows` or `nColumns` that disagrees with the data (OpenSim's
+    /// Storage trusts the header; Sinew reads the data and says so). Tools print these.
+    std::vector<std::string> warnings;
 };
 
 /// Reads a .mot, .sto or .csv motion.
 /// @throws ModelError naming file and line: unreadable file, no `endheader`, no
 /// time column, a row of the wrong width, a value that is not a number, time
-/// going backwards, duplicate labels.
+/// going backwards, duplicate labels. A header count that disagrees with the
+/// data is a warning (MotionTable::warnings), not an error.
 MotionTable readMotionFile(const std::string& path);
 
 /// The coordinate a column label holds the value of: a plain label is itself

@@ -80,5 +80,34 @@ TEST(motion_file, ErrorsNameFileAndLine) {
     EXPECT_NE(missing.find("no 'endheader'"), std::string::npos) << missing;
 }
 
+// OpenSim's Storage trusts nRows and nColumns; Sinew reads the data and says
+// where the header disagrees, naming the file, the header line and both numbers.
+TEST(motion_file, HeaderCountsThatDisagreeWithTheDataAreWarnings) {
+    const std::string path = writeFile("counts.mot",
+                                       "walk\nversion=1\nnRows=5\nnColumns=4\ninDegrees=yes\nendheader\n"
+                                       "time\tknee_angle_r\thip_flexion_r\n0\t-10\t5\n0.1\t-20\t6\n");
+    const MotionTable m = readMotionFile(path);
+    ASSERT_EQ(m.rows.size(), 2u);  // the data, not the header
+    ASSERT_EQ(m.warnings.size(), 2u);
+    EXPECT_EQ(m.warnings[0], path + ":3: the header says nRows=5 but the file has 2 rows of data "
+                                    "(OpenSim would trust the header; Sinew reads all 2)");
+    EXPECT_EQ(m.warnings[1], path + ":4: the header says nColumns=4 but the file has 3 columns (time included) "
+                                    "(OpenSim would trust the header; Sinew reads all 3)");
+    // Counts that agree, or no counts (version 3, CSV), say nothing.
+    EXPECT_TRUE(readMotionFile(writeFile("agree.mot", "nRows=2\nnColumns=2\nendheader\ntime\tq\n0\t1\n1\t2\n"))
+                    .warnings.empty());
+    EXPECT_TRUE(readMotionFile(writeFile("v3.sto", "version=3\nendheader\ntime\tq\n0\t1\n")).warnings.empty());
+}
+
+TEST(motion_file, RowsKnowTheirLines) {
+    const MotionTable m =
+        readMotionFile(writeFile("lines.mot", "inDegrees=no\nendheader\n\ntime\tq\n0\t1\n\n0.5\t2\n"));
+    EXPECT_EQ(m.labelLine, 4);
+    EXPECT_EQ(m.lines, (std::vector<int>{5, 7}));  // blank lines skipped, still counted
+    const MotionTable c = readMotionFile(writeFile("lines.csv", "time,q\n0,1\n0.5,2\n"));
+    EXPECT_EQ(c.labelLine, 1);
+    EXPECT_EQ(c.lines, (std::vector<int>{2, 3}));
+}
+
 }  // namespace
 }  // namespace sinew::test
