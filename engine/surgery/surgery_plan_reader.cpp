@@ -8,6 +8,8 @@
 #include <cmath>
 #include <cstdio>
 #include <string>
+#include <sys/stat.h>
+#include <unistd.h>
 #include <vector>
 
 #include <yaml-cpp/yaml.h>
@@ -741,6 +743,11 @@ SurgeryPlan readPlan(const std::string& name, Load load) {
 }  // namespace
 
 SurgeryPlan readSurgeryPlan(const std::string& path) {
+    // As readModelFile says it: a folder opens as a stream that fails on the
+    // first read, which yaml-cpp reports as an internal stream error.
+    struct stat st;
+    if (::stat(path.c_str(), &st) != 0 || S_ISDIR(st.st_mode) || ::access(path.c_str(), R_OK) != 0)
+        throw ModelError(SourceLocation{path, 0}, "", "cannot open surgery plan file (no such file or not readable)");
     return readPlan(path, [&] { return YAML::LoadFile(path); });
 }
 
