@@ -1,9 +1,14 @@
 #include "simulation/simulation.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <csignal>
+#include <cstdio>
 #include <sstream>
 #include <stdexcept>
+#include <sys/stat.h>
+#include <unistd.h>
 
 #include "model/dynamics_elements.h"
 #include "model/model_impl.h"
@@ -74,7 +79,8 @@ std::string timeText(double t) { return "t = " + numberText(t) + " s"; }
 // Builds the output tables' columns and fills one row per report.
 class Recorder {
 public:
-    Recorder(const Model& model, SimulationResult& r) : model_(model), m_(model.impl()), r_(r), workspace_(model) {
+    Recorder(const Model& model, SimulationResult& r, bool keepRows)
+        : model_(model), m_(model.impl()), r_(r), workspace_(model), keepRows_(keepRows) {
         r.states.addNumberColumn("time");
         for (const auto& c : m_.coordinates) r.states.addNumberColumn(c.name);
         for (const auto& c : m_.coordinates) r.states.addNumberColumn(c.name + "_u");
@@ -96,18 +102,23 @@ public:
         }
     }
 
-    void record(const SimTK::State& s) {
+    // Appends a row to every table (or, without keepRows, overwrites the only
+    // one) and returns its index.
+    size_t record(const SimTK::State& s) {
         m_.system.realize(s, SimTK::Stage::Acceleration);
         const size_t nc = m_.coordinates.size();
         const int nm = model_.numMuscles();
-        double* st = r_.states.numbersOfRow(r_.states.appendRows());
+        const size_t row = keepRows_ || r_.states.numRows() == 0 ? r_.states.numRows() : 0;
+        const auto rowOf = [&](Table& t) { return t.numbersOfRow(row < t.numRows() ? row : t.appendRows()); };
+        ++r_.numRows;
+        double* st = rowOf(r_.states);
         *st++ = s.getTime();
         std::vector<double> pose(nc);
         for (size_t c = 0; c < nc; ++c) *st++ = pose[c] = s.getQ()[m_.qIndex[c]];
         for (size_t c = 0; c < nc; ++c) *st++ = s.getU()[m_.uIndex[c]];
-        double* mu = r_.muscles.numbersOfRow(r_.muscles.appendRows());
+        double* mu = rowOf(r_.muscles);
         *mu++ = s.getTime();
-        double* mo = r_.moments.numbersOfRow(r_.moments.appendRows());
+        double* mo = rowOf(r_.moments);
         *mo++ = s.getTime();
         std::vector<double> moment(nc, 0.0), arms(nc);
         workspace_.setPose(pose);
@@ -124,9 +135,10 @@ public:
         }
         for (size_t c = 0; c < nc; ++c) *mo++ = moment[c];
         for (double v : passiveJointMoments(m_, s)) *mo++ = v;
-        double* pf = r_.prescribedForces.numbersOfRow(r_.prescribedForces.appendRows());
+        double* pf = rowOf(r_.prescribedForces);
         *pf++ = s.getTime();
         for (double v : prescribedForces(m_, s)) *pf++ = v;
+        return row;
     }
 
     // The first quantity of the state that is not finite, or "".
@@ -148,14 +160,18 @@ public:
         return "";
     }
 
-    // After the integrator gave up at `last` (its last good state) with the
-    // failed trial step in `trial`: the first quantity that is not finite in the
+    // After the integrator gave up at `last` (its last good state, reached at
+    // `lastGoodTime`) with the failed trial step in `trial`: the first quantity that is not finite in the
     // trial, or whose value or rate is not finite at or just after `last`
     // ("t = ... s: <what>"), or "".
-    std::string firstNonFiniteAfter(const SimTK::State& last, const SimTK::State& trial) const {
+    std::string firstNonFiniteAfter(const SimTK::State& last, const SimTK::State& trial, double lastGoodTime) const {
         if (trial.getNQ() == last.getNQ() && trial.getNU() == last.getNU() && trial.getNZ() == last.getNZ()) {
             const std::string bad = firstNonFinite(trial);
-            if (!bad.empty()) return timeText(trial.getTime()) + ": " + bad;
+            // A failed CPODES run leaves no meaningful time in its states
+            // (4.9e-324): then the time reached before the failing call is when.
+            const double t = std::isfinite(trial.getTime()) && trial.getTime() >= lastGoodTime ? trial.getTime()
+                                                                                               : lastGoodTime;
+            if (!bad.empty()) return timeText(t) + ": " + bad;
         }
         const double t0 = last.getTime();
         for (double dt : {0.0, 1e-12, 1e-9, 1e-6}) {
@@ -189,6 +205,123 @@ private:
     SimulationResult& r_;
     GeometryWorkspace workspace_;
     PathPoses poses_;
+    bool keepRows_;
+};
+
+// CPODES (SUNDIALS C code inside SimTKmath) prints a message block on stderr
+// at every failed attempt, 121 of them before a diverging run gives up, and
+// SimTK::CPodesIntegrator does not expose its error handler. So stdout and
+// stderr are pointed at a temporary file around each call into the
+// integrator, and the last message is kept for the one-line report.
+class CapturedOutput {
+public:
+    CapturedOutput() : file_(std::tmpfile()) {}
+    ~CapturedOutput() {
+        if (file_) std::fclose(file_);
+    }
+    CapturedOutput(const CapturedOutput&) = delete;
+    CapturedOutput& operator=(const CapturedOutput&) = delete;
+
+    // Runs `call` with file descriptors 1 and 2 on the file; keeps its last message.
+    template <class Call>
+    void around(Call call) {
+        if (!file_) return call();
+        std::fflush(stdout);
+        std::fflush(stderr);
+        const int saved[2] = {::dup(1), ::dup(2)};
+        // An assertion inside SimTKmath aborts the process (Debian's Simbody
+        // keeps its asserts): the handler gives the captured text back first.
+        gSaved[0] = saved[0];
+        gSaved[1] = saved[1];
+        gCapture = ::fileno(file_);
+        struct sigaction abortAction {}, previous {};
+        abortAction.sa_handler = onAbort;
+        sigemptyset(&abortAction.sa_mask);
+        ::sigaction(SIGABRT, &abortAction, &previous);
+        ::dup2(::fileno(file_), 1);
+        ::dup2(::fileno(file_), 2);
+        const auto restore = [&] {
+            std::fflush(stdout);
+            std::fflush(stderr);
+            for (int fd : {1, 2}) {
+                ::dup2(saved[fd - 1], fd);
+                ::close(saved[fd - 1]);
+            }
+            ::sigaction(SIGABRT, &previous, nullptr);
+            gCapture = -1;
+            collect();
+        };
+        try {
+            call();
+        } catch (...) {
+            restore();
+            throw;
+        }
+        restore();
+    }
+
+    /// The last message printed, on one line ("" if none), and how many there were.
+    const std::string& lastMessage() const { return last_; }
+    int numMessages() const { return count_; }
+
+private:
+    // Async-signal-safe: descriptors back, the captured text to stderr, then
+    // the default action.
+    static void onAbort(int) {
+        if (gCapture >= 0) {
+            ::dup2(gSaved[0], 1);
+            ::dup2(gSaved[1], 2);
+            char buf[4096];
+            off_t at = 0;
+            ssize_t n;
+            while ((n = ::pread(gCapture, buf, sizeof buf, at)) > 0) {
+                if (::write(2, buf, static_cast<size_t>(n)) < 0) break;
+                at += n;
+            }
+        }
+        ::signal(SIGABRT, SIG_DFL);
+        ::raise(SIGABRT);
+    }
+    static inline volatile int gCapture = -1;
+    static inline volatile int gSaved[2] = {-1, -1};
+
+    void collect() {
+        // Through the descriptor, not the FILE (whose cached offset does not
+        // see what was written through the dup'ed descriptors).
+        const int fd = ::fileno(file_);
+        struct stat st;
+        if (::fstat(fd, &st) != 0 || st.st_size <= 0) return;
+        std::string text(static_cast<size_t>(st.st_size), '\0');
+        const ssize_t got = ::pread(fd, &text[0], text.size(), 0);
+        text.resize(got > 0 ? static_cast<size_t>(got) : 0);
+        if (::ftruncate(fd, 0) != 0 || ::lseek(fd, 0, SEEK_SET) != 0) return;
+        // SUNDIALS starts each message with "[CPODES ERROR]" (or WARNING); a
+        // block runs to the next one. Other text counts as one message.
+        std::vector<std::string> blocks;
+        size_t at = text.find('[');
+        if (at == std::string::npos || text.compare(at, 7, "[CPODES") != 0) at = 0;
+        while (at < text.size()) {
+            const size_t next = text.find("[CPODES", at + 1);
+            blocks.push_back(text.substr(at, next == std::string::npos ? std::string::npos : next - at));
+            at = next;
+        }
+        for (const auto& b : blocks) {
+            std::string line;
+            for (char c : b) {
+                const bool space = c == '\n' || c == '\r' || c == '\t' || c == ' ';
+                if (space && (line.empty() || line.back() == ' ')) continue;
+                line += space ? ' ' : c;
+            }
+            while (!line.empty() && line.back() == ' ') line.pop_back();
+            if (line.empty()) continue;
+            last_ = line;
+            ++count_;
+        }
+    }
+
+    std::FILE* file_;
+    std::string last_;
+    int count_ = 0;
 };
 
 // What the report loop needs from an integrator: advance towards a report
@@ -263,6 +396,11 @@ SimulationResult simulate(const ModelSpec& spec, const SimulationOptions& o) {
     if (!(o.reportInterval > 0) || !std::isfinite(o.reportInterval))
         throw std::invalid_argument("report interval must be finite and > 0 s");
     if (!(o.accuracy > 0 && o.accuracy < 1)) throw std::invalid_argument("accuracy must be in (0, 1)");
+    if (o.duration / o.reportInterval + 1 > kMaxReportRows)
+        throw std::invalid_argument("a report interval of " + numberText(o.reportInterval) + " s over " +
+                                    numberText(o.duration) + " s gives more than " + std::to_string(kMaxReportRows) +
+                                    " rows; give a longer interval");
+    if (!(o.maxWallTime > 0)) throw std::invalid_argument("the wall-time limit must be > 0 s");
 
     ModelOptions mo;
     mo.muscleForces = true;
@@ -330,37 +468,66 @@ SimulationResult simulate(const ModelSpec& spec, const SimulationOptions& o) {
     }
 
     SimulationResult r;
-    Recorder recorder(model, r);
+    Recorder recorder(model, r, o.keepRows);
     std::unique_ptr<Stepper> stepper;
     if (o.integrator == IntegratorKind::Rosenbrock) stepper = std::make_unique<RosenbrockStepper>(model, o.accuracy);
     else stepper = std::make_unique<SimbodyStepper>(o.integrator, m.system, o.accuracy);
+    CapturedOutput integratorOutput;
+    const bool capture = o.integrator == IntegratorKind::CPodes;
+    const auto intoIntegrator = [&](auto call) {
+        if (capture) integratorOutput.around(call);
+        else call();
+    };
+    // CPODES's own last words, for a failure message.
+    const auto integratorSaid = [&]() -> std::string {
+        if (integratorOutput.numMessages() == 0) return "";
+        return " (CPODES said, " + std::string(integratorOutput.numMessages() > 1 ? "last of " +
+                                                   std::to_string(integratorOutput.numMessages()) + " times" : "once") +
+               ": " + integratorOutput.lastMessage() + ")";
+    };
     const auto start = std::chrono::steady_clock::now();
     const auto wall = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); };
     try {
-        stepper->initialize(s);
+        intoIntegrator([&] { stepper->initialize(s); });
     } catch (const std::exception& e) {
-        throw std::runtime_error("the initial state cannot be integrated: " + std::string(e.what()));
+        throw std::runtime_error("the initial state cannot be integrated: " + simbodyReason(e.what()) + integratorSaid());
     }
-    recorder.record(stepper->getState());
-    // The integrator returns after at most kStepsPerCheck internal steps (and
+    const auto recordRow = [&] {
+        const size_t row = recorder.record(stepper->getState());
+        if (o.onRow) o.onRow(r, row);
+    };
+    recordRow();
+    // The integrator returns after at most `stepsPerCheck` internal steps (and
     // at each event), so that a run whose step size collapses, or that turns
     // non-finite between reports, is stopped by the wall-time and finiteness
-    // checks instead of stalling inside one stepTo().
-    constexpr int kStepsPerCheck = 200;
+    // checks instead of stalling inside one stepTo(). The chunk is sized from
+    // the steps' measured cost to take about 1/100 of the wall-time limit, so
+    // that a slow model overruns the limit by about 1%, not by 200 steps.
+    constexpr int kMaxStepsPerCheck = 200;
+    int stepsPerCheck = kMaxStepsPerCheck;
     const long reports = static_cast<long>(std::ceil(o.duration / o.reportInterval - 1e-9));
     for (long k = 1; k <= reports && r.failure.empty(); ++k) {
         const double t = std::min(o.duration, k * o.reportInterval);
         while (r.failure.empty() && stepper->getState().getTime() < t) {
+            const double before = wall(), timeBefore = stepper->getState().getTime();
+            const int stepsBefore = stepper->getNumStepsTaken();
             try {
-                stepper->stepTo(t, kStepsPerCheck);
+                intoIntegrator([&] { stepper->stepTo(t, stepsPerCheck); });
             } catch (const std::exception& e) {
                 // Say what turned non-finite if that is why, else the integrator's own words.
-                const std::string bad = recorder.firstNonFiniteAfter(stepper->getState(), stepper->getTrialState());
+                const std::string bad = recorder.firstNonFiniteAfter(stepper->getState(), stepper->getTrialState(), timeBefore);
                 const std::string why = simbodyReason(e.what());
-                r.failure = bad.empty() ? "the integrator failed at " + timeText(stepper->getTrialTime()) + ": " + why
+                const double trialTime = stepper->getTrialTime();
+                const double failedAt = std::isfinite(trialTime) && trialTime >= timeBefore ? trialTime : timeBefore;
+                r.failure = bad.empty() ? "the integrator failed at " + timeText(failedAt) + ": " + why
                                         : "the simulation diverged at " + bad + " is not finite";
                 break;
             }
+            const int taken = stepper->getNumStepsTaken() - stepsBefore;
+            const double perStep = taken > 0 ? (wall() - before) / taken : 0.0;
+            if (perStep > 0)
+                stepsPerCheck = static_cast<int>(
+                    std::clamp(0.01 * o.maxWallTime / perStep, 1.0, static_cast<double>(kMaxStepsPerCheck)));
             const SimTK::State& now = stepper->getState();
             const std::string bad = recorder.firstNonFinite(now);
             if (!bad.empty())
@@ -370,11 +537,12 @@ SimulationResult simulate(const ModelSpec& spec, const SimulationOptions& o) {
                             numberText(o.maxWallTime) + " s";
         }
         if (!r.failure.empty()) break;
-        recorder.record(stepper->getState());
+        recordRow();
         r.simulatedTime = stepper->getState().getTime();
         if (o.progress) o.progress(r.simulatedTime, o.duration);
     }
     r.wallTime = wall();
+    if (!r.failure.empty()) r.failure += integratorSaid();
     r.steps = stepper->getNumStepsTaken();
     r.completed = r.failure.empty();
     return r;

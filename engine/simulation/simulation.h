@@ -30,6 +30,12 @@ enum class IntegratorKind {
 IntegratorKind parseIntegrator(const std::string& name);
 const char* integratorNames();
 
+struct SimulationResult;
+
+/// The most output rows a run may ask for (duration / report interval + 1).
+/// About 3 kB per row for delp1990's 43 muscles in memory, 7 kB as text.
+constexpr long kMaxReportRows = 100000;
+
 struct SimulationOptions {
     double duration = 1.0;              ///< s
     IntegratorKind integrator = IntegratorKind::RungeKuttaMerson;
@@ -49,11 +55,20 @@ struct SimulationOptions {
     /// others at their defaults and at rest. Locked coordinates stay at their
     /// default value and take neither (ModelError).
     std::map<std::string, double> initialValues, initialSpeeds;
-    /// s; the run stops (as a failure) beyond it, checked at least every 200
-    /// integrator steps.
+    /// s; the run stops (as a failure) beyond it. Checked after every chunk of
+    /// integrator steps, chunks sized to take about 1/100 of it (at most 200
+    /// steps), and the rows are recorded inside the limit: a run overruns it
+    /// by one chunk and one row.
     double maxWallTime = 600.0;
     /// Called on the calling thread after each report: simulated time, duration.
     std::function<void(double, double)> progress;
+    /// Called on the calling thread after each output row is recorded, with
+    /// the result and that row's index in its tables (to stream rows to disk).
+    /// May throw; the exception propagates out of simulate().
+    std::function<void(const SimulationResult&, size_t row)> onRow;
+    /// With false, the tables hold only the newest row (index 0, overwritten
+    /// by the next): memory stays bounded however many rows onRow takes away.
+    bool keepRows = true;
 };
 
 /// Outputs in SI, one row per report time, the first column "time".
@@ -70,7 +85,11 @@ struct SimulationResult {
     /// the generalized force the prescription applied (inverse dynamics).
     Table prescribedForces;
     bool completed = false;
-    std::string failure;                ///< why it stopped early: time and the first non-finite quantity
+    /// Why it stopped early: time and the first non-finite quantity, or the
+    /// integrator's reason (with CPODES, its last own message, which it
+    /// would otherwise print on stderr at every failed attempt).
+    std::string failure;
+    size_t numRows = 0;                 ///< rows recorded (also when keepRows is false)
     double simulatedTime = 0.0, wallTime = 0.0;
     int steps = 0;
     double realTimeFactor() const { return wallTime > 0 ? simulatedTime / wallTime : 0.0; }
@@ -79,7 +98,8 @@ struct SimulationResult {
 /// Builds the model for dynamics (muscle-model plugins must be loaded) and
 /// integrates it from the initial pose, with every muscle's fiber in isometric
 /// equilibrium at its initial activation (= its excitation at t = 0). Throws
-/// ModelError for bad names or an unreachable initial pose; a run that diverges
+/// ModelError for bad names or an unreachable initial pose, std::invalid_argument
+/// for options out of range (more than kMaxReportRows rows); a run that diverges
 /// or overruns maxWallTime returns completed = false with the rows before it.
 SimulationResult simulate(const ModelSpec& spec, const SimulationOptions& options);
 
