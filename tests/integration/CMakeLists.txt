@@ -13,3 +13,5 @@ sinew_add_test(analyze_cli_test integration analyze_cli_test.cpp ../support/comm
 add_dependencies(analyze_cli_test sinew)
 sinew_add_test(simulate_cli_test integration simulate_cli_test.cpp ../support/command.cpp ../support/plugins.cpp)
 add_dependencies(simulate_cli_test sinew)
+sinew_add_test(cli_options_test integration cli_options_test.cpp)
+target_link_libraries(cli_options_test PRIVATE sinew_commands)

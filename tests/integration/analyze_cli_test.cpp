@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <dirent.h>
 #include <sstream>
+#include <sys/stat.h>
 
 #include "motion/motion_file.h"
 #include "support/command.h"
@@ -119,8 +120,61 @@ TEST(AnalyzeCli, UnreachableFrameNamesItsTime) {
     std::fclose(f);
     const CommandResult r = sinew("analyze delp1990 --motion " + motion + " --out " + dir + "/out.csv");
     EXPECT_EQ(r.code, 1);
-    EXPECT_NE(r.output.find("frame at time 0.5"), std::string::npos) << r.output;
+    // The file, the row's line, the column and the frame's time.
+    EXPECT_NE(r.output.find("far.mot:5: column 'knee_angle_r': frame at time 0.5 s: unreachable pose: -170 deg"),
+              std::string::npos)
+        << r.output;
     EXPECT_FALSE(exists(dir + "/out.csv"));
+}
+
+TEST(AnalyzeCli, HeaderCountsThatDisagreeWithTheDataAreWarned) {
+    const std::string dir = tempDir();
+    const std::string motion = dir + "/short.mot";
+    std::FILE* f = std::fopen(motion.c_str(), "w");
+    std::fputs("short\nversion=1\nnRows=3\nnColumns=2\ninDegrees=yes\nendheader\ntime\tknee_angle_r\n0\t-10\n"
+               "0.5\t-20\n",
+               f);
+    std::fclose(f);
+    const CommandResult r =
+        sinew("analyze delp1990 --geometry-only --muscles rect_fem_r --motion " + motion + " --out " + dir + "/out.csv");
+    EXPECT_EQ(r.code, 0) << r.output;
+    EXPECT_NE(r.output.find("warning: " + motion + ":3: the header says nRows=3 but the file has 2 rows of data"),
+              std::string::npos)
+        << r.output;
+    EXPECT_EQ(r.output.find("nColumns"), std::string::npos) << r.output;  // that count agrees
+}
+
+// The 20 .sto files of a run appear together or not at all: with a folder in
+// the way of one of them (a failure after the first file has been written),
+// none is left behind, and an old file of the same name is as it was.
+TEST(AnalyzeCli, AFailureAfterTheFirstFileLeavesNothing) {
+    const std::string dir = tempDir();
+    const std::string motion = dir + "/knee.mot";
+    std::FILE* f = std::fopen(motion.c_str(), "w");
+    std::fputs("inDegrees=yes\nendheader\ntime\tknee_angle_r\n0\t-10\n0.5\t-20\n", f);
+    std::fclose(f);
+    const std::string out = dir + "/out";
+    ASSERT_EQ(::mkdir(out.c_str(), 0755), 0);
+    const std::string prefix = out + "/knee_MuscleAnalysis_";
+    f = std::fopen((prefix + "Length.sto").c_str(), "w");
+    std::fputs("old", f);
+    std::fclose(f);
+    ASSERT_EQ(::mkdir((prefix + "TendonForce.sto").c_str(), 0755), 0);
+    const CommandResult r = sinew("analyze delp1990 --muscles rect_fem_r --motion " + motion + " --out " + out);
+    EXPECT_EQ(r.code, 1) << r.output;
+    EXPECT_NE(r.output.find("TendonForce.sto"), std::string::npos) << r.output;
+    EXPECT_EQ(slurp(prefix + "Length.sto"), "old");
+    EXPECT_EQ(filesIn(out), 2);  // the old Length.sto and the folder in the way
+    DIR* d = ::opendir(out.c_str());
+    while (dirent* e = d ? ::readdir(d) : nullptr)
+        EXPECT_NE(std::string(e->d_name).rfind(".sinew-output", 0), 0u) << "left behind: " << e->d_name;
+    if (d) ::closedir(d);
+    // And without the obstacle, the set is written.
+    ASSERT_EQ(::rmdir((prefix + "TendonForce.sto").c_str()), 0);
+    const CommandResult ok = sinew("analyze delp1990 --muscles rect_fem_r --motion " + motion + " --out " + out);
+    EXPECT_EQ(ok.code, 0) << ok.output;
+    EXPECT_GT(filesIn(out), 10);
+    EXPECT_NE(slurp(prefix + "Length.sto"), "old");
 }
 
 }  // namespace

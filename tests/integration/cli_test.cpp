@@ -10,6 +10,7 @@
 #include <vector>
 #include <fstream>
 #include <sstream>
+#include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -230,9 +231,64 @@ TEST(Cli, SurgeryWritesThePostOperativeModelSweepsAndComparison) {
     const int ankle = columnOf(h, "ankle_angle_r");
     for (const auto& row : rows)
         if (std::abs(row[ankle]) < 1e-9) EXPECT_GT(row[post], row[pre]);
+    // A change relative to a pre-operative 0 (no selected muscle crosses the
+    // hip) is an empty field, not "nan"; a change relative to a moment is a number.
+    const std::string text = slurp(dir + "/comparison.csv");
+    EXPECT_EQ(text.find("nan"), std::string::npos);
+    std::istringstream lines(text);
+    std::string line;
+    std::getline(lines, line);
+    std::getline(lines, line);
+    std::vector<std::string> cells;
+    for (size_t start = 0;; ) {
+        const size_t comma = line.find(',', start);
+        cells.push_back(line.substr(start, comma == std::string::npos ? std::string::npos : comma - start));
+        if (comma == std::string::npos) break;
+        start = comma + 1;
+    }
+    ASSERT_EQ(cells.size(), h.size()) << line;
+    EXPECT_EQ(rows[0][columnOf(h, "pre_moment:hip_flexion_r")], 0.0);
+    EXPECT_EQ(cells[columnOf(h, "change_percent_moment:hip_flexion_r")], "");
+    EXPECT_FALSE(cells[columnOf(h, "change_percent_moment:ankle_angle_r")].empty());
+    EXPECT_TRUE(std::isfinite(rows[0][columnOf(h, "change_percent_moment:ankle_angle_r")]));
     // The post-operative model is a model like any other.
     const CommandResult again = sinew("sweep " + dir + "/model.yaml --muscles tib_post_r --out " + dir + "/tp.csv");
     EXPECT_EQ(again.code, 0) << again.output;
+}
+
+// A plan path that is a folder gets the message a model folder gets, not a stream error.
+TEST(Cli, ASurgeryPlanThatIsAFolderCannotBeOpened) {
+    const std::string dir = tempDir();
+    const CommandResult r = sinew("surgery delp1990 " + dir + " --out " + dir + "/out");
+    EXPECT_EQ(r.code, 1) << r.output;
+    EXPECT_NE(r.output.find("error: " + dir + ": cannot open surgery plan file (no such file or not readable)"),
+              std::string::npos)
+        << r.output;
+    const CommandResult model = sinew("info " + dir);
+    EXPECT_NE(model.output.find("cannot open model file (no such file or not readable)"), std::string::npos)
+        << model.output;
+    EXPECT_FALSE(exists(dir + "/out"));
+}
+
+// A sweep's .sto outputs (one file per quantity) appear together or not at
+// all: a folder in the way of one, found only when it is moved into place,
+// leaves none of the others behind.
+TEST(Cli, ASweepFailingAfterItsFirstFileLeavesNothing) {
+    const std::string dir = tempDir();
+    ASSERT_EQ(::mkdir((dir + "/knee_TendonForce.sto").c_str(), 0755), 0);
+    const CommandResult r = sinew("sweep delp1990 --vary knee_angle_r=-60:0:30 --muscles rect_fem_r --out " + dir +
+                                  "/knee.sto --totals " + dir + "/totals.csv");
+    EXPECT_EQ(r.code, 1) << r.output;
+    EXPECT_NE(r.output.find("knee_TendonForce.sto"), std::string::npos) << r.output;
+    EXPECT_FALSE(exists(dir + "/knee_Length.sto"));
+    EXPECT_FALSE(exists(dir + "/totals.csv"));
+    ASSERT_EQ(::rmdir((dir + "/knee_TendonForce.sto").c_str()), 0);
+    const CommandResult ok = sinew("sweep delp1990 --vary knee_angle_r=-60:0:30 --muscles rect_fem_r --out " + dir +
+                                   "/knee.sto --totals " + dir + "/totals.csv");
+    EXPECT_EQ(ok.code, 0) << ok.output;
+    EXPECT_TRUE(exists(dir + "/knee_Length.sto"));
+    EXPECT_TRUE(exists(dir + "/knee_TendonForce.sto"));
+    EXPECT_TRUE(exists(dir + "/totals.csv"));
 }
 
 TEST(Cli, ABadSurgeryPlanWritesNothing) {

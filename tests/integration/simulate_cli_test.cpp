@@ -7,6 +7,7 @@
 // non-zero with finite rows only.
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <cmath>
 #include <fstream>
 #include <sstream>
@@ -126,6 +127,84 @@ TEST(SimulateCli, BadInputIsRefusedAndWritesNothing) {
         EXPECT_NE(r.output.find(c.message), std::string::npos) << c.args << ": " << r.output;
         EXPECT_FALSE(exists(out)) << c.args << " created " << out;
     }
+}
+
+// Numbers that are not finite, and an interval that gives more rows than a
+// run may write, are usage errors (exit 2), refused before anything is read.
+TEST(SimulateCli, NonFiniteNumbersAndTooManyRowsAreUsageErrors) {
+    struct Case {
+        std::string args, message;
+    };
+    const std::vector<Case> cases = {
+        {"--duration 0.02 --rigid-below nan", "--rigid-below: expected a finite number, got 'nan'"},
+        {"--duration inf", "--duration: expected a finite number, got 'inf'"},
+        {"--duration 0.02 --max-wall-time 1e999", "--max-wall-time: expected a finite number, got '1e999'"},
+        {"--duration 1 --report-interval 1e-12", "more than 100000 rows"},
+    };
+    for (const auto& c : cases) {
+        const std::string out = tempDir() + "/out";
+        const CommandResult r = sinew("simulate delp1990 " + c.args + " --out " + out);
+        EXPECT_EQ(r.code, 2) << c.args << ": " << r.output;
+        EXPECT_NE(r.output.find(c.message), std::string::npos) << c.args << ": " << r.output;
+        EXPECT_FALSE(exists(out)) << c.args << " created " << out;
+    }
+}
+
+// Elapsed wall time of a command, in seconds.
+double timed(const std::string& args, CommandResult& r) {
+    const auto start = std::chrono::steady_clock::now();
+    r = sinew(args);
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+// --max-wall-time is honoured within 10% with a tiny report interval (rows are
+// written as they come, inside the limit). Measured twice: the run's own
+// wall time as it reports it, and the process's elapsed time, which may exceed
+// 1.1 x the limit by no more than what starting the process, building the
+// model and writing a two-row run costs (measured here, with a margin for the
+// machine's noise: twice the start-up, plus 0.2 s). Not a speed check: the limit is a behaviour.
+TEST(SimulateCli, WallTimeLimitIsHonouredWithATinyReportInterval) {
+    const std::string dir = tempDir();
+    CommandResult base, r;
+    const double startup = timed("simulate delp1990 --duration 0.001 --report-interval 0.001 --out " + dir + "/a", base);
+    ASSERT_EQ(base.code, 0) << base.output;
+    // 90 001 rows asked for; about a thousand fit in a second.
+    const double elapsed = timed("simulate delp1990 --duration 9 --report-interval 1e-4 --excite all=0.2 "
+                                 "--max-wall-time 1 --out " + dir + "/b",
+                                 r);
+    std::printf("start-up and model build %.2f s; run with --max-wall-time 1: %.2f s\n", startup, elapsed);
+    EXPECT_EQ(r.code, 1) << r.output;
+    EXPECT_NE(r.output.find("over the wall-time limit of 1 s"), std::string::npos) << r.output;
+    const size_t at = r.output.find(" s of wall time");
+    ASSERT_NE(at, std::string::npos) << r.output;
+    const double reported = std::stod(r.output.substr(r.output.rfind(" in ", at) + 4));
+    EXPECT_GE(reported, 1.0) << r.output;
+    EXPECT_LE(reported, 1.1) << r.output;
+    EXPECT_LE(elapsed, 1.1 + 2 * startup + 0.2) << r.output;
+    // The rows before the stop are there, and the header counts them.
+    const MotionTable states = readMotionFile(dir + "/b/states.sto");
+    EXPECT_GT(states.rows.size(), 10u);
+    EXPECT_LT(states.time.back(), 9.0);
+    EXPECT_TRUE(states.warnings.empty()) << states.warnings.front();
+    EXPECT_NEAR(states.time[1] - states.time[0], 1e-4, 1e-12);
+}
+
+// Excitations from a file: each refusal names the file, the line, the column
+// and, for a value, the time.
+TEST(SimulateCli, ExcitationFileRefusalsNameLineColumnAndTime) {
+    const std::string dir = tempDir();
+    std::ofstream(dir + "/high.sto") << "endheader\ntime\tsoleus_r\n0\t0.5\n0.05\t1.5\n";
+    CommandResult r = sinew("simulate delp1990 --duration 0.02 --excitations " + dir + "/high.sto --out " + dir + "/o");
+    EXPECT_EQ(r.code, 1) << r.output;
+    EXPECT_NE(r.output.find("high.sto:4: column 'soleus_r': excitations must lie in [0, 1], got 1.5 at time 0.05 s"),
+              std::string::npos)
+        << r.output;
+    std::ofstream(dir + "/unknown.csv") << "time,soleus_r,nosuch_r\n0,0.5,0.5\n";
+    r = sinew("simulate delp1990 --duration 0.02 --excitations " + dir + "/unknown.csv --out " + dir + "/o");
+    EXPECT_EQ(r.code, 1) << r.output;
+    EXPECT_NE(r.output.find("unknown.csv:1: column 'nosuch_r': is not a muscle of the model"), std::string::npos)
+        << r.output;
+    EXPECT_FALSE(exists(dir + "/o"));
 }
 
 // Input that only the simulation itself can check (an initial pose outside a
@@ -270,6 +349,37 @@ TEST(SimulateCli, DivergenceExitsNonZeroWithFiniteRows) {
     EXPECT_FALSE(hasNonFinite(states));
     EXPECT_FALSE(hasNonFinite(readMotionFile(dir + "/run/muscles.sto")));
     EXPECT_EQ(slurp(dir + "/run/states.sto").find("nan"), std::string::npos);
+    // The header counts the rows written before the stop.
+    EXPECT_TRUE(states.warnings.empty()) << states.warnings.front();
+}
+
+// A diverging CPODES run (a stiff knee-limit spring hit at 20 rad/s): CPODES's
+// own message blocks, which it prints on stderr from C code, are captured and
+// its last one is part of Sinew's one-line report.
+TEST(SimulateCli, DivergingCpodesRunReportsOneLine) {
+    std::string model = slurp(shippedModel("delp1990"));
+    const std::string line = "dynamics: {joint_limit_stiffness: 1.0, joint_limit_transition: 5.0, joint_damping: 0.0}";
+    const size_t at = model.find(line);
+    ASSERT_NE(at, std::string::npos) << "the delp1990 dynamics line changed";
+    model.replace(at, line.size(),
+                  "dynamics: {joint_limit_stiffness: 1.0e6, joint_limit_transition: 0.1, joint_damping: 0.0}");
+    const std::string dir = tempDir();
+    std::ofstream(dir + "/model.yaml") << model;
+    const CommandResult r = sinew("simulate " + dir + "/model.yaml --duration 0.2 --accuracy 0.5 "
+                                  "--speed knee_angle_r=-1146 --integrator cpodes --out " + dir + "/run");
+    EXPECT_EQ(r.code, 1) << r.output;
+    std::istringstream lines(r.output);
+    std::string text, error;
+    int mentions = 0;
+    while (std::getline(lines, text)) {
+        if (text.find("CPODES") != std::string::npos) ++mentions;
+        if (text.rfind("error: ", 0) == 0) error = text;
+    }
+    EXPECT_EQ(mentions, 1) << r.output;  // the error line only, no raw block
+    EXPECT_NE(error.find("is not finite (CPODES said, once: [CPODES ERROR] CPode At t = 0.0327"), std::string::npos)
+        << r.output;
+    EXPECT_EQ(error.find("e-324"), std::string::npos) << error;  // no time from a failed state
+    EXPECT_FALSE(hasNonFinite(readMotionFile(dir + "/run/states.sto")));
 }
 
 }  // namespace

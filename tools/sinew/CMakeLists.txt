@@ -1,7 +1,13 @@
-add_executable(sinew main.cpp common.cpp info.cpp sweep.cpp sensitivity.cpp surgery.cpp convert.cpp simulate.cpp analyze.cpp serve.cpp)
-target_link_libraries(sinew PRIVATE sinew_engine sinew_server CLI11::CLI11)
-target_compile_definitions(sinew PRIVATE SINEW_VERSION="${PROJECT_VERSION}"
-  SINEW_WEB_ROOT="${PROJECT_SOURCE_DIR}/tools/web/dist")
+# The subcommands as a library, so that tests can build the command line in
+# process (tests/integration/cli_options_test.cpp walks every option).
+add_library(sinew_commands STATIC common.cpp commands.cpp info.cpp sweep.cpp sensitivity.cpp surgery.cpp
+  convert.cpp simulate.cpp analyze.cpp serve.cpp)
+target_link_libraries(sinew_commands PUBLIC sinew_engine sinew_server CLI11::CLI11)
+target_include_directories(sinew_commands PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_definitions(sinew_commands PRIVATE SINEW_WEB_ROOT="${PROJECT_SOURCE_DIR}/tools/web/dist")
+add_executable(sinew main.cpp)
+target_link_libraries(sinew PRIVATE sinew_commands)
+target_compile_definitions(sinew PRIVATE SINEW_VERSION="${PROJECT_VERSION}")
 set_target_properties(sinew PROPERTIES BUILD_RPATH "$ORIGIN/../lib")
 # The command finds its plugins at run time; build them with it.
 foreach(plugin yaml csv zajac sto plot urdf osim thelen2003 millard2012)

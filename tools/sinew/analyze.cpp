@@ -12,6 +12,7 @@
 #include "motion/motion_file.h"
 #include "plugin/registry.h"
 #include "spec/model_error.h"
+#include "util/atomic_file.h"
 #include "util/model_path.h"
 
 namespace sinew {
@@ -34,6 +35,12 @@ std::string stem(const std::string& path) {
     std::string name = slash == std::string::npos ? path : path.substr(slash + 1);
     const size_t dot = name.find_last_of('.');
     return dot == std::string::npos || dot == 0 ? name : name.substr(0, dot);
+}
+
+std::string numberText(double v) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.6g", v);
+    return buf;
 }
 
 // The motion's frames as poses of the model (rad or m). Columns that name no
@@ -75,8 +82,14 @@ std::vector<std::vector<double>> posesOf(const Model& model, const MotionTable& 
         try {
             model.checkPose(q);
         } catch (const ModelError& e) {
-            throw ModelError(SourceLocation{motion.file, 0}, "",
-                             "frame at time " + std::to_string(motion.time[i]) + ": " + e.what());
+            // Say where in the file: the row's line, its time and the column of the coordinate.
+            const Diagnostic& d = e.diagnostics().front();
+            std::string column;
+            for (const auto& [j, c] : columns)
+                if (d.element == "coordinate '" + model.coordinates()[c].name + "'") column = motion.labels[j];
+            throw ModelError(SourceLocation{motion.file, motion.lines[i]},
+                             column.empty() ? d.element : "column '" + column + "'",
+                             "frame at time " + numberText(motion.time[i]) + " s: " + d.message);
         }
         poses.push_back(std::move(q));
     }
@@ -127,7 +140,7 @@ int runAnalyze(const AnalyzeOptions& o) {
             throw ModelError(SourceLocation{o.out, 0}, "", "--out: not a folder (give a folder, or a file ending in .csv)");
         checkOutputPaths({prefix + "Length.sto"}, {modelPath, o.motion});
     }
-    const MotionTable motion = readMotionFile(o.motion);
+    const MotionTable motion = readMotion(o.motion);
     const auto model = loadModel(modelPath, ModelOptions{!o.geometryOnly, o.rigidTendon});
     const std::vector<int> muscles = model->selectMuscles(o.muscles);
     const std::vector<std::vector<double>> poses = posesOf(*model, motion);
@@ -137,8 +150,10 @@ int runAnalyze(const AnalyzeOptions& o) {
     const Table t = analyzeMotion(*model, motion.time, poses, muscles, options);
 
     const auto& registry = PluginRegistry::instance();
+    OutputSet outputs;  // all files or none
     if (csv) {
-        registry.writerFor(o.out).write(t, o.out);
+        registry.writerFor(o.out).write(t, outputs.stage(o.out));
+        outputs.commit();
         std::printf("wrote %zu rows (%zu frames x %zu muscles) to %s\n", t.numRows(), poses.size(), muscles.size(),
                     o.out.c_str());
         return kExitOk;
@@ -163,8 +178,9 @@ int runAnalyze(const AnalyzeOptions& o) {
                                      : colon == std::string::npos
                                          ? camelCase(column)
                                          : camelCase(column.substr(0, colon)) + "_" + column.substr(colon + 1);
-        writer.write(quantityTable(t, column, muscles, *model, poses.size()), prefix + quantity + ".sto");
+        writer.write(quantityTable(t, column, muscles, *model, poses.size()), outputs.stage(prefix + quantity + ".sto"));
     }
+    outputs.commit();
     std::printf("wrote %zu files (%zu frames x %zu muscles) to %s*.sto\n", columns.size(), poses.size(),
                 muscles.size(), prefix.c_str());
     return kExitOk;
@@ -189,7 +205,7 @@ void addAnalyzeCommand(CLI::App& app, std::function<int()>& run) {
     cmd->add_option("--motion", o->motion, "motion file (.mot, .sto, .csv)")->required()->type_name("FILE");
     cmd->add_option("--out", o->out, "output folder for .sto files, or a .csv file")->required()->type_name("DIR|FILE");
     cmd->add_option("--muscles", o->muscles, "comma-separated names, group:NAME, or all")->type_name("LIST");
-    cmd->add_option("--activation", o->activation, "activation of every muscle, in [0, 1] (default 1)")
+    addNumberOption(cmd, "--activation", o->activation, "activation of every muscle, in [0, 1] (default 1)")
         ->type_name("A");
     cmd->add_flag("--geometry-only", o->geometryOnly, "lengths and moment arms only (no muscle models needed)");
     cmd->add_flag("--rigid-tendon", o->rigidTendon, "use every muscle's rigid-tendon variant");

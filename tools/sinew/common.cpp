@@ -1,6 +1,7 @@
 #include "common.h"
 
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <iostream>
@@ -18,6 +19,27 @@ namespace sinew {
 void addImportOptions(CLI::App* command, ModelSource& source) {
     command->add_flag("--floating-base", source.import.floatingBase,
                       "join the root segment to ground with a free 6-dof joint instead of a weld (URDF)");
+}
+
+const CLI::Validator& finiteNumber() {
+    // CLI11 converts with strtold, which takes "nan", "inf" and overflows to
+    // inf; each would then pass CLI::PositiveNumber (nan > 0 is false, but so
+    // is nan <= 0) and reach the engine as a parameter.
+    static const CLI::Validator check(
+        [](std::string& text) -> std::string {
+            char* end = nullptr;
+            const double v = std::strtod(text.c_str(), &end);
+            if (end == text.c_str()) return "";  // not a number at all: CLI11's conversion says so
+            if (!std::isfinite(v)) return "expected a finite number, got '" + text + "'";
+            return "";
+        },
+        "", "finite number");
+    return check;
+}
+
+CLI::Option* addNumberOption(CLI::App* command, const std::string& name, double& value,
+                             const std::string& description) {
+    return command->add_option(name, value, description)->check(finiteNumber());
 }
 
 bool isMuscleOverlay(const std::string& value) {
@@ -47,6 +69,12 @@ std::unique_ptr<Model> loadModel(const std::string& argument, ModelOptions optio
                   << "); put them in the model's geometry/ folder or set SINEW_GEOMETRY_PATH\n";
     }
     return std::make_unique<Model>(std::move(spec), options);
+}
+
+MotionTable readMotion(const std::string& path) {
+    MotionTable t = readMotionFile(path);
+    for (const auto& w : t.warnings) std::cerr << "warning: " << w << '\n';
+    return t;
 }
 
 namespace {

@@ -8,6 +8,7 @@
 
 #include "analysis/parallel.h"
 #include "model/model.h"
+#include "motion/motion_file.h"
 #include "plugin/registry.h"
 
 namespace sinew {
@@ -24,6 +25,16 @@ struct ModelSource {
 /// Adds `--floating-base` to a command that loads a model.
 void addImportOptions(CLI::App* command, ModelSource& source);
 
+/// Refuses a value that is not a finite number (`nan`, `inf`, `1e999`, which
+/// CLI11 reads as doubles) as a usage error. Every floating-point option of
+/// every subcommand is added through addNumberOption, which applies it;
+/// tests/integration/cli_options_test.cpp checks that none is missed.
+const CLI::Validator& finiteNumber();
+
+/// Adds a floating-point option that takes only finite numbers (finiteNumber).
+CLI::Option* addNumberOption(CLI::App* command, const std::string& name, double& value,
+                             const std::string& description);
+
 /// The rule for `--muscles VALUE`: VALUE is a muscle overlay file when it ends
 /// in .yaml or .yml and names an existing file; otherwise it selects muscles
 /// by name, group:NAME or all.
@@ -38,6 +49,9 @@ ModelSpec loadModelSpec(const std::string& argument, const ModelSource& source =
 std::unique_ptr<Model> loadModel(const std::string& argument, ModelOptions options = {}, bool needMeshes = false,
                                  const ModelSource& source = {});
 
+/// Reads a motion file (readMotionFile) and prints its warnings on stderr.
+MotionTable readMotion(const std::string& path);
+
 /// Refuses, before any work is done, outputs that cannot be written: a folder
 /// that does not exist or is not writable, a path that is a folder, two outputs
 /// that are the same file, or an output that is one of the inputs. Empty paths
@@ -47,6 +61,9 @@ void checkOutputPaths(const std::vector<std::string>& outputs, const std::vector
 /// A progress bar on stderr, only on a terminal and once the work has taken
 /// more than a second; `unit` names what is counted ("poses").
 ProgressCallback progressBar(const char* unit);
+
+/// Registers every subcommand below on `app` (what main() runs).
+void addCommands(CLI::App& app, std::function<int()>& run);
 
 /// Each subcommand registers itself and sets the function run when chosen.
 void addInfoCommand(CLI::App& app, std::function<int()>& run);

@@ -15,14 +15,7 @@ int main(int argc, char** argv) {
     app.add_option("--plugin-path", pluginPath, "extra folder(s) to search for plugins")->type_name("DIR");
 
     std::function<int()> run;
-    addInfoCommand(app, run);
-    addSweepCommand(app, run);
-    addSensitivityCommand(app, run);
-    addSurgeryCommand(app, run);
-    addConvertCommand(app, run);
-    addSimulateCommand(app, run);
-    addAnalyzeCommand(app, run);
-    addServeCommand(app, run);
+    addCommands(app, run);
 
     try {
         app.parse(argc, argv);

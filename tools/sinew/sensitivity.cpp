@@ -9,6 +9,7 @@
 #include "analysis/pose_grid.h"
 #include "analysis/sensitivity.h"
 #include "common.h"
+#include "util/atomic_file.h"
 #include "util/model_path.h"
 #include "model/model.h"
 #include "plugin/registry.h"
@@ -73,8 +74,8 @@ int runSensitivity(const SensitivityCliOptions& o) {
 
     const Sensitivity result = calcSensitivity(*model, options);
     const Table& t = result.table;
-    writer.write(t, o.out);
-    std::printf("wrote %zu rows (one per muscle) to %s\n", t.numRows(), o.out.c_str());
+    OutputSet outputs;  // the table and the plot, or neither
+    writer.write(t, outputs.stage(o.out));
 
     // The most sensitive muscles first, as the paper discusses them.
     const int dCol = t.findColumn("delta_theta0"), fCol = t.findColumn("force_change_percent");
@@ -98,8 +99,8 @@ int runSensitivity(const SensitivityCliOptions& o) {
                     t.number(r, qCol), t.number(r, t.findColumn("at_range_end")) != 0.0 ? "  (at range end)" : "");
     }
 
+    PlotRequest plot;
     if (plotter) {
-        PlotRequest plot;
         char title[200];
         std::snprintf(title, sizeof title, "%s: %s %s%.4g%%", model->spec().name.c_str(), o.parameter.c_str(), sign,
                       100.0 * options.change);
@@ -111,9 +112,11 @@ int runSensitivity(const SensitivityCliOptions& o) {
         plot.flagColumn = "at_range_end";
         plot.flagLabel = "peak at the end of the range";
         plot.otherLabel = "peak inside the range";
-        plotter->plot(t, plot, o.plot);
-        std::printf("wrote plot to %s\n", o.plot.c_str());
+        plotter->plot(t, plot, outputs.stage(o.plot));
     }
+    outputs.commit();
+    std::printf("wrote %zu rows (one per muscle) to %s\n", t.numRows(), o.out.c_str());
+    if (plotter) std::printf("wrote plot to %s\n", o.plot.c_str());
     std::fflush(stdout);  // the warnings follow the summary they are about
     for (const auto& w : result.warnings) std::cerr << "warning: " << w << '\n';
     return kExitOk;

@@ -6,14 +6,17 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <functional>
+#include <memory>
 #include <set>
+#include <stdexcept>
 
 #include "common.h"
 #include "motion/motion_file.h"
 #include "simulation/excitation.h"
 #include "simulation/simulation.h"
 #include "spec/model_error.h"
-#include "table/storage_file.h"
+#include "util/atomic_file.h"
 #include "util/model_path.h"
 
 namespace sinew {
@@ -34,6 +37,12 @@ std::pair<std::string, std::string> assignment(const std::string& item, const ch
     if (eq == std::string::npos || eq == 0 || eq + 1 == item.size())
         throw ModelError(kCommandLine, option, "expected NAME=VALUE, got '" + item + "'");
     return {item.substr(0, eq), item.substr(eq + 1)};
+}
+
+std::string numberText(double v) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.6g", v);
+    return buf;
 }
 
 double numberOf(const std::string& text, const std::string& what) {
@@ -76,18 +85,21 @@ void addExcitations(const Model& model, const std::vector<std::string>& items, S
 
 // Excitations over time: a column per muscle (plain name or /forceset/NAME...).
 void readExcitationFile(const Model& model, const std::string& path, SimulationOptions& options) {
-    const MotionTable t = readMotionFile(path);
+    const MotionTable t = readMotion(path);
     for (size_t j = 0; j < t.labels.size(); ++j) {
         std::string name = t.labels[j];
         if (name.rfind("/forceset/", 0) == 0) name = name.substr(10, name.find('/', 10) - 10);
         if (model.findMuscle(name) < 0)
-            throw ModelError(SourceLocation{path, 0}, "column '" + t.labels[j] + "'", "is not a muscle of the model");
+            throw ModelError(SourceLocation{path, t.labelLine}, "column '" + t.labels[j] + "'",
+                             "is not a muscle of the model");
         std::vector<double> u;
-        for (const auto& row : t.rows) {
-            if (!(row[j] >= 0 && row[j] <= 1))
-                throw ModelError(SourceLocation{path, 0}, "column '" + t.labels[j] + "'",
-                                 "excitations must lie in [0, 1], got " + std::to_string(row[j]));
-            u.push_back(row[j]);
+        for (size_t i = 0; i < t.rows.size(); ++i) {
+            const double v = t.rows[i][j];
+            if (!(v >= 0 && v <= 1))
+                throw ModelError(SourceLocation{path, t.lines[i]}, "column '" + t.labels[j] + "'",
+                                 "excitations must lie in [0, 1], got " + numberText(v) + " at time " +
+                                     numberText(t.time[i]) + " s");
+            u.push_back(v);
         }
         options.excitations[name] = piecewiseLinear(t.time, u);
     }
@@ -97,11 +109,14 @@ void readExcitationFile(const Model& model, const std::string& path, SimulationO
 // q(t), a SimmSpline through the frames (continuous velocity and acceleration).
 std::vector<std::string> readPrescription(const Model& model, const std::string& path, double duration,
                                           SimulationOptions& options) {
-    const MotionTable t = readMotionFile(path);
-    if (t.time.size() < 2) throw ModelError(SourceLocation{path, 0}, "", "a prescribed motion needs >= 2 frames");
+    const MotionTable t = readMotion(path);
+    if (t.time.size() < 2)
+        throw ModelError(SourceLocation{path, t.lines.front()}, "", "a prescribed motion needs >= 2 frames");
     for (size_t i = 1; i < t.time.size(); ++i)
         if (!(t.time[i] > t.time[i - 1]))
-            throw ModelError(SourceLocation{path, 0}, "time", "must increase strictly to be interpolated");
+            throw ModelError(SourceLocation{path, t.lines[i]}, "column 'time'",
+                             "must increase strictly to be interpolated, got " + numberText(t.time[i]) +
+                                 " s twice");
     if (duration > t.time.back() - t.time.front() + 1e-9)
         throw ModelError(SourceLocation{path, 0}, "time",
                          "the motion lasts " + std::to_string(t.time.back() - t.time.front()) +
@@ -125,10 +140,68 @@ std::vector<std::string> readPrescription(const Model& model, const std::string&
     return ignored;
 }
 
-void makeFolder(const std::string& dir) {
-    if (::mkdir(dir.c_str(), 0777) != 0 && errno != EEXIST)
-        throw ModelError(kCommandLine, "--out", "cannot create folder '" + dir + "': " + std::strerror(errno));
-}
+// An OpenSim Storage file (the layout of writeStorageFile) written a row at a
+// time as the simulation reports it, so that rows cost no memory and their
+// writing counts against --max-wall-time. The header says the rows a complete
+// run has; a run that stops early has its count written over it at finish()
+// (left-aligned in the same width: readers take the number before the spaces).
+class StorageStream {
+public:
+    StorageStream(const std::string& path, const std::string& shownPath, const std::string& name, const Table& t,
+                  long expectedRows, std::function<bool(size_t)> isAngle)
+        : path_(shownPath), file_(std::fopen(path.c_str(), "wb")), isAngle_(std::move(isAngle)) {
+        if (!file_) throw std::runtime_error("cannot write '" + shownPath + "': " + std::strerror(errno));
+        std::setvbuf(file_, nullptr, _IOFBF, 1 << 20);
+        std::fprintf(file_, "%s\nversion=1\nnRows=", name.c_str());
+        rowsAt_ = std::ftell(file_);
+        const std::string expected = std::to_string(expectedRows);
+        rowsWidth_ = expected.size();
+        std::fprintf(file_, "%s\nnColumns=%zu\ninDegrees=%s\nendheader\n", expected.c_str(), t.numColumns(),
+                     isAngle_ ? "yes" : "no");
+        for (size_t c = 0; c < t.numColumns(); ++c) std::fprintf(file_, "%s%s", c ? "\t" : "", t.column(c).name.c_str());
+        std::fputc('\n', file_);
+        check();
+    }
+    ~StorageStream() {
+        if (file_) std::fclose(file_);
+    }
+
+    void append(const Table& t, size_t row) {
+        for (size_t c = 0; c < t.numColumns(); ++c) {
+            double v = t.number(row, c);
+            if (isAngle_ && isAngle_(c)) v *= 180.0 / M_PI;
+            std::fprintf(file_, c ? "\t%.17g" : "%.17g", v);
+        }
+        std::fputc('\n', file_);
+        ++rows_;
+        if (rows_ % 64 == 0) check();
+    }
+
+    // Writes the row count into the header and closes the file.
+    void finish() {
+        std::string count = std::to_string(rows_);
+        if (count.size() < rowsWidth_) count.resize(rowsWidth_, ' ');
+        if (count.size() == rowsWidth_) {  // else the complete count already stands there
+            std::fflush(file_);
+            std::fseek(file_, rowsAt_, SEEK_SET);
+            std::fputs(count.c_str(), file_);
+        }
+        check();
+        const int closed = std::fclose(file_);
+        file_ = nullptr;
+        if (closed != 0) throw std::runtime_error("cannot write '" + path_ + "': " + std::strerror(errno));
+    }
+
+private:
+    void check() {
+        if (std::ferror(file_)) throw std::runtime_error("cannot write '" + path_ + "': " + std::strerror(errno));
+    }
+    std::string path_;
+    std::FILE* file_;
+    std::function<bool(size_t)> isAngle_;
+    long rowsAt_ = 0;
+    size_t rowsWidth_ = 0, rows_ = 0;
+};
 
 int runSimulate(const SimulateOptions& o) {
     const ModelSpec spec = loadModelSpec(o.model, o.source);
@@ -175,11 +248,13 @@ int runSimulate(const SimulateOptions& o) {
     const ProgressCallback bar = progressBar("ms simulated");
     if (bar) options.progress = [bar](double t, double T) { bar(static_cast<size_t>(t * 1000), static_cast<size_t>(T * 1000)); };
 
-    const SimulationResult r = simulate(spec, options);
-
-    if (!folderExists) makeFolder(o.out);
+    // Rows go to the files as they come (into a temporary folder: the files
+    // appear together when the run ends, or not at all if writing fails).
+    OutputSet outputs;
+    std::vector<std::unique_ptr<StorageStream>> streams;
+    const long expectedRows = static_cast<long>(std::ceil(o.duration / o.reportInterval - 1e-9)) + 1;
     // Degrees for rotational coordinates and their speeds, as OpenSim writes states.
-    const auto angleColumn = [&](const Table& t) {
+    const auto isAngle = [&kinematics](const Table& t) {
         return [&t, &kinematics](size_t c) {
             std::string name = t.column(c).name;
             if (name.size() > 2 && name.compare(name.size() - 2, 2, "_u") == 0) name.resize(name.size() - 2);
@@ -187,13 +262,27 @@ int runSimulate(const SimulateOptions& o) {
             return k >= 0 && kinematics.coordinates()[k].motion == MotionType::Rotational;
         };
     };
-    writeStorageFile(r.states, files[0], spec.name + "_states", angleColumn(r.states));
-    writeStorageFile(r.muscles, files[1], spec.name + "_muscles");
-    writeStorageFile(r.moments, files[2], spec.name + "_moments");
-    if (!options.prescribed.empty()) writeStorageFile(r.prescribedForces, files[3], spec.name + "_prescribed_forces");
+    options.keepRows = false;
+    options.onRow = [&](const SimulationResult& r, size_t row) {
+        const Table* tables[4] = {&r.states, &r.muscles, &r.moments, &r.prescribedForces};
+        if (streams.empty()) {
+            if (!folderExists) outputs.createFolder(o.out);
+            const char* names[4] = {"_states", "_muscles", "_moments", "_prescribed_forces"};
+            for (size_t i = 0; i < (options.prescribed.empty() ? 3u : 4u); ++i)
+                streams.push_back(std::make_unique<StorageStream>(
+                    outputs.stage(files[i]), files[i], spec.name + names[i], *tables[i], expectedRows,
+                    i == 0 ? std::function<bool(size_t)>(isAngle(r.states)) : std::function<bool(size_t)>()));
+        }
+        for (size_t i = 0; i < streams.size(); ++i) streams[i]->append(*tables[i], row);
+    };
+
+    const SimulationResult r = simulate(spec, options);
+
+    for (auto& s : streams) s->finish();
+    outputs.commit();
     std::printf("simulated %.4g s in %.3g s of wall time (%.1f x real time, %d steps, %s)\n", r.simulatedTime,
                 r.wallTime, r.realTimeFactor(), r.steps, o.integrator.c_str());
-    std::printf("wrote %zu rows to %sstates.sto, muscles.sto, moments.sto%s\n", r.states.numRows(), dir.c_str(),
+    std::printf("wrote %zu rows to %sstates.sto, muscles.sto, moments.sto%s\n", r.numRows, dir.c_str(),
                 options.prescribed.empty() ? "" : ", prescribed_forces.sto");
     if (!r.completed) {
         std::fprintf(stderr, "error: %s (the files hold the rows before it)\n", r.failure.c_str());
@@ -216,7 +305,7 @@ void addSimulateCommand(CLI::App& app, std::function<int()>& run) {
         "  sinew simulate delp1990 --duration 0.5 --excite group:plantarflexors=step:0:1@0.1 \\\n"
         "        --set knee_angle_r=-60 --integrator cpodes --out step");
     cmd->add_option("MODEL", o->model, "model file, folder with model.yaml, or shipped model name")->required();
-    cmd->add_option("--duration", o->duration, "simulated time (s)")->required()->check(CLI::PositiveNumber);
+    addNumberOption(cmd, "--duration", o->duration, "simulated time (s)")->required()->check(CLI::PositiveNumber);
     cmd->add_option("--excite", o->excite, "TARGET=EXCITATION; repeat, later ones win")->type_name("TARGET=U");
     cmd->add_option("--excitations", o->excitationFile, "excitations over time: a .sto or .csv with a time column "
                                                          "and one column per muscle (linear interpolation)")
@@ -225,20 +314,29 @@ void addSimulateCommand(CLI::App& app, std::function<int()>& run) {
     cmd->add_option("--set", o->set, "COORD=VALUE initial value")->type_name("COORD=VALUE");
     cmd->add_option("--speed", o->speed, "COORD=VALUE initial speed")->type_name("COORD=VALUE");
     cmd->add_option("--integrator", o->integrator, std::string("one of ") + integratorNames())->type_name("NAME");
-    cmd->add_option("--accuracy", o->accuracy, "integrator accuracy (default 1e-4)")->check(CLI::PositiveNumber);
-    cmd->add_option("--report-interval", o->reportInterval, "time between output rows (s, default 0.01)")
+    addNumberOption(cmd, "--accuracy", o->accuracy, "integrator accuracy (default 1e-4)")->check(CLI::PositiveNumber);
+    addNumberOption(cmd, "--report-interval", o->reportInterval, "time between output rows (s, default 0.01)")
         ->check(CLI::PositiveNumber);
-    cmd->add_option("--max-wall-time", o->maxWallTime, "stop after this much wall time (s, default 600)")
+    addNumberOption(cmd, "--max-wall-time", o->maxWallTime, "stop after this much wall time (s, default 600)")
         ->check(CLI::PositiveNumber);
     cmd->add_flag("--rigid-tendon", o->rigidTendon, "use every muscle's rigid-tendon variant (no fiber state)");
-    cmd->add_option("--rigid-below", o->rigidBelow,
+    addNumberOption(cmd, "--rigid-below", o->rigidBelow,
                     "muscles with tendon slack length < R optimal fiber lengths use a rigid tendon (default 1; 0: "
                     "every tendon compliant)")
         ->type_name("R")
         ->check(CLI::NonNegativeNumber);
     addImportOptions(cmd, o->source);
     cmd->add_option("--out", o->out, "output folder (created if missing)")->required()->type_name("DIR");
-    cmd->callback([o, &run] { run = [o] { return runSimulate(*o); }; });
+    cmd->callback([o, &run] {
+        // A usage error, before anything is read: an interval that would give
+        // more rows than a run may write (1e-12 s gives 1e12).
+        if (o->duration / o->reportInterval + 1 > kMaxReportRows)
+            throw CLI::ValidationError("--report-interval",
+                                       numberText(o->reportInterval) + " s over --duration " + numberText(o->duration) +
+                                           " s gives more than " + std::to_string(kMaxReportRows) +
+                                           " rows; give a longer interval or a shorter duration");
+        run = [o] { return runSimulate(*o); };
+    });
 }
 
 }  // namespace sinew

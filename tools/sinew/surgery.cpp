@@ -11,6 +11,7 @@
 #include "plugin/registry.h"
 #include "spec/model_error.h"
 #include "surgery/surgery.h"
+#include "util/atomic_file.h"
 #include "util/model_path.h"
 
 namespace sinew {
@@ -43,8 +44,10 @@ Table comparisonTable(const Model& model, const Table& pre, const Table& post) {
             t.addNumberColumn(std::string("pre_") + k + ":" + c.name);
             t.addNumberColumn(std::string("post_") + k + ":" + c.name);
         }
+    // Text columns: a change relative to a pre-operative 0 is an empty field
+    // (docs/surgery-plans.md), as the printed summary's "n/a", not "nan".
     for (const auto& c : coords)
-        for (const char* k : kinds) t.addNumberColumn(std::string("change_percent_") + k + ":" + c.name);
+        for (const char* k : kinds) t.addTextColumn(std::string("change_percent_") + k + ":" + c.name);
     t.appendRows(pre.numRows());
     for (size_t r = 0; r < pre.numRows(); ++r) {
         size_t col = 0;
@@ -59,7 +62,11 @@ Table comparisonTable(const Model& model, const Table& pre, const Table& post) {
         for (const auto& c : coords)
             for (const char* k : kinds) {
                 const std::string name = std::string(k) + ":" + c.name;
-                t.set(r, col++, percentChange(pre.number(r, pre.findColumn(name)), post.number(r, post.findColumn(name))));
+                const double change =
+                    percentChange(pre.number(r, pre.findColumn(name)), post.number(r, post.findColumn(name)));
+                char text[32] = "";
+                if (!std::isnan(change)) std::snprintf(text, sizeof text, "%.10g", change);
+                t.set(r, col++, std::string(text));
             }
     }
     return t;
@@ -173,19 +180,20 @@ int runSurgery(const SurgeryOptions& o) {
     const MuscleSweep before = sweepMuscles(pre, grid, muscles, options);
     const MuscleSweep after = sweepMuscles(post, grid, muscles, options);
 
-    // Everything is computed before anything is written.
-    ::mkdir(o.out.c_str(), 0755);
-    struct stat st;
-    if (::stat(o.out.c_str(), &st) != 0 || !S_ISDIR(st.st_mode))
-        throw ModelError(SourceLocation{o.out, 0}, "", "cannot create the output folder");
+    // Everything is computed before anything is written, and the files
+    // appear together or not at all (a folder made for them goes again).
+    OutputSet outputs;
+    try {
+        outputs.createFolder(o.out);
+    } catch (const std::exception& e) {
+        throw ModelError(SourceLocation{o.out, 0}, "", std::string("cannot create the output folder: ") + e.what());
+    }
     postSpec.sourceFile = o.out + "/model.yaml";
-    writeModelFile(postSpec, o.out + "/model.yaml");
-    csv.write(before.muscles, o.out + "/pre.csv");
-    csv.write(after.muscles, o.out + "/post.csv");
-    csv.write(comparisonTable(pre, before.totals, after.totals), o.out + "/comparison.csv");
-    std::printf("plan %s: %zu operation(s) on %s\n", plan.name.c_str(), plan.operations.size(), modelFile.c_str());
-    for (const auto& op : plan.operations) std::printf("  %d. %s\n", op.index, op.description.c_str());
-    std::printf("wrote %s/model.yaml, pre.csv, post.csv, comparison.csv\n", o.out.c_str());
+    writeModelFile(postSpec, outputs.stage(o.out + "/model.yaml"));
+    csv.write(before.muscles, outputs.stage(o.out + "/pre.csv"));
+    csv.write(after.muscles, outputs.stage(o.out + "/post.csv"));
+    csv.write(comparisonTable(pre, before.totals, after.totals), outputs.stage(o.out + "/comparison.csv"));
+    bool plotted = false;
     if (grid.axes.size() == 1) {
         const int x = grid.axes[0].coordinate;
         const Table curves = directionCurves(pre, x, before.muscles, after.muscles, muscles.size());
@@ -197,12 +205,17 @@ int runSurgery(const SurgeryOptions& o) {
         r.xLabel = r.xColumn + " (" + displayUnit(pre.coordinates()[x].motion) + ")";
         r.yLabel = "moment about " + r.xColumn + " (N m)";
         try {
-            registry.plotterFor(o.out + "/moments.png").plot(curves, r, o.out + "/moments.png");
-            std::printf("wrote %s/moments.png\n", o.out.c_str());
+            registry.plotterFor(o.out + "/moments.png").plot(curves, r, outputs.stage(o.out + "/moments.png"));
+            plotted = true;
         } catch (const std::exception& e) {
             std::fprintf(stderr, "warning: no plot: %s\n", e.what());
         }
     }
+    outputs.commit();
+    std::printf("plan %s: %zu operation(s) on %s\n", plan.name.c_str(), plan.operations.size(), modelFile.c_str());
+    for (const auto& op : plan.operations) std::printf("  %d. %s\n", op.index, op.description.c_str());
+    std::printf("wrote %s/model.yaml, pre.csv, post.csv, comparison.csv\n", o.out.c_str());
+    if (plotted) std::printf("wrote %s/moments.png\n", o.out.c_str());
     printSummary(pre, grid, before.totals, after.totals);
     return kExitOk;
 }
@@ -224,7 +237,7 @@ void addSurgeryCommand(CLI::App& app, std::function<int()>& run) {
     cmd->add_option("--vary", o->vary, "COORD=FROM:TO:STEP (or COORD=V1,V2,...)")->type_name("COORD=FROM:TO:STEP");
     cmd->add_option("--set", o->set, "COORD=VALUE for a coordinate held fixed")->type_name("COORD=VALUE");
     cmd->add_option("--muscles", o->muscles, "comma-separated names, group:NAME, or all")->type_name("LIST");
-    cmd->add_option("--activation", o->activation, "activation of every muscle, in [0, 1] (default 1)")->type_name("A");
+    addNumberOption(cmd, "--activation", o->activation, "activation of every muscle, in [0, 1] (default 1)")->type_name("A");
     cmd->add_flag("--rigid-tendon", o->rigidTendon, "use every muscle's rigid-tendon variant");
     cmd->add_option("--threads", o->threads, "worker threads (0: all cores)")->check(CLI::NonNegativeNumber);
     cmd->callback([o, &run] { run = [o] { return runSurgery(*o); }; });

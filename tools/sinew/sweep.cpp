@@ -11,6 +11,7 @@
 #include "model/model.h"
 #include "plugin/registry.h"
 #include "spec/model_error.h"
+#include "util/atomic_file.h"
 #include "util/model_path.h"
 
 namespace sinew {
@@ -148,18 +149,18 @@ int runSweep(const SweepOptions& o) {
         throw ModelError(SourceLocation{}, "", "--y: no column '" + o.plotY + "' in the sweep output");
 
     if (!o.print.empty()) printPivot(*model, grid, muscles, result.muscles, o.print);
-    writer.write(result.muscles, o.out);
+    OutputSet outputs;  // all files or none
+    writer.write(result.muscles, outputs.stage(o.out));
+    if (totalsWriter) totalsWriter->write(result.totals, outputs.stage(o.totals));
+    if (plotter) plotter->plot(result.muscles, plot, outputs.stage(o.plot));
+    outputs.commit();
     std::printf("wrote %zu rows (%zu poses x %zu muscles) to %s%s\n", result.muscles.numRows(), grid.size(),
                 muscles.size(), o.out.c_str(), writer.writesSeveralFiles() ? " (one file per quantity: NAME_<Quantity>.sto)" : "");
     if (totalsWriter) {
-        totalsWriter->write(result.totals, o.totals);
         std::printf("wrote totals over %zu muscles to %s\n", muscles.size(), o.totals.c_str());
         printTotalsSummary(*model, grid, result.totals);
     }
-    if (plotter) {
-        plotter->plot(result.muscles, plot, o.plot);
-        std::printf("wrote plot to %s\n", o.plot.c_str());
-    }
+    if (plotter) std::printf("wrote plot to %s\n", o.plot.c_str());
     return kExitOk;
 }
 }  // namespace
@@ -188,7 +189,7 @@ void addSweepCommand(CLI::App& app, std::function<int()>& run) {
                     "added to the model and swept")
         ->type_name("LIST|FILE");
     addImportOptions(cmd, o->source);
-    cmd->add_option("--activation", o->activation, "activation of every muscle, in [0, 1] (default 1)")
+    addNumberOption(cmd, "--activation", o->activation, "activation of every muscle, in [0, 1] (default 1)")
         ->type_name("A");
     cmd->add_flag("--rigid-tendon", o->rigidTendon, "use every muscle's rigid-tendon variant");
     cmd->add_option("--out", o->out, "output file (.csv, or .sto for OpenSim's MuscleAnalysis files)")
