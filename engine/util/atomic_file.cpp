@@ -94,6 +94,19 @@ std::string OutputSet::stage(const std::string& path) {
     return pattern + "/" + nameOf(path);
 }
 
+void OutputSet::write(const std::string& path, const std::function<void(const std::string&)>& write) {
+    const std::string staged = stage(path);
+    try {
+        write(staged);
+    } catch (const std::exception& e) {
+        std::string message = e.what();
+        for (const auto& f : folders_)
+            for (size_t at = message.find(f.temporary); at != std::string::npos; at = message.find(f.temporary, at))
+                message.replace(at, f.temporary.size(), f.destination);
+        throw std::runtime_error(message);
+    }
+}
+
 void OutputSet::commit() {
     struct Move {
         std::string to, replaced;  // replaced: where the file it replaced waits, or ""

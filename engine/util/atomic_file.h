@@ -36,6 +36,10 @@ public:
     /// (a writer that writes a family of files) are moved too. Throws
     /// std::runtime_error naming the folder if it cannot hold the set.
     std::string stage(const std::string& path);
+    /// Calls `write` with stage(path); an exception from it comes out as
+    /// std::runtime_error with the temporary folders in its message replaced
+    /// by the folders the files are for (the user never sees the staging).
+    void write(const std::string& path, const std::function<void(const std::string& staged)>& write);
     /// Moves every staged file into place (in name order). Throws
     /// std::runtime_error naming the file that could not be moved, after
     /// undoing the moves before it.

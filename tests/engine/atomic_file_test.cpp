@@ -100,6 +100,20 @@ TEST(OutputSet, AFolderItMadeGoesAgainWhenTheCommitFails) {
     EXPECT_EQ(namesIn(dir), (std::vector<std::string>{"y.csv"}));
 }
 
+// A writer's error names the file the user asked for, not the staging folder.
+TEST(OutputSet, AWritersErrorNamesTheDestination) {
+    const std::string dir = tempDir();
+    std::string message;
+    try {
+        OutputSet set;
+        set.write(dir + "/a.csv", [](const std::string& path) { throw std::invalid_argument("cannot write " + path); });
+    } catch (const std::runtime_error& e) {
+        message = e.what();
+    }
+    EXPECT_EQ(message, "cannot write " + dir + "/a.csv");
+    EXPECT_TRUE(namesIn(dir).empty());
+}
+
 TEST(OutputSet, AFolderThatCannotHoldTheSetIsNamed) {
     OutputSet set;
     try {

@@ -204,6 +204,13 @@ TEST(SimulateCli, ExcitationFileRefusalsNameLineColumnAndTime) {
     EXPECT_EQ(r.code, 1) << r.output;
     EXPECT_NE(r.output.find("unknown.csv:1: column 'nosuch_r': is not a muscle of the model"), std::string::npos)
         << r.output;
+    // A prescribed motion's time that does not increase: its line.
+    std::ofstream(dir + "/still.mot") << "inDegrees=yes\nendheader\ntime\tknee_angle_r\n0\t-10\n0.1\t-20\n0.1\t-30\n";
+    r = sinew("simulate delp1990 --duration 0.05 --prescribe " + dir + "/still.mot --out " + dir + "/o");
+    EXPECT_EQ(r.code, 1) << r.output;
+    EXPECT_NE(r.output.find("still.mot:6: column 'time': must increase strictly to be interpolated, got 0.1 s twice"),
+              std::string::npos)
+        << r.output;
     EXPECT_FALSE(exists(dir + "/o"));
 }
 

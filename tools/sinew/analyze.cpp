@@ -152,7 +152,7 @@ int runAnalyze(const AnalyzeOptions& o) {
     const auto& registry = PluginRegistry::instance();
     OutputSet outputs;  // all files or none
     if (csv) {
-        registry.writerFor(o.out).write(t, outputs.stage(o.out));
+        outputs.write(o.out, [&](const std::string& path) { registry.writerFor(o.out).write(t, path); });
         outputs.commit();
         std::printf("wrote %zu rows (%zu frames x %zu muscles) to %s\n", t.numRows(), poses.size(), muscles.size(),
                     o.out.c_str());
@@ -178,7 +178,9 @@ int runAnalyze(const AnalyzeOptions& o) {
                                      : colon == std::string::npos
                                          ? camelCase(column)
                                          : camelCase(column.substr(0, colon)) + "_" + column.substr(colon + 1);
-        writer.write(quantityTable(t, column, muscles, *model, poses.size()), outputs.stage(prefix + quantity + ".sto"));
+        outputs.write(prefix + quantity + ".sto", [&](const std::string& path) {
+            writer.write(quantityTable(t, column, muscles, *model, poses.size()), path);
+        });
     }
     outputs.commit();
     std::printf("wrote %zu files (%zu frames x %zu muscles) to %s*.sto\n", columns.size(), poses.size(),

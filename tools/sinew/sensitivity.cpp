@@ -75,7 +75,7 @@ int runSensitivity(const SensitivityCliOptions& o) {
     const Sensitivity result = calcSensitivity(*model, options);
     const Table& t = result.table;
     OutputSet outputs;  // the table and the plot, or neither
-    writer.write(t, outputs.stage(o.out));
+    outputs.write(o.out, [&](const std::string& path) { writer.write(t, path); });
 
     // The most sensitive muscles first, as the paper discusses them.
     const int dCol = t.findColumn("delta_theta0"), fCol = t.findColumn("force_change_percent");
@@ -112,7 +112,7 @@ int runSensitivity(const SensitivityCliOptions& o) {
         plot.flagColumn = "at_range_end";
         plot.flagLabel = "peak at the end of the range";
         plot.otherLabel = "peak inside the range";
-        plotter->plot(t, plot, outputs.stage(o.plot));
+        outputs.write(o.plot, [&](const std::string& path) { plotter->plot(t, plot, path); });
     }
     outputs.commit();
     std::printf("wrote %zu rows (one per muscle) to %s\n", t.numRows(), o.out.c_str());

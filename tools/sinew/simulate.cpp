@@ -118,7 +118,7 @@ std::vector<std::string> readPrescription(const Model& model, const std::string&
                              "must increase strictly to be interpolated, got " + numberText(t.time[i]) +
                                  " s twice");
     if (duration > t.time.back() - t.time.front() + 1e-9)
-        throw ModelError(SourceLocation{path, 0}, "time",
+        throw ModelError(SourceLocation{path, t.lines.back()}, "column 'time'",
                          "the motion lasts " + std::to_string(t.time.back() - t.time.front()) +
                              " s, shorter than --duration");
     std::vector<std::string> ignored;

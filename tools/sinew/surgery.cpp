@@ -189,10 +189,11 @@ int runSurgery(const SurgeryOptions& o) {
         throw ModelError(SourceLocation{o.out, 0}, "", std::string("cannot create the output folder: ") + e.what());
     }
     postSpec.sourceFile = o.out + "/model.yaml";
-    writeModelFile(postSpec, outputs.stage(o.out + "/model.yaml"));
-    csv.write(before.muscles, outputs.stage(o.out + "/pre.csv"));
-    csv.write(after.muscles, outputs.stage(o.out + "/post.csv"));
-    csv.write(comparisonTable(pre, before.totals, after.totals), outputs.stage(o.out + "/comparison.csv"));
+    outputs.write(o.out + "/model.yaml", [&](const std::string& path) { writeModelFile(postSpec, path); });
+    outputs.write(o.out + "/pre.csv", [&](const std::string& path) { csv.write(before.muscles, path); });
+    outputs.write(o.out + "/post.csv", [&](const std::string& path) { csv.write(after.muscles, path); });
+    outputs.write(o.out + "/comparison.csv",
+                  [&](const std::string& path) { csv.write(comparisonTable(pre, before.totals, after.totals), path); });
     bool plotted = false;
     if (grid.axes.size() == 1) {
         const int x = grid.axes[0].coordinate;
@@ -205,7 +206,9 @@ int runSurgery(const SurgeryOptions& o) {
         r.xLabel = r.xColumn + " (" + displayUnit(pre.coordinates()[x].motion) + ")";
         r.yLabel = "moment about " + r.xColumn + " (N m)";
         try {
-            registry.plotterFor(o.out + "/moments.png").plot(curves, r, outputs.stage(o.out + "/moments.png"));
+            outputs.write(o.out + "/moments.png", [&](const std::string& path) {
+                registry.plotterFor(o.out + "/moments.png").plot(curves, r, path);
+            });
             plotted = true;
         } catch (const std::exception& e) {
             std::fprintf(stderr, "warning: no plot: %s\n", e.what());

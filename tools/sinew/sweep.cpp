@@ -150,9 +150,9 @@ int runSweep(const SweepOptions& o) {
 
     if (!o.print.empty()) printPivot(*model, grid, muscles, result.muscles, o.print);
     OutputSet outputs;  // all files or none
-    writer.write(result.muscles, outputs.stage(o.out));
-    if (totalsWriter) totalsWriter->write(result.totals, outputs.stage(o.totals));
-    if (plotter) plotter->plot(result.muscles, plot, outputs.stage(o.plot));
+    outputs.write(o.out, [&](const std::string& path) { writer.write(result.muscles, path); });
+    if (totalsWriter) outputs.write(o.totals, [&](const std::string& path) { totalsWriter->write(result.totals, path); });
+    if (plotter) outputs.write(o.plot, [&](const std::string& path) { plotter->plot(result.muscles, plot, path); });
     outputs.commit();
     std::printf("wrote %zu rows (%zu poses x %zu muscles) to %s%s\n", result.muscles.numRows(), grid.size(),
                 muscles.size(), o.out.c_str(), writer.writesSeveralFiles() ? " (one file per quantity: NAME_<Quantity>.sto)" : "");
