@@ -59,8 +59,10 @@ TEST(CliOptions, EveryNumericOptionRefusesNonFiniteValues) {
             std::string message;
             if (parse(name, flag, "abc", message) != Outcome::UsageOfValue) continue;  // takes text
             numeric.insert(name + " " + flag);
-            EXPECT_NE(parse(name, flag, "1", message), Outcome::UsageOfValue)
-                << name << " " << flag << " refuses 1: " << message;
+            // A plain number is taken (1 for counts, 0.5 for fractions such as --change).
+            EXPECT_TRUE(parse(name, flag, "1", message) != Outcome::UsageOfValue ||
+                        parse(name, flag, "0.5", message) != Outcome::UsageOfValue)
+                << name << " " << flag << " refuses 1 and 0.5: " << message;
             for (const char* bad : {"nan", "NaN", "-nan", "inf", "-inf", "infinity", "1e999"})
                 EXPECT_EQ(parse(name, flag, bad, message), Outcome::UsageOfValue)
                     << "sinew " << name << " " << flag << " " << bad << " is accepted";
