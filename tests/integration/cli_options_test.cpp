@@ -75,6 +75,43 @@ TEST(CliOptions, EveryNumericOptionRefusesNonFiniteValues) {
         EXPECT_TRUE(numeric.count(expected)) << expected << " was not found to be numeric";
 }
 
+// Options whose value carries numbers in text (COORD=VALUE, COORD=FROM:TO:STEP,
+// TARGET=U, 5%, FROM:TO) refuse a non-finite number in any place at parse time,
+// as a usage error, and still take a well-formed value.
+TEST(CliOptions, CompoundValuesRefuseNonFiniteNumbers) {
+    struct Case {
+        const char *subcommand, *option, *good;
+        std::vector<std::string> bad;
+    };
+    const std::vector<Case> cases = {
+        {"sweep", "--set", "hip_flexion_r=10", {"hip_flexion_r=nan", "hip_flexion_r=inf", "hip_flexion_r=1e999"}},
+        {"sweep", "--vary", "knee_angle_r=-90:0:5", {"knee_angle_r=nan:0:5", "knee_angle_r=-90:inf:5",
+                                                    "knee_angle_r=-90:0:NaN", "knee_angle_r=1,2,inf"}},
+        {"surgery", "--set", "hip_flexion_r=10", {"hip_flexion_r=-inf"}},
+        {"surgery", "--vary", "knee_angle_r=-90:0:5", {"knee_angle_r=-90:0:nan"}},
+        {"sensitivity", "--change", "5%", {"nan%", "inf%", "nan", "-infinity"}},
+        {"sensitivity", "--set", "knee_angle_r=-20", {"knee_angle_r=nan"}},
+        {"sensitivity", "--range", "-30:20", {"nan:20", "-30:inf"}},
+        {"simulate", "--excite", "all=0.3", {"all=nan", "soleus_r=inf"}},
+        {"simulate", "--set", "knee_angle_r=-20", {"knee_angle_r=nan"}},
+        {"simulate", "--speed", "knee_angle_r=1", {"knee_angle_r=1e999"}},
+    };
+    for (const Case& c : cases) {
+        std::string message;
+        EXPECT_NE(parse(c.subcommand, c.option, c.good, message), Outcome::UsageOfValue)
+            << c.subcommand << " " << c.option << " " << c.good << ": " << message;
+        for (const std::string& bad : c.bad) {
+            ASSERT_EQ(parse(c.subcommand, c.option, bad, message), Outcome::UsageOfValue)
+                << "sinew " << c.subcommand << " " << c.option << " " << bad << " is accepted";
+            EXPECT_NE(message.find(c.option), std::string::npos) << message;
+            EXPECT_NE(message.find("expected finite numbers"), std::string::npos) << message;
+        }
+    }
+    // A name before '=' is not a number, even when it reads as one.
+    std::string message;
+    EXPECT_NE(parse("sweep", "--set", "inf=10", message), Outcome::UsageOfValue) << message;
+}
+
 TEST(CliOptions, TheMessageNamesTheOptionAndTheValue) {
     std::string message;
     ASSERT_EQ(parse("simulate", "--rigid-below", "nan", message), Outcome::UsageOfValue);

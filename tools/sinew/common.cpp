@@ -1,5 +1,6 @@
 #include "common.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -34,6 +35,31 @@ const CLI::Validator& finiteNumber() {
             return "";
         },
         "", "finite number");
+    return check;
+}
+
+const CLI::Validator& finiteNumbersIn() {
+    // Values such as COORD=VALUE, COORD=FROM:TO:STEP, TARGET=0.3, 5% or FROM:TO
+    // are parsed after the model is loaded; their numbers are checked here, at
+    // parse time, so that a non-finite one is a usage error like any other.
+    // Only what follows the first '=' is looked at: names before it stay free.
+    static const CLI::Validator check(
+        [](std::string& text) -> std::string {
+            const size_t eq = text.find('=');
+            const std::string values = eq == std::string::npos ? text : text.substr(eq + 1);
+            size_t begin = 0;
+            while (begin <= values.size()) {
+                const size_t end = std::min(values.find_first_of(":,;%() ", begin), values.size());
+                const std::string token = values.substr(begin, end - begin);
+                char* stop = nullptr;
+                const double v = token.empty() ? 0.0 : std::strtod(token.c_str(), &stop);
+                if (!token.empty() && *stop == '\0' && !std::isfinite(v))
+                    return "expected finite numbers, got '" + token + "' in '" + text + "'";
+                begin = end + 1;
+            }
+            return "";
+        },
+        "", "finite numbers");
     return check;
 }
 

@@ -31,6 +31,11 @@ void addImportOptions(CLI::App* command, ModelSource& source);
 /// tests/integration/cli_options_test.cpp checks that none is missed.
 const CLI::Validator& finiteNumber();
 
+/// Refuses a compound value (COORD=VALUE, COORD=FROM:TO:STEP, TARGET=U, 5%,
+/// FROM:TO) any of whose numbers after the first '=' is not finite, as a usage
+/// error. Applied to every option whose value carries numbers in text.
+const CLI::Validator& finiteNumbersIn();
+
 /// Adds a floating-point option that takes only finite numbers (finiteNumber).
 CLI::Option* addNumberOption(CLI::App* command, const std::string& name, double& value,
                              const std::string& description);

@@ -152,15 +152,15 @@ void addSensitivityCommand(CLI::App& app, std::function<int()>& run) {
         ->type_name("NAME");
     cmd->add_option("--change", o->change, "relative change: 5%, -5%, or a fraction such as 0.05")
         ->required()
-        ->type_name("PERCENT");
+        ->check(finiteNumbersIn())->type_name("PERCENT");
     cmd->add_option("--muscles", o->muscles, "comma-separated names, group:NAME, or all (default)")->type_name("LIST");
     cmd->add_option("--coordinate", o->coordinate,
                     "search over this coordinate for every muscle (default: per muscle, the largest |moment arm|)")
         ->type_name("COORD");
-    cmd->add_option("--set", o->set, "COORD=VALUE for a coordinate held fixed (deg)")->type_name("COORD=VALUE");
+    cmd->add_option("--set", o->set, "COORD=VALUE for a coordinate held fixed (deg)")->check(finiteNumbersIn())->type_name("COORD=VALUE");
     cmd->add_option("--range", o->range,
                     "search FROM:TO deg instead of the coordinate's range; may go past it, with a warning")
-        ->type_name("FROM:TO");
+        ->check(finiteNumbersIn())->type_name("FROM:TO");
     cmd->add_flag("--rigid-tendon", o->rigidTendon, "use every muscle's rigid-tendon variant");
     cmd->add_option("--out", o->out, "output file, one row per muscle (.csv)")->required()->type_name("FILE");
     cmd->add_option("--plot", o->plot, "also draw delta_theta0 and force_change_percent as bar charts (.svg or .png)")

@@ -306,13 +306,13 @@ void addSimulateCommand(CLI::App& app, std::function<int()>& run) {
         "        --set knee_angle_r=-60 --integrator cpodes --out step");
     cmd->add_option("MODEL", o->model, "model file, folder with model.yaml, or shipped model name")->required();
     addNumberOption(cmd, "--duration", o->duration, "simulated time (s)")->required()->check(CLI::PositiveNumber);
-    cmd->add_option("--excite", o->excite, "TARGET=EXCITATION; repeat, later ones win")->type_name("TARGET=U");
+    cmd->add_option("--excite", o->excite, "TARGET=EXCITATION; repeat, later ones win")->check(finiteNumbersIn())->type_name("TARGET=U");
     cmd->add_option("--excitations", o->excitationFile, "excitations over time: a .sto or .csv with a time column "
                                                          "and one column per muscle (linear interpolation)")
         ->type_name("FILE");
     cmd->add_option("--prescribe", o->prescribe, "motion file whose coordinates are prescribed")->type_name("FILE");
-    cmd->add_option("--set", o->set, "COORD=VALUE initial value")->type_name("COORD=VALUE");
-    cmd->add_option("--speed", o->speed, "COORD=VALUE initial speed")->type_name("COORD=VALUE");
+    cmd->add_option("--set", o->set, "COORD=VALUE initial value")->check(finiteNumbersIn())->type_name("COORD=VALUE");
+    cmd->add_option("--speed", o->speed, "COORD=VALUE initial speed")->check(finiteNumbersIn())->type_name("COORD=VALUE");
     cmd->add_option("--integrator", o->integrator, std::string("one of ") + integratorNames())->type_name("NAME");
     addNumberOption(cmd, "--accuracy", o->accuracy, "integrator accuracy (default 1e-4)")->check(CLI::PositiveNumber);
     addNumberOption(cmd, "--report-interval", o->reportInterval, "time between output rows (s, default 0.01)")

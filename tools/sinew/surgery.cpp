@@ -237,8 +237,8 @@ void addSurgeryCommand(CLI::App& app, std::function<int()>& run) {
     cmd->add_option("MODEL", o->model, "model file, folder with model.yaml, or shipped model name")->required();
     cmd->add_option("PLAN", o->plan, "surgery plan (.yaml)")->required();
     cmd->add_option("--out", o->out, "output folder")->required()->type_name("DIR");
-    cmd->add_option("--vary", o->vary, "COORD=FROM:TO:STEP (or COORD=V1,V2,...)")->type_name("COORD=FROM:TO:STEP");
-    cmd->add_option("--set", o->set, "COORD=VALUE for a coordinate held fixed")->type_name("COORD=VALUE");
+    cmd->add_option("--vary", o->vary, "COORD=FROM:TO:STEP (or COORD=V1,V2,...)")->check(finiteNumbersIn())->type_name("COORD=FROM:TO:STEP");
+    cmd->add_option("--set", o->set, "COORD=VALUE for a coordinate held fixed")->check(finiteNumbersIn())->type_name("COORD=VALUE");
     cmd->add_option("--muscles", o->muscles, "comma-separated names, group:NAME, or all")->type_name("LIST");
     addNumberOption(cmd, "--activation", o->activation, "activation of every muscle, in [0, 1] (default 1)")->type_name("A");
     cmd->add_flag("--rigid-tendon", o->rigidTendon, "use every muscle's rigid-tendon variant");

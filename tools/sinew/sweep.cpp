@@ -182,8 +182,8 @@ void addSweepCommand(CLI::App& app, std::function<int()>& run) {
         "        --totals totals.csv --plot ankle.png --y moment:ankle_angle_r --plot-total --out ankle.csv");
     cmd->add_option("MODEL", o->model, "model file, folder with model.yaml, or shipped model name")->required();
     cmd->add_option("--vary", o->vary, "COORD=FROM:TO:STEP (or COORD=V1,V2,...); repeat for a grid")
-        ->type_name("COORD=FROM:TO:STEP");
-    cmd->add_option("--set", o->set, "COORD=VALUE for a coordinate held fixed")->type_name("COORD=VALUE");
+        ->check(finiteNumbersIn())->type_name("COORD=FROM:TO:STEP");
+    cmd->add_option("--set", o->set, "COORD=VALUE for a coordinate held fixed")->check(finiteNumbersIn())->type_name("COORD=VALUE");
     cmd->add_option("--muscles", o->muscles,
                     "comma-separated names, group:NAME, or all; or a muscle overlay file (.yaml) whose muscles are "
                     "added to the model and swept")
