@@ -1,14 +1,16 @@
-// Shortest paths over a cylinder and a sphere (OpenSim's WrapCylinder and
+// Wrapping over a cylinder and a sphere as OpenSim 4.6 does it (WrapCylinder,
 // WrapSphere), in the surface's own frame W: a cylinder's axis is z through the
 // origin; a sphere is centred at the origin.
 //
-// The wrapped path P -> T1 -> (arc on the surface) -> T2 -> S is the shortest one
-// that goes round the surface the chosen way: a helix on the cylinder (a
-// straight line once the cylinder is unrolled), a great-circle arc on the
-// sphere. Being shortest, its length is stationary in T1 and T2, so its
-// derivative is that of |P - T1| + |T2 - S| with T1, T2 held on the surface: the
-// moment arms stay exact with the tangent points treated as points of W's body
-// (wraps in a row add their tangent points' own motion: path_points.h).
+// The sphere's path P -> T1 -> (great-circle arc) -> T2 -> S is the shortest one
+// round the chosen side. The cylinder's is OpenSim's, which is not the shortest
+// helix: the tangent points are on the right tangent lines across the axis, but
+// their heights along it come from the plane through P, S and an apex on the
+// surface (WrapCylinder::wrapLine), then, only when the muscle has more than one
+// wrap, are slid until P-T1 and T2-S meet the spiral within 0.1 degrees
+// (_make_spiral_path, _adjust_tangent_point). The moment arms are OpenSim's
+// (MomentArmSolver: unit tension along the path, the tangent points as points
+// of the surface's body), which equal -dL/dq only where that path is shortest.
 #pragma once
 
 #include "model/simbody.h"
@@ -24,18 +26,28 @@ struct WrapQuadrant {
 /// "all", "+x", "-x", "+y", "-y", "+z", "-z".
 WrapQuadrant parseQuadrant(const std::string& quadrant);
 
+/// What a wrap did to a stretch (OpenSim's WrapObject::WrapAction): a
+/// mandatory wrap (the straight stretch cuts the surface) is taken on the first
+/// stretch that has one; otherwise the wrap bends the stretch it lengthens least.
+enum class WrapStatus { NoWrap, InsideRadius, Wrapped, Mandatory };
+
 struct WrapResult {
     bool wrapped = false;
     SimTK::Vec3 t1, t2;  ///< tangent points in W (m)
     double arc = 0.0;    ///< length of the path on the surface between them (m)
+    WrapStatus status = WrapStatus::NoWrap;
 };
 
 /// Wraps segment P-S (in W) over the cylinder of `radius` and `length` (along z,
-/// centred). No wrap when P or S is inside the radius; without a quadrant, when
-/// the straight segment clears the cylinder; with one, when it clears it on the
-/// quadrant's side. The way round is the shorter one that passes over the
-/// quadrant's side. The contact must reach within the cylinder's length.
-WrapResult wrapCylinder(const SimTK::Vec3& p, const SimTK::Vec3& s, double radius, double length, WrapQuadrant q);
+/// centred), by OpenSim's WrapCylinder::wrapLine. No wrap when P or S is inside
+/// the radius; without a quadrant, unless the straight segment cuts the
+/// infinite cylinder; with one, when P or S is on the quadrant's side and the
+/// segment neither cuts the cylinder nor passes it on the other side. Both
+/// tangent points beyond the cylinder's length: no wrap. `adjustTangents`
+/// (OpenSim does it for a muscle with more than one wrap) slides them towards
+/// tangency with the spiral.
+WrapResult wrapCylinder(const SimTK::Vec3& p, const SimTK::Vec3& s, double radius, double length, WrapQuadrant q,
+                        bool adjustTangents = false);
 
 /// Wraps segment P-S (in W) over the sphere of `radius`, in the plane through P,
 /// S and the centre, with the same rules as the cylinder.
