@@ -134,7 +134,6 @@ std::vector<std::array<double, 3>> GeometryWorkspace::activePointsInGround(int m
     std::vector<std::array<double, 3>> out;
     if (pathIndices) pathIndices->clear();
     for (const auto& p : impl_->points) {
-        if (p.extra) continue;
         out.push_back({p.p_G[0], p.p_G[1], p.p_G[2]});
         if (pathIndices) pathIndices->push_back(p.wrap >= 0 ? -1 : p.pathIndex);
     }

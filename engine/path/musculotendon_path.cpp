@@ -40,8 +40,10 @@ void compileWraps(const Model::Impl& m, const MuscleSpec& ms, MusculotendonPath&
         w.quadrant = parseQuadrant(s->quadrant);
         w.rangeBegin = pw.rangeBegin < 1 ? 0 : pw.rangeBegin - 1;
         w.rangeEnd = pw.rangeEnd < 1 ? last : pw.rangeEnd - 1;
+        w.adjustTangents = ms.wraps.size() > 1;
         path.wraps.push_back(w);
     }
+    path.numPathWraps = static_cast<int>(ms.wraps.size());
 }
 
 }  // namespace
@@ -88,12 +90,18 @@ void compileMusculotendonPaths(Model::Impl& m) {
         // Each mobility of c is looked at alone: its own mobilizer and each
         // follower of c (a follower below c's mobilizer moves points relative
         // to others that c's mobilizer moves too).
+        // With several wraps, OpenSim's tension pulls some tangent points along
+        // the directions to where they were first seen (path_points.h): those
+        // forces are not in equilibrium on a rigidly moved path, so OpenSim's
+        // moment arms about such a coordinate are not zero (Rajagopal's
+        // gastrocnemii about the hip and pelvis, up to 0.6 mm); they are kept.
+        const bool rigidMotionCounts = path.numPathWraps > 1;
         auto splitsPath = [&](const std::vector<uint64_t>& movedBits, int bit) {
             bool moved = false, still = false;
             for (const auto& p : path.points) ((movedBits[p.body] >> bit) & 1 ? moved : still) = true;
             // A wrap surface's body carries tangent points.
             for (const auto& w : path.wraps) ((movedBits[w.body] >> bit) & 1 ? moved : still) = true;
-            return moved && still;
+            return moved && (still || rigidMotionCounts);
         };
         std::vector<int> spanned;
         for (int c = 0; c < nc; ++c) {

@@ -37,12 +37,16 @@ struct CompiledWrap {
     double radius = 0, length = 0;       ///< m (length: cylinder only)
     WrapQuadrant quadrant;
     int rangeBegin = 0, rangeEnd = 0;    ///< 0-based indices of the path points it may act between, inclusive
+    /// Cylinder: slide the tangent points to tangency with the spiral, as
+    /// OpenSim does when the muscle has more than one wrap.
+    bool adjustTangents = false;
 };
 
 struct MusculotendonPath {
     std::string muscle;
     std::vector<CompiledPathPoint> points;
     std::vector<CompiledWrap> wraps;     ///< applied in order
+    int numPathWraps = 0;                ///< the muscle's wraps, inactive surfaces included (OpenSim counts them)
 };
 
 }  // namespace sinew

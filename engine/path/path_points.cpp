@@ -1,6 +1,9 @@
 #include "path/path_points.h"
 
 #include <algorithm>
+#include <array>
+#include <cmath>
+#include <optional>
 
 namespace sinew {
 
@@ -24,134 +27,136 @@ DrivenPose calcDrivenPose(const DrivenFrame& df, double q) {
 namespace {
 
 WrapResult wrapInW(const CompiledWrap& w, const SimTK::Vec3& a, const SimTK::Vec3& b) {
-    return w.kind == CompiledWrap::Kind::Cylinder ? wrapCylinder(a, b, w.radius, w.length, w.quadrant)
-                                                  : wrapSphere(a, b, w.radius, w.quadrant);
+    return w.kind == CompiledWrap::Kind::Cylinder
+               ? wrapCylinder(a, b, w.radius, w.length, w.quadrant, w.adjustTangents)
+               : wrapSphere(a, b, w.radius, w.quadrant);
 }
 
-// The wrap's tangent points for the stretch a-b, if it bends it.
-bool wrapStretch(const CompiledWrap& w, const SimTK::Vec3& a_G, const SimTK::Vec3& b_G, const SimTK::Mat33& R_GB,
-                 const SimTK::Vec3& p_GB, WrapResult& r) {
+// The wrap's tangent points for the stretch a-b (in ground), in W.
+WrapResult wrapStretch(const CompiledWrap& w, const SimTK::Vec3& a_G, const SimTK::Vec3& b_G, const SimTK::Mat33& R_GB,
+                       const SimTK::Vec3& p_GB) {
     // Points in the surface frame W: x_W = X_BW^-1 (R_GB^T (x_G - p_GB)).
     const SimTK::Mat33 R_GW = R_GB * w.X_BW.R().asMat33();
     const SimTK::Vec3 o_G = p_GB + R_GB * w.X_BW.p();
-    const SimTK::Vec3 a = ~R_GW * (a_G - o_G), b = ~R_GW * (b_G - o_G);
-    r = wrapInW(w, a, b);
-    return r.wrapped;
+    return wrapInW(w, ~R_GW * (a_G - o_G), ~R_GW * (b_G - o_G));
 }
 
-// A wrap as applied: its stretch's ends as they were then.
-struct AppliedWrap {
-    int wrap;
-    ActivePoint a, b;
-    SimTK::Vec3 h1, h2;  // dL/dT1, dL/dT2 not yet accounted for (ground)
-};
-thread_local std::vector<AppliedWrap> applied;
-
-SimTK::Vec3 unitOrZero(const SimTK::Vec3& d) {
-    const double n = d.norm();
-    return n > 0 ? d / n : SimTK::Vec3(0);
-}
-
-// The extra terms for tangent points whose straight neighbour a later wrap
-// replaced (path_points.h).
-void addChainTerms(const MusculotendonPath& path, const PoseView& v, std::vector<ActivePoint>& pts) {
-    bool any = false;
-    for (AppliedWrap& aw : applied) {
-        size_t i1 = 0;
-        while (pts[i1].wrap != aw.wrap) ++i1;
-        const ActivePoint &t1 = pts[i1], &t2 = pts[i1 + 1];
-        const ActivePoint &prev = pts[i1 - 1], &next = pts[i1 + 2];
-        aw.h1 = aw.h2 = SimTK::Vec3(0);
-        // dL/dT = -u_final (straight) + u_wrapped (the arc, the path being shortest for a, b).
-        if (prev.p_G != aw.a.p_G) aw.h1 = unitOrZero(aw.a.p_G - t1.p_G) - unitOrZero(prev.p_G - t1.p_G), any = true;
-        if (next.p_G != aw.b.p_G) aw.h2 = unitOrZero(aw.b.p_G - t2.p_G) - unitOrZero(next.p_G - t2.p_G), any = true;
-    }
-    if (!any) return;
-    constexpr double kStep = 1e-6;  // m; central differences of the geometry, ~1e-10 accurate
-    for (size_t j = applied.size(); j-- > 0;) {
-        const AppliedWrap& aw = applied[j];
-        if (aw.h1 == SimTK::Vec3(0) && aw.h2 == SimTK::Vec3(0)) continue;
-        const CompiledWrap& w = path.wraps[aw.wrap];
-        const SimTK::Mat33& R = v.R_GB[w.body];
-        const SimTK::Mat33 R_GW = R * w.X_BW.R().asMat33();
-        const SimTK::Vec3 o = v.p_GB[w.body] + R * w.X_BW.p();
-        const SimTK::Vec3 h1 = ~R_GW * aw.h1, h2 = ~R_GW * aw.h2;
-        SimTK::Vec3 ends[2] = {~R_GW * (aw.a.p_G - o), ~R_GW * (aw.b.p_G - o)};
-        for (int e = 0; e < 2; ++e) {
-            // (J_e^T h)_d = h1 . dT1/dx_d + h2 . dT2/dx_d, x the end e in W.
-            SimTK::Vec3 aW(0);
-            for (int d = 0; d < 3; ++d) {
-                SimTK::Vec3 lo[2] = {ends[0], ends[1]}, hi[2] = {ends[0], ends[1]};
-                lo[e][d] -= kStep;
-                hi[e][d] += kStep;
-                const WrapResult rl = wrapInW(w, lo[0], lo[1]), rh = wrapInW(w, hi[0], hi[1]);
-                if (!rl.wrapped || !rh.wrapped) continue;  // at the edge of wrapping
-                aW[d] = (SimTK::dot(h1, rh.t1 - rl.t1) + SimTK::dot(h2, rh.t2 - rl.t2)) / (2 * kStep);
-            }
-            const SimTK::Vec3 a = R_GW * aW;
-            const ActivePoint& end = e == 0 ? aw.a : aw.b;
-            // dT relative to the surface: the end's own motion minus the surface body's at it.
-            ActivePoint moving = end, withSurface = end;
-            moving.extra = withSurface.extra = true;
-            moving.wrap = withSurface.wrap = -1;
-            moving.arcToNext = withSurface.arcToNext = -1.0;
-            moving.direction = a;
-            withSurface.body = w.body;
-            withSurface.ds_G = SimTK::Vec3(0);
-            withSurface.coordinate = -1;
-            withSurface.direction = -a;
-            pts.push_back(moving);
-            pts.push_back(withSurface);
-            // An end that is itself a tangent point also moves on its own surface.
-            if (end.wrap >= 0)
-                for (size_t k = 0; k < j; ++k)
-                    if (applied[k].wrap == end.wrap) (end.arcToNext >= 0 ? applied[k].h1 : applied[k].h2) += a;
+// Takes wrap k's tangent points out of the path.
+void removeTangentPoints(std::vector<ActivePoint>& pts, int k) {
+    for (size_t i = 0; i < pts.size(); ++i)
+        if (pts[i].wrap == k) {
+            pts.erase(pts.begin() + i, pts.begin() + i + 2);
+            return;
         }
-    }
 }
 
+// OpenSim's cached location in ground of each wrap's two tangent points,
+// once read (path_points.h).
+using SeenLocations = std::vector<std::array<std::optional<SimTK::Vec3>, 2>>;
+
+// OpenSim reads a point's location in ground: a tangent point's is kept from then on.
+void see(const ActivePoint& pt, SeenLocations& seen) {
+    if (pt.wrap < 0) return;
+    std::optional<SimTK::Vec3>& s = seen[pt.wrap][pt.arcToNext >= 0 ? 0 : 1];
+    if (!s) s = pt.seen_G;
+}
+
+// Wrap k over the first stretch between its range's active points that the
+// straight path cuts, else over the one it lengthens least. Returns the status
+// of the last stretch looked at (OpenSim keeps that one), or nullopt when the
+// range has no active point (OpenSim then stops wrapping the path).
+std::optional<WrapStatus> applyWrap(const CompiledWrap& w, int k, const PoseView& v, std::vector<ActivePoint>& pts,
+                                    SeenLocations& seen) {
+    // The range's first and last active path points, as positions in the path.
+    size_t start = pts.size(), end = pts.size();
+    for (size_t i = 0; i < pts.size(); ++i) {
+        if (pts[i].wrap >= 0 || pts[i].pathIndex < w.rangeBegin || pts[i].pathIndex > w.rangeEnd) continue;
+        if (start == pts.size()) start = i;
+        end = i;
+    }
+    if (start == pts.size()) return std::nullopt;
+    const SimTK::Mat33& R = v.R_GB[w.body];
+    const SimTK::Vec3& p = v.p_GB[w.body];
+    const SimTK::Mat33 R_GW = R * w.X_BW.R().asMat33();
+    const SimTK::Vec3 o = p + R * w.X_BW.p();
+    WrapStatus status = WrapStatus::NoWrap;
+    size_t best = pts.size();
+    double bestIncrease = SimTK::Infinity;
+    WrapResult bestResult;
+    for (size_t i = start; i < end; ++i) {
+        const ActivePoint &a = pts[i], &b = pts[i + 1];
+        // Not the arc between another wrap's own tangent points.
+        if (a.wrap >= 0 && a.wrap == b.wrap) continue;
+        const WrapResult r = wrapStretch(w, a.p_G, b.p_G, R, p);
+        status = r.status;
+        if (r.status == WrapStatus::Mandatory) {
+            best = i, bestResult = r;
+            break;
+        }
+        if (r.status != WrapStatus::Wrapped) continue;
+        // GeometryPath::calcPathLengthChange, from the ends' locations in ground as read.
+        see(a, seen);
+        see(b, seen);
+        const double wrapped = (o + R_GW * r.t1 - a.seen_G).norm() + r.arc + (b.seen_G - (o + R_GW * r.t2)).norm();
+        const double increase = wrapped - (b.seen_G - a.seen_G).norm();
+        if (increase < bestIncrease) best = i, bestIncrease = increase, bestResult = r;
+    }
+    if (best == pts.size()) return status;
+    // The tangent points ride on the surface's body.
+    ActivePoint t1, t2;
+    for (ActivePoint* t : {&t1, &t2}) {
+        t->body = w.body;
+        t->ds_G = SimTK::Vec3(0);
+        t->coordinate = -1;
+        t->pathIndex = pts[best].pathIndex;
+        t->wrap = k;
+    }
+    t1.station = w.X_BW * bestResult.t1;
+    t2.station = w.X_BW * bestResult.t2;
+    t1.p_G = p + R * t1.station;
+    t2.p_G = p + R * t2.station;
+    t1.seen_G = seen[k][0] ? *seen[k][0] : t1.p_G;
+    t2.seen_G = seen[k][1] ? *seen[k][1] : t2.p_G;
+    t1.arcToNext = bestResult.arc;
+    pts.insert(pts.begin() + best + 1, {t1, t2});
+    return status;
+}
+
+// OpenSim's GeometryPath::applyWrapObjects: with several wraps, each in turn
+// is taken out and applied again to the path the others left, up to 8 rounds,
+// until the length changes by less than 0.5 mm in a round.
 void applyWraps(const MusculotendonPath& path, const PoseView& v, std::vector<ActivePoint>& pts) {
-    const bool chainable = path.wraps.size() > 1;
-    if (chainable) applied.clear();
-    for (size_t k = 0; k < path.wraps.size(); ++k) {
-        const CompiledWrap& w = path.wraps[k];
-        const SimTK::Mat33& R = v.R_GB[w.body];
-        const SimTK::Vec3& p = v.p_GB[w.body];
-        size_t best = pts.size();
-        double bestIncrease = 0;
-        WrapResult bestResult;
-        for (size_t i = 0; i + 1 < pts.size(); ++i) {
-            const ActivePoint &a = pts[i], &b = pts[i + 1];
-            // Only straight stretches between points in the wrap's range.
-            if (a.arcToNext >= 0 || a.pathIndex < w.rangeBegin || b.pathIndex > w.rangeEnd) continue;
-            if (a.wrap >= 0 && a.wrap == b.wrap) continue;
-            WrapResult r;
-            if (!wrapStretch(w, a.p_G, b.p_G, R, p, r)) continue;
-            const SimTK::Mat33 R_GW = R * w.X_BW.R().asMat33();
-            const SimTK::Vec3 o = p + R * w.X_BW.p();
-            const double wrapped = (o + R_GW * r.t1 - a.p_G).norm() + r.arc + (b.p_G - (o + R_GW * r.t2)).norm();
-            const double increase = wrapped - (b.p_G - a.p_G).norm();
-            if (best == pts.size() || increase < bestIncrease) best = i, bestIncrease = increase, bestResult = r;
+    const int n = static_cast<int>(path.wraps.size());
+    const int rounds = path.numPathWraps < 2 ? 1 : 8;
+    // Per-thread scratch: no allocation per evaluation once warm.
+    thread_local std::vector<int> order;
+    thread_local std::vector<WrapStatus> status;
+    thread_local SeenLocations seen;
+    order.resize(n);
+    for (int i = 0; i < n; ++i) order[i] = i;
+    status.assign(n, WrapStatus::NoWrap);
+    seen.assign(n, {});
+    double lastLength = SimTK::Infinity;
+    for (int round = 0; round < rounds; ++round) {
+        for (int i = 0; i < n; ++i) {
+            const int k = order[i];
+            removeTangentPoints(pts, k);
+            const std::optional<WrapStatus> s = applyWrap(path.wraps[k], k, v, pts, seen);
+            if (!s) return;
+            status[i] = *s;
         }
-        if (best == pts.size()) continue;
-        // The tangent points ride on the surface's body.
-        ActivePoint t1, t2;
-        for (ActivePoint* t : {&t1, &t2}) {
-            t->body = w.body;
-            t->ds_G = SimTK::Vec3(0);
-            t->coordinate = -1;
-            t->pathIndex = pts[best].pathIndex;
-            t->wrap = static_cast<int>(k);
+        // GeometryPath::calcLengthAfterPathComputation reads every point.
+        for (const ActivePoint& pt : pts) see(pt, seen);
+        const double length = pathLength(pts);
+        if (std::fabs(length - lastLength) < 0.0005) break;
+        lastLength = length;
+        // The second wrap found an end inside its surface after the first did
+        // not wrap: OpenSim swaps the first two and drops the first wrap's points.
+        if (round == 0 && n > 1 && status[0] == WrapStatus::NoWrap && status[1] == WrapStatus::InsideRadius) {
+            std::swap(order[0], order[1]);
+            removeTangentPoints(pts, 0);
         }
-        t1.station = w.X_BW * bestResult.t1;
-        t2.station = w.X_BW * bestResult.t2;
-        t1.p_G = p + R * t1.station;
-        t2.p_G = p + R * t2.station;
-        t1.arcToNext = bestResult.arc;
-        if (chainable) applied.push_back({static_cast<int>(k), pts[best], pts[best + 1], {}, {}});
-        pts.insert(pts.begin() + best + 1, {t1, t2});
     }
-    if (chainable && applied.size() > 1) addChainTerms(path, v, pts);
 }
 
 }  // namespace
@@ -185,6 +190,7 @@ void collectActivePoints(const MusculotendonPath& path, const PoseView& v, std::
         p.body = b;
         p.station = s;
         p.p_G = v.p_GB[b] + v.R_GB[b] * s;
+        p.seen_G = p.p_G;
         p.ds_G = cp.kind == CompiledPathPoint::Kind::Fixed ? SimTK::Vec3(0) : v.R_GB[b] * ds;
         p.coordinate = cp.locationCoordinate;
         p.pathIndex = index;
@@ -193,27 +199,17 @@ void collectActivePoints(const MusculotendonPath& path, const PoseView& v, std::
     if (!path.wraps.empty()) applyWraps(path, v, out);
 }
 
-namespace {
-// The path's own points, without the extra terms after them.
-size_t numPathPoints(const std::vector<ActivePoint>& pts) {
-    size_t n = pts.size();
-    while (n > 0 && pts[n - 1].extra) --n;
-    return n;
-}
-}  // namespace
-
 double pathLength(const std::vector<ActivePoint>& pts) {
     double L = 0.0;
-    const size_t n = numPathPoints(pts);
+    const size_t n = pts.size();
     for (size_t i = 1; i < n; ++i)
-        L += pts[i - 1].arcToNext >= 0 ? pts[i - 1].arcToNext : (pts[i].p_G - pts[i - 1].p_G).norm();
+        L += pts[i - 1].arcToNext >= 0 ? pts[i - 1].arcToNext : (pts[i].seen_G - pts[i - 1].seen_G).norm();
     return L;
 }
 
 double pathLengthAndDirections(const std::vector<ActivePoint>& pts, std::vector<SimTK::Vec3>& g) {
-    const size_t n = numPathPoints(pts);
-    g.resize(pts.size());
-    for (size_t i = n; i < pts.size(); ++i) g[i] = pts[i].direction;
+    const size_t n = pts.size();
+    g.resize(n);
     double L = 0.0;
     SimTK::Vec3 ePrev(0);
     for (size_t i = 0; i < n; ++i) {
@@ -221,10 +217,11 @@ double pathLengthAndDirections(const std::vector<ActivePoint>& pts, std::vector<
         if (i + 1 < n && pts[i].arcToNext >= 0) {
             L += pts[i].arcToNext;
         } else if (i + 1 < n) {
-            const SimTK::Vec3 d = pts[i + 1].p_G - pts[i].p_G;
+            const SimTK::Vec3 d = pts[i + 1].seen_G - pts[i].seen_G;
             const double len = d.norm();
             L += len;
-            if (len > 0) e = d / len;
+            const bool rigid = pts[i].body == pts[i + 1].body && pts[i].coordinate < 0 && pts[i + 1].coordinate < 0;
+            if (len > 0 && !rigid) e = d / len;
         }
         g[i] = ePrev - e;
         ePrev = e;

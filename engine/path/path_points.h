@@ -21,7 +21,11 @@ DrivenPose calcDrivenPose(const DrivenFrame& frame, double q);
 struct ActivePoint {
     int body;               ///< Simbody body carrying it
     SimTK::Vec3 station;    ///< location in that body (m)
-    SimTK::Vec3 p_G;        ///< location in ground
+    SimTK::Vec3 p_G;        ///< location in ground (where the tension pulls it)
+    /// Where the path's straight stretches meet it (m, ground): p_G, except for
+    /// a tangent point that a later round of wrapping moved after OpenSim had
+    /// first read its location in ground, which OpenSim then keeps (applyWraps).
+    SimTK::Vec3 seen_G;
     SimTK::Vec3 ds_G;       ///< derivative of its own location along `coordinate`, in ground
     int coordinate;         ///< coordinate its location depends on (moving or driven point), or -1
     int pathIndex = -1;     ///< index of the path point it is; a tangent point takes its predecessor's
@@ -29,11 +33,6 @@ struct ActivePoint {
     /// >= 0: the path goes from here to the next point over a wrap surface, this
     /// long (m), instead of straight; that stretch moves rigidly with the surface.
     double arcToNext = -1.0;
-    /// An extra derivative term, not a point of the path: it only adds
-    /// `direction` . dp/dq (p moving as described above) to dL/dq, and the
-    /// tension pulls it with -T `direction`. Extra terms follow the path's points.
-    bool extra = false;
-    SimTK::Vec3 direction{0};
 };
 
 /// Body poses and coordinate values a path is evaluated at.
@@ -46,26 +45,28 @@ struct PoseView {
 
 /// Fills `out` with the active points of `path` (conditional points outside
 /// their range left out; moving points clamped to their coordinate's range),
-/// then applies the path's wraps in order: each wrap bends the one stretch
-/// between consecutive points in its range that it lengthens least (OpenSim's
-/// GeometryPath::applyWrapObjects), inserting its two tangent points.
+/// then applies the path's wraps as OpenSim's GeometryPath::applyWrapObjects
+/// does: each wrap bends the first stretch between consecutive points of its
+/// range that the straight path cuts (a mandatory wrap), else the one it
+/// lengthens least, inserting its two tangent points; with several wraps, up
+/// to 8 rounds of taking each out and applying it again to what the others
+/// left, until the length changes by less than 0.5 mm.
 ///
-/// A wrap's tangent points are a function of the stretch's ends P and S in the
-/// surface's frame; the path is shortest in them for those ends, so they enter
-/// the derivative as points of the surface's body. When a later wrap replaces
-/// a tangent point's straight neighbour (two wraps in a row) the length is no
-/// longer stationary in it: with u the unit vectors from the tangent point T to
-/// its neighbour as wrapped and as it finally is, dL/dT = u_wrapped - u_final
-/// (along the surface). Its motion relative to the surface, dT = J_P dP + J_S dS
-/// (J from central differences of the wrap's geometry alone), is then appended
-/// as extra terms: J_P^T h at P moving with P, and minus that at P moving with
-/// the surface's body (likewise for S; a P that is itself a tangent point passes
-/// it on to its own wrap). Paths without chained wraps get no extra terms.
+/// The tangent points are points of the surface's body, as OpenSim's
+/// MomentArmSolver takes them: the moment arms are those of unit tension along
+/// the straight stretches (wrap_geometry.h).
+///
+/// With several wraps, OpenSim's lengths and directions use each tangent
+/// point's location in ground as it was when first read (Point caches it for
+/// the pose; PathWrapPoint::setLocation does not invalidate it), while the
+/// wrapping itself and the point of application use its current location:
+/// ActivePoint::seen_G and p_G.
 void collectActivePoints(const MusculotendonPath& path, const PoseView& pose, std::vector<ActivePoint>& out);
 
-/// Length of the path through `points`, and for each point g_i = e_{i-1} - e_i,
-/// the sum of the unit vectors of its two segments (dL/dp_i; zero-length
-/// segments contribute 0). The tension T pulls point i with force -T g_i. A
+/// Length of the path through `points` (straight stretches between their
+/// seen_G), and for each point g_i = e_{i-1} - e_i, the sum of the unit vectors
+/// of its two segments (dL/dp_i; zero-length segments, and segments between two
+/// points fixed on one body, contribute 0, as in OpenSim's GeometryPath::produceForces). The tension T pulls point i with force -T g_i. A
 /// stretch over a wrap surface counts its arc length and has no direction: it
 /// moves rigidly with its surface, and the path is shortest, so its tangent
 /// points contribute only through their straight neighbours.
