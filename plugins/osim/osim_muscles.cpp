@@ -165,11 +165,13 @@ bool curve(Context& ctx, const XMLElement* e, const char* tag, const char* key, 
     return f != nullptr;
 }
 
-// OpenSim's quadrant ("x" is "+x") in Sinew's words.
+// OpenSim's quadrant ("x" is "+x"; WrapObject.cpp also takes "X", "ALL",
+// "All", and "Unassigned" for all) in Sinew's words.
 std::string quadrantOf(Context& ctx, const XMLElement* w) {
     std::string q = childText(w, "quadrant");
-    if (q.empty() || q == "all") return "all";
+    if (q.empty() || q == "all" || q == "ALL" || q == "All" || q == "Unassigned") return "all";
     if (q.size() == 1) q = "+" + q;
+    if (q.size() == 2 && q[1] >= 'X' && q[1] <= 'Z') q[1] = static_cast<char>(q[1] - 'X' + 'x');
     if (q.size() != 2 || (q[0] != '+' && q[0] != '-') || q[1] < 'x' || q[1] > 'z') {
         ctx.error(child(w, "quadrant"), describe(w), "<quadrant>: expected all, x, y, z, +x, ..., -z, got '" + q + "'");
         return "all";

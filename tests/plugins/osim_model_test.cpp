@@ -276,7 +276,7 @@ TEST_F(osim_model, MuscleClassesCoordinateFlagsAndWrapObjectsAreRead) {
     text.replace(text.find("<Body name=\"b\"><mass>1</mass>"), std::string("<Body name=\"b\"><mass>1</mass>").size(),
                  "<Body name=\"b\"><mass>1</mass><WrapObjectSet><objects>"
                  "<WrapSphere name=\"ball\"><translation>0.1 0 0</translation><xyz_body_rotation>0 0 0</xyz_body_rotation>"
-                 "<radius>0.05</radius><quadrant>-y</quadrant></WrapSphere>"
+                 "<radius>0.05</radius><quadrant>-Y</quadrant></WrapSphere>"
                  "<WrapEllipsoid name=\"egg\"><dimensions>0.1 0.2 0.3</dimensions></WrapEllipsoid>"
                  "<WrapTorus name=\"ring\"><inner_radius>0.01</inner_radius><outer_radius>0.05</outer_radius></WrapTorus>"
                  "</objects></WrapObjectSet>");
@@ -315,7 +315,7 @@ TEST_F(osim_model, MuscleClassesCoordinateFlagsAndWrapObjectsAreRead) {
     EXPECT_EQ(spec.muscles[2].model, "zajac");
     EXPECT_FALSE(spec.muscles[2].rigidTendon);
 
-    // The sphere is kept with its frame, radius and quadrant; each muscle uses it.
+    // The sphere is kept with its frame, radius and quadrant (OpenSim also takes "-Y"); each muscle uses it.
     ASSERT_EQ(spec.wrapSurfaces.size(), 1u);
     EXPECT_EQ(spec.wrapSurfaces[0].name, "ball");
     EXPECT_EQ(spec.wrapSurfaces[0].kind, WrapSurfaceKind::Sphere);
@@ -444,7 +444,10 @@ TEST_F(osim_model, ConvertedToYamlGivesTheSameModel) {
 }
 
 // arm26's wrap cylinders (OpenSim's WrapCylinder, with a quadrant on one) bend the
-// triceps over the elbow, and the wrapped moment arms stay exact.
+// triceps over the elbow. (OpenSim's cylinder path is not the shortest, so its
+// moment arms are not -dL/dq: tests/engine/wrap_test.cpp checks them against
+// their definition, tests/validation/opensim_rajagopal_wrap_test.cpp against
+// OpenSim.)
 TEST_F(osim_model, Arm26CylindersBendTheTriceps) {
     std::string dir;
     if (!referenceDir("osim-models", dir)) GTEST_SKIP() << "no reference data at " << dir;
@@ -465,8 +468,6 @@ TEST_F(osim_model, Arm26CylindersBendTheTriceps) {
     std::printf("arm26 TRIlat at 115 deg elbow flexion: wrapped %.6f m, straight %.6f m\n", a.length(tri),
                 b.length(tri));
     EXPECT_GT(longer, 1e-3);
-    const MomentArmCheck c = checkMomentArms(wrapped, 100, 5);
-    EXPECT_LT(c.maxError, 1e-7) << c.worst;
 }
 
 // Every model of ../shared/reference/osim-models (and the two OpenSim output
@@ -508,14 +509,22 @@ TEST_F(osim_model, ReferenceModelsBuildWithExactMomentArms) {
         }
         ++built;
         if (!muscled) continue;
-        const MomentArmCheck c = checkMomentArms(*model, 8, 7);
+        // Without the cylinders, whose OpenSim path is not the shortest (its
+        // moment arms are not -dL/dq; see Arm26CylindersBendTheTriceps).
+        ModelSpec noCylinders = spec;
+        for (MuscleSpec& m : noCylinders.muscles)
+            m.wraps.erase(std::remove_if(m.wraps.begin(), m.wraps.end(),
+                                         [&](const PathWrapSpec& w) {
+                                             const WrapSurfaceSpec* s = spec.findWrapSurface(w.surface);
+                                             return s && s->kind == WrapSurfaceKind::Cylinder;
+                                         }),
+                          m.wraps.end());
+        const Model checked(noCylinders);
+        const MomentArmCheck c = checkMomentArms(checked, 8, 7);
         std::printf("%s: %d muscles, %d coordinates, moment arms vs central differences: max error %.2g m over %ld "
                     "comparisons\n",
                     file.substr(file.find_last_of('/') + 1).c_str(), model->numMuscles(),
                     static_cast<int>(model->coordinates().size()), c.maxError, c.comparisons);
-        // Exact everywhere, including paths over two wrap surfaces in a row
-        // (Rajagopal's gastrocnemii: shank, then condyles), whose tangent points'
-        // own motion enters as extra terms (docs/osim.md, "Wrapping").
         EXPECT_LT(c.maxError, 1e-7) << c.worst;
         EXPECT_GT(c.nonZeroSpanned, 0);
     }
