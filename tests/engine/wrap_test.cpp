@@ -1,7 +1,11 @@
 // Wrapping over cylinders and spheres (engine/path/wrap_geometry, path_points):
 // closed forms (a cable round a pulley on the joint axis has a moment arm of
-// exactly the radius), OpenSim's quadrant and range rules, and wrapped moment
-// arms against central differences, also over two and three cylinders in a row.
+// exactly the radius; OpenSim's tangent heights on a cylinder), OpenSim's
+// quadrant and range rules, and wrapped moment arms against central
+// differences: of the length for the sphere (its path is the shortest), of the
+// length with the points held on their bodies for the cylinder (OpenSim's
+// definition), and the force element against them, also over two and three
+// cylinders in a row.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -144,19 +148,58 @@ TEST(wrap, QuadrantChoosesTheSideAndStraightPathsDoNotWrap) {
     const double q = 2.5;
     const double chord = std::hypot(0.2 * std::cos(q) + 0.4, 0.2 * std::sin(q));
     EXPECT_NEAR(lengthAndArm(free, q).first, chord, 1e-14);
-    // With "+y" the same pose clears the pulley over the top: no wrap either.
-    EXPECT_NEAR(lengthAndArm(Model(pulleyModel(WrapSurfaceKind::Cylinder, "+y")), q).first, chord, 1e-14);
+    // With "+y" (OpenSim's WrapCylinder rule, in the surface's frame; the
+    // pulley model's insertion sits on the boundary y = 0): an end on that side
+    // and the stretch passing the cylinder on the same side, no wrap; the ends
+    // on either side with the stretch passing under, the path must go over the
+    // top, the long way round.
+    const WrapQuadrant top = parseQuadrant("+y");
+    EXPECT_FALSE(wrapCylinder({0.32, 0.24, 0}, {0.2, 0.01, 0}, kRadius, 0.1, top).wrapped);
+    const WrapResult round = wrapCylinder({0.32, 0.24, 0}, {0.2, -0.01, 0}, kRadius, 0.1, top);
+    ASSERT_TRUE(round.wrapped);
+    EXPECT_EQ(round.status, WrapStatus::Wrapped);
+    EXPECT_LT(round.t1[0], 0);  // over the top to the left, round, and up to S from below
+    EXPECT_GT(round.t1[1], 0);
+    EXPECT_LT(round.t2[1], 0);
+    const SimTK::Vec3 p(0.32, 0.24, 0), s(0.2, -0.01, 0);
+    EXPECT_GT((round.t1 - p).norm() + round.arc + (s - round.t2).norm() - (s - p).norm(), 2 * kRadius);
+    // The same stretch without a quadrant clears the cylinder.
+    EXPECT_FALSE(wrapCylinder({0.32, 0.24, 0}, {0.2, -0.01, 0}, kRadius, 0.1, parseQuadrant("all")).wrapped);
 }
 
-TEST(wrap, CylinderWrapIsAHelix) {
-    // The insertion 6 cm along the axis: unrolled, the path is one straight line, so
-    // L = sqrt(D^2 + dz^2) with D the planar length of the wrapped path.
-    const Model flat(pulleyModel(WrapSurfaceKind::Cylinder, "+y"));
-    const Model helix(pulleyModel(WrapSurfaceKind::Cylinder, "+y", "arm", false, 0.06));
-    for (double q : {-0.4, 0.0, 0.2}) {
-        const double D = lengthAndArm(flat, q).first;
-        EXPECT_NEAR(lengthAndArm(helix, q).first, std::hypot(D, 0.06), 1e-14) << q;
-    }
+TEST(wrap, CylinderTangentPointsTakeOpenSimsHeights) {
+    // P = (-a, d, -h) and S = (a, d, h) over the top ("+y") of a cylinder of
+    // radius r on z: the tangent points are where the tangents from P and S
+    // touch, at the heights of the plane through P, S and the apex (0, r, 0),
+    // z = (h/a) x (WrapCylinder::wrapLine); the arc is the spiral between them.
+    const double a = 0.12, d = 0.01, h = 0.05, r = kRadius;
+    const WrapResult w = wrapCylinder({-a, d, -h}, {a, d, h}, r, 0.2, parseQuadrant("+y"));
+    ASSERT_TRUE(w.wrapped);
+    const double rho = std::hypot(a, d), touch = std::atan2(d, -a) - std::acos(r / rho);
+    const double x1 = r * std::cos(touch), y1 = r * std::sin(touch);
+    EXPECT_NEAR(w.t1[0], x1, 1e-15);
+    EXPECT_NEAR(w.t1[1], y1, 1e-15);
+    EXPECT_NEAR(w.t1[2], h / a * x1, 1e-15);
+    EXPECT_NEAR(w.t2[0], -x1, 1e-15);
+    EXPECT_NEAR(w.t2[1], y1, 1e-15);
+    EXPECT_NEAR(w.t2[2], -h / a * x1, 1e-15);
+    const double turn = 2 * touch - M_PI;
+    EXPECT_NEAR(w.arc, std::hypot(r * turn, 2 * h / a * x1), 1e-15);
+    // That is not the shortest path round (a helix: a straight line unrolled).
+    const double straight = std::sqrt(rho * rho - r * r), planar = 2 * straight + r * turn;
+    const double wrapped = 2 * (SimTK::Vec3(-a, d, -h) - w.t1).norm() + w.arc;
+    const double helix = std::hypot(planar, 2 * h);
+    const double helixZ1 = -h + 2 * h * straight / planar;
+    EXPECT_GT(std::fabs(w.t1[2] - helixZ1), 1e-4);
+    EXPECT_GT(wrapped - helix, 1e-6);
+    // Sliding the tangent points to tangency with the spiral (OpenSim does it for
+    // a muscle with several wraps) comes within 0.1 degrees of the helix.
+    const WrapResult slid = wrapCylinder({-a, d, -h}, {a, d, h}, r, 0.2, parseQuadrant("+y"), true);
+    ASSERT_TRUE(slid.wrapped);
+    EXPECT_NEAR(slid.t1[2], helixZ1, 0.1 * M_PI / 180 * straight);
+    EXPECT_LT(std::fabs(slid.t1[2] - helixZ1), std::fabs(w.t1[2] - helixZ1));
+    std::printf("tangent height %.6f m (OpenSim's plane), %.6f m slid, %.6f m on the helix\n", w.t1[2], slid.t1[2],
+                helixZ1);
     // A path entirely beyond the cylinder's end does not touch it.
     ModelSpec off = pulleyModel(WrapSurfaceKind::Cylinder, "+y", "arm", false, 0.0);
     off.wrapSurfaces[0].frame.translation = {0, 0, 0.2};  // the 10 cm cylinder spans z in [0.15, 0.25]
@@ -182,11 +225,57 @@ TEST(wrap, RangeLimitsTheStretchesAWrapMayBend) {
     EXPECT_GT(lengthAndArm(second, q).first, straight + 1e-3);
 }
 
-TEST(wrap, WrappedMomentArmsMatchCentralDifferences) {
+// The length of muscle 0 of a pulley model at pose q with the path's points as
+// they are at pose `at`: each held at its station on its segment (a tangent
+// point on the surface's), each arc as long as at `at`.
+double lengthWithPointsHeld(const Model& model, const std::vector<double>& at, const std::vector<double>& q) {
+    const ModelSpec& spec = model.spec();
+    GeometryWorkspace ws(model);
+    ws.setPose(at);
+    std::vector<int> index;
+    const auto points = ws.activePointsInGround(0, &index);
+    double arcs = ws.length(0);
+    std::vector<std::string> segment;
+    for (size_t i = 0; i < points.size(); ++i) {
+        segment.push_back(index[i] >= 0 ? spec.muscles[0].path[index[i]].segment : spec.wrapSurfaces[0].segment);
+        if (i > 0 && !(index[i] < 0 && index[i - 1] < 0))
+            arcs -= std::hypot(points[i][0] - points[i - 1][0], points[i][1] - points[i - 1][1],
+                               points[i][2] - points[i - 1][2]);
+    }
+    // Each point's station on its segment, then where that is at q.
+    const auto pose = [&](const std::string& name, SimTK::Mat33& R, SimTK::Vec3& p) {
+        std::array<double, 9> r;
+        std::array<double, 3> o;
+        ws.segmentPose(name, r, o);
+        R = SimTK::Mat33(r[0], r[1], r[2], r[3], r[4], r[5], r[6], r[7], r[8]);
+        p = SimTK::Vec3(o[0], o[1], o[2]);
+    };
+    std::vector<SimTK::Vec3> station;
+    for (size_t i = 0; i < points.size(); ++i) {
+        SimTK::Mat33 R;
+        SimTK::Vec3 p;
+        pose(segment[i], R, p);
+        station.push_back(~R * (SimTK::Vec3(points[i][0], points[i][1], points[i][2]) - p));
+    }
+    ws.setPose(q);
+    double L = arcs;
+    SimTK::Vec3 previous;
+    for (size_t i = 0; i < points.size(); ++i) {
+        SimTK::Mat33 R;
+        SimTK::Vec3 p;
+        pose(segment[i], R, p);
+        const SimTK::Vec3 x = p + R * station[i];
+        if (i > 0 && !(index[i] < 0 && index[i - 1] < 0)) L += (x - previous).norm();
+        previous = x;
+    }
+    return L;
+}
+
+TEST(wrap, WrappedMomentArmsAreOpenSims) {
     // A 3-D case: the arm on a ball-like joint (three rotations), the pulley tilted
-    // on the arm, the insertion off the plane; random poses, every coordinate.
+    // on the arm, the insertion off the plane; poses near the pulley, so that
+    // most of them wrap; every coordinate.
     ModelSpec spec = pulleyModel(WrapSurfaceKind::Cylinder, "all", "arm", true, 0.03);
-    // Poses near the pulley, so that most of them wrap.
     turnAboutThreeAxes(spec, 0.8);
     spec.wrapSurfaces[0].frame.orientation = {0.3, -0.2, 0.1};
     ModelSpec sphere = spec;
@@ -195,22 +284,49 @@ TEST(wrap, WrappedMomentArmsMatchCentralDifferences) {
     straight.muscles[0].wraps.clear();
     const Model unwrapped(straight);
     for (const ModelSpec* s : {&spec, &sphere}) {
+        const bool cylinder = s == &spec;
         const Model model(*s);
-        const MomentArmCheck c = checkMomentArms(model, 200, 3);
-        EXPECT_LT(c.maxError, 1e-8) << c.worst;
-        EXPECT_GT(c.nonZeroSpanned, 100);
-        // The check means something only if many of those poses wrap.
+        // The sphere's path is the shortest round it: its moment arms are -dL/dq.
+        if (!cylinder) {
+            const MomentArmCheck c = checkMomentArms(model, 200, 3);
+            EXPECT_LT(c.maxError, 1e-8) << c.worst;
+            EXPECT_GT(c.nonZeroSpanned, 100);
+        }
+        // OpenSim's moment arm (MomentArmSolver: unit tension along the path,
+        // the tangent points as points of the surface's body) is -dL/dq with the
+        // points held on their bodies. The cylinder's path is OpenSim's, not the
+        // shortest: its full -dL/dq differs.
         GeometryWorkspace a(model), b(unwrapped);
         int wrapped = 0;
+        double held = 0, full = 0;
+        const double h = 1e-5;
         for (int i = 0; i < 200; ++i) {
             const std::vector<double> q = {-0.6 + 1.2 * i / 200.0, 0.4 * std::sin(i), 0.4 * std::cos(3.0 * i)};
             a.setPose(q);
             b.setPose(q);
             wrapped += a.length(0) > b.length(0) + 1e-6;
+            double arms[3];
+            a.lengthAndMomentArms(0, arms);
+            for (int k = 0; k < 3; ++k) {
+                std::vector<double> qp = q, qm = q;
+                qp[k] += h;
+                qm[k] -= h;
+                const double heldArm = -(lengthWithPointsHeld(model, q, qp) - lengthWithPointsHeld(model, q, qm)) / (2 * h);
+                a.setPose(qp);
+                const double Lp = a.length(0);
+                a.setPose(qm);
+                const double Lm = a.length(0);
+                a.setPose(q);
+                held = std::max(held, std::fabs(arms[k] - heldArm));
+                full = std::max(full, std::fabs(arms[k] + (Lp - Lm) / (2 * h)));
+            }
         }
         EXPECT_GT(wrapped, 60);  // about half do
-        std::printf("%s: %d of 200 poses wrap; moment arms vs central differences: max error %.2g m\n",
-                    s == &spec ? "cylinder" : "sphere", wrapped, c.maxError);
+        EXPECT_LT(held, 1e-8);
+        if (cylinder) EXPECT_GT(full, 1e-4);
+        std::printf("%s: %d of 200 poses wrap; moment arms vs the points held on their bodies: max error %.2g m; vs "
+                    "-dL/dq: %.2g m\n",
+                    cylinder ? "cylinder" : "sphere", wrapped, held, full);
     }
 }
 
@@ -256,9 +372,10 @@ TEST(wrap, ForceElementPullsTheSurfaceWithTheTension) {
 // axes) wraps the cable first; then a small idler on ground, over which the
 // stretch from the origin to the pulley's first tangent point must pass ("+y");
 // with `three`, a smaller one still over the stretch from the origin to the
-// idler. The path is then not the shortest over all of them, so its length is
-// not stationary in the earlier wraps' tangent points: their motion enters as
-// extra terms (with three, the idler's passes on to the pulley's).
+// idler. OpenSim applies them in rounds and keeps some tangent points'
+// locations from an earlier round (path_points.h), so these moment arms are
+// not -dL/dq; Rajagopal's gastrocnemii check them against OpenSim itself
+// (tests/validation/opensim_rajagopal_wrap_test.cpp).
 ModelSpec chainedModel(bool three = false) {
     ModelSpec spec = pulleyModel(WrapSurfaceKind::Cylinder, "+y", "arm", false, 0.03);
     turnAboutThreeAxes(spec, 0.5);
@@ -285,32 +402,9 @@ ModelSpec chainedModel(bool three = false) {
     return spec;
 }
 
-TEST(wrap, ChainedWrapsHaveExactMomentArms) {
-    for (bool three : {false, true}) {
-        SCOPED_TRACE(three ? "three cylinders" : "two cylinders");
-        const Model model(chainedModel(three));
-        const MomentArmCheck c = checkMomentArms(model, 200, 5);
-        EXPECT_LT(c.maxError, 1e-8) << c.worst;
-        EXPECT_GT(c.nonZeroSpanned, 300);
-        // The check means something only if many poses wrap every surface.
-        GeometryWorkspace ws(model);
-        int chained = 0;
-        const size_t all = three ? 8 : 6;  // origin, 2 tangent points per surface, insertion
-        for (int i = 0; i < 200; ++i) {
-            ws.setPose({-0.6 + 1.2 * i / 200.0, 0.4 * std::sin(i), 0.4 * std::cos(3.0 * i)});
-            chained += ws.activePointsInGround(0).size() == all;
-        }
-        EXPECT_GT(chained, 100);
-        std::printf("%s cylinders in a row: %d of 200 poses wrap all; moment arms vs central differences: max error "
-                    "%.2g m over %ld comparisons\n",
-                    three ? "three" : "two", chained, c.maxError, c.comparisons);
-    }
-}
-
 TEST(wrap, ChainedWrapsForceElementGivesTensionTimesMomentArms) {
-    // The extra terms are applied as forces too: J^T F equals T r for every
-    // coordinate, and T times the central-difference moment arms as well (so the
-    // force element cannot share a mistake with the Jacobian sum unnoticed).
+    // The force element pulls every point as the moment arms take it: J^T F
+    // equals T r for every coordinate.
     loadBuildPlugins();
     for (bool three : {false, true}) {
         ModelSpec spec = chainedModel(three);
@@ -319,7 +413,9 @@ TEST(wrap, ChainedWrapsForceElementGivesTensionTimesMomentArms) {
         const Model model(spec, ModelOptions{true, false});
         const Model::Impl& m = model.impl();
         GeometryWorkspace ws(model);
-        double worst = 0, worstFd = 0, largest = 0;
+        double worst = 0, largest = 0;
+        int chained = 0;
+        const size_t all = three ? 8 : 6;  // origin, 2 tangent points per surface, insertion
         for (int i = 0; i < 20; ++i) {
             const std::vector<double> q = {-0.5 + 0.05 * i, 0.4 * std::sin(i), 0.4 * std::cos(2.0 * i)};
             ws.setPose(q);
@@ -327,28 +423,19 @@ TEST(wrap, ChainedWrapsForceElementGivesTensionTimesMomentArms) {
             double arms[3] = {0, 0, 0};
             const double L = ws.lengthAndMomentArms(0, arms);
             const double T = model.muscleModel(0).equilibrium(L, 1.0).tendonForce;
+            chained += ws.activePointsInGround(0).size() == all;
             for (int k = 0; k < 3; ++k) {
                 const double tau = forces[m.uIndex[k]];
                 worst = std::max(worst, std::fabs(tau - T * arms[k]));
                 largest = std::max(largest, std::fabs(T * arms[k]));
-                const double h = 1e-5;
-                std::vector<double> qp = q, qm = q;
-                qp[k] += h;
-                qm[k] -= h;
-                ws.setPose(qp);
-                const double Lp = ws.length(0);
-                ws.setPose(qm);
-                const double Lm = ws.length(0);
-                ws.setPose(q);
-                worstFd = std::max(worstFd, std::fabs(tau + T * (Lp - Lm) / (2 * h)));
             }
         }
+        EXPECT_GT(chained, 5);  // the check means something only if poses wrap every surface
         EXPECT_GT(largest, 1.0);  // N m
         EXPECT_LT(worst, 1e-9 * largest);
-        EXPECT_LT(worstFd, 1e-8 * largest);
-        std::printf("%s cylinders in a row: generalized forces vs T r: max difference %.2g, vs T times central "
-                    "differences %.2g, of %.3g N m\n",
-                    three ? "three" : "two", worst, worstFd, largest);
+        std::printf("%s cylinders in a row: %d of 20 poses wrap all; generalized forces vs T r: max difference %.2g "
+                    "of %.3g N m\n",
+                    three ? "three" : "two", chained, worst, largest);
     }
 }
 
