@@ -8,3 +8,5 @@ sinew_add_test(opensim_lengths_test validation opensim_lengths_test.cpp ../suppo
 add_dependencies(opensim_lengths_test sinew_plugin_osim)
 sinew_add_test(osim_bothlegs_test validation osim_bothlegs_test.cpp ../support/plugins.cpp)
 add_dependencies(osim_bothlegs_test sinew_plugin_osim sinew_plugin_yaml sinew_plugin_zajac)
+sinew_add_test(opensim_rajagopal_wrap_test validation opensim_rajagopal_wrap_test.cpp ../support/plugins.cpp)
+add_dependencies(opensim_rajagopal_wrap_test sinew_plugin_osim sinew_plugin_millard2012)
