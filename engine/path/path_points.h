@@ -65,11 +65,11 @@ void collectActivePoints(const MusculotendonPath& path, const PoseView& pose, st
 
 /// Length of the path through `points` (straight stretches between their
 /// seen_G), and for each point g_i = e_{i-1} - e_i, the sum of the unit vectors
-/// of its two segments (dL/dp_i; zero-length segments, and segments between two
-/// points fixed on one body, contribute 0, as in OpenSim's GeometryPath::produceForces). The tension T pulls point i with force -T g_i. A
-/// stretch over a wrap surface counts its arc length and has no direction: it
-/// moves rigidly with its surface, and the path is shortest, so its tangent
-/// points contribute only through their straight neighbours.
+/// of its two segments (zero-length segments, and segments between two points
+/// fixed on one body, contribute 0, as in OpenSim's GeometryPath::produceForces).
+/// The tension T pulls point i with force -T g_i. A stretch over a wrap surface
+/// counts its arc length and has no direction: OpenSim's unit tension pulls the
+/// tangent points only along their straight neighbours.
 double pathLength(const std::vector<ActivePoint>& points);
 double pathLengthAndDirections(const std::vector<ActivePoint>& points, std::vector<SimTK::Vec3>& g);
 
