@@ -87,7 +87,9 @@ std::optional<WrapStatus> applyWrap(const CompiledWrap& w, int k, const PoseView
         const ActivePoint &a = pts[i], &b = pts[i + 1];
         // Not the arc between another wrap's own tangent points.
         if (a.wrap >= 0 && a.wrap == b.wrap) continue;
-        const WrapResult r = wrapStretch(w, a.p_G, b.p_G, R, p);
+        WrapResult r = wrapStretch(w, a.p_G, b.p_G, R, p);
+        // A surface that reports only `wrapped` is an ordinary (not mandatory) wrap.
+        if (r.wrapped && r.status == WrapStatus::NoWrap) r.status = WrapStatus::Wrapped;
         status = r.status;
         if (r.status == WrapStatus::Mandatory) {
             best = i, bestResult = r;
