@@ -211,7 +211,10 @@ TEST(RosenbrockIntegrator, BenchScenarioAgreesWithRungeKuttaMersonAtTightAccurac
         // and 28x its steps: an order-2 method judged by an order-1 estimate.
         // Its coordinates stay within 1e-6 rad (rigid) or RK-Merson's error.
         EXPECT_LE(dr.q, std::max(4 * dm.q, 1e-6));
-        EXPECT_LE(dr.u, 4 * dm.u);
+        // RK-Merson's own speed error at 1e-4 moves by 20x (2e-6 to 5e-5 rad/s,
+        // rigid) with last-bit changes of the path arithmetic, while ROS2's stays
+        // at 1.3e-4 rad/s: the bound has a floor, as for the coordinates.
+        EXPECT_LE(dr.u, std::max(4 * dm.u, 2e-4));
         EXPECT_LE(dr.z, std::max(4 * dm.z, 1e-9));
         EXPECT_GT(ros2.steps, merson.steps);
     }

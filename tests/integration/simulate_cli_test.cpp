@@ -383,7 +383,13 @@ TEST(SimulateCli, DivergingCpodesRunReportsOneLine) {
         if (text.rfind("error: ", 0) == 0) error = text;
     }
     EXPECT_EQ(mentions, 1) << r.output;  // the error line only, no raw block
-    EXPECT_NE(error.find("is not finite (CPODES said, once: [CPODES ERROR] CPode At t = 0.0327"), std::string::npos)
+    // Where it diverges depends on the last bits of the path arithmetic; that
+    // CPODES's own time is the one Sinew names does not.
+    const std::string diverged = "the simulation diverged at t = ";
+    const size_t d = error.find(diverged);
+    ASSERT_NE(d, std::string::npos) << error;
+    const std::string when = error.substr(d + diverged.size(), error.find(' ', d + diverged.size()) - d - diverged.size());
+    EXPECT_NE(error.find("is not finite (CPODES said, once: [CPODES ERROR] CPode At t = " + when), std::string::npos)
         << r.output;
     EXPECT_EQ(error.find("e-324"), std::string::npos) << error;  // no time from a failed state
     EXPECT_FALSE(hasNonFinite(readMotionFile(dir + "/run/states.sto")));
