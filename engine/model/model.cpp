@@ -1,5 +1,6 @@
 #include "model/model.h"
 
+#include <algorithm>
 #include <cmath>
 #include <deque>
 #include <functional>
@@ -20,6 +21,38 @@ namespace sinew {
 double toDisplayUnits(MotionType m, double si) { return m == MotionType::Rotational ? si * (180.0 / M_PI) : si; }
 double fromDisplayUnits(MotionType m, double v) { return m == MotionType::Rotational ? v * (M_PI / 180.0) : v; }
 const char* displayUnit(MotionType m) { return m == MotionType::Rotational ? "deg" : "m"; }
+
+bool hasPhysicalInertia(const SegmentSpec& s) {
+    // An inertia about the mass centre is I = tr(S) 1 - S with S the second
+    // moment of the mass distribution (sum of m r r^T), which is positive
+    // semi-definite; so I is physical exactly when its largest principal moment
+    // is at most half its trace (the triangle inequality of the principal
+    // moments; the moments are then >= 0 too). Simbody tests the triangle
+    // inequality and |2 Iyz| <= Ixx, ... in whatever frame it holds the inertia
+    // (SimTK::Inertia_::errChk, which throws in Debian's build), and re-expresses
+    // it in each mobilizer's frame: a test in the file's axes alone lets
+    // through inertias that throw later (the Allegro hand's links). Tested
+    // invariantly here, within a tolerance far inside Simbody's slop (sqrt(eps)
+    // relative), so that an inertia accepted here passes in every frame.
+    const auto& I = s.inertia;
+    for (double v : I)
+        if (!std::isfinite(v)) return false;
+    const double xx = I[0], yy = I[1], zz = I[2], xy = I[3], xz = I[4], yz = I[5];
+    // Largest eigenvalue of the symmetric matrix (Smith 1961, "Eigenvalues of a
+    // symmetric 3x3 matrix", Commun. ACM 4(4):168).
+    const double q = (xx + yy + zz) / 3;
+    const double offDiagonal = xy * xy + xz * xz + yz * yz;
+    const double p = std::sqrt(((xx - q) * (xx - q) + (yy - q) * (yy - q) + (zz - q) * (zz - q) + 2 * offDiagonal) / 6);
+    double largest = q;
+    if (p > 0) {
+        const double a = (xx - q) / p, b = (yy - q) / p, c = (zz - q) / p, d = xy / p, e = xz / p, f = yz / p;
+        const double r = std::max(-1.0, std::min(1.0, (a * (b * c - f * f) - d * (d * c - f * e) + e * (d * f - b * e)) / 2));
+        largest = q + 2 * p * std::cos(std::acos(r) / 3);
+    }
+    const double trace = 3 * q;
+    const double tolerance = 1e-9 * std::abs(trace) + 1e-14;  // 1e-14: Simbody's SignificantReal, for zero inertias
+    return largest <= trace / 2 + tolerance;
+}
 
 namespace {
 
@@ -69,22 +102,22 @@ SimTK::UnitVec3 unitAxis(const Vec3d& a, int k) {
 }
 
 // The file gives inertia about the mass center; Simbody wants it about the body
-// origin. An unphysical inertia (negative moments, or the triangle inequality
-// broken) cannot be integrated: refused for dynamics. Kinematic and static
-// analyses never use inertia, so there the body becomes a point mass.
+// origin. An unphysical inertia cannot be integrated: refused for dynamics.
+// Kinematic and static analyses never use inertia, so there the body becomes a
+// point mass (the importers have warned, naming the line).
 SimTK::Body::Rigid makeBody(const SegmentSpec& s, bool dynamics) {
     const SimTK::Vec3 com = toVec3(s.massCenter);
     const auto& I = s.inertia;
-    try {
-        const SimTK::Inertia aboutCom(SimTK::Vec3(I[0], I[1], I[2]), SimTK::Vec3(I[3], I[4], I[5]));
-        return SimTK::Body::Rigid(SimTK::MassProperties(s.mass, com, aboutCom.shiftFromMassCenter(com, s.mass)));
-    } catch (const std::exception&) {
+    if (!hasPhysicalInertia(s)) {
         if (dynamics)
             throw ModelError(s.where, quoted("segment", s.name),
                              "inertia is not physical: principal moments must be >= 0 and satisfy the triangle "
-                             "inequality (Ixx + Iyy >= Izz, ...); forward dynamics needs a physical inertia");
+                             "inequality (Ixx + Iyy >= Izz, ...), and each product at most half a moment (Ixx >= "
+                             "|2 Iyz|, ...); forward dynamics needs a physical inertia");
         return SimTK::Body::Rigid(SimTK::MassProperties(s.mass, com, SimTK::Inertia(0).shiftFromMassCenter(com, s.mass)));
     }
+    const SimTK::Inertia aboutCom(SimTK::Vec3(I[0], I[1], I[2]), SimTK::Vec3(I[3], I[4], I[5]));
+    return SimTK::Body::Rigid(SimTK::MassProperties(s.mass, com, aboutCom.shiftFromMassCenter(com, s.mass)));
 }
 
 // Forward dynamics of a moving joint whose whole subtree is massless is

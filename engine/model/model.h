@@ -113,4 +113,13 @@ double toDisplayUnits(MotionType motion, double si);
 double fromDisplayUnits(MotionType motion, double display);
 const char* displayUnit(MotionType motion);
 
+/// True if the segment's inertia (about its mass center, in its axes) is one a
+/// rigid body can have: finite, moments >= 0 meeting the triangle inequality
+/// (Ixx + Iyy >= Izz, ...), products no larger than the moments allow
+/// (Ixx >= |2 Iyz|, ...), within Simbody's tolerance (SimTK::Inertia). A Model
+/// built for dynamics refuses a segment without one; otherwise the segment is
+/// a point mass there, as kinematic and static analyses never use inertia.
+/// Importers call it to warn at import, naming file, line and segment.
+bool hasPhysicalInertia(const SegmentSpec& segment);
+
 }  // namespace sinew

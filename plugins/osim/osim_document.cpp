@@ -1,10 +1,13 @@
 #include <cstring>
 #include <iostream>
 #include <memory>
+#include <sstream>
 
+#include "model/model.h"
 #include "osim_model.h"
 #include "osim_reader.h"
 #include "spec/validate.h"
+#include "util/xml_text.h"
 
 namespace sinew::osim {
 namespace {
@@ -65,6 +68,14 @@ void readBodies(Context& ctx, const XMLElement* model, Layout layout, ModelSpec&
         }
         // The old layout lists ground as a body.
         if (layout == Layout::JointsInBodies && nameOf(b) == "ground") continue;
+        if (nameOf(b) == "ground") {
+            // OpenSim 4 tells them apart by path (/ground, /bodyset/ground);
+            // Sinew's segments and joints name frames by name only.
+            ctx.error(b, element,
+                      "a Body named 'ground' beside the model's <Ground>: 'ground' is the name of the fixed frame "
+                      "(/ground), so sockets could not tell them apart in Sinew; rename the body");
+            continue;
+        }
         SegmentSpec s;
         s.name = nameOf(b);
         s.where = ctx.at(b);
@@ -81,23 +92,48 @@ void readBodies(Context& ctx, const XMLElement* model, Layout layout, ModelSpec&
             const char* tags[6] = {"inertia_xx", "inertia_yy", "inertia_zz", "inertia_xy", "inertia_xz", "inertia_yz"};
             for (int k = 0; k < 6; ++k) s.inertia[k] = childNumber(ctx, b, tags[k], element, 0.0);
         }
+        // An inertia no rigid body can have: OpenSim warns and puts a sphere's
+        // in its place (Body::getInertia: "we have models we have released with
+        // bad inertias", the toes of early gait23 models). Sinew warns and
+        // refuses it only where it matters, for forward dynamics
+        // (hasPhysicalInertia in engine/model/model.h).
+        if (!hasPhysicalInertia(s)) {
+            std::ostringstream values;
+            for (size_t k = 0; k < s.inertia.size(); ++k) values << (k ? " " : "") << s.inertia[k];
+            ctx.warn("line " + std::to_string(s.where.line) + ": " + element + ": inertia is not physical (Ixx Iyy "
+                     "Izz Ixy Ixz Iyz: " + values.str() + "): the moments must be >= 0 and each at most the sum of "
+                     "the other two (triangle inequality), each product at most half a moment; kinematic and static "
+                     "analyses use a point mass here, forward dynamics of this model is refused");
+        }
         readMeshes(b, s);
         spec.segments.push_back(std::move(s));
     }
 }
 
 ModelSpec readModel(const std::string& path) {
+    const XmlText xml = readXmlText(path, "OpenSim model");
     tinyxml2::XMLDocument doc;
-    const tinyxml2::XMLError status = doc.LoadFile(path.c_str());
-    if (status == tinyxml2::XML_ERROR_FILE_NOT_FOUND || status == tinyxml2::XML_ERROR_FILE_COULD_NOT_BE_OPENED)
-        throw ModelError({path, 0}, "", "cannot open the model file");
-    if (status != tinyxml2::XML_SUCCESS)
-        throw ModelError({path, doc.ErrorLineNum()}, "", std::string("malformed XML: ") + doc.ErrorName());
+    doc.Parse(xml.text.c_str(), xml.text.size());
+    // tinyxml2 stops at TINYXML2_MAX_ELEMENT_DEPTH instead of recursing on
+    // (OpenSim's deepest documents are about 12 levels).
+    if (doc.ErrorID() == tinyxml2::XML_ELEMENT_DEPTH_EXCEEDED)
+        throw ModelError({path, doc.ErrorLineNum()}, "",
+                         "malformed XML: elements are nested more than " +
+                             std::to_string(TINYXML2_MAX_ELEMENT_DEPTH) + " deep");
+    if (doc.Error()) throw ModelError({path, doc.ErrorLineNum()}, "", std::string("malformed XML: ") + doc.ErrorName());
 
     Context ctx(path);
+    for (const Diagnostic& w : xml.warnings) ctx.warn("line " + std::to_string(w.where.line) + ": " + w.message);
     const XMLElement* root = doc.RootElement();
+    if (!root)
+        throw ModelError({path, 1}, "",
+                         "not an OpenSim model: the file holds no element (only a declaration, comments or a "
+                         "<!DOCTYPE>); expected <OpenSimDocument> holding a <Model>");
     const XMLElement* model = std::strcmp(root->Name(), "OpenSimDocument") == 0 ? child(root, "Model") : nullptr;
-    if (!model) throw ModelError(ctx.at(root), "", "not an OpenSim model: expected <OpenSimDocument> holding a <Model>");
+    if (!model)
+        throw ModelError(ctx.at(root), "",
+                         std::string("not an OpenSim model: expected <OpenSimDocument> holding a <Model>, got <") +
+                             root->Name() + ">" + (std::strcmp(root->Name(), "OpenSimDocument") == 0 ? " without one" : ""));
     const int version = root->IntAttribute("Version", 0);
     // 4.x files (document version 30500 and later) have a JointSet and sockets.
     const Layout layout = child(model, "JointSet") ? Layout::Sockets : Layout::JointsInBodies;

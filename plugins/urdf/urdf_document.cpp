@@ -4,17 +4,19 @@
 #include <cstdlib>
 #include <set>
 
-#include <tinyxml.h>
+#include <tinyxml2.h>
 
 namespace sinew::urdf {
 
 namespace {
 
+using tinyxml2::XMLElement;
+
 const std::set<std::string> kJointTypes = {"revolute", "continuous", "prismatic", "fixed", "floating", "planar"};
 
 std::string quoted(const char* kind, const std::string& name) { return std::string(kind) + " '" + name + "'"; }
 
-std::string attribute(const TiXmlElement* e, const char* name) {
+std::string attribute(const XMLElement* e, const char* name) {
     const char* v = e ? e->Attribute(name) : nullptr;
     return v ? v : "";
 }
@@ -41,12 +43,12 @@ class Outliner {
 public:
     Outliner(const std::string& file, DiagnosticList& problems) : file_(file), problems_(problems) {}
 
-    void add(const TiXmlElement* e, const std::string& element, const std::string& message) {
-        problems_.add(SourceLocation{file_, e ? e->Row() : 0}, element, message);
+    void add(const XMLElement* e, const std::string& element, const std::string& message) {
+        problems_.add(SourceLocation{file_, e ? e->GetLineNum() : 0}, element, message);
     }
 
     // Attribute `name` of `e` as `count` finite numbers; `fallback` if absent.
-    void checkNumbers(const TiXmlElement* e, const char* name, size_t count, const std::string& element,
+    void checkNumbers(const XMLElement* e, const char* name, size_t count, const std::string& element,
                       const std::string& what, std::vector<double>* out = nullptr) {
         if (!e || !e->Attribute(name)) return;
         const std::string text = attribute(e, name);
@@ -61,38 +63,53 @@ public:
             *out = v;
     }
 
-    void checkOrigin(const TiXmlElement* parent, const std::string& element, const std::string& what) {
-        const TiXmlElement* origin = parent->FirstChildElement("origin");
+    void checkOrigin(const XMLElement* parent, const std::string& element, const std::string& what) {
+        const XMLElement* origin = parent->FirstChildElement("origin");
         checkNumbers(origin, "xyz", 3, element, what);
         checkNumbers(origin, "rpy", 3, element, what);
     }
 
-    void link(const TiXmlElement* e, UrdfOutline& out) {
+    void link(const XMLElement* e, UrdfOutline& out) {
         const std::string name = attribute(e, "name");
         if (name.empty()) return add(e, "link", "has no name");
         const std::string element = quoted("link", name);
         if (out.linkLine.count(name)) return add(e, element, "is given twice (also at line " + std::to_string(out.linkLine[name]) + ")");
         out.links.push_back(name);
-        out.linkLine[name] = e->Row();
-        const TiXmlElement* inertial = e->FirstChildElement("inertial");
+        out.linkLine[name] = e->GetLineNum();
+        checkShapes(e, element);
+        const XMLElement* inertial = e->FirstChildElement("inertial");
         if (!inertial) return;
         checkOrigin(inertial, element, "inertial origin");
         std::vector<double> mass;
         checkNumbers(inertial->FirstChildElement("mass"), "value", 1, element, "mass", &mass);
         if (!mass.empty() && mass[0] < 0)
             add(inertial->FirstChildElement("mass"), element, "mass must be >= 0, got " + attribute(inertial->FirstChildElement("mass"), "value"));
-        if (const TiXmlElement* inertia = inertial->FirstChildElement("inertia"))
+        if (const XMLElement* inertia = inertial->FirstChildElement("inertia"))
             for (const char* k : {"ixx", "ixy", "ixz", "iyy", "iyz", "izz"}) checkNumbers(inertia, k, 1, element, "inertia");
     }
 
-    void joint(const TiXmlElement* e, UrdfOutline& out, std::map<std::string, std::pair<std::string, std::string>>& edges,
+    // urdfdom reads these too, and refuses a bad number without its line.
+    void checkShapes(const XMLElement* link, const std::string& element) {
+        for (const char* kind : {"visual", "collision"})
+            for (const XMLElement* v = link->FirstChildElement(kind); v; v = v->NextSiblingElement(kind)) {
+                checkOrigin(v, element, std::string(kind) + " origin");
+                const XMLElement* g = v->FirstChildElement("geometry");
+                checkNumbers(g ? g->FirstChildElement("box") : nullptr, "size", 3, element, "box");
+                for (const char* shape : {"cylinder", "sphere"})
+                    for (const char* k : {"radius", "length"})
+                        checkNumbers(g ? g->FirstChildElement(shape) : nullptr, k, 1, element, shape);
+                checkNumbers(g ? g->FirstChildElement("mesh") : nullptr, "scale", 3, element, "mesh");
+            }
+    }
+
+    void joint(const XMLElement* e, UrdfOutline& out, std::map<std::string, std::pair<std::string, std::string>>& edges,
                std::map<std::string, std::string>& mimics) {
         const std::string name = attribute(e, "name");
         if (name.empty()) return add(e, "joint", "has no name");
         const std::string element = quoted("joint", name);
         if (out.jointLine.count(name)) return add(e, element, "is given twice (also at line " + std::to_string(out.jointLine[name]) + ")");
         out.joints.push_back(name);
-        out.jointLine[name] = e->Row();
+        out.jointLine[name] = e->GetLineNum();
         const std::string type = attribute(e, "type");
         if (!kJointTypes.count(type))
             add(e, element, "unknown joint type '" + type + "' (known: continuous, fixed, floating, planar, prismatic, revolute)");
@@ -108,8 +125,19 @@ public:
         if (moving && axis.size() == 3 && axis[0] == 0 && axis[1] == 0 && axis[2] == 0)
             add(e->FirstChildElement("axis"), element, "a " + type + " joint needs a non-zero axis, got '" +
                                                           attribute(e->FirstChildElement("axis"), "xyz") + "'");
-        if (const TiXmlElement* mimic = e->FirstChildElement("mimic")) {
-            mimics[name] = attribute(mimic, "joint");
+        const XMLElement* limit = e->FirstChildElement("limit");
+        for (const char* k : {"lower", "upper", "effort", "velocity"}) checkNumbers(limit, k, 1, element, "limit");
+        const XMLElement* dynamics = e->FirstChildElement("dynamics");
+        for (const char* k : {"damping", "friction"}) checkNumbers(dynamics, k, 1, element, "dynamics");
+        const XMLElement* safety = e->FirstChildElement("safety_controller");
+        for (const char* k : {"soft_lower_limit", "soft_upper_limit", "k_position", "k_velocity"})
+            checkNumbers(safety, k, 1, element, "safety_controller");
+        const XMLElement* calibration = e->FirstChildElement("calibration");
+        for (const char* k : {"rising", "falling"}) checkNumbers(calibration, k, 1, element, "calibration");
+        if (const XMLElement* mimic = e->FirstChildElement("mimic")) {
+            // A fixed joint's mimic is ignored (urdf_reader.cpp): whom it names
+            // does not matter.
+            if (type != "fixed") mimics[name] = attribute(mimic, "joint");
             checkNumbers(mimic, "multiplier", 1, element, "mimic");
             checkNumbers(mimic, "offset", 1, element, "mimic");
         }
@@ -189,26 +217,39 @@ SourceLocation UrdfOutline::joint(const std::string& file, const std::string& na
 }
 
 UrdfOutline outlineUrdf(const std::string& text, const std::string& file, DiagnosticList& problems) {
-    TiXmlDocument doc;
-    doc.Parse(text.c_str(), nullptr, TIXML_ENCODING_UTF8);
+    // tinyxml2, not urdfdom's TinyXML: TinyXML recurses once per nested
+    // element without a bound (a file nested 200 000 deep overflows the stack);
+    // tinyxml2 stops at TINYXML2_MAX_ELEMENT_DEPTH. urdfdom parses the text
+    // only after this pass has accepted it.
+    tinyxml2::XMLDocument doc;
+    doc.Parse(text.c_str(), text.size());
+    if (doc.ErrorID() == tinyxml2::XML_ELEMENT_DEPTH_EXCEEDED)
+        throw ModelError(SourceLocation{file, doc.ErrorLineNum()}, "",
+                         "elements are nested more than " + std::to_string(TINYXML2_MAX_ELEMENT_DEPTH) +
+                             " deep: not a URDF (a robot's links and joints are the <robot>'s children)");
     if (doc.Error())
-        throw ModelError(SourceLocation{file, doc.ErrorRow()}, "", std::string("not well-formed XML: ") + doc.ErrorDesc());
+        throw ModelError(SourceLocation{file, doc.ErrorLineNum()}, "", std::string("not well-formed XML: ") + doc.ErrorName());
     UrdfOutline out;
-    const TiXmlElement* robot = doc.RootElement();
-    if (!robot || std::string(robot->Value()) != "robot") {
-        problems.add(SourceLocation{file, robot ? robot->Row() : 0}, "",
-                     "a URDF's top element is <robot>, got <" + std::string(robot ? robot->Value() : "") + ">");
+    const XMLElement* robot = doc.RootElement();
+    if (!robot) {
+        problems.add(SourceLocation{file, 1}, "",
+                     "holds no element (only a declaration, comments or a <!DOCTYPE>): a URDF's top element is <robot>");
+        return out;
+    }
+    if (std::string(robot->Name()) != "robot") {
+        problems.add(SourceLocation{file, robot->GetLineNum()}, "",
+                     "a URDF's top element is <robot>, got <" + std::string(robot->Name()) + ">");
         return out;
     }
     Outliner o(file, problems);
     std::map<std::string, std::pair<std::string, std::string>> edges;
     std::map<std::string, std::string> mimics;
-    for (const TiXmlElement* e = robot->FirstChildElement(); e; e = e->NextSiblingElement()) {
-        const std::string tag = e->Value();
+    for (const XMLElement* e = robot->FirstChildElement(); e; e = e->NextSiblingElement()) {
+        const std::string tag = e->Name();
         if (tag == "link") o.link(e, out);
         else if (tag == "joint") o.joint(e, out, edges, mimics);
     }
-    if (out.links.empty()) problems.add(SourceLocation{file, robot->Row()}, "robot", "has no links");
+    if (out.links.empty()) problems.add(SourceLocation{file, robot->GetLineNum()}, "robot", "has no links");
     o.checkTree(out, edges, mimics);
     return out;
 }

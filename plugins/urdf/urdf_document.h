@@ -21,12 +21,16 @@ struct UrdfOutline {
 };
 
 /// Reads the <robot>'s direct <link> and <joint> children of `text` and adds to
-/// `problems`, each with its line and element: names missing or given twice;
+/// `problems`, each with its line and element: no element, or a top element
+/// other than <robot>; names missing or given twice;
 /// an unknown joint type; a parent or child link that does not exist; a link
 /// that is the child of two joints; no root or several; a cycle of joints;
-/// origins, axes, masses and inertias that are not finite numbers; a negative
-/// mass; a zero axis on a moving joint; a mimic naming no joint.
-/// @throws ModelError if the text is not well-formed XML.
+/// origins, axes, limits, dynamics, shapes, masses and inertias that are not
+/// finite numbers; a negative mass; a zero axis on a moving joint; a mimic
+/// (on a joint that is not fixed) naming no joint.
+/// @throws ModelError if the text is not well-formed XML or is nested deeper
+///         than tinyxml2's bound (checked before urdfdom's TinyXML, which
+///         recurses without one, sees the text).
 UrdfOutline outlineUrdf(const std::string& text, const std::string& file, DiagnosticList& problems);
 
 }  // namespace sinew::urdf

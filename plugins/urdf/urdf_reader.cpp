@@ -7,20 +7,21 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
-#include <fstream>
 #include <functional>
+#include <map>
 #include <set>
 #include <sstream>
 #include <sys/stat.h>
 
-#include <Eigen/Eigenvalues>
 #include <urdf_parser/urdf_parser.h>
 
+#include "model/model.h"
 #include "spec/model_error.h"
 #include "spec/validate.h"
 #include "urdf_console.h"
 #include "urdf_document.h"
 #include "urdf_frames.h"
+#include "util/xml_text.h"
 
 namespace sinew::urdf {
 
@@ -29,6 +30,13 @@ namespace {
 constexpr double kPi = 3.141592653589793;
 
 std::string quoted(const char* kind, const std::string& name) { return std::string(kind) + " '" + name + "'"; }
+
+std::string numbers(const std::array<double, 6>& v) {
+    std::ostringstream out;
+    out.precision(6);
+    for (size_t k = 0; k < v.size(); ++k) out << (k ? " " : "") << v[k];
+    return out.str();
+}
 
 FrameSpec toFrame(const ::urdf::Pose& pose) {
     FrameSpec f;
@@ -62,16 +70,6 @@ std::string resolveMesh(const std::string& uri) {
     return uri;
 }
 
-// Principal moments >= 0 and each <= the sum of the other two (Simbody refuses
-// anything else, and a body that breaks it has no physical mass distribution).
-bool physicalInertia(const std::array<double, 6>& I) {
-    Eigen::Matrix3d M;
-    M << I[0], I[3], I[4], I[3], I[1], I[5], I[4], I[5], I[2];
-    const Eigen::Vector3d p = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(M, Eigen::EigenvaluesOnly).eigenvalues();
-    const double tolerance = 1e-9 * std::max(1e-12, std::abs(p.sum()));
-    return p.minCoeff() >= -tolerance && p[0] + p[1] >= p[2] - tolerance;
-}
-
 class Converter {
 public:
     Converter(const ::urdf::ModelInterface& model, const UrdfOutline& outline, const std::string& file,
@@ -85,8 +83,11 @@ public:
         spec.credits = "imported from the URDF " + file_;
         // URDF and ROS put z up (REP 103).
         spec.gravity = {0, 0, -9.80665};
-        for (const auto& name : outline_.links) spec.segments.push_back(segment(*model_.getLink(name)));
-        spec.joints.push_back(rootJoint(model_.getRoot()->name));
+        const std::string root = model_.getRoot()->name;
+        nameGround(root);
+        for (const auto& name : outline_.links)
+            if (!(name == root && rootIsGround_)) spec.segments.push_back(segment(*model_.getLink(name)));
+        if (!rootIsGround_) spec.joints.push_back(rootJoint(root));
         for (const auto& name : outline_.joints) addJoint(*model_.getJoint(name), spec);
         checkDynamics(spec);
         problems_.throwIfAny();
@@ -94,9 +95,50 @@ public:
     }
 
 private:
+    // "ground" is Sinew's fixed frame, and a URDF may name a link so. A root
+    // link "ground" of a robot that is not given a floating base is that frame:
+    // its joints' children hang from ground, as Drake and Gazebo (SDFormat's
+    // URDF reader) take a root link named "world" as their world frame; the
+    // root would be welded to ground anyway, so the motion is the same. Any
+    // other link "ground" (TwoDofs of example-robot-data: world -> ground ->
+    // links, rotated) is a body of the robot and is renamed, with a warning.
+    void nameGround(const std::string& root) {
+        if (!outline_.linkLine.count("ground")) return;
+        const ::urdf::Link& link = *model_.getLink("ground");
+        const SourceLocation where = outline_.link(file_, "ground");
+        const std::string at = where.file + ":" + std::to_string(where.line) + ": link 'ground': ";
+        if (root == "ground" && !options_.floatingBase) {
+            rootIsGround_ = true;
+            std::vector<std::string> unused;
+            if (link.inertial) unused.push_back("<inertial>");
+            if (!link.visual_array.empty()) unused.push_back("<visual>");
+            if (!link.collision_array.empty()) unused.push_back("<collision>");
+            std::string list;
+            for (size_t k = 0; k < unused.size(); ++k)
+                list += (k == 0 ? "" : k + 1 == unused.size() ? " and " : ", ") + unused[k];
+            if (!unused.empty())
+                options_.warn(at + "the root link is taken as Sinew's ground frame; its " + list +
+                              (unused.size() == 1 ? " is" : " are") + " not used");
+            return;
+        }
+        std::string name = "ground_link";
+        for (int k = 2; outline_.linkLine.count(name); ++k) name = "ground_link_" + std::to_string(k);
+        renamed_["ground"] = name;
+        options_.warn(at + "'ground' is Sinew's fixed frame, and this link is " +
+                      (root == "ground" ? std::string("the floating base") : "not the URDF's root") +
+                      ": it is read as segment '" + name + "'");
+    }
+
+    // The segment a URDF link becomes.
+    std::string segmentName(const std::string& link) const {
+        if (rootIsGround_ && link == "ground") return "ground";
+        const auto it = renamed_.find(link);
+        return it == renamed_.end() ? link : it->second;
+    }
+
     SegmentSpec segment(const ::urdf::Link& link) {
         SegmentSpec s;
-        s.name = link.name;
+        s.name = segmentName(link.name);
         s.where = outline_.link(file_, link.name);
         if (const auto& in = link.inertial) {
             // URDF gives the inertia about the mass centre in the inertial frame;
@@ -117,10 +159,12 @@ private:
             }
             // Kinematics and static analyses do not need inertia; forward
             // dynamics does, and the builder refuses it then.
-            if (!physicalInertia(s.inertia))
+            if (!hasPhysicalInertia(s))
                 options_.warn(s.where.file + ":" + std::to_string(s.where.line) + ": link '" + link.name +
-                              "': inertia is not physical: its principal moments must be >= 0 and each at most the "
-                              "sum of the other two (triangle inequality); forward dynamics of this model is refused");
+                              "': inertia is not physical (ixx iyy izz ixy ixz iyz in link axes: " + numbers(s.inertia) +
+                              "): the moments must be >= 0 and each at most the sum of the other two (triangle "
+                              "inequality), each product at most half a moment; kinematic and static analyses use a "
+                              "point mass here, forward dynamics of this model is refused");
         }
         for (const auto& visual : link.visual_array) {
             if (!visual || !visual->geometry || visual->geometry->type != ::urdf::Geometry::MESH) continue;
@@ -162,9 +206,10 @@ private:
 
     JointSpec rootJoint(const std::string& root) {
         JointSpec j;
-        j.name = "ground_" + root;
+        j.name = "ground_" + segmentName(root);
+        while (outline_.jointLine.count(j.name)) j.name += "_root";
         j.parent = "ground";
-        j.child = root;
+        j.child = segmentName(root);
         j.where = outline_.link(file_, root);
         if (options_.floatingBase) {
             freeMotion(j, root);
@@ -178,8 +223,8 @@ private:
     void addJoint(const ::urdf::Joint& uj, ModelSpec& spec) {
         JointSpec j;
         j.name = uj.name;
-        j.parent = uj.parent_link_name;
-        j.child = uj.child_link_name;
+        j.parent = segmentName(uj.parent_link_name);
+        j.child = segmentName(uj.child_link_name);
         j.where = outline_.joint(file_, uj.name);
         j.frameInParent = toFrame(uj.parent_to_joint_origin_transform);
         const std::string element = quoted("joint", uj.name);
@@ -226,7 +271,15 @@ private:
             default: problems_.add(j.where, element, "unknown joint type"); return;
         }
         for (auto& t : j.transform) t.where = j.where;
-        if (uj.mimic) addMimic(uj, j, spec);
+        // A fixed joint has no coordinate to couple. Other URDF tools pass over
+        // such a mimic (joint_state_publisher skips fixed joints before it reads
+        // <mimic>; KDL's parser makes them rigid): so does Sinew, with a warning.
+        if (uj.mimic && uj.type == ::urdf::Joint::FIXED)
+            options_.warn(j.where.file + ":" + std::to_string(j.where.line) + ": joint '" + uj.name +
+                          "': a fixed joint has no coordinate to couple: its <mimic joint=\"" +
+                          uj.mimic->joint_name + "\"/> is ignored");
+        else if (uj.mimic)
+            addMimic(uj, j, spec);
         spec.joints.push_back(std::move(j));
     }
 
@@ -296,20 +349,16 @@ private:
     std::string file_;
     const ImportOptions& options_;
     DiagnosticList problems_;
+    bool rootIsGround_ = false;               // the root link "ground" is Sinew's ground
+    std::map<std::string, std::string> renamed_;  // URDF link -> segment
 };
-
-std::string readText(const std::string& path) {
-    std::ifstream in(path, std::ios::binary);
-    if (!in) throw ModelError(SourceLocation{path, 0}, "", "cannot open URDF file");
-    std::stringstream ss;
-    ss << in.rdbuf();
-    return ss.str();
-}
 
 }  // namespace
 
 ModelSpec readUrdf(const std::string& path, const ImportOptions& options) {
-    const std::string text = readText(path);
+    const XmlText xml = readXmlText(path, "URDF");
+    for (const Diagnostic& w : xml.warnings) options.warn(w.str());
+    const std::string& text = xml.text;
     DiagnosticList problems;
     const UrdfOutline outline = outlineUrdf(text, path, problems);
     problems.throwIfAny();

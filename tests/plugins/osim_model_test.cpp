@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
@@ -468,6 +469,103 @@ TEST_F(osim_model, Arm26CylindersBendTheTriceps) {
     std::printf("arm26 TRIlat at 115 deg elbow flexion: wrapped %.6f m, straight %.6f m\n", a.length(tri),
                 b.length(tri));
     EXPECT_GT(longer, 1e-3);
+}
+
+TEST_F(osim_model, FilesThatAreNotAModelAreRefusedWithFileAndLineNeverACrash) {
+    const std::string good = model4("PinJoint", "q0");
+    std::string deep = "<?xml version=\"1.0\"?>\n<OpenSimDocument Version=\"40000\">\n";
+    for (int k = 0; k < 200000; ++k) deep += "<a>";
+    for (int k = 0; k < 200000; ++k) deep += "</a>";
+    deep += "\n</OpenSimDocument>\n";
+    std::string dtd = good;
+    dtd.insert(dtd.find("<OpenSimDocument"), "<!DOCTYPE OpenSimDocument [\n<!ENTITY m \"1\">\n]>\n");
+    std::string entity = good;
+    entity.replace(entity.find("<mass>1</mass>"), 14, "<mass>&m;</mass>");
+    const std::string cases[][3] = {
+        {"empty file", "", "model.osim:1: the file is empty: OpenSim model files are XML text"},
+        // Was a null root element dereferenced (signal 11).
+        {"declaration only", "<?xml version=\"1.0\"?>", "model.osim:1: not an OpenSim model: the file holds no element"},
+        {"comment only", "<!-- nothing -->\n", "model.osim:1: not an OpenSim model: the file holds no element"},
+        {"wrong top element", "<?xml version=\"1.0\"?>\n<Model name=\"m\"/>\n",
+         "model.osim:2: not an OpenSim model: expected <OpenSimDocument> holding a <Model>, got <Model>"},
+        {"document without a model", "<OpenSimDocument Version=\"40000\">\n<Other/>\n</OpenSimDocument>\n",
+         "model.osim:1: not an OpenSim model: expected <OpenSimDocument> holding a <Model>, got <OpenSimDocument> without one"},
+        {"DOCTYPE with entities", dtd, "model.osim:2: <!DOCTYPE>: a document type declaration with an internal subset"},
+        {"undeclared entity", entity, "model.osim:6: entity '&m;': XML defines only"},
+        {"binary file", std::string("PK\x03\x04\0\0", 6), "model.osim:1: the file holds the control byte 0x03"},
+        {"UTF-16", std::string("\xfe\xff\0<\0O", 6), "model.osim:1: the file is UTF-16 or UTF-32 text"},
+        {"nested 200 000 deep", deep, "model.osim:3: malformed XML: elements are nested more than 100 deep"},
+    };
+    for (const auto& c : cases) EXPECT_NE(errorOf(c[1]).find(c[2]), std::string::npos) << c[0] << ": got\n" << errorOf(c[1]);
+    std::string plain = good;
+    plain.insert(plain.find("<OpenSimDocument"), "<!DOCTYPE OpenSimDocument>\n");
+    EXPECT_EQ(errorOf(plain), "");  // no internal subset: nothing is lost
+}
+
+TEST_F(osim_model, BytesThatAreNotUtf8AreReadAsWindows1252WithAWarning) {
+    // OpenSim's own subject1_abdbonepin.osim has a Windows-1252 en dash (0x96)
+    // in its <publications>: read, with a warning naming the line.
+    std::string text = model4("PinJoint", "q0");
+    text.insert(text.find("<Ground"), "<publications>Ann Biomed Eng 33:829\x96" "840</publications>\n");
+    ASSERT_EQ(errorOf(text), "");
+    const ModelSpec spec = readModelFile(write(text));
+    ASSERT_FALSE(spec.importWarnings.empty());
+    EXPECT_NE(spec.importWarnings.back().find("line 4: the byte 0x96 is not UTF-8: the file is read as Windows-1252"),
+              std::string::npos)
+        << spec.importWarnings.back();
+}
+
+TEST_F(osim_model, ABodyNamedGroundBesideTheGroundIsRefused) {
+    std::string text = model4("PinJoint", "q0");
+    text.replace(text.find("<Body name=\"b\">"), 15, "<Body name=\"ground\">");
+    const std::string e = errorOf(text);
+    EXPECT_NE(e.find("model.osim:6: Body 'ground': a Body named 'ground' beside the model's <Ground>"),
+              std::string::npos)
+        << e;
+}
+
+TEST_F(osim_model, NonFiniteNumbersAreRefusedWithTheirLine) {
+    const std::string good = model4("PinJoint", "q0");
+    const std::string cases[][3] = {
+        {"<mass>1</mass>", "<mass>nan</mass>", "model.osim:6: Body 'b': <mass>: expected numbers, got 'nan'"},
+        {"<inertia>0.1 0.1 0.1 0 0 0</inertia>", "<inertia>0.1 inf 0.1 0 0 0</inertia>",
+         "model.osim:6: Body 'b': <inertia>: expected numbers, got 'inf'"},
+        {"<translation>0.1 0.2 0.3</translation>", "<translation>0.1 1e999 0.3</translation>",
+         "expected numbers, got '1e999'"},
+        {"<range>-3 3</range>", "<range>-inf 3</range>", "expected numbers, got '-inf'"},
+        {"<location>0.3 -0.2 0.1</location>", "<location>0.3 NaN 0.1</location>", "expected numbers, got 'NaN'"},
+        {"<optimal_fiber_length>0.1<", "<optimal_fiber_length>inf<", "expected numbers, got 'inf'"},
+    };
+    for (const auto& c : cases) {
+        std::string text = good;
+        ASSERT_NE(text.find(c[0]), std::string::npos) << c[0];
+        text.replace(text.find(c[0]), c[0].size(), c[1]);
+        const std::string e = errorOf(text);
+        EXPECT_NE(e.find(c[2]), std::string::npos) << c[1] << ": got\n" << e;
+        EXPECT_NE(e.find("model.osim:" + std::to_string(lineOf(text, c[1]))), std::string::npos) << c[1] << ": got\n" << e;
+    }
+}
+
+TEST_F(osim_model, AnUnphysicalInertiaIsAWarningAndRefusedOnlyForDynamics) {
+    // Izz 0.3 > Ixx + Iyy = 0.2: no mass distribution has it (OpenSim warns
+    // and puts a sphere's inertia in its place).
+    std::string text = model4("PinJoint", "q0");
+    text.replace(text.find("<inertia>0.1 0.1 0.1 0 0 0</inertia>"), 36, "<inertia>0.1 0.1 0.3 0 0 0</inertia>");
+    const ModelSpec spec = readModelFile(write(text));
+    ASSERT_FALSE(spec.importWarnings.empty());
+    EXPECT_NE(spec.importWarnings.back().find("line 6: Body 'b': inertia is not physical"), std::string::npos)
+        << spec.importWarnings.back();
+    const Model kinematic(spec);  // kinematic and static analyses build
+    EXPECT_EQ(kinematic.coordinates().size(), 1u);
+    ModelOptions dynamics;
+    dynamics.dynamics = true;
+    try {
+        Model m(spec, dynamics);
+        ADD_FAILURE() << "built for dynamics";
+    } catch (const ModelError& e) {
+        EXPECT_NE(std::string(e.what()).find("model.osim:6: segment 'b': inertia is not physical"), std::string::npos)
+            << e.what();
+    }
 }
 
 // Every model of ../shared/reference/osim-models (and the two OpenSim output

@@ -333,5 +333,212 @@ TEST_F(UrdfImporter, UrdfdomsOwnMessagesArePassedOn) {
     EXPECT_NE(warnings[0].find("urdfdom: Geometry tag contains no child element"), std::string::npos) << warnings[0];
 }
 
+
+TEST_F(UrdfImporter, FilesThatAreNotAUrdfAreRefusedWithFileAndLineNeverACrash) {
+    // Each was a crash, a silent misreading or a message that said nothing
+    // (issue 13): the XML never reaches urdfdom's TinyXML unchecked.
+    std::string deep = "<robot name=\"deep\">\n";
+    for (int k = 0; k < 200000; ++k) deep += "<a>";
+    for (int k = 0; k < 200000; ++k) deep += "</a>";
+    deep += "\n</robot>\n";
+    const std::string cases[][3] = {
+        {"empty file", "", "bad.urdf:1: the file is empty"},
+        {"white space only", "  \n\n", "bad.urdf:1: the file is empty"},
+        {"declaration only", "<?xml version=\"1.0\"?>\n", "bad.urdf:1: holds no element"},
+        {"comment only", "<!-- a robot -->\n", "bad.urdf:1: holds no element"},
+        {"wrong top element", "<?xml version=\"1.0\"?>\n<model name=\"x\"/>\n",
+         "bad.urdf:2: a URDF's top element is <robot>, got <model>"},
+        {"DOCTYPE with entities", "<?xml version=\"1.0\"?>\n<!DOCTYPE robot [\n<!ENTITY m \"1\">\n]>\n" + std::string(kTwoLinks),
+         "bad.urdf:2: <!DOCTYPE>: a document type declaration with an internal subset"},
+        {"undeclared entity", edited(kTwoLinks, R"(<mass value="1"/>)", R"(<mass value="&m;"/>)"),
+         "bad.urdf:2: entity '&m;': XML defines only"},
+        {"binary file", std::string("\x7f" "ELF\x02\x01\x01\0\0\0", 10), "bad.urdf:1: the file holds the control byte 0x02"},
+        {"UTF-16", std::string("\xff\xfe<\0r\0o\0", 8), "bad.urdf:1: the file is UTF-16 or UTF-32 text"},
+        {"nested 200 000 deep", deep, "bad.urdf:2: elements are nested more than 100 deep"},
+    };
+    for (const auto& c : cases) {
+        const std::string message = refusal(c[1]);
+        EXPECT_NE(message.find(c[2]), std::string::npos) << c[0] << ": got\n" << message;
+    }
+    // A plain <!DOCTYPE> (no internal subset) is read: both XML libraries skip it.
+    EXPECT_EQ(refusal("<?xml version=\"1.0\"?>\n<!DOCTYPE robot>\n" + std::string(kTwoLinks)), "");
+    // Predefined entities and character references are XML's own.
+    EXPECT_EQ(refusal(edited(kTwoLinks, R"(<robot name="two">)", R"(<robot name="a &amp; b &#233;">)")), "");
+}
+
+TEST_F(UrdfImporter, BytesThatAreNotUtf8AreReadAsWindows1252WithAWarning) {
+    std::vector<std::string> warnings;
+    // 0xE9 is 'e acute' in ISO-8859-1 and Windows-1252; a link named with it.
+    const std::string text = edited(edited(kTwoLinks, R"(<link name="b">)", "<link name=\"b\xe9\">"),
+                                    R"(<child link="b"/>)", "<child link=\"b\xe9\"/>");
+    EXPECT_EQ(refusal(text, &warnings), "");
+    ASSERT_EQ(warnings.size(), 1u);
+    EXPECT_NE(warnings[0].find("bad.urdf:3: the byte 0xE9 is not UTF-8: the file is read as Windows-1252"),
+              std::string::npos)
+        << warnings[0];
+    ImportOptions quiet;
+    quiet.warning = [](const std::string&) {};
+    const ModelSpec spec = readModelFile(writeTempFile("latin.urdf", text), quiet);
+    EXPECT_EQ(spec.segments.at(1).name, "b\xc3\xa9");  // UTF-8
+}
+
+TEST_F(UrdfImporter, NonFiniteNumbersAnywhereUrdfdomReadsAreRefusedWithTheirLine) {
+    const std::string cases[][3] = {
+        {"limit", edited(kTwoLinks, R"(lower="-1")", R"(lower="-inf")"),
+         "bad.urdf:6: joint 'j': limit lower must be a finite number, got '-inf'"},
+        {"velocity", edited(kTwoLinks, R"(velocity="1")", R"(velocity="nan")"),
+         "bad.urdf:6: joint 'j': limit velocity must be a finite number, got 'nan'"},
+        {"rpy", edited(kTwoLinks, R"(rpy="0 0 0")", R"(rpy="0 1e999 0")"),
+         "bad.urdf:6: joint 'j': origin rpy must be 3 finite numbers, got '0 1e999 0'"},
+        {"axis", edited(kTwoLinks, R"(<axis xyz="0 0 1"/>)", R"(<axis xyz="0 0 inf"/>)"),
+         "bad.urdf:6: joint 'j': axis xyz must be 3 finite numbers, got '0 0 inf'"},
+        {"mass", edited(kTwoLinks, R"(<link name="b"><inertial><mass value="1"/>)", R"(<link name="b"><inertial><mass value="NaN"/>)"),
+         "bad.urdf:3: link 'b': mass value must be a finite number, got 'NaN'"},
+        {"inertia", edited(kTwoLinks, R"(<link name="b"><inertial><mass value="1"/><inertia ixx="0.1")", R"(<link name="b"><inertial><mass value="1"/><inertia ixx="inf")"),
+         "bad.urdf:3: link 'b': inertia ixx must be a finite number, got 'inf'"},
+        {"dynamics", edited(kTwoLinks, R"(<axis xyz="0 0 1"/>)", "<axis xyz=\"0 0 1\"/>\n<dynamics damping=\"nan\"/>"),
+         "bad.urdf:7: joint 'j': dynamics damping must be a finite number, got 'nan'"},
+        {"visual origin", edited(kTwoLinks, R"(<link name="b">)", "<link name=\"b\">\n<visual><origin xyz=\"nan 0 0\"/><geometry><box size=\"1 1 1\"/></geometry></visual>"),
+         "bad.urdf:4: link 'b': visual origin xyz must be 3 finite numbers, got 'nan 0 0'"},
+        {"cylinder", edited(kTwoLinks, R"(<link name="b">)", "<link name=\"b\">\n<collision><geometry><cylinder radius=\"inf\" length=\"1\"/></geometry></collision>"),
+         "bad.urdf:4: link 'b': cylinder radius must be a finite number, got 'inf'"},
+    };
+    for (const auto& c : cases) {
+        const std::string message = refusal(c[1]);
+        EXPECT_NE(message.find(c[2]), std::string::npos) << c[0] << ": got\n" << message;
+    }
+}
+
+// A root link "ground" (which Sinew's ground frame would collide with).
+const char* const kGroundRoot = R"(<robot name="grounded">
+  <link name="ground"/>
+  <link name="base"><inertial><mass value="1"/><inertia ixx="0.1" ixy="0" ixz="0" iyy="0.1" iyz="0" izz="0.1"/></inertial></link>
+  <joint name="mount" type="revolute">
+    <parent link="ground"/><child link="base"/>
+    <origin xyz="0 0 1" rpy="0 0 0"/><axis xyz="0 0 1"/><limit lower="-1" upper="1" effort="1" velocity="1"/>
+  </joint>
+</robot>
+)";
+
+TEST_F(UrdfImporter, ARootLinkNamedGroundIsGroundAndAnyOtherIsRenamed) {
+    // The root "ground": Sinew's ground itself, silently (it holds nothing).
+    std::vector<std::string> warnings;
+    EXPECT_EQ(refusal(kGroundRoot, &warnings), "");
+    EXPECT_TRUE(warnings.empty()) << warnings.front();
+    ImportOptions options;
+    options.warning = [&](const std::string& w) { warnings.push_back(w); };
+    const ModelSpec spec = readModelFile(writeTempFile("g.urdf", kGroundRoot), options);
+    ASSERT_EQ(spec.segments.size(), 1u);
+    EXPECT_EQ(spec.segments[0].name, "base");
+    ASSERT_EQ(spec.joints.size(), 1u);
+    EXPECT_EQ(spec.joints[0].name, "mount");
+    EXPECT_EQ(spec.joints[0].parent, "ground");
+    // With a mass, the root is still ground, and the warning says the mass is not used.
+    warnings.clear();
+    EXPECT_EQ(refusal(edited(kGroundRoot, R"(<link name="ground"/>)",
+                             R"(<link name="ground"><inertial><mass value="5"/><inertia ixx="1" ixy="0" ixz="0" iyy="1" iyz="0" izz="1"/></inertial></link>)"),
+                      &warnings),
+              "");
+    ASSERT_EQ(warnings.size(), 1u);
+    EXPECT_NE(warnings[0].find("bad.urdf:2: link 'ground': the root link is taken as Sinew's ground frame; its "
+                               "<inertial> is not used"),
+              std::string::npos)
+        << warnings[0];
+    // With a floating base, the root moves: it is a body, renamed.
+    warnings.clear();
+    ImportOptions floating = options;
+    floating.floatingBase = true;
+    const ModelSpec free = readModelFile(writeTempFile("g.urdf", kGroundRoot), floating);
+    ASSERT_EQ(free.segments.size(), 2u);
+    EXPECT_EQ(free.segments[0].name, "ground_link");
+    EXPECT_EQ(free.joints[1].parent, "ground_link");
+    ASSERT_EQ(warnings.size(), 1u);
+    EXPECT_NE(warnings[0].find("g.urdf:2: link 'ground': 'ground' is Sinew's fixed frame, and this link is the "
+                               "floating base: it is read as segment 'ground_link'"),
+              std::string::npos)
+        << warnings[0];
+    // A link "ground" below the root (example-robot-data's TwoDofs: world ->
+    // ground, turned): renamed, past a link already called ground_link, and
+    // every joint naming it follows.
+    const std::string below = edited(kTwoLinks, "</robot>", R"(
+  <link name="ground"><inertial><mass value="1"/><inertia ixx="0.1" ixy="0" ixz="0" iyy="0.1" iyz="0" izz="0.1"/></inertial></link>
+  <link name="ground_link"/>
+  <joint name="to_ground" type="fixed"><parent link="b"/><child link="ground"/><origin xyz="0 0 1" rpy="0 0 1.57"/></joint>
+  <joint name="past" type="fixed"><parent link="ground"/><child link="ground_link"/></joint>
+</robot>)");
+    warnings.clear();
+    const ModelSpec renamed = readModelFile(writeTempFile("below.urdf", below), options);
+    Model built(renamed);
+    ASSERT_EQ(renamed.segments.size(), 4u);
+    EXPECT_EQ(renamed.segments[2].name, "ground_link_2");
+    EXPECT_EQ(renamed.segments[3].name, "ground_link");
+    EXPECT_EQ(renamed.joints[2].child, "ground_link_2");
+    EXPECT_EQ(renamed.joints[3].parent, "ground_link_2");
+    ASSERT_EQ(warnings.size(), 1u);
+    EXPECT_NE(warnings[0].find("below.urdf:9: link 'ground': 'ground' is Sinew's fixed frame, and this link is not "
+                               "the URDF's root: it is read as segment 'ground_link_2'"),
+              std::string::npos)
+        << warnings[0];
+}
+
+TEST_F(UrdfImporter, AMimicOnAFixedJointIsIgnoredWithAWarning) {
+    // TALOS's grippers (example-robot-data): fixed joints carry <mimic>.
+    const std::string text = edited(kTwoLinks, "</robot>", R"(
+  <link name="c"><inertial><mass value="1"/><inertia ixx="0.1" ixy="0" ixz="0" iyy="0.1" iyz="0" izz="0.1"/></inertial></link>
+  <joint name="k" type="fixed">
+    <parent link="b"/><child link="c"/>
+    <mimic joint="ghost" multiplier="2"/>
+  </joint>
+</robot>)");
+    std::vector<std::string> warnings;
+    EXPECT_EQ(refusal(text, &warnings), "");
+    ASSERT_EQ(warnings.size(), 1u);
+    EXPECT_NE(warnings[0].find("bad.urdf:10: joint 'k': a fixed joint has no coordinate to couple: its <mimic "
+                               "joint=\"ghost\"/> is ignored"),
+              std::string::npos)
+        << warnings[0];
+    ImportOptions quiet;
+    quiet.warning = [](const std::string&) {};
+    EXPECT_TRUE(readModelFile(writeTempFile("fixed.urdf", text), quiet).couplings.empty());
+}
+
+TEST_F(UrdfImporter, AnInertiaUnphysicalOnlyInAnotherFrameIsAWarningNotSimbodysError) {
+    // The Allegro hand's link_9.0 (example-robot-data): the moments and
+    // products pass Simbody's tests in the file's axes, but its principal
+    // moments break the triangle inequality (9.98e-5 > 1.84e-4 / 2), and
+    // Simbody threw "Required condition 'Ixx+Slop>=std::abs(2*Iyz) ...'" once
+    // it had re-expressed the inertia in the joint's frame (axis y).
+    const std::string text = edited(edited(kTwoLinks,
+        R"(<link name="b"><inertial><mass value="1"/><inertia ixx="0.1" ixy="0" ixz="0" iyy="0.1" iyz="0" izz="0.1"/>)",
+        R"(<link name="b"><inertial><mass value="0.065"/><inertia ixx="7.95654166667e-05" ixy="1.7199e-05" ixz="8.75875e-06" iyy="2.47088833333e-05" iyz="2.413125e-05" izz="7.95654166667e-05"/>)"),
+        R"(<axis xyz="0 0 1"/>)", R"(<axis xyz="0 1 0"/>)");
+    std::vector<std::string> warnings;
+    EXPECT_EQ(refusal(text, &warnings), "");  // built for kinematics
+    ASSERT_EQ(warnings.size(), 1u);
+    EXPECT_NE(warnings[0].find("bad.urdf:3: link 'b': inertia is not physical"), std::string::npos) << warnings[0];
+    ImportOptions quiet;
+    quiet.warning = [](const std::string&) {};
+    ModelOptions dynamics;
+    dynamics.dynamics = true;
+    try {
+        Model m(readModelFile(writeTempFile("allegro.urdf", text), quiet), dynamics);
+        ADD_FAILURE() << "built for dynamics";
+    } catch (const ModelError& e) {
+        EXPECT_NE(std::string(e.what()).find("allegro.urdf:3: segment 'b': inertia is not physical"), std::string::npos)
+            << e.what();
+    }
+    // A physical inertia with large products, and a zero one written as
+    // rounding noise (iCub's r_hip_2: -5.4e-20), are accepted as Simbody does.
+    for (const char* inertia : {R"(ixx="2" ixy="0.4" ixz="0.4" iyy="2" iyz="0.4" izz="2")",
+                                R"(ixx="-5.42101e-20" ixy="0" ixz="0" iyy="-5.42101e-20" iyz="0" izz="0")"}) {
+        warnings.clear();
+        EXPECT_EQ(refusal(edited(kTwoLinks, R"(ixx="0.1" ixy="0" ixz="0" iyy="0.1" iyz="0" izz="0.1"/></inertial></link>
+  <joint)", std::string(inertia) + "/></inertial></link>\n  <joint"), &warnings), "") << inertia;
+        EXPECT_TRUE(warnings.empty()) << inertia << ": " << warnings.front();
+        Model m(readModelFile(writeTempFile("fine.urdf", edited(kTwoLinks, R"(ixx="0.1" ixy="0" ixz="0" iyy="0.1" iyz="0" izz="0.1"/></inertial></link>
+  <joint)", std::string(inertia) + "/></inertial></link>\n  <joint")), quiet), dynamics);
+    }
+}
+
 }  // namespace
 }  // namespace sinew::test
