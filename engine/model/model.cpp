@@ -33,7 +33,8 @@ bool hasPhysicalInertia(const SegmentSpec& s) {
     // it in each mobilizer's frame: a test in the file's axes alone lets
     // through inertias that throw later (the Allegro hand's links). Tested
     // invariantly here, within a tolerance far inside Simbody's slop (sqrt(eps)
-    // relative), so that an inertia accepted here passes in every frame.
+    // relative), so that an inertia accepted here passes those tests in every
+    // frame.
     const auto& I = s.inertia;
     for (double v : I)
         if (!std::isfinite(v)) return false;
@@ -112,8 +113,7 @@ SimTK::Body::Rigid makeBody(const SegmentSpec& s, bool dynamics) {
         if (dynamics)
             throw ModelError(s.where, quoted("segment", s.name),
                              "inertia is not physical: principal moments must be >= 0 and satisfy the triangle "
-                             "inequality (Ixx + Iyy >= Izz, ...), and each product at most half a moment (Ixx >= "
-                             "|2 Iyz|, ...); forward dynamics needs a physical inertia");
+                             "inequality (Ixx + Iyy >= Izz, ...); forward dynamics needs a physical inertia");
         return SimTK::Body::Rigid(SimTK::MassProperties(s.mass, com, SimTK::Inertia(0).shiftFromMassCenter(com, s.mass)));
     }
     const SimTK::Inertia aboutCom(SimTK::Vec3(I[0], I[1], I[2]), SimTK::Vec3(I[3], I[4], I[5]));

@@ -114,12 +114,13 @@ double fromDisplayUnits(MotionType motion, double display);
 const char* displayUnit(MotionType motion);
 
 /// True if the segment's inertia (about its mass center, in its axes) is one a
-/// rigid body can have: finite, moments >= 0 meeting the triangle inequality
-/// (Ixx + Iyy >= Izz, ...), products no larger than the moments allow
-/// (Ixx >= |2 Iyz|, ...), within Simbody's tolerance (SimTK::Inertia). A Model
-/// built for dynamics refuses a segment without one; otherwise the segment is
-/// a point mass there, as kinematic and static analyses never use inertia.
-/// Importers call it to warn at import, naming file, line and segment.
+/// rigid body can have: finite, with principal moments that are >= 0 and each
+/// at most the sum of the other two (triangle inequality), within a tolerance
+/// of 1e-9 of the trace. Whatever the axes: Simbody re-expresses the inertia
+/// in each mobilizer's frame and throws its own error there when a test fails.
+/// A Model built for dynamics refuses a segment without one; otherwise the
+/// segment is a point mass there, as kinematic and static analyses never use
+/// inertia. Importers call it to warn at import, naming file, line and segment.
 bool hasPhysicalInertia(const SegmentSpec& segment);
 
 }  // namespace sinew

@@ -96,14 +96,20 @@ void checkMarkup(const std::string& text, const std::string& path, const std::st
             } else if (startsWith(text, i, "<?")) {
                 skipTo("?>");
             } else if (startsWith(text, i, "<!DOCTYPE")) {
-                const size_t open = text.find_first_of("[>", i);
-                if (open != std::string::npos && text[open] == '[')
+                // The first '[' or '>' outside a quoted system or public literal.
+                size_t open = i;
+                for (char quote = 0; open < text.size(); ++open) {
+                    if (quote) quote = text[open] == quote ? 0 : quote;
+                    else if (text[open] == '"' || text[open] == '\'') quote = text[open];
+                    else if (text[open] == '[' || text[open] == '>') break;
+                }
+                if (open < text.size() && text[open] == '[')
                     throw ModelError({path, lineAt(text, i)}, "<!DOCTYPE>",
                                      "a document type declaration with an internal subset ([...]): Sinew's " +
                                          kind + " reader reads no DTD, so the entities and defaults declared "
                                          "there would be lost; write their values in place and remove the "
                                          "<!DOCTYPE>");
-                skipTo(">");
+                i = open + 1;
             } else {
                 ++i;
             }

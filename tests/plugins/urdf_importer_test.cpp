@@ -362,6 +362,7 @@ TEST_F(UrdfImporter, FilesThatAreNotAUrdfAreRefusedWithFileAndLineNeverACrash) {
     }
     // A plain <!DOCTYPE> (no internal subset) is read: both XML libraries skip it.
     EXPECT_EQ(refusal("<?xml version=\"1.0\"?>\n<!DOCTYPE robot>\n" + std::string(kTwoLinks)), "");
+    EXPECT_EQ(refusal("<!DOCTYPE robot SYSTEM \"robot[1].dtd\">\n" + std::string(kTwoLinks)), "");
     // Predefined entities and character references are XML's own.
     EXPECT_EQ(refusal(edited(kTwoLinks, R"(<robot name="two">)", R"(<robot name="a &amp; b &#233;">)")), "");
 }
