@@ -1,6 +1,7 @@
 // Errors in user input (model files, plans, command-line values).
 #pragma once
 
+#include <cstddef>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -8,6 +9,15 @@
 #include "spec/model_spec.h"
 
 namespace sinew {
+
+/// How many problems one report holds and shows; the others are only counted,
+/// as compilers do, so that a file with millions of errors neither prints nor
+/// keeps them all.
+constexpr size_t kMaxReportedProblems = 50;
+
+/// `text` as a message shows it: each control character (a NUL, a tab, an
+/// escape...) as \xNN, so that a bad name prints visibly and in full.
+std::string printable(const std::string& text);
 
 /// One problem found in a model: where, which element, what is wrong.
 struct Diagnostic {
@@ -19,29 +29,48 @@ struct Diagnostic {
     std::string str() const;
 };
 
-/// Thrown for bad input; holds every problem found in one pass.
-/// what() is the diagnostics joined by newlines.
+/// Thrown for bad input; holds the problems found in one pass, at most
+/// kMaxReportedProblems of them (the first given), and the count of the rest.
+/// what() is the kept diagnostics joined by newlines, then a line
+/// "... and N more problems" when some were not kept.
 class ModelError : public std::runtime_error {
 public:
-    explicit ModelError(std::vector<Diagnostic> diagnostics);
+    /// `unreported`: problems found besides `diagnostics`, counted only.
+    explicit ModelError(std::vector<Diagnostic> diagnostics, size_t unreported = 0);
     ModelError(SourceLocation where, std::string element, std::string message);
     const std::vector<Diagnostic>& diagnostics() const { return diagnostics_; }
+    /// Problems found but not kept.
+    size_t unreported() const { return unreported_; }
+    /// Every problem found: diagnostics().size() + unreported().
+    size_t count() const { return diagnostics_.size() + unreported_; }
 
 private:
+    struct Capped {
+        std::vector<Diagnostic> kept;
+        size_t unreported;
+    };
+    static Capped capped(std::vector<Diagnostic> diagnostics, size_t unreported);
+    explicit ModelError(Capped&& c);
     std::vector<Diagnostic> diagnostics_;
+    size_t unreported_;
 };
 
-/// Collects diagnostics and throws them together.
+/// Collects diagnostics and throws them together. Past kMaxReportedProblems it
+/// only counts them.
 class DiagnosticList {
 public:
     void add(SourceLocation where, std::string element, std::string message);
-    bool empty() const { return items_.empty(); }
-    size_t size() const { return items_.size(); }
+    /// A ModelError's problems, and its count of unreported ones.
+    void add(const ModelError& e);
+    bool empty() const { return size() == 0; }
+    /// Every problem added, kept or only counted.
+    size_t size() const { return items_.size() + unreported_; }
     /// Throws ModelError if anything was added.
     void throwIfAny() const;
 
 private:
     std::vector<Diagnostic> items_;
+    size_t unreported_ = 0;
 };
 
 }  // namespace sinew

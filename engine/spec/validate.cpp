@@ -5,6 +5,8 @@
 #include <map>
 #include <set>
 #include <string>
+#include <string_view>
+#include <unordered_map>
 #include <vector>
 
 #include "spec/model_error.h"
@@ -55,10 +57,27 @@ const SourceLocation& either(const SourceLocation& preferred, const SourceLocati
 
 // An unnamed element still needs a label the user can find.
 std::string label(const std::string& kind, const std::string& name, size_t index) {
-    return name.empty() ? kind + " #" + std::to_string(index + 1) : kind + " '" + name + "'";
+    return name.empty() ? kind + " #" + std::to_string(index + 1) : kind + " '" + printable(name) + "'";
 }
 
-// Reports empty and repeated names within one category.
+// "" for text of printable characters; else which control character it holds.
+// A NUL would cut the name short wherever it is passed on as a C string (Simbody,
+// file names, messages), and the others print as nothing or move the cursor.
+std::string controlCharacter(const std::string& text) {
+    for (const char ch : text) {
+        const auto c = static_cast<unsigned char>(ch);
+        if (c < 0x20 || c == 0x7F) {
+            char buf[48];
+            std::snprintf(buf, sizeof buf, c == 0 ? "a NUL character" : "a control character (0x%02X)", c);
+            return buf;
+        }
+    }
+    return "";
+}
+
+// Reports empty, repeated and unprintable names within one category. The
+// names are the spec's own (it outlives this), so a model of a million
+// landmarks costs a view and a line each, not a copy of every name and file.
 class UniqueNames {
 public:
     explicit UniqueNames(DiagnosticList& out) : out_(out) {}
@@ -67,17 +86,18 @@ public:
             out_.add(where, element, "name is empty");
             return;
         }
-        const auto r = first_.emplace(name, where);
+        if (const std::string bad = controlCharacter(name); !bad.empty()) out_.add(where, element, "name contains " + bad);
+        const auto r = first_.emplace(name, where.line);
         if (!r.second)
             out_.add(where, element,
-                     "duplicate name" + (r.first->second.line > 0
-                                             ? " (first defined at line " + std::to_string(r.first->second.line) + ")"
+                     "duplicate name" + (r.first->second > 0
+                                             ? " (first defined at line " + std::to_string(r.first->second) + ")"
                                              : std::string()));
     }
 
 private:
     DiagnosticList& out_;
-    std::map<std::string, SourceLocation> first_;
+    std::unordered_map<std::string_view, int> first_;
 };
 
 }  // namespace
@@ -210,7 +230,10 @@ private:
             if (!allFinite(s.inertia))
                 out_.add(s.where, element, "inertia must be finite, got " + listText(s.inertia));
             for (const auto& mesh : s.meshes)
-                if (mesh.empty()) out_.add(s.where, element, "a mesh file name is empty");
+                if (mesh.empty())
+                    out_.add(s.where, element, "a mesh file name is empty");
+                else if (const std::string bad = controlCharacter(mesh); !bad.empty())
+                    out_.add(s.where, element, "a mesh file name contains " + bad);
         }
     }
 
@@ -398,6 +421,8 @@ private:
             for (const auto& [key, curve] : m.curves) {
                 if (key.empty()) {
                     out_.add(m.where, element, "a curve has an empty name");
+                } else if (const std::string bad = controlCharacter(key); !bad.empty()) {
+                    out_.add(m.where, element, "a curve name contains " + bad);
                 } else if (!curve.ref.empty()) {
                     if (!curves_.count(curve.ref))
                         out_.add(either(curve.function.where, m.where), element,

@@ -7,9 +7,13 @@
 #include <charconv>
 #include <cmath>
 #include <cstdio>
+#include <fstream>
+#include <memory>
+#include <sstream>
 #include <string>
 #include <vector>
 
+#include <yaml-cpp/eventhandler.h>
 #include <yaml-cpp/yaml.h>
 
 #include "spec/model_error.h"
@@ -281,6 +285,15 @@ bool PlanReader::text(const Entry& e, const std::string& element, std::string& o
         return false;
     }
     out = e.value.Scalar();
+    // As validateModelSpec refuses in a model: a NUL would cut the name short
+    // where it is passed on as a C string, and the others do not print.
+    for (const char ch : out)
+        if (const auto c = static_cast<unsigned char>(ch); c < 0x20 || c == 0x7F) {
+            char code[8];
+            std::snprintf(code, sizeof code, "0x%02X", c);
+            add(e.where, element, e.key + ": a name cannot contain a control character, got " + code);
+            return false;
+        }
     return true;
 }
 
@@ -718,13 +731,41 @@ SurgeryPlan PlanReader::read(const YAML::Node& root) {
 }  // namespace
 
 namespace {
-// Reads a plan from what `load` parses (a file or text), reporting every problem at once, by line.
-template <class Load>
-SurgeryPlan readPlan(const std::string& name, Load load) {
+// Where a second document starts: its '---' line (LoadAll gives only its first node's).
+class SecondDocument : public YAML::EventHandler {
+public:
+    int documents = 0;
+    YAML::Mark mark;
+    void OnDocumentStart(const YAML::Mark& m) override {
+        if (++documents == 2) mark = m;
+    }
+    void OnDocumentEnd() override {}
+    void OnNull(const YAML::Mark&, YAML::anchor_t) override {}
+    void OnAlias(const YAML::Mark&, YAML::anchor_t) override {}
+    void OnScalar(const YAML::Mark&, const std::string&, YAML::anchor_t, const std::string&) override {}
+    void OnSequenceStart(const YAML::Mark&, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override {}
+    void OnSequenceEnd() override {}
+    void OnMapStart(const YAML::Mark&, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override {}
+    void OnMapEnd() override {}
+};
+
+// Reads a plan from the stream `open` gives (a file or text), reporting every problem at once, by line.
+template <class Open>
+SurgeryPlan readPlan(const std::string& name, Open open) {
     PlanReader reader(name);
     SurgeryPlan plan;
     try {
-        plan = reader.read(load());
+        const std::vector<YAML::Node> documents = YAML::LoadAll(*open());
+        if (documents.size() > 1) {
+            // A second document after '---' is never what the author meant, and Load would drop it silently.
+            SecondDocument second;
+            YAML::Parser parser(*open());
+            while (second.documents < 2 && parser.HandleNextDocument(second)) {}
+            reader.add(reader.loc(second.documents == 2 ? second.mark : documents[1].Mark()), "",
+                       "a second YAML document (after '---'); a surgery plan holds one document");
+        } else {
+            plan = reader.read(documents.empty() ? YAML::Node() : documents[0]);
+        }
     } catch (const YAML::BadFile&) {
         reader.add({name, 0}, "", "cannot open surgery plan file");
     } catch (const YAML::Exception& e) {
@@ -741,12 +782,16 @@ SurgeryPlan readPlan(const std::string& name, Load load) {
 }  // namespace
 
 SurgeryPlan readSurgeryPlan(const std::string& path) {
-    return readPlan(path, [&] { return YAML::LoadFile(path); });
+    return readPlan(path, [&] {
+        auto in = std::make_unique<std::ifstream>(path, std::ios::binary);
+        if (!*in) throw YAML::BadFile(path);
+        return in;
+    });
 }
 
 // The same for a plan held in memory (a plan a browser sends); `name` stands for the file in messages.
 SurgeryPlan readSurgeryPlanText(const std::string& text, const std::string& name) {
-    return readPlan(name, [&] { return YAML::Load(text); });
+    return readPlan(name, [&] { return std::make_unique<std::istringstream>(text); });
 }
 
 }  // namespace sinew

@@ -4,6 +4,7 @@ sinew_add_plugin(yaml
   yaml_model_reader.cpp
   yaml_model_writer.cpp
   yaml_values.cpp
+  yaml_document.cpp
   file_units.cpp
   numbers.cpp)
 target_link_libraries(sinew_plugin_yaml PRIVATE yaml-cpp)

@@ -25,7 +25,8 @@ bool isOneOf(const std::string& s, std::initializer_list<const char*> options) {
 
 }  // namespace
 
-bool parseNumber(const std::string& text, double& value) {
+bool parseNumber(const std::string& text, double& value, bool* outOfRange) {
+    if (outOfRange) *outOfRange = false;
     // YAML 1.2 core schema spellings of the non-finite values.
     if (isOneOf(text, {".nan", ".NaN", ".NAN"})) {
         value = std::numeric_limits<double>::quiet_NaN();
@@ -47,6 +48,7 @@ bool parseNumber(const std::string& text, double& value) {
     // from_chars would also take "nan" and "inf", which YAML reads as text.
     if (digits == end || !(std::isdigit(static_cast<unsigned char>(*digits)) || *digits == '.')) return false;
     const auto r = std::from_chars(begin, end, value);
+    if (outOfRange) *outOfRange = r.ec == std::errc::result_out_of_range && r.ptr == end;
     return r.ec == std::errc() && r.ptr == end;
 }
 

@@ -8,7 +8,8 @@
 namespace sinew::yamlmodel {
 
 /// Parses a YAML number (also .nan, .inf, -.inf); false if `text` is not one.
-bool parseNumber(const std::string& text, double& value);
+/// `outOfRange`, if given, tells a number too large (or too small) for a double, such as 1e400.
+bool parseNumber(const std::string& text, double& value, bool* outOfRange = nullptr);
 
 /// The shortest of %.15g, %.16g, %.17g that parses back to the same bits.
 std::string formatNumber(double value);

@@ -4,10 +4,14 @@
 // the joint tree), and both are reported together in line order.
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <limits>
 #include <optional>
 #include <set>
 #include <vector>
+
+#include <sys/stat.h>
+#include <yaml-cpp/exceptions.h>
 
 #include "file_units.h"
 #include "spec/validate.h"
@@ -21,7 +25,7 @@ const char* const kAxisNames[6] = {"rotation1", "rotation2", "rotation3",
                                    "translation1", "translation2", "translation3"};
 
 std::string label(const std::string& kind, const std::string& name, size_t index) {
-    return name.empty() ? kind + " #" + std::to_string(index + 1) : kind + " '" + name + "'";
+    return name.empty() ? kind + " #" + std::to_string(index + 1) : kind + " '" + printable(name) + "'";
 }
 
 // The fields of a list item that is a named element ("joint 'knee'").
@@ -65,18 +69,61 @@ std::string besideFile(const std::string& file, const std::string& path) {
     return slash == std::string::npos ? path : file.substr(0, slash + 1) + path;
 }
 
+// The native files being read on this thread, outermost first, so that a
+// skeleton naming the file itself or one of the files that led to it is
+// refused instead of recursing until the stack overflows.
+class BeingRead {
+public:
+    explicit BeingRead(const std::string& path) { chain().push_back({canonical(path), path}); }
+    ~BeingRead() { chain().pop_back(); }
+    BeingRead(const BeingRead&) = delete;
+    BeingRead& operator=(const BeingRead&) = delete;
+
+    /// "" when `path` is not being read; else what it is, for a message.
+    static std::string cycleTo(std::string path) {
+        if (isDirectory(path)) path += "/model.yaml";  // as readModelFile does
+        const std::string file = canonical(path);
+        const auto& c = chain();
+        for (size_t i = 0; i < c.size(); ++i) {
+            if (c[i].first != file) continue;
+            if (i + 1 == c.size()) return "this file itself: a skeleton cannot be the model that names it";
+            std::string files;
+            for (size_t k = i; k < c.size(); ++k) files += c[k].second + " -> ";
+            return "already being read: skeletons would name each other forever (" + files + c[i].second + ")";
+        }
+        return "";
+    }
+
+private:
+    static std::vector<std::pair<std::string, std::string>>& chain() {
+        thread_local std::vector<std::pair<std::string, std::string>> files;  // canonical, as given
+        return files;
+    }
+    static bool isDirectory(const std::string& path) {
+        struct stat st;
+        return ::stat(path.c_str(), &st) == 0 && S_ISDIR(st.st_mode);
+    }
+    static std::string canonical(const std::string& path) {
+        char* real = ::realpath(path.c_str(), nullptr);
+        if (!real) return path;
+        std::string out = real;
+        std::free(real);
+        return out;
+    }
+};
+
 class ModelReader {
 public:
     /// `base`: read an overlay onto it; nullptr: read a model.
     ModelReader(Problems& problems, const ImportOptions& options, const ModelSpec* base)
         : problems_(problems), options_(options), base_(base) {}
 
-    ModelSpec read(const YAML::Node& root);
+    ModelSpec read(const Node& root);
     /// False when the file could not be read as a model at all, so that validating it would only add noise.
     bool complete() const { return complete_; }
 
 private:
-    bool checkVersion(const YAML::Node& root);
+    bool checkVersion(const Node& root);
     void readUnits(const Value& v);
     void readDynamics(const Value& v, DynamicsSpec& d);
     SegmentSpec readSegment(const Value& v, size_t index);
@@ -103,7 +150,7 @@ private:
     bool complete_ = false;
 };
 
-ModelSpec ModelReader::read(const YAML::Node& root) {
+ModelSpec ModelReader::read(const Node& root) {
     ModelSpec spec;
     spec.sourceFile = problems_.file();
     if (root.IsNull()) {
@@ -136,23 +183,27 @@ ModelSpec ModelReader::read(const YAML::Node& root) {
         if (const Value* dynamics = f.find("dynamics")) readDynamics(*dynamics, spec.dynamics);
     }
 
-    auto each = [&](const char* key, bool isRequired, auto&& readOne) {
+    // One item at a time, into a list reserved at its final size: a file of a
+    // million landmarks holds neither all their Values at once nor a vector
+    // doubling (twice the landmarks while it moves).
+    auto each = [&](const char* key, bool isRequired, auto& out, auto&& readOne) {
         const Value* list = isRequired ? f.require(key) : f.find(key);
         if (!list) return;
-        size_t i = 0;
-        for (const Value& item : items(problems_, *list, "")) readOne(item, i++);
+        const size_t n = itemCount(problems_, *list, "");
+        out.reserve(out.size() + n);
+        for (size_t i = 0; i < n; ++i) out.push_back(readOne(item(*list, i), i));
     };
     // A skeleton brings its own segments and joints; the file may add more.
     const bool needSkeleton = !base_ && !skeleton;
-    each("segments", needSkeleton, [&](const Value& v, size_t i) { spec.segments.push_back(readSegment(v, i)); });
-    each("joints", needSkeleton, [&](const Value& v, size_t i) { spec.joints.push_back(readJoint(v, i)); });
+    each("segments", needSkeleton, spec.segments, [&](const Value& v, size_t i) { return readSegment(v, i); });
+    each("joints", needSkeleton, spec.joints, [&](const Value& v, size_t i) { return readJoint(v, i); });
     // Couplings and moving points need every coordinate's motion to convert their functions.
-    each("couplings", false, [&](const Value& v, size_t i) { spec.couplings.push_back(readCoupling(v, i, spec)); });
-    each("curves", false, [&](const Value& v, size_t i) { spec.curves.push_back(readCurve(v, i)); });
-    each("wrap_surfaces", false, [&](const Value& v, size_t i) { spec.wrapSurfaces.push_back(readWrapSurface(v, i)); });
-    each("muscles", false, [&](const Value& v, size_t i) { spec.muscles.push_back(readMuscle(v, i, spec)); });
-    each("landmarks", false, [&](const Value& v, size_t i) { spec.landmarks.push_back(readLandmark(v, i)); });
-    each("groups", false, [&](const Value& v, size_t i) { spec.groups.push_back(readGroup(v, i)); });
+    each("couplings", false, spec.couplings, [&](const Value& v, size_t i) { return readCoupling(v, i, spec); });
+    each("curves", false, spec.curves, [&](const Value& v, size_t i) { return readCurve(v, i); });
+    each("wrap_surfaces", false, spec.wrapSurfaces, [&](const Value& v, size_t i) { return readWrapSurface(v, i); });
+    each("muscles", false, spec.muscles, [&](const Value& v, size_t i) { return readMuscle(v, i, spec); });
+    each("landmarks", false, spec.landmarks, [&](const Value& v, size_t i) { return readLandmark(v, i); });
+    each("groups", false, spec.groups, [&](const Value& v, size_t i) { return readGroup(v, i); });
     if (const Value* include = base_ ? nullptr : f.find("include")) readIncludes(*include, spec);
 
     // A curve reference carries the named function, so that nothing after the
@@ -175,11 +226,16 @@ void ModelReader::readSkeleton(const Value& v, ModelSpec& spec) {
     std::string path;
     if (!parse(problems_, v, "skeleton", path)) return;
     const std::string file = besideFile(problems_.file(), path);
+    if (const std::string cycle = BeingRead::cycleTo(file); !cycle.empty()) {
+        problems_.add(v.mark, "skeleton", "'" + path + "' is " + cycle);
+        complete_ = false;
+        return;
+    }
     try {
         spec = readModelFile(file, options_);
     } catch (const ModelError& e) {
         problems_.add(v.mark, "skeleton", "'" + path + "' cannot be read:");
-        problems_.addFound(e.diagnostics());
+        problems_.addFound(e);
         complete_ = false;
     } catch (const std::exception& e) {  // no importer for it
         problems_.add(v.mark, "skeleton", e.what());
@@ -197,7 +253,7 @@ void ModelReader::readIncludes(const Value& v, ModelSpec& spec) {
             spec = readMuscleOverlay(besideFile(problems_.file(), path), std::move(spec), options_);
         } catch (const ModelError& e) {
             problems_.add(v.mark, "include", "'" + path + "' cannot be added:");
-            problems_.addFound(e.diagnostics());
+            problems_.addFound(e);
             complete_ = false;
             return;
         } catch (const std::exception& e) {
@@ -209,10 +265,10 @@ void ModelReader::readIncludes(const Value& v, ModelSpec& spec) {
 }
 
 // Another version's keys would each be reported as unknown; say only this.
-bool ModelReader::checkVersion(const YAML::Node& root) {
+bool ModelReader::checkVersion(const Node& root) {
     if (!root.IsMap()) return true;  // reported by the top-level Fields
-    for (auto it = root.begin(); it != root.end(); ++it) {
-        const YAML::Node key = it->first, value = it->second;
+    for (size_t i = 0; i < root.size(); ++i) {
+        const Node key = root.key(i), value = root.value(i);
         if (!key.IsScalar() || key.Scalar() != "sinew_model") continue;
         double version = 0;
         if (!parse(problems_, {value, value.IsNull() ? key.Mark() : value.Mark(), "sinew_model", key.Mark()}, "",
@@ -471,9 +527,10 @@ PathWrapSpec ModelReader::readPathWrap(const Value& v, const std::string& muscle
     std::array<double, 2> range{-1, -1};
     f.optional("range", range);
     for (int k = 0; k < 2; ++k) {
-        const int i = static_cast<int>(range[k]);
-        if (i != range[k]) problems_.add(v.mark, f.element(), "range: expected whole point numbers (or -1)");
-        (k == 0 ? w.rangeBegin : w.rangeEnd) = i;
+        // Compared before the cast: converting .inf or 1e300 to int is undefined.
+        const bool whole = std::fabs(range[k]) < 1e9 && range[k] == std::floor(range[k]);
+        if (!whole) problems_.add(v.mark, f.element(), "range: expected whole point numbers (or -1)");
+        (k == 0 ? w.rangeBegin : w.rangeEnd) = whole ? static_cast<int>(range[k]) : -1;
     }
     return w;
 }
@@ -539,46 +596,44 @@ MuscleGroupSpec ModelReader::readGroup(const Value& v, size_t index) {
 
 // A reader problem often leaves a default behind (an empty name, a NaN), and
 // validation would repeat it on the same line; keep only the reader's words.
-void addValidationProblems(std::vector<Diagnostic>& problems, const std::vector<Diagnostic>& validation) {
-    std::set<int> lines;
-    for (const auto& p : problems) lines.insert(p.where.line);
-    for (const auto& d : validation)
-        if (d.where.line == 0 || !lines.count(d.where.line)) problems.push_back(d);
+void addValidationProblems(Found& found, const std::string& path, const ModelError& validation) {
+    for (const auto& d : validation.diagnostics())
+        if (d.where.line == 0 || d.where.file != path || !found.hasLine(d.where.line)) found.add(d);
+    found.addUnreported(validation.unreported());
 }
 
 }  // namespace
 
 namespace {
 ModelSpec readFile(const std::string& path, const ImportOptions& options, const ModelSpec* base) {
-    std::vector<Diagnostic> found;
+    const BeingRead reading(path);
+    Found found(path);
     Problems problems(path, found);
     ModelSpec spec;
     bool complete = false;
     try {
-        const YAML::Node root = YAML::LoadFile(path);
-        ModelReader reader(problems, options, base);
-        spec = reader.read(root);
-        complete = reader.complete();
+        Document document;
+        DocumentProblem problem;
+        if (document.load(path, problem)) {
+            ModelReader reader(problems, options, base);
+            spec = reader.read(document.root());
+            complete = reader.complete();
+        } else {
+            problems.add(problem.mark, "", problem.message);
+        }
     } catch (const YAML::BadFile&) {
-        found.push_back({{path, 0}, "", "cannot open model file"});
-    } catch (const YAML::Exception& e) {  // ParserException, and yaml-cpp's nesting limit
+        found.add({{path, 0}, "", "cannot open model file"});
+    } catch (const YAML::Exception& e) {  // ParserException
         problems.add(e.mark, "", "malformed YAML: " + e.msg);
     }
     if (complete) {
         try {
             validateModelSpec(spec);
         } catch (const ModelError& e) {
-            addValidationProblems(found, e.diagnostics());
+            addValidationProblems(found, path, e);
         }
     }
-    if (!found.empty()) {
-        // In line order within each file, this file's problems first.
-        std::stable_sort(found.begin(), found.end(), [&](const Diagnostic& a, const Diagnostic& b) {
-            if (a.where.file != b.where.file) return a.where.file == path && b.where.file != path;
-            return a.where.line < b.where.line;
-        });
-        throw ModelError(std::move(found));
-    }
+    if (!found.empty()) found.raise();
     return spec;
 }
 }  // namespace

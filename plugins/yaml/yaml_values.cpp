@@ -1,6 +1,7 @@
 #include "yaml_values.h"
 
 #include <algorithm>
+#include <cmath>
 
 #include "numbers.h"
 
@@ -22,20 +23,58 @@ std::string itemCount(size_t n) { return std::to_string(n) + (n == 1 ? " item" :
 
 Value ownElement(const Value& v) { return {v.node, v.mark, "", v.keyMark}; }
 
-std::string describe(const YAML::Node& n) {
-    switch (n.Type()) {
-        case YAML::NodeType::Scalar: return (n.Tag() == "!" ? "quoted text '" : "'") + n.Scalar() + "'";
-        case YAML::NodeType::Sequence: return "a list";
-        case YAML::NodeType::Map: return "a map";
-        default: return "nothing";
+std::string describe(const Node& n) {
+    if (n.IsScalar()) return (n.IsQuoted() ? "quoted text '" : "'") + printable(n.Scalar()) + "'";
+    if (n.IsSequence()) return "a list";
+    if (n.IsMap()) return "a map";
+    return "nothing";
+}
+
+std::string peekText(const Node& map, const char* key) {
+    for (size_t i = 0; i < map.size() && map.IsMap(); ++i)
+        if (map.key(i).IsScalar() && map.key(i).Text() == key && map.value(i).IsScalar()) return map.value(i).Scalar();
+    return "";
+}
+
+void Found::add(Diagnostic d) {
+    if (d.where.file == file_ && d.where.line > 0) {
+        if (lines_.size() <= static_cast<size_t>(d.where.line)) lines_.resize(d.where.line + 1);
+        lines_[d.where.line] = true;
+    }
+    const size_t order = arrivals_++;
+    auto later = [this](const std::pair<size_t, Diagnostic>& a, const std::pair<size_t, Diagnostic>& b) {
+        return before(a.second, a.first, b.second, b.first);
+    };
+    if (kept_.size() < kMaxReportedProblems) {
+        kept_.emplace_back(order, std::move(d));
+        std::push_heap(kept_.begin(), kept_.end(), later);
+    } else if (before(d, order, kept_.front().second, kept_.front().first)) {
+        // Keep the first in line order: this one replaces the last kept.
+        std::pop_heap(kept_.begin(), kept_.end(), later);
+        kept_.back() = {order, std::move(d)};
+        std::push_heap(kept_.begin(), kept_.end(), later);
+        ++unreported_;
+    } else {
+        ++unreported_;
     }
 }
 
-std::string peekText(const YAML::Node& map, const char* key) {
-    if (!map.IsMap()) return "";
-    for (auto it = map.begin(); it != map.end(); ++it)
-        if (it->first.IsScalar() && it->first.Scalar() == key && it->second.IsScalar()) return it->second.Scalar();
-    return "";
+// In line order within each file, this file's problems first; ties in the order found.
+bool Found::before(const Diagnostic& a, size_t aOrder, const Diagnostic& b, size_t bOrder) const {
+    const bool aHere = a.where.file == file_, bHere = b.where.file == file_;
+    if (aHere != bHere) return aHere;
+    if (a.where.line != b.where.line) return a.where.line < b.where.line;
+    return aOrder < bOrder;
+}
+
+void Found::raise() {
+    std::sort(kept_.begin(), kept_.end(), [this](const auto& a, const auto& b) {
+        return before(a.second, a.first, b.second, b.first);
+    });
+    std::vector<Diagnostic> ds;
+    ds.reserve(kept_.size());
+    for (auto& k : kept_) ds.push_back(std::move(k.second));
+    throw ModelError(std::move(ds), unreported_);
 }
 
 Fields::Fields(Problems& problems, const Value& map, std::string element, const std::vector<std::string>& allowed)
@@ -45,19 +84,23 @@ Fields::Fields(Problems& problems, const Value& map, std::string element, const 
         return;
     }
     ok_ = true;
-    std::string expected;
-    for (const auto& a : allowed) expected += (expected.empty() ? "" : ", ") + a;
-    for (auto it = map.node.begin(); it != map.node.end(); ++it) {
-        const YAML::Node key = it->first;  // copies: `it->` yields a temporary
-        const YAML::Node value = it->second;
+    auto expected = [&] {
+        std::string list;
+        for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
+        return list;
+    };
+    entries_.reserve(map.node.size());
+    for (size_t i = 0; i < map.node.size(); ++i) {
+        const Node key = map.node.key(i);
+        const Node value = map.node.value(i);
         if (!key.IsScalar()) {
             problems_.add(key.Mark(), element_, at(map.path, "a key must be text, got " + describe(key)));
             continue;
         }
-        const std::string& name = key.Scalar();
+        const std::string name = key.Scalar();
         if (!allowed.empty() && std::find(allowed.begin(), allowed.end(), name) == allowed.end())
             problems_.add(key.Mark(), element_,
-                          at(map.path, "unknown key '" + name + "' (expected one of: " + expected + ")"));
+                          at(map.path, "unknown key '" + name + "' (expected one of: " + expected() + ")"));
         else if (find(name))
             problems_.add(key.Mark(), element_, at(map.path, "duplicate key '" + name + "'"));
         else
@@ -84,11 +127,16 @@ bool parse(Problems& problems, const Value& v, const std::string& element, std::
         return false;
     }
     out = v.node.Scalar();
+    // Text is passed on as C strings (file names, Simbody names, messages), which would end at a NUL.
+    if (out.find('\0') != std::string::npos) {
+        problems.add(v.mark, element, at(v.path, "text contains a NUL character (\\0)"));
+        return false;
+    }
     return true;
 }
 
 bool parse(Problems& problems, const Value& v, const std::string& element, bool& out) {
-    const std::string s = v.node.IsScalar() && v.node.Tag() != "!" ? v.node.Scalar() : "";
+    const std::string s = v.node.IsScalar() && !v.node.IsQuoted() ? v.node.Scalar() : "";
     if (s == "true" || s == "True" || s == "TRUE") {
         out = true;
     } else if (s == "false" || s == "False" || s == "FALSE") {
@@ -102,28 +150,47 @@ bool parse(Problems& problems, const Value& v, const std::string& element, bool&
 
 bool parse(Problems& problems, const Value& v, const std::string& element, double& out, Scale scale) {
     double fileValue = 0;
+    bool outOfRange = false;
     // Quoted text stays text, even "1.5": the file said it is not a number.
-    if (!v.node.IsScalar() || v.node.Tag() == "!" || !parseNumber(v.node.Scalar(), fileValue)) {
-        problems.add(v.mark, element, at(v.path, "expected a number, got " + describe(v.node)));
+    if (!v.node.IsScalar() || v.node.IsQuoted() || !parseNumber(v.node.Scalar(), fileValue, &outOfRange)) {
+        problems.add(v.mark, element,
+                     at(v.path, outOfRange ? "number out of the range of a double, got " + describe(v.node)
+                                           : "expected a number, got " + describe(v.node)));
         return false;
     }
-    out = scale.toSI(fileValue);
+    // Every number of the format is finite (docs/model-format.md); refused here,
+    // where the value's own line is known, rather than on its element's line.
+    if (!std::isfinite(fileValue)) {
+        problems.add(v.mark, element, at(v.path, "must be a finite number, got " + v.node.Scalar()));
+        return false;
+    }
+    const double si = scale.toSI(fileValue);
+    if (!std::isfinite(si)) {
+        problems.add(v.mark, element, at(v.path, "number out of range: " + v.node.Scalar() + " in SI units is infinite"));
+        return false;
+    }
+    out = si;
     return true;
 }
 
-std::vector<Value> items(Problems& problems, const Value& list, const std::string& element) {
-    std::vector<Value> result;
-    if (list.node.IsNull()) return result;
+size_t itemCount(Problems& problems, const Value& list, const std::string& element) {
+    if (list.node.IsNull()) return 0;
     if (!list.node.IsSequence()) {
         problems.add(list.mark, element, at(list.path, "expected a list, got " + describe(list.node)));
-        return result;
+        return 0;
     }
-    size_t i = 0;
-    for (auto it = list.node.begin(); it != list.node.end(); ++it, ++i) {
-        const YAML::Node item = *it;
-        const YAML::Mark mark = item.IsNull() || item.Mark().is_null() ? list.mark : item.Mark();
-        result.push_back({item, mark, list.path + "[" + std::to_string(i) + "]", mark});
-    }
+    return list.node.size();
+}
+
+Value item(const Value& list, size_t i) {
+    const Node node = list.node.item(i);
+    const YAML::Mark mark = node.IsNull() || node.Mark().is_null() ? list.mark : node.Mark();
+    return {node, mark, list.path + "[" + std::to_string(i) + "]", mark};
+}
+
+std::vector<Value> items(Problems& problems, const Value& list, const std::string& element) {
+    std::vector<Value> result(itemCount(problems, list, element));
+    for (size_t i = 0; i < result.size(); ++i) result[i] = item(list, i);
     return result;
 }
 
@@ -221,8 +288,8 @@ bool parse(Problems& problems, const Value& v, const std::string& element, Funct
         out.kind = FunctionKind::NaturalSpline;
         double degree = 5;
         f.required("degree", degree);
-        out.degree = static_cast<int>(degree);
-        if (out.degree != degree) out.degree = 0;  // refused by validation
+        // Compared before the cast: converting .inf or 1e300 to int is undefined; 0 is refused by validation.
+        out.degree = std::fabs(degree) < 1e9 && degree == std::floor(degree) ? static_cast<int>(degree) : 0;
         f.required("x", out.x, scales.x);
         f.required("y", out.y, scales.y);
     } else if (kind == "multiplier") {

@@ -1,5 +1,5 @@
-// Typed values of a model file (text, numbers, lists, functions) read from a
-// yaml-cpp tree. Each problem is recorded with its file and line and reading
+// Typed values of a model file (text, numbers, lists, functions) read from its
+// YAML tree (yaml_document.h). Each problem is recorded with its file and line and reading
 // goes on, so that one load reports all of them.
 #pragma once
 
@@ -9,16 +9,15 @@
 #include <utility>
 #include <vector>
 
-#include <yaml-cpp/yaml.h>
-
 #include "file_units.h"
+#include "yaml_document.h"
 #include "spec/model_error.h"
 
 namespace sinew::yamlmodel {
 
 /// A value in the file with what is needed to report on it.
 struct Value {
-    YAML::Node node;
+    Node node;
     YAML::Mark mark;     ///< the value's, or its key's when the value is empty (an empty value has no line of its own)
     std::string path;    ///< "range", "translation1.function.x[3]": for messages
     YAML::Mark keyMark;  ///< the key's (the item's, in a list): a block map's own mark is its first entry's line
@@ -28,27 +27,52 @@ struct Value {
 /// the element's name rather than from the list it is in.
 Value ownElement(const Value& v);
 
+/// The problems found in reading one model file and the files it names: the
+/// first kMaxReportedProblems in line order (this file's first), and a count
+/// of the others, so that a file with millions of errors costs no memory.
+class Found {
+public:
+    explicit Found(std::string file) : file_(std::move(file)) {}
+    void add(Diagnostic d);
+    void addUnreported(size_t n) { unreported_ += n; }
+    /// Whether a problem was found on this 1-based line of this file (kept or not).
+    bool hasLine(int line) const { return line > 0 && static_cast<size_t>(line) < lines_.size() && lines_[line]; }
+    bool empty() const { return kept_.empty() && unreported_ == 0; }
+    /// Throws the problems kept, in line order, with the count of the others.
+    [[noreturn]] void raise();
+
+private:
+    bool before(const Diagnostic& a, size_t aOrder, const Diagnostic& b, size_t bOrder) const;
+    std::string file_;
+    std::vector<std::pair<size_t, Diagnostic>> kept_;  ///< a max-heap on (order key, arrival)
+    size_t arrivals_ = 0, unreported_ = 0;
+    std::vector<bool> lines_;
+};
+
 /// The problems of one file.
 class Problems {
 public:
-    Problems(std::string file, std::vector<Diagnostic>& out) : file_(std::move(file)), out_(out) {}
+    Problems(std::string file, Found& out) : file_(std::move(file)), out_(out) {}
     const std::string& file() const { return file_; }
     SourceLocation loc(const YAML::Mark& m) const { return {file_, m.is_null() ? 0 : m.line + 1}; }
     void add(const YAML::Mark& m, const std::string& element, const std::string& message) {
-        out_.push_back({loc(m), element, message});
+        out_.add({loc(m), element, message});
     }
     /// Problems found in another file (a skeleton, an include), kept with their own locations.
-    void addFound(const std::vector<Diagnostic>& found) { out_.insert(out_.end(), found.begin(), found.end()); }
+    void addFound(const ModelError& e) {
+        for (const auto& d : e.diagnostics()) out_.add(d);
+        out_.addUnreported(e.unreported());
+    }
 
 private:
     std::string file_;
-    std::vector<Diagnostic>& out_;
+    Found& out_;
 };
 
 /// "'abc'", "a list", "nothing": what the file has where something else was expected.
-std::string describe(const YAML::Node& n);
+std::string describe(const Node& n);
 /// The text under `key` in `map`, or "" (to name an element before reading it).
-std::string peekText(const YAML::Node& map, const char* key);
+std::string peekText(const Node& map, const char* key);
 
 // Each parse reports its own problem on `element` and returns false.
 bool parse(Problems& problems, const Value& v, const std::string& element, std::string& out);
@@ -75,6 +99,10 @@ bool parse(Problems& problems, const Value& v, const std::string& element, std::
 
 /// The items of a list. Here and in the list parses, an empty value (`muscles:` alone) is an empty list.
 std::vector<Value> items(Problems& problems, const Value& list, const std::string& element);
+/// The same one at a time, for lists that may be long (a model's landmarks):
+/// how many items (0 after reporting a value that is not a list), and the i-th.
+size_t itemCount(Problems& problems, const Value& list, const std::string& element);
+Value item(const Value& list, size_t i);
 
 /// One YAML map's entries, in file order, checked against the keys allowed
 /// there (unknown and duplicate keys are problems). Looking keys up, rather

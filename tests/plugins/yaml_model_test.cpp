@@ -492,7 +492,7 @@ TEST_F(yaml_model, NegativeParameter) {
 
 TEST_F(yaml_model, NaNParameter) {
     const std::string text = edited(kLeg, "optimal_fiber_length: 0.11", "optimal_fiber_length: .nan");
-    expectOnlyProblem(text, "optimal_fiber_length: .nan", "muscle 'ham': optimal_fiber_length must be finite, got nan");
+    expectOnlyProblem(text, "optimal_fiber_length: .nan", "muscle 'ham': optimal_fiber_length: must be a finite number, got .nan");
 }
 
 TEST_F(yaml_model, PennationAngleOfNinetyDegrees) {
@@ -844,6 +844,194 @@ TEST_F(yaml_model, RoundTripOfTheDelp1990Model) {
     same(original, reread);
     writeModelFile(reread, second);
     EXPECT_EQ(slurp(first), slurp(second));
+}
+
+// ---- hostile and broken files: each is refused with its line, none crashes ------------
+
+TEST_F(yaml_model, SkeletonThatNamesTheFileItselfIsRefused) {
+    // Read with its own importer, it used to recurse until the stack overflowed (signal 11).
+    const std::string text = "sinew_model: 1\nskeleton: model.yaml\n";
+    expectOnlyProblem(text, "skeleton:", "skeleton: 'model.yaml' is this file itself");
+    const std::string viaFolder = "sinew_model: 1\nskeleton: .\n";  // a folder means its model.yaml
+    expectOnlyProblem(viaFolder, "skeleton:", "skeleton: '.' is this file itself");
+}
+
+TEST_F(yaml_model, SkeletonsThatNameEachOtherAreRefused) {
+    write("sinew_model: 1\n# b\nskeleton: model.yaml\n", "b.yaml");
+    const std::string text = "sinew_model: 1\nskeleton: b.yaml\n";
+    const std::string error = errorOf(text);
+    expectProblem(error, 2, "skeleton: 'b.yaml' cannot be read:");
+    EXPECT_NE(error.find(path("b.yaml") + ":3: skeleton: 'model.yaml' is already being read: skeletons would name "
+                                          "each other forever (" + path("model.yaml") + " -> " + path("b.yaml") +
+                         " -> " + path("model.yaml") + ")"),
+              std::string::npos)
+        << error;
+}
+
+TEST_F(yaml_model, SecondDocumentIsAnError) {
+    const std::string text = std::string(kLeg) + "---\nname: another\n";
+    expectOnlyProblem(text, "---", "a second YAML document (after '---'); a model file holds one document");
+    // Even an empty one: a stray '---' at the end is not what anybody meant either.
+    expectOnlyProblem(std::string(kLeg) + "---\n", "---", "a second YAML document");
+    // A document start before the only document is fine.
+    EXPECT_NO_THROW(readModelFile(write("---\n" + std::string(kLeg))));
+}
+
+TEST_F(yaml_model, NamesWithControlCharactersAreRefused) {
+    // A NUL in an escape used to reach the spec, where C strings cut the name short.
+    const std::string nul = edited(kLeg, "{name: knee_center,", "{name: \"knee\\0center\",");
+    expectOnlyProblem(nul, "knee\\0center", "landmark 'knee\\x00center': name: text contains a NUL character (\\0)");
+    const std::string bell = edited(kLeg, "{name: knee_center,", "{name: \"knee\\acenter\",");
+    expectOnlyProblem(bell, "knee\\acenter", "landmark 'knee\\x07center': name contains a control character (0x07)");
+    const std::string tab = edited(kLeg, "  - name: ham\n", "  - name: \"ham\\tstring\"\n");
+    expectOnlyProblem(tab, "ham\\tstring", "name contains a control character (0x09)");
+    const std::string mesh = edited(kLeg, "meshes: [thigh.vtp]", "meshes: [\"thigh\\e.vtp\"]");
+    expectOnlyProblem(mesh, "thigh\\e.vtp", "segment 'thigh': a mesh file name contains a control character (0x1B)");
+}
+
+TEST_F(yaml_model, BytesThatAreNotTextAreRefusedNotMangled) {
+    // yaml-cpp read "kn<NUL>ee" as "kn<ESC>e": the name changed without a word.
+    std::string raw = edited(kLeg, "{name: knee_center,", std::string("{name: knee\0center,", 19));
+    expectOnlyProblem(raw, std::string("knee\0center", 11), "a NUL byte in the file; a model file is text");
+    raw = edited(kLeg, "credits: \"made up: for tests\"", "credits: \"made up:\x01 for tests\"");
+    expectOnlyProblem(raw, "made up:", "a control character (byte 0x01) in the file");
+    EXPECT_EQ(errorOf(std::string("\xFF\xFEs\0i\0", 6)), path("model.yaml") + ":1: the file is UTF-16 or UTF-32 text; a model file is UTF-8 (save it as UTF-8)");
+    // Tabs in comments and a UTF-8 byte order mark are text.
+    EXPECT_NO_THROW(readModelFile(write("\xEF\xBB\xBF# a\tcomment\n" + std::string(kLeg))));
+}
+
+TEST_F(yaml_model, NonFiniteAndOutOfRangeNumbersNameTheirLine) {
+    // Every number of the format must be finite; each is refused on its own line,
+    // also where its element starts on an earlier one.
+    const std::pair<const char*, const char*> cases[] = {
+        {"gravity: [0, -9.81, 0]", "gravity: [0, .inf, 0]"},
+        {"joint_limit_stiffness: 2,", "joint_limit_stiffness: .nan,"},
+        {"{name: shank, mass: 3,", "{name: shank, mass: -.inf,"},
+        {"inertia: [0.1, 0.02, 0.1, 0, 0, 0]", "inertia: [0.1, 0.02, .Inf, 0, 0, 0]"},
+        {"frame_in_parent: {translation: [0, 0.9, 0]", "frame_in_parent: {translation: [0, 1e999, 0]"},
+        {"default: -10, range: [-120, 0]", "default: -10, range: [-120, .NaN]"},
+        {"rotation1: {axis: [0, 0, 1], coordinate: hip_flexion}", "rotation1: {axis: [0, .inf, 1], coordinate: hip_flexion}"},
+        {"slope: 0.0001, intercept: 0.002", "slope: 1e307, intercept: 0.002"},  // finite in degrees, not per radian
+        {"y: [-0.01, -0.005, 0]", "y: [-0.01, -1e400, 0]"},
+        {"{type: multiplier, scale: -1,", "{type: multiplier, scale: .inf,"},
+        {"tendon_slack_length: 0.3\n", "tendon_slack_length: .inf\n"},
+        {"{name: p1, segment: thigh, location: [0.03, -0.1, 0]}", "{name: p1, segment: thigh, location: [0.03, -.inf, 0]}"},
+        {"range: [-120, -80]", "range: [-120, .inf]"},
+        {"y: {type: constant, value: -0.05}", "y: {type: constant, value: .nan}"},
+        {"location: [0, 0, 0]}\ngroups", "location: [0, 0, 1e-400]}\ngroups"},
+    };
+    const char* expected[] = {
+        "gravity[1]: must be a finite number, got .inf",
+        "dynamics: joint_limit_stiffness: must be a finite number, got .nan",
+        "segment 'shank': mass: must be a finite number, got -.inf",
+        "segment 'thigh': inertia[2]: must be a finite number, got .Inf",
+        "joint 'hip': frame_in_parent.translation[1]: number out of the range of a double, got '1e999'",
+        "coordinate 'knee_angle': range[1]: must be a finite number, got .NaN",
+        "joint 'hip': rotation1.axis[1]: must be a finite number, got .inf",
+        "joint 'knee': translation1.function.slope: number out of range: 1e307 in SI units is infinite",
+        "joint 'knee': translation2.function.y[1]: number out of the range of a double, got '-1e400'",
+        "joint 'patellofemoral': translation2.function.scale: must be a finite number, got .inf",
+        "muscle 'quad': tendon_slack_length: must be a finite number, got .inf",
+        "muscle 'quad' point 'p1': location[1]: must be a finite number, got -.inf",
+        "muscle 'quad' point 'p2': active_when.range[1]: must be a finite number, got .inf",
+        "muscle 'ham' point 'h2': moving.y.value: must be a finite number, got .nan",
+        "landmark 'knee_center': location[2]: number out of the range of a double, got '1e-400'",
+    };
+    for (size_t i = 0; i < std::size(cases); ++i) {
+        const std::string text = edited(kLeg, cases[i].first, cases[i].second);
+        expectOnlyProblem(text, cases[i].second, expected[i]);
+    }
+}
+
+TEST_F(yaml_model, WholeNumbersOutOfRangeAreRefusedNotCast) {
+    // Converting 1e300 to int is undefined behaviour; the reader compares first.
+    const std::string degree = edited(kLeg, "function: {type: spline, x: [0.4, 1, 1.6], y: [0, 1, 0]}",
+                                      "function: {type: natural_spline, degree: 1e300, x: [0.4, 1, 1.6], y: [0, 1, 0]}");
+    expectOnlyProblem(degree, "degree: 1e300", "curve 'active_fl': function: natural spline degree must be 1, 3, 5 or 7");
+}
+
+TEST_F(yaml_model, AliasesAreReadButCannotExplode) {
+    // Sharing a value is fine.
+    std::string text = edited(kLeg, "gravity: [0, -9.81, 0]", "gravity: &down [0, -9.81, 0]");
+    text = edited(text, "{name: knee_center, segment: shank, location: [0, 0, 0]}",
+                  "{name: knee_center, segment: shank, location: *down}");
+    EXPECT_EQ(readModelFile(write(text)).landmarks[0].location[1], -9.81);
+
+    // "Billion laughs": 9 levels of 10 aliases each would be 10^9 landmarks from 1 KB.
+    std::string bomb = std::string(kLeg) + "bomb:\n  - &l0 {name: x, segment: shank, location: [0, 0, 0]}\n";
+    for (int level = 1; level <= 9; ++level) {
+        bomb += "  - &l" + std::to_string(level) + " [";
+        for (int k = 0; k < 10; ++k) bomb += std::string(k ? ", " : "") + "*l" + std::to_string(level - 1);
+        bomb += "]\n";
+    }
+    const std::string error = errorOf(bomb);
+    EXPECT_NE(error.find(": aliases expand the file to more than "), std::string::npos) << error;
+    EXPECT_EQ(std::count(error.begin(), error.end(), '\n'), 0) << error;
+
+    // An alias inside the node it names would be an infinite multiplier chain.
+    const std::string cycle = edited(kLeg, "function: {type: linear, slope: 0.0002, intercept: -0.02}",
+                                     "function: &f {type: multiplier, scale: 1, function: *f}");
+    expectOnlyProblem(cycle, "*f}", "an alias inside the node its anchor names: the YAML would be infinite");
+}
+
+TEST_F(yaml_model, DeepNestingIsRefusedBeforeItReachesTheStack) {
+    const std::string flow = edited(kLeg, "gravity: [0, -9.81, 0]",
+                                    "gravity: " + std::string(200000, '[') + std::string(200000, ']'));
+    expectOnlyProblem(flow, "gravity: [[[", "lists and maps nested more than 100 deep");
+    std::string block = edited(kLeg, "groups:\n", "groups:\n  ");
+    for (int i = 0; i < 20000; ++i) block.insert(block.find("groups:\n") + 10, "- ");
+    const std::string error = errorOf(block);
+    EXPECT_NE(error.find(": lists and maps nested more than 100 deep"), std::string::npos) << error;
+}
+
+TEST_F(yaml_model, MillionsOfProblemsAreCountedNotKept) {
+    // 50000 landmarks on an unknown segment: the report keeps the first 50 in line
+    // order and counts the others, instead of holding and printing every one.
+    std::string text = edited(kLeg, "landmarks:\n", "");
+    text = edited(text, "  - {name: knee_center, segment: shank, location: [0, 0, 0]}\n", "");
+    text += "landmarks:\n";
+    const int first = static_cast<int>(std::count(text.begin(), text.end(), '\n')) + 1;
+    constexpr int kLandmarks = 50000;
+    for (int i = 0; i < kLandmarks; ++i) text += "  - {name: l" + std::to_string(i) + ", segment: femur, location: [0, 0, 0]}\n";
+    const std::string file = write(text);
+    try {
+        readModelFile(file);
+        FAIL() << "the model was accepted";
+    } catch (const ModelError& e) {
+        ASSERT_EQ(e.diagnostics().size(), kMaxReportedProblems);
+        EXPECT_EQ(e.count(), static_cast<size_t>(kLandmarks));
+        for (size_t i = 0; i < e.diagnostics().size(); ++i) {
+            EXPECT_EQ(e.diagnostics()[i].where.line, first + static_cast<int>(i));
+            EXPECT_EQ(e.diagnostics()[i].message, "unknown segment 'femur'");
+        }
+        const std::string what = e.what();
+        EXPECT_EQ(std::count(what.begin(), what.end(), '\n'), 50);
+        EXPECT_NE(what.find("\n... and 49950 more problems (only the first 50 are shown)"), std::string::npos)
+            << what.substr(what.size() - 200);
+    }
+}
+
+TEST(yaml_validation, ReportsAreCapped) {
+    std::vector<Diagnostic> many(60, Diagnostic{{"m.yaml", 3}, "segment 'a'", "mass must be finite"});
+    const ModelError e(many, 5);
+    EXPECT_EQ(e.diagnostics().size(), kMaxReportedProblems);
+    EXPECT_EQ(e.unreported(), 15u);
+    EXPECT_EQ(e.count(), 65u);
+    const std::string what = e.what();
+    EXPECT_EQ(what.substr(what.rfind('\n') + 1), "... and 15 more problems (only the first 50 are shown)");
+    DiagnosticList list;
+    for (int i = 0; i < 1000; ++i) list.add({"m.yaml", i + 1}, "", "bad");
+    EXPECT_EQ(list.size(), 1000u);
+    try {
+        list.throwIfAny();
+        FAIL() << "nothing thrown";
+    } catch (const ModelError& thrown) {
+        EXPECT_EQ(thrown.diagnostics().size(), kMaxReportedProblems);
+        EXPECT_EQ(thrown.diagnostics().back().where.line, 50);
+        EXPECT_EQ(thrown.count(), 1000u);
+    }
+    const std::string one = ModelError({"m.yaml", 1}, "", "bad").what();
+    EXPECT_EQ(one, "m.yaml:1: bad");
 }
 
 TEST_F(yaml_model, WriteIsAtomic) {
