@@ -759,7 +759,8 @@ SurgeryPlan readPlan(const std::string& name, Open open) {
         if (documents.size() > 1) {
             // A second document after '---' is never what the author meant, and Load would drop it silently.
             SecondDocument second;
-            YAML::Parser parser(*open());
+            const auto again = open();  // the parser reads it as it goes: it must outlive the parser
+            YAML::Parser parser(*again);
             while (second.documents < 2 && parser.HandleNextDocument(second)) {}
             reader.add(reader.loc(second.documents == 2 ? second.mark : documents[1].Mark()), "",
                        "a second YAML document (after '---'); a surgery plan holds one document");

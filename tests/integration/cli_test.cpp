@@ -2,6 +2,8 @@
 // and no half-written files.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include "support/command.h"
 
 #include <cstdio>
@@ -10,6 +12,8 @@
 #include <vector>
 #include <fstream>
 #include <sstream>
+#include <fcntl.h>
+#include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -390,6 +394,111 @@ TEST(Cli, InfoListsTheModel) {
     for (const char* s : {"segments (7)", "muscles (43)", "knee_angle_r", "[ -120.000,     0.000] deg", "glut_med1_r",
                           "knee_extensors", "yaml", "csv", "driven frame"})
         EXPECT_NE(r.output.find(s), std::string::npos) << s << "\n" << r.output;
+}
+
+// ---- hostile model files: an input error (exit 1) with a bounded report, never a crash ----
+
+// delp1990 with `count` more landmarks (about 80 bytes each) before its groups,
+// on its segments in turn or all on `segment`.
+std::string delp1990WithLandmarks(size_t count, const char* segment = nullptr) {
+    const std::string model = slurp(std::string(SINEW_MODELS_DIR) + "/delp1990/model.yaml");
+    const size_t groups = model.find("\ngroups:");
+    if (groups == std::string::npos) return "";
+    std::string text = model.substr(0, groups + 1);
+    text.reserve(model.size() + 80 * count);
+    const char* const segments[] = {"pelvis", "femur_r", "tibia_r", "talus_r", "calcn_r", "toes_r"};
+    char line[160];
+    for (size_t i = 0; i < count; ++i) {
+        std::snprintf(line, sizeof line, "  - {name: marker_%07zu, segment: %s, location: [%.4f, %.4f, %.4f]}\n", i,
+                      segment ? segment : segments[i % 6], 0.001 * (i % 97), -0.002 * (i % 89), 0.003 * (i % 13));
+        text += line;
+    }
+    return text + model.substr(groups + 1);
+}
+
+// Runs sinew with `args`, its output to /dev/null, and returns its own peak
+// resident memory (bytes) from wait4, which counts that child alone.
+long peakMemoryOfSinew(const std::vector<std::string>& args, int& exitCode) {
+    const std::string bin = std::string(SINEW_BIN_DIR) + "/sinew";
+    std::vector<char*> argv{const_cast<char*>(bin.c_str())};
+    for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+    argv.push_back(nullptr);
+    const pid_t pid = ::fork();
+    if (pid == 0) {
+        const int null = ::open("/dev/null", O_WRONLY);
+        ::dup2(null, 1);
+        ::dup2(null, 2);
+        ::execv(bin.c_str(), argv.data());
+        ::_exit(127);
+    }
+    int status = 0;
+    struct rusage usage {};
+    if (pid < 0 || ::wait4(pid, &status, 0, &usage) != pid) return -1;
+    exitCode = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    return usage.ru_maxrss * 1024L;  // Linux reports kilobytes
+}
+
+TEST(Cli, NativeModelMemoryIsAtMostTenTimesTheFile) {
+    // 10 MB of landmarks (the 50 MB case is tools/benchmarks/model_file_bench.cpp).
+    // yaml-cpp's node tree took about 63 times the file; the compact tree of
+    // plugins/yaml/yaml_document.h, about 3.
+    const std::string dir = tempDir(), file = dir + "/many_landmarks.yaml";
+    const std::string text = delp1990WithLandmarks(125000);
+    ASSERT_FALSE(text.empty());
+    std::ofstream(file) << text;
+    int code = -1;
+    const long peak = peakMemoryOfSinew({"info", file}, code);
+    ASSERT_EQ(code, 0);
+    ASSERT_GT(peak, 0);
+    const double ratio = static_cast<double>(peak) / static_cast<double>(text.size());
+    EXPECT_LE(ratio, 10.0) << "peak RSS " << peak / 1e6 << " MB for a " << text.size() / 1e6 << " MB file";
+    std::remove(file.c_str());
+}
+
+TEST(Cli, ManyErrorsPrintTheFirstFiftyAndACount) {
+    const std::string dir = tempDir(), file = dir + "/bad_landmarks.yaml";
+    std::ofstream(file) << delp1990WithLandmarks(100000, "talux_r");
+    const CommandResult r = sinew("info " + file);
+    EXPECT_EQ(r.code, 1);
+    EXPECT_EQ(std::count(r.output.begin(), r.output.end(), '\n'), 51) << r.output.substr(0, 2000);
+    EXPECT_EQ(r.output.rfind("error: " + file + ":", 0), 0u) << r.output.substr(0, 200);
+    EXPECT_NE(r.output.find("landmark 'marker_0000003': unknown segment 'talux_r'"), std::string::npos);
+    EXPECT_NE(r.output.find("\n... and 99950 more problems (only the first 50 are shown)\n"), std::string::npos)
+        << r.output.substr(r.output.size() > 300 ? r.output.size() - 300 : 0);
+    std::remove(file.c_str());
+}
+
+TEST(Cli, ASkeletonThatNamesItselfIsAnInputErrorNotACrash) {
+    const std::string dir = tempDir();
+    std::ofstream(dir + "/self.yaml") << "sinew_model: 1\nskeleton: self.yaml\n";
+    CommandResult r = sinew("info " + dir + "/self.yaml");
+    EXPECT_EQ(r.code, 1) << r.output;
+    EXPECT_NE(r.output.find(dir + "/self.yaml:2: skeleton: 'self.yaml' is this file itself"), std::string::npos)
+        << r.output;
+    std::ofstream(dir + "/a.yaml") << "sinew_model: 1\nskeleton: b.yaml\n";
+    std::ofstream(dir + "/b.yaml") << "sinew_model: 1\nskeleton: a.yaml\n";
+    r = sinew("info " + dir + "/a.yaml");
+    EXPECT_EQ(r.code, 1) << r.output;
+    EXPECT_NE(r.output.find("skeletons would name each other forever"), std::string::npos) << r.output;
+}
+
+TEST(Cli, ASurgeryPlanWithASecondDocumentIsRefused) {
+    const std::string dir = tempDir();
+    std::ofstream(dir + "/two.yaml") << "sinew_surgery_plan: 1\nname: two\noperations:\n"
+                                        "  - {op: lengthen_tendon, muscle: soleus_r, amount: 1 cm}\n"
+                                        "---\nname: forgotten\n";
+    CommandResult r = sinew("surgery delp1990 " + dir + "/two.yaml --out " + dir + "/out");
+    EXPECT_EQ(r.code, 1);
+    EXPECT_NE(r.output.find("two.yaml:5: a second YAML document (after '---'); a surgery plan holds one document"),
+              std::string::npos)
+        << r.output;
+    EXPECT_FALSE(exists(dir + "/out"));
+    std::ofstream(dir + "/nul.yaml") << "sinew_surgery_plan: 1\nname: nul\noperations:\n"
+                                        "  - {op: lengthen_tendon, muscle: \"soleus\\0_r\", amount: 1 cm}\n";
+    r = sinew("surgery delp1990 " + dir + "/nul.yaml --out " + dir + "/out");
+    EXPECT_EQ(r.code, 1);
+    EXPECT_NE(r.output.find("nul.yaml:4"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("a name cannot contain a control character, got 0x00"), std::string::npos) << r.output;
 }
 
 }  // namespace
