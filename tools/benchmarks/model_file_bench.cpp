@@ -2,10 +2,11 @@
 // landmarks, 50 MB of YAML, loaded by `sinew info` in a child process so that
 // only the load is measured (its own peak RSS, from wait4).
 //
-//   NativeModelFile/50MB   peak_rss_per_file_byte: peak resident memory over
-//                          the file size (issue 13's target: at most 10; it
-//                          was 62 with yaml-cpp's YAML::Load tree), and the
-//                          wall time of the whole command.
+//   NativeModelFile   peak_rss_per_file_byte: peak resident memory over the
+//                     file size (the target: at most 10; it was 62, 3.1 GB,
+//                     with yaml-cpp's YAML::Load tree; 5.4 with the compact
+//                     tree), and the wall time of the whole command (144 s
+//                     then, about 30 s now: yaml-cpp's scanner is most of it).
 #include <benchmark/benchmark.h>
 
 #include <cstdio>
@@ -61,7 +62,7 @@ long peakMemoryOfInfo(const std::string& file) {
 }
 
 void NativeModelFile(benchmark::State& state) {
-    static const std::string file = writeLargeModel(static_cast<size_t>(state.range(0)) * 1000 * 1000);
+    static const std::string file = writeLargeModel(50 * 1000 * 1000);
     std::ifstream in(file, std::ios::binary | std::ios::ate);
     const double size = static_cast<double>(in.tellg());
     long peak = 0;
@@ -80,4 +81,4 @@ void NativeModelFile(benchmark::State& state) {
 
 }  // namespace
 
-BENCHMARK(NativeModelFile)->Arg(50)->Name("NativeModelFile/50MB")->Iterations(1)->Unit(benchmark::kSecond)->UseRealTime();
+BENCHMARK(NativeModelFile)->Iterations(1)->Unit(benchmark::kSecond)->UseRealTime();
