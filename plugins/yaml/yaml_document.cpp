@@ -147,12 +147,16 @@ public:
         if (anchor >= anchors_.size() || !anchors_[anchor].defined) throw Stop{{mark, "an alias to no anchor"}};
         const Anchor& a = anchors_[anchor];
         if (a.open) throw Stop{{mark, "an alias inside the node its anchor names: the YAML would be infinite"}};
+        // What reads the tree recurses through the alias as through the node itself.
+        if (stack_.size() + a.height > static_cast<size_t>(Document::kMaxNesting))
+            throw Stop{{mark, "lists and maps nested more than " + std::to_string(Document::kMaxNesting) +
+                                  " deep (through an alias)"}};
         aliased_ += a.expanded;
         if (aliased_ > d_.nodes_.size() + kAliasAllowance)
             throw Stop{{mark, "aliases expand the file to more than " + std::to_string(aliased_) +
                                   " nodes beyond its own " + std::to_string(d_.nodes_.size()) +
                                   "; write the values out instead"}};
-        attach(a.node, a.expanded);
+        attach(a.node, a.expanded, a.height);
     }
     void OnSequenceStart(const YAML::Mark& mark, const std::string&, YAML::anchor_t anchor,
                          YAML::EmitterStyle::value) override {
@@ -172,10 +176,12 @@ private:
         size_t firstPending;
         uint64_t expanded;  ///< nodes below, counting an alias as what it names
         YAML::Mark mark;
+        size_t height;      ///< levels of lists and maps below, likewise
     };
     struct Anchor {
         uint32_t node = 0;
         uint64_t expanded = 0;
+        size_t height = 0;
         bool defined = false;
         bool open = false;
     };
@@ -218,7 +224,7 @@ private:
     void define(YAML::anchor_t anchor, uint32_t node, uint64_t expanded, bool open) {
         if (anchor == YAML::NullAnchor) return;
         if (anchor >= anchors_.size()) anchors_.resize(anchor + 1);
-        anchors_[anchor] = {node, expanded, true, open};
+        anchors_[anchor] = {node, expanded, 0, true, open};
     }
 
     void leaf(const YAML::Mark& mark, Document::Kind kind, bool quoted, YAML::anchor_t anchor,
@@ -229,7 +235,7 @@ private:
             d_.nodes_[node].begin = store(text, mark);
         }
         define(anchor, node, 1, false);
-        attach(node, 1);
+        attach(node, 1, 0);
     }
 
     void open(const YAML::Mark& mark, Document::Kind kind, YAML::anchor_t anchor) {
@@ -239,7 +245,7 @@ private:
                                   " deep"}};
         const uint32_t node = add(mark, kind, false);
         define(anchor, node, 0, true);
-        stack_.push_back({node, anchor, pending_.size(), 0, mark});
+        stack_.push_back({node, anchor, pending_.size(), 0, mark, 0});
     }
 
     void close() {
@@ -253,17 +259,18 @@ private:
         setCount(e, e.kind() == Document::Kind::Map ? n / 2 : n, f.mark);
         for (size_t i = f.firstPending; i < pending_.size(); ++i) d_.children_.push_back(pending_[i]);
         pending_.resize(f.firstPending);
-        if (f.anchor != YAML::NullAnchor) anchors_[f.anchor] = {f.node, f.expanded + 1, true, false};
-        attach(f.node, f.expanded + 1);
+        if (f.anchor != YAML::NullAnchor) anchors_[f.anchor] = {f.node, f.expanded + 1, f.height + 1, true, false};
+        attach(f.node, f.expanded + 1, f.height + 1);
     }
 
-    void attach(uint32_t node, uint64_t expanded) {
+    void attach(uint32_t node, uint64_t expanded, size_t height) {
         if (stack_.empty()) {
             d_.root_ = node;
             return;
         }
         pending_.push_back(node);
         stack_.back().expanded += expanded;
+        stack_.back().height = std::max(stack_.back().height, height);
     }
 
     Document& d_;

@@ -114,8 +114,8 @@ private:
 
 class ModelReader {
 public:
-    /// `base`: read an overlay onto it; nullptr: read a model.
-    ModelReader(Problems& problems, const ImportOptions& options, const ModelSpec* base)
+    /// `base`: read an overlay onto it (taking it over); nullptr: read a model.
+    ModelReader(Problems& problems, const ImportOptions& options, ModelSpec* base)
         : problems_(problems), options_(options), base_(base) {}
 
     ModelSpec read(const Node& root);
@@ -145,7 +145,7 @@ private:
 
     Problems& problems_;
     const ImportOptions& options_;
-    const ModelSpec* base_;
+    ModelSpec* base_;
     double angleFactor_ = kRadiansPerDegree;
     bool complete_ = false;
 };
@@ -171,7 +171,7 @@ ModelSpec ModelReader::read(const Node& root) {
     if (const Value* units = f.find("units")) readUnits(*units);
     const Value* skeleton = base_ ? nullptr : f.find("skeleton");
     if (base_) {
-        spec = *base_;
+        spec = std::move(*base_);  // not a copy: a large model would be held twice
     } else {
         if (skeleton) readSkeleton(*skeleton, spec);
         if (skeleton)
@@ -605,7 +605,7 @@ void addValidationProblems(Found& found, const std::string& path, const ModelErr
 }  // namespace
 
 namespace {
-ModelSpec readFile(const std::string& path, const ImportOptions& options, const ModelSpec* base) {
+ModelSpec readFile(const std::string& path, const ImportOptions& options, ModelSpec* base) {
     const BeingRead reading(path);
     Found found(path);
     Problems problems(path, found);
@@ -622,7 +622,7 @@ ModelSpec readFile(const std::string& path, const ImportOptions& options, const 
             problems.add(problem.mark, "", problem.message);
         }
     } catch (const YAML::BadFile&) {
-        found.add({{path, 0}, "", "cannot open model file"});
+        problems.add(YAML::Mark::null_mark(), "", "cannot open model file");  // line 0: the file itself
     } catch (const YAML::Exception& e) {  // ParserException
         problems.add(e.mark, "", "malformed YAML: " + e.msg);
     }

@@ -978,6 +978,10 @@ TEST_F(yaml_model, DeepNestingIsRefusedBeforeItReachesTheStack) {
     const std::string flow = edited(kLeg, "gravity: [0, -9.81, 0]",
                                     "gravity: " + std::string(200000, '[') + std::string(200000, ']'));
     expectOnlyProblem(flow, "gravity: [[[", "lists and maps nested more than 100 deep");
+    // Aliases cannot stack nodes deeper than that either: each level here nests 60 deep.
+    std::string aliased = std::string(kLeg) + "deep:\n  - &d0 " + std::string(60, '[') + std::string(60, ']') + "\n";
+    aliased += "  - &d1 " + std::string(59, '[') + "*d0" + std::string(59, ']') + "\n";
+    expectOnlyProblem(aliased, "*d0", "lists and maps nested more than 100 deep (through an alias)");
     std::string block = edited(kLeg, "groups:\n", "groups:\n  ");
     for (int i = 0; i < 20000; ++i) block.insert(block.find("groups:\n") + 10, "- ");
     const std::string error = errorOf(block);
