@@ -103,13 +103,22 @@ Fields::Fields(Problems& problems, const Value& map, std::string element, const 
                           at(map.path, "unknown key '" + name + "' (expected one of: " + expected() + ")"));
         else if (find(name))
             problems_.add(key.Mark(), element_, at(map.path, "duplicate key '" + name + "'"));
-        else
+        else {
             entries_.push_back(
                 {name, Value{value, value.IsNull() ? key.Mark() : value.Mark(), join(map.path, name), key.Mark()}});
+            if (entries_.size() == kIndexedFrom)
+                for (size_t k = 0; k < entries_.size(); ++k) index_.emplace(entries_[k].first, k);
+            else if (entries_.size() > kIndexedFrom)
+                index_.emplace(name, entries_.size() - 1);
+        }
     }
 }
 
 const Value* Fields::find(const std::string& key) const {
+    if (!index_.empty()) {
+        const auto it = index_.find(key);
+        return it == index_.end() ? nullptr : &entries_[it->second].second;
+    }
     for (const auto& e : entries_)
         if (e.first == key) return &e.second;
     return nullptr;

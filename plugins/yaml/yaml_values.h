@@ -6,6 +6,7 @@
 #include <array>
 #include <cstddef>
 #include <string>
+#include <unordered_map>
 #include <utility>
 #include <vector>
 
@@ -135,6 +136,10 @@ private:
     Value map_;
     bool ok_ = false;
     std::vector<std::pair<std::string, Value>> entries_;
+    /// Key to entry, for large maps only (a muscle's curves may have any keys): looking
+    /// each new key up among the others made a map of n keys cost n^2.
+    std::unordered_map<std::string, size_t> index_;
+    static constexpr size_t kIndexedFrom = 16;
 };
 
 }  // namespace sinew::yamlmodel

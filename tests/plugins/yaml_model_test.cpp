@@ -1015,8 +1015,24 @@ TEST_F(yaml_model, MillionsOfProblemsAreCountedNotKept) {
     }
 }
 
+TEST_F(yaml_model, DuplicateKeysAreFoundInLargeMaps) {
+    // A muscle's curves may have any keys: 100000 of them, the last a repeat of the
+    // first, once cost 5e9 key comparisons; now one look-up each.
+    std::string curves = "    curves:\n";
+    for (int i = 0; i < 100000; ++i) curves += "      c" + std::to_string(i) + ": active_fl\n";
+    curves += "      c0: active_fl\n";
+    const std::string text = edited(kLeg, "    curves:\n", curves);
+    const std::string error = errorOf(text);
+    expectProblem(error, lineOf(text, "      active_force_length: active_fl") - 1,
+                  "muscle 'quad': curves: duplicate key 'c0'");
+}
+
 TEST(yaml_validation, ReportsAreCapped) {
-    std::vector<Diagnostic> many(60, Diagnostic{{"m.yaml", 3}, "segment 'a'", "mass must be finite"});
+    Diagnostic d;
+    d.where = {"m.yaml", 3};
+    d.element = "segment 'a'";
+    d.message = "mass must be finite";
+    const std::vector<Diagnostic> many(60, d);
     const ModelError e(many, 5);
     EXPECT_EQ(e.diagnostics().size(), kMaxReportedProblems);
     EXPECT_EQ(e.unreported(), 15u);
@@ -1034,8 +1050,9 @@ TEST(yaml_validation, ReportsAreCapped) {
         EXPECT_EQ(thrown.diagnostics().back().where.line, 50);
         EXPECT_EQ(thrown.count(), 1000u);
     }
-    const std::string one = ModelError({"m.yaml", 1}, "", "bad").what();
-    EXPECT_EQ(one, "m.yaml:1: bad");
+    const SourceLocation where{"m.yaml", 1};
+    const ModelError one(where, "", "bad");
+    EXPECT_EQ(std::string(one.what()), "m.yaml:1: bad");
 }
 
 TEST_F(yaml_model, WriteIsAtomic) {
