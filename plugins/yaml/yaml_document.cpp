@@ -123,9 +123,12 @@ struct Stop {
 
 class DocumentBuilder : public YAML::EventHandler {
 public:
-    // Aliases may add this many nodes to a file, beyond as many as it has:
-    // room for any sensible sharing, nothing like an exponential expansion.
+    // What is read through aliases may weigh as much as the file itself and
+    // this much more: room for any sensible sharing, nothing like an
+    // exponential expansion. A node weighs 1, and a scalar 1 more for each 16
+    // bytes of its text, since whatever reads it copies the text each time.
     static constexpr uint64_t kAliasAllowance = 100000;
+    static constexpr size_t kBytesPerWeight = 16;
 
     explicit DocumentBuilder(Document& d) : d_(d) {}
 
@@ -152,10 +155,10 @@ public:
             throw Stop{{mark, "lists and maps nested more than " + std::to_string(Document::kMaxNesting) +
                                   " deep (through an alias)"}};
         aliased_ += a.expanded;
-        if (aliased_ > d_.nodes_.size() + kAliasAllowance)
-            throw Stop{{mark, "aliases expand the file to more than " + std::to_string(aliased_) +
-                                  " nodes beyond its own " + std::to_string(d_.nodes_.size()) +
-                                  "; write the values out instead"}};
+        if (aliased_ > weight_ + kAliasAllowance)
+            throw Stop{{mark, "aliases expand the file " + std::to_string(aliased_ / std::max<uint64_t>(weight_, 1)) +
+                                  " times over (more than its size and 100000 nodes or 1.6 MB of text); write "
+                                  "the values out instead"}};
         attach(a.node, a.expanded, a.height);
     }
     void OnSequenceStart(const YAML::Mark& mark, const std::string&, YAML::anchor_t anchor,
@@ -234,8 +237,10 @@ private:
             setCount(d_.nodes_[node], text.size(), mark);
             d_.nodes_[node].begin = store(text, mark);
         }
-        define(anchor, node, 1, false);
-        attach(node, 1, 0);
+        const uint64_t weight = 1 + text.size() / kBytesPerWeight;
+        weight_ += weight;
+        define(anchor, node, weight, false);
+        attach(node, weight, 0);
     }
 
     void open(const YAML::Mark& mark, Document::Kind kind, YAML::anchor_t anchor) {
@@ -244,6 +249,7 @@ private:
             throw Stop{{mark, "lists and maps nested more than " + std::to_string(Document::kMaxNesting) +
                                   " deep"}};
         const uint32_t node = add(mark, kind, false);
+        ++weight_;
         define(anchor, node, 0, true);
         stack_.push_back({node, anchor, pending_.size(), 0, mark, 0});
     }
@@ -278,7 +284,8 @@ private:
     std::vector<Frame> stack_;
     std::vector<uint32_t> pending_;
     std::vector<Anchor> anchors_;
-    uint64_t aliased_ = 0;
+    uint64_t aliased_ = 0;  ///< weight read through aliases
+    uint64_t weight_ = 0;   ///< weight of the file's own nodes
 };
 
 bool Document::parse(std::istream& in, DocumentProblem& problem) {

@@ -965,8 +965,17 @@ TEST_F(yaml_model, AliasesAreReadButCannotExplode) {
         bomb += "]\n";
     }
     const std::string error = errorOf(bomb);
-    EXPECT_NE(error.find(": aliases expand the file to more than "), std::string::npos) << error;
+    EXPECT_NE(error.find(": aliases expand the file "), std::string::npos) << error;
     EXPECT_EQ(std::count(error.begin(), error.end(), '\n'), 0) << error;
+
+    // Nor through text: a 100 kB name given to 1000 landmarks would be 100 MB of names.
+    const std::string names = edited(kLeg, "landmarks:\n", "landmarks:\n" + [] {
+        std::string list = "  - {name: &long " + std::string(100000, 'x') + ", segment: shank, location: [0, 0, 0]}\n";
+        for (int i = 0; i < 1000; ++i) list += "  - {name: *long, segment: shank, location: [0, 0, 0]}\n";
+        return list;
+    }());
+    const std::string copies = errorOf(names);
+    EXPECT_NE(copies.find(": aliases expand the file "), std::string::npos) << copies.substr(0, 300);
 
     // An alias inside the node it names would be an infinite multiplier chain.
     const std::string cycle = edited(kLeg, "function: {type: linear, slope: 0.0002, intercept: -0.02}",
