@@ -19,8 +19,7 @@ int independentCoordinate(const Model::Impl& m, const std::string& name, const S
                          "name an independent coordinate");
     return it->second;
 }
-// The muscle's wraps over cylinders and spheres (ellipsoids and tori are not in
-// the spec yet: the importer names the muscles that use them).
+// The muscle's wraps over its active surfaces.
 void compileWraps(const Model::Impl& m, const MuscleSpec& ms, MusculotendonPath& path) {
     const int last = static_cast<int>(ms.path.size()) - 1;
     for (const PathWrapSpec& pw : ms.wraps) {
@@ -32,11 +31,19 @@ void compileWraps(const Model::Impl& m, const MuscleSpec& ms, MusculotendonPath&
             throw ModelError(s->where, "wrap surface '" + s->name + "'",
                              "a wrap surface on a driven segment ('" + s->segment + "') is not supported");
         CompiledWrap w;
-        w.kind = s->kind == WrapSurfaceKind::Cylinder ? CompiledWrap::Kind::Cylinder : CompiledWrap::Kind::Sphere;
+        switch (s->kind) {
+            case WrapSurfaceKind::Cylinder: w.kind = CompiledWrap::Kind::Cylinder; break;
+            case WrapSurfaceKind::Sphere: w.kind = CompiledWrap::Kind::Sphere; break;
+            case WrapSurfaceKind::Ellipsoid: w.kind = CompiledWrap::Kind::Ellipsoid; break;
+            case WrapSurfaceKind::Torus: w.kind = CompiledWrap::Kind::Torus; break;
+        }
         w.body = place.body;
         w.X_BW = toTransform(s->frame);
         w.radius = s->radius;
         w.length = s->length;
+        w.dimensions = toVec3(s->dimensions);
+        w.innerRadius = s->innerRadius;
+        w.outerRadius = s->outerRadius;
         w.quadrant = parseQuadrant(s->quadrant);
         w.rangeBegin = pw.rangeBegin < 1 ? 0 : pw.rangeBegin - 1;
         w.rangeEnd = pw.rangeEnd < 1 ? last : pw.rangeEnd - 1;

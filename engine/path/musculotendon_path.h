@@ -28,13 +28,16 @@ struct CompiledPathPoint {
     double activeMin = 0, activeMax = 0;
 };
 
-/// A wrap surface a path may bend over (OpenSim's PathWrap of a WrapCylinder or WrapSphere).
+/// A wrap surface a path may bend over (OpenSim's PathWrap of a WrapCylinder,
+/// WrapSphere, WrapEllipsoid or WrapTorus).
 struct CompiledWrap {
-    enum class Kind { Cylinder, Sphere };
+    enum class Kind { Cylinder, Sphere, Ellipsoid, Torus };
     Kind kind = Kind::Cylinder;
     SimTK::MobilizedBodyIndex body;      ///< the body carrying the surface
     SimTK::Transform X_BW;               ///< the surface frame W in the body
     double radius = 0, length = 0;       ///< m (length: cylinder only)
+    SimTK::Vec3 dimensions{0};           ///< m, ellipsoid: semi-axes
+    double innerRadius = 0, outerRadius = 0;  ///< m, torus: tube and centre-circle radii
     WrapQuadrant quadrant;
     int rangeBegin = 0, rangeEnd = 0;    ///< 0-based indices of the path points it may act between, inclusive
 };

@@ -2,6 +2,9 @@
 
 #include <algorithm>
 
+#include "path/wrap_ellipsoid.h"
+#include "path/wrap_torus.h"
+
 namespace sinew {
 
 DrivenPose calcDrivenPose(const DrivenFrame& df, double q) {
@@ -24,8 +27,13 @@ DrivenPose calcDrivenPose(const DrivenFrame& df, double q) {
 namespace {
 
 WrapResult wrapInW(const CompiledWrap& w, const SimTK::Vec3& a, const SimTK::Vec3& b) {
-    return w.kind == CompiledWrap::Kind::Cylinder ? wrapCylinder(a, b, w.radius, w.length, w.quadrant)
-                                                  : wrapSphere(a, b, w.radius, w.quadrant);
+    switch (w.kind) {
+        case CompiledWrap::Kind::Cylinder: return wrapCylinder(a, b, w.radius, w.length, w.quadrant);
+        case CompiledWrap::Kind::Sphere: return wrapSphere(a, b, w.radius, w.quadrant);
+        case CompiledWrap::Kind::Ellipsoid: return wrapEllipsoid(a, b, w.dimensions, w.quadrant);
+        case CompiledWrap::Kind::Torus: return wrapTorus(a, b, w.innerRadius, w.outerRadius, w.quadrant);
+    }
+    return WrapResult();
 }
 
 // The wrap's tangent points for the stretch a-b, if it bends it.

@@ -133,10 +133,11 @@ struct PathPointSpec {
     SourceLocation where;
 };
 
-/// A wrap surface fixed on a segment (OpenSim's WrapCylinder, WrapSphere). Its
-/// frame W on the segment: a cylinder's axis is W's z, centred at W's origin; a
-/// sphere is centred there.
-enum class WrapSurfaceKind { Cylinder, Sphere };
+/// A wrap surface fixed on a segment (OpenSim's WrapCylinder, WrapSphere,
+/// WrapEllipsoid, WrapTorus). Its frame W on the segment: a cylinder's axis is
+/// W's z, centred at W's origin; a sphere and an ellipsoid (axes along W's) are
+/// centred there; a torus lies round W's z, its centre circle in W's x-y plane.
+enum class WrapSurfaceKind { Cylinder, Sphere, Ellipsoid, Torus };
 struct WrapSurfaceSpec {
     std::string name;
     WrapSurfaceKind kind = WrapSurfaceKind::Cylinder;
@@ -144,6 +145,9 @@ struct WrapSurfaceSpec {
     FrameSpec frame;                    ///< W in the segment (m, rad body-fixed X-Y-Z)
     double radius = 0.0;                ///< m (cylinder, sphere)
     double length = 0.0;                ///< m, cylinder only: extent along z, centred
+    Vec3d dimensions{0, 0, 0};          ///< m, ellipsoid only: semi-axes along W's x, y, z
+    double innerRadius = 0.0;           ///< m, torus only: the tube's radius
+    double outerRadius = 0.0;           ///< m, torus only: the centre circle's radius (> innerRadius)
     /// "all", or the half-space of W the path must wrap over: "+x", "-x", "+y", "-y", "+z", "-z".
     std::string quadrant = "all";
     bool active = true;

@@ -527,8 +527,22 @@ private:
             checkSegmentRef(w.segment, element, w.where);
             if (!allFinite(w.frame.translation) || !allFinite(w.frame.orientation))
                 out_.add(w.where, element, "frame must be finite");
-            if (!(w.radius > 0 && std::isfinite(w.radius)))
+            const bool round = w.kind == WrapSurfaceKind::Cylinder || w.kind == WrapSurfaceKind::Sphere;
+            if (round && !(w.radius > 0 && std::isfinite(w.radius)))
                 out_.add(w.where, element, "radius must be > 0, got " + num(w.radius));
+            if (w.kind == WrapSurfaceKind::Ellipsoid)
+                for (int k = 0; k < 3; ++k)
+                    if (!(w.dimensions[k] > 0 && std::isfinite(w.dimensions[k])))
+                        out_.add(w.where, element,
+                                 std::string("dimensions: the ") + "xyz"[k] + " radius must be > 0, got " +
+                                     num(w.dimensions[k]));
+            if (w.kind == WrapSurfaceKind::Torus) {
+                if (!(w.innerRadius > 0 && std::isfinite(w.innerRadius)))
+                    out_.add(w.where, element, "inner_radius must be > 0, got " + num(w.innerRadius));
+                if (!(w.outerRadius > w.innerRadius && std::isfinite(w.outerRadius)))
+                    out_.add(w.where, element, "outer_radius must be > inner_radius (" + num(w.innerRadius) +
+                                                   "), got " + num(w.outerRadius));
+            }
             if (w.kind == WrapSurfaceKind::Cylinder && !(w.length > 0 && std::isfinite(w.length)))
                 out_.add(w.where, element, "length must be > 0, got " + num(w.length));
             bool known = false;

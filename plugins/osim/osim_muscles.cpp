@@ -177,8 +177,9 @@ std::string quadrantOf(Context& ctx, const XMLElement* w) {
     return q;
 }
 
-// Every wrap object of the bodies' (and ground's) WrapObjectSets: cylinders and
-// spheres into the spec; the type of every one by name, for the warnings.
+// Every wrap object of the bodies' (and ground's) WrapObjectSets: cylinders,
+// spheres, ellipsoids and tori into the spec; the type of every one by name,
+// for the warnings about any other.
 std::map<std::string, std::string> readWrapSurfaces(Context& ctx, const XMLElement* model, ModelSpec& spec) {
     std::map<std::string, std::string> types;
     std::vector<std::pair<const XMLElement*, std::string>> holders;
@@ -191,16 +192,27 @@ std::map<std::string, std::string> readWrapSurfaces(Context& ctx, const XMLEleme
         for (const XMLElement* w = objects ? objects->FirstChildElement() : nullptr; w; w = w->NextSiblingElement()) {
             const std::string type = w->Name();
             types[nameOf(w)] = type;
-            if (type != "WrapCylinder" && type != "WrapSphere") continue;
             WrapSurfaceSpec s;
+            if (type == "WrapCylinder") s.kind = WrapSurfaceKind::Cylinder;
+            else if (type == "WrapSphere") s.kind = WrapSurfaceKind::Sphere;
+            else if (type == "WrapEllipsoid") s.kind = WrapSurfaceKind::Ellipsoid;
+            else if (type == "WrapTorus") s.kind = WrapSurfaceKind::Torus;
+            else continue;
             s.name = nameOf(w);
             s.where = ctx.at(w);
-            s.kind = type == "WrapCylinder" ? WrapSurfaceKind::Cylinder : WrapSurfaceKind::Sphere;
             s.segment = segment;
             s.frame.translation = childVec3(ctx, w, "translation", describe(w));
             s.frame.orientation = childVec3(ctx, w, "xyz_body_rotation", describe(w));
-            s.radius = childNumber(ctx, w, "radius", describe(w), 0.0);
+            if (s.kind == WrapSurfaceKind::Cylinder || s.kind == WrapSurfaceKind::Sphere)
+                s.radius = childNumber(ctx, w, "radius", describe(w), 0.0);
             if (s.kind == WrapSurfaceKind::Cylinder) s.length = childNumber(ctx, w, "length", describe(w), 0.0);
+            // OpenSim's defaults: WrapEllipsoid dimensions 0.05 0.05 0.05; WrapTorus inner 0.01, outer 0.05.
+            if (s.kind == WrapSurfaceKind::Ellipsoid)
+                s.dimensions = childVec3(ctx, w, "dimensions", describe(w), {0.05, 0.05, 0.05});
+            if (s.kind == WrapSurfaceKind::Torus) {
+                s.innerRadius = childNumber(ctx, w, "inner_radius", describe(w), 0.01);
+                s.outerRadius = childNumber(ctx, w, "outer_radius", describe(w), 0.05);
+            }
             s.quadrant = quadrantOf(ctx, w);
             s.active = childFlag(ctx, w, "active", describe(w), true);
             spec.wrapSurfaces.push_back(std::move(s));

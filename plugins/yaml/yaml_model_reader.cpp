@@ -442,21 +442,46 @@ WrapSurfaceSpec ModelReader::readWrapSurface(const Value& v, size_t index) {
     WrapSurfaceSpec w;
     w.where = problems_.loc(v.mark);
     const Fields f = elementFields(problems_, v, "wrap surface", index,
-                                   {"name", "type", "segment", "frame", "radius", "length", "quadrant", "active"});
+                                   {"name", "type", "segment", "frame", "radius", "length", "dimensions",
+                                    "inner_radius", "outer_radius", "quadrant", "active"});
     if (!f.ok()) return w;
     f.required("name", w.name);
     std::string type;
+    bool known = false;
     if (const Value* t = f.require("type"); t && parse(problems_, *t, f.element(), type)) {
+        known = true;
         if (type == "cylinder") w.kind = WrapSurfaceKind::Cylinder;
         else if (type == "sphere") w.kind = WrapSurfaceKind::Sphere;
-        else problems_.add(t->mark, f.element(), "type: expected cylinder or sphere, got '" + type + "'");
+        else if (type == "ellipsoid") w.kind = WrapSurfaceKind::Ellipsoid;
+        else if (type == "torus") w.kind = WrapSurfaceKind::Torus;
+        else {
+            known = false;
+            problems_.add(t->mark, f.element(),
+                          "type: expected cylinder, sphere, ellipsoid or torus, got '" + type + "'");
+        }
     }
     f.required("segment", w.segment);
     if (const Value* frame = f.find("frame")) readFrame(*frame, f.element(), w.frame);
-    f.required("radius", w.radius);
-    if (w.kind == WrapSurfaceKind::Cylinder) f.required("length", w.length);
-    else if (const Value* l = f.find("length"))
-        problems_.add(l->mark, f.element(), "length: a sphere has none");
+    if (known) {
+        // Each type's own dimensions; another type's are refused.
+        const WrapSurfaceKind k = w.kind;
+        const std::pair<const char*, bool> keys[] = {
+            {"radius", k == WrapSurfaceKind::Cylinder || k == WrapSurfaceKind::Sphere},
+            {"length", k == WrapSurfaceKind::Cylinder},
+            {"dimensions", k == WrapSurfaceKind::Ellipsoid},
+            {"inner_radius", k == WrapSurfaceKind::Torus},
+            {"outer_radius", k == WrapSurfaceKind::Torus}};
+        for (const auto& [key, has] : keys)
+            if (const Value* x = f.find(key); x && !has)
+                problems_.add(x->mark, f.element(), std::string(key) + ": a " + type + " has none");
+        if (k == WrapSurfaceKind::Cylinder || k == WrapSurfaceKind::Sphere) f.required("radius", w.radius);
+        if (k == WrapSurfaceKind::Cylinder) f.required("length", w.length);
+        if (k == WrapSurfaceKind::Ellipsoid) f.required("dimensions", w.dimensions);
+        if (k == WrapSurfaceKind::Torus) {
+            f.required("inner_radius", w.innerRadius);
+            f.required("outer_radius", w.outerRadius);
+        }
+    }
     f.optional("quadrant", w.quadrant);
     f.optional("active", w.active);
     return w;

@@ -250,13 +250,20 @@ Out muscle(const ModelSpec& spec, const MuscleSpec& mu) {
 }
 
 Out wrapSurface(const WrapSurfaceSpec& w) {
+    static const char* const types[] = {"cylinder", "sphere", "ellipsoid", "torus"};
     Out m = Out::map(true);
     m.add("name", name(w.name))
-        .add("type", Out::scalar(w.kind == WrapSurfaceKind::Cylinder ? "cylinder" : "sphere"))
+        .add("type", Out::scalar(types[static_cast<int>(w.kind)]))
         .add("segment", name(w.segment))
-        .add("frame", frame(w.frame))
-        .add("radius", number(w.radius));
-    if (w.kind == WrapSurfaceKind::Cylinder) m.add("length", number(w.length));
+        .add("frame", frame(w.frame));
+    switch (w.kind) {
+        case WrapSurfaceKind::Cylinder: m.add("radius", number(w.radius)).add("length", number(w.length)); break;
+        case WrapSurfaceKind::Sphere: m.add("radius", number(w.radius)); break;
+        case WrapSurfaceKind::Ellipsoid: m.add("dimensions", numbers(w.dimensions)); break;
+        case WrapSurfaceKind::Torus:
+            m.add("inner_radius", number(w.innerRadius)).add("outer_radius", number(w.outerRadius));
+            break;
+    }
     m.add("quadrant", name(w.quadrant)).add("active", boolean(w.active));
     return m;
 }

@@ -21,3 +21,7 @@ sinew_add_test(simulation_test unit simulation_test.cpp ../support/plugins.cpp)
 add_dependencies(simulation_test sinew_plugin_yaml sinew_plugin_zajac)
 sinew_add_test(rosenbrock_integrator_test unit rosenbrock_integrator_test.cpp ../support/plugins.cpp)
 add_dependencies(rosenbrock_integrator_test sinew_plugin_yaml sinew_plugin_zajac)
+sinew_add_test(wrap_ellipsoid_test unit wrap_ellipsoid_test.cpp ../support/moment_arm_check.cpp
+               ../support/shortest_path_search.cpp)
+sinew_add_test(wrap_torus_test unit wrap_torus_test.cpp ../support/moment_arm_check.cpp
+               ../support/shortest_path_search.cpp)

@@ -45,3 +45,5 @@ target_include_directories(millard2012_test PRIVATE ${PROJECT_SOURCE_DIR}/plugin
 add_dependencies(millard2012_test sinew_plugin_millard2012 sinew_plugin_osim)
 sinew_add_test(yaml_wrap_test unit yaml_wrap_test.cpp ../support/plugins.cpp ../support/command.cpp)
 add_dependencies(yaml_wrap_test sinew_plugin_yaml)
+sinew_add_test(osim_wrap_test unit osim_wrap_test.cpp ../support/plugins.cpp ../support/moment_arm_check.cpp)
+add_dependencies(osim_wrap_test sinew_plugin_osim sinew_plugin_thelen2003)

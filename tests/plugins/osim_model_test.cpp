@@ -248,7 +248,7 @@ TEST_F(osim_model, UnsupportedElementsAreListedOnce) {
 }
 
 // The muscle classes that map onto the zajac model, the coordinate flags, and
-// the wrap objects: spheres kept, ellipsoids and tori named in a warning.
+// the wrap objects: spheres, ellipsoids and tori kept, other types named in a warning.
 TEST_F(osim_model, MuscleClassesCoordinateFlagsAndWrapObjectsAreRead) {
     std::string text = model4("PinJoint", "q0");
     const std::string coordinate = "<Coordinate name=\"q0\"><default_value>0</default_value><range>-3 3</range></Coordinate>";
@@ -262,10 +262,12 @@ TEST_F(osim_model, MuscleClassesCoordinateFlagsAndWrapObjectsAreRead) {
                  "<radius>0.05</radius><quadrant>-y</quadrant></WrapSphere>"
                  "<WrapEllipsoid name=\"egg\"><dimensions>0.1 0.2 0.3</dimensions></WrapEllipsoid>"
                  "<WrapTorus name=\"ring\"><inner_radius>0.01</inner_radius><outer_radius>0.05</outer_radius></WrapTorus>"
+                 "<WrapDoubleCylinderObst name=\"odd\"/>"
                  "</objects></WrapObjectSet>");
     const std::string wraps = "<PathWrapSet><objects><PathWrap name=\"w1\"><wrap_object>ball</wrap_object></PathWrap>"
                               "<PathWrap name=\"w2\"><wrap_object>egg</wrap_object></PathWrap>"
-                              "<PathWrap name=\"w3\"><wrap_object>ring</wrap_object></PathWrap></objects></PathWrapSet>";
+                              "<PathWrap name=\"w3\"><wrap_object>ring</wrap_object></PathWrap>"
+                              "<PathWrap name=\"w4\"><wrap_object>odd</wrap_object></PathWrap></objects></PathWrapSet>";
     text.replace(text.find("</GeometryPath>"), 0, wraps);
     // A second and third muscle of the two deprecated / rigid classes, same path.
     const size_t a = text.find("<Thelen2003Muscle"), b = text.find("</Thelen2003Muscle>") + 19;
@@ -298,23 +300,32 @@ TEST_F(osim_model, MuscleClassesCoordinateFlagsAndWrapObjectsAreRead) {
     EXPECT_EQ(spec.muscles[2].model, "zajac");
     EXPECT_FALSE(spec.muscles[2].rigidTendon);
 
-    // The sphere is kept with its frame, radius and quadrant; each muscle uses it.
-    ASSERT_EQ(spec.wrapSurfaces.size(), 1u);
+    // The sphere is kept with its frame, radius and quadrant, the ellipsoid with
+    // its dimensions, the torus with its radii; each muscle uses them.
+    ASSERT_EQ(spec.wrapSurfaces.size(), 3u);
     EXPECT_EQ(spec.wrapSurfaces[0].name, "ball");
     EXPECT_EQ(spec.wrapSurfaces[0].kind, WrapSurfaceKind::Sphere);
     EXPECT_EQ(spec.wrapSurfaces[0].segment, "b");
     EXPECT_EQ(spec.wrapSurfaces[0].radius, 0.05);
     EXPECT_EQ(spec.wrapSurfaces[0].frame.translation[0], 0.1);
     EXPECT_EQ(spec.wrapSurfaces[0].quadrant, "-y");
+    EXPECT_EQ(spec.wrapSurfaces[1].kind, WrapSurfaceKind::Ellipsoid);
+    EXPECT_EQ(spec.wrapSurfaces[1].dimensions[2], 0.3);
+    EXPECT_EQ(spec.wrapSurfaces[2].kind, WrapSurfaceKind::Torus);
+    EXPECT_EQ(spec.wrapSurfaces[2].innerRadius, 0.01);
+    EXPECT_EQ(spec.wrapSurfaces[2].outerRadius, 0.05);
     for (const auto& m : spec.muscles) {
-        ASSERT_EQ(m.wraps.size(), 1u) << m.name;
+        ASSERT_EQ(m.wraps.size(), 3u) << m.name;
         EXPECT_EQ(m.wraps[0].surface, "ball") << m.name;
+        EXPECT_EQ(m.wraps[2].surface, "ring") << m.name;
     }
-    // The ellipsoid and the torus are not applied: a warning names each with its muscles.
+    // Another type is not applied: a warning names it with its muscles.
     std::string warnings;
     for (const auto& w : spec.importWarnings) warnings += w + "\n";
-    for (const char* expected : {"WrapEllipsoid", "WrapTorus", "m1", "rigid", "delp"})
+    for (const char* expected : {"WrapDoubleCylinderObst wrapping is not applied", "m1", "rigid", "delp"})
         EXPECT_NE(warnings.find(expected), std::string::npos) << expected << "\n" << warnings;
+    for (const char* applied : {"WrapEllipsoid", "WrapTorus"})
+        EXPECT_EQ(warnings.find(applied), std::string::npos) << applied << "\n" << warnings;
     // The two spline-curve muscles give no curves: said, with the defaults used.
     EXPECT_NE(warnings.find("Delp1990Muscle_Deprecated <active_force_length_curve> is not given; the muscle model's "
                             "default curve is used for: delp"),
@@ -432,7 +443,7 @@ TEST_F(osim_model, Arm26CylindersBendTheTriceps) {
     std::string dir;
     if (!referenceDir("osim-models", dir)) GTEST_SKIP() << "no reference data at " << dir;
     const ModelSpec spec = readModelFile(dir + "/arm26.osim");
-    ASSERT_EQ(spec.wrapSurfaces.size(), 2u);  // TRI and TRIlongglen; the ellipsoids are named in a warning
+    ASSERT_EQ(spec.wrapSurfaces.size(), 4u);  // TRI, TRIlongglen and the ellipsoids TRIlonghh, BIClonghh
     EXPECT_EQ(spec.findWrapSurface("TRIlongglen")->quadrant, "+x");
     ModelSpec straight = spec;
     for (auto& m : straight.muscles) m.wraps.clear();

@@ -1,0 +1,153 @@
+// Geodesics on a smooth implicit surface F(x) = 0 by shooting, for the wraps
+// that have no closed-form shortest path (ellipsoid, torus).
+//
+// A wrapped path P -> T1 -> (geodesic) -> T2 -> S is shortest (or at least
+// stationary) when T1 lies on P's silhouette (the line P-T1 touches the
+// surface), the geodesic leaves T1 along P -> T1, and it arrives at T2 heading
+// straight for S (S on T2's tangent line along the geodesic). The caller
+// parametrises P's silhouette by one angle theta; the geodesic is shot from
+// T1(theta) for a length l, and Newton's method solves the two end conditions
+//   g(theta, l) = ((S - X).n, (S - X).(n x V)) = 0
+// (X, V the end point and direction, n the unit normal at X) for theta and l.
+//
+// The geodesic equation on F = 0 (arc length s): x'' = -(x'^T H x' / |grad F|^2) grad F,
+// H the Hessian of F. A surface supplies w(x) = c grad F (any constant c > 0)
+// and dw(x, v) = c H v, the derivative of w along v; then
+// x'' = -(v . dw(x, v) / |w|^2) w, free of c. It is integrated by the
+// classical Runge-Kutta method with a fixed number of steps, so that the
+// computed length is a smooth function of P and S (its discretisation error,
+// below 1e-10 m for the arcs of musculoskeletal models, varies smoothly and
+// does not show in finite differences of the length).
+#pragma once
+
+#include <cmath>
+
+#include "model/simbody.h"
+
+namespace sinew::geodesic {
+
+/// Runge-Kutta steps per geodesic.
+constexpr int kSteps = 128;
+
+struct Shot {
+    SimTK::Vec3 x, v;  ///< end point and unit direction
+    SimTK::Vec3 mid;   ///< the point halfway along
+};
+
+template <class Surface>
+SimTK::Vec3 acceleration(const Surface& surface, const SimTK::Vec3& x, const SimTK::Vec3& v) {
+    const SimTK::Vec3 w = surface.w(x);
+    return -(SimTK::dot(v, surface.dw(x, v)) / w.normSqr()) * w;
+}
+
+/// The geodesic from x leaving along unit tangent v, `length` long (m).
+template <class Surface>
+Shot shoot(const Surface& surface, SimTK::Vec3 x, SimTK::Vec3 v, double length) {
+    const double h = length / kSteps;
+    Shot out;
+    for (int i = 0; i < kSteps; ++i) {
+        if (i == kSteps / 2) out.mid = x;
+        const SimTK::Vec3 a1 = acceleration(surface, x, v);
+        const SimTK::Vec3 x2 = x + 0.5 * h * v, v2 = v + 0.5 * h * a1;
+        const SimTK::Vec3 a2 = acceleration(surface, x2, v2);
+        const SimTK::Vec3 x3 = x + 0.5 * h * v2, v3 = v + 0.5 * h * a2;
+        const SimTK::Vec3 a3 = acceleration(surface, x3, v3);
+        const SimTK::Vec3 x4 = x + h * v3, v4 = v + h * a3;
+        const SimTK::Vec3 a4 = acceleration(surface, x4, v4);
+        x += (h / 6) * (v + 2 * v2 + 2 * v3 + v4);
+        v += (h / 6) * (a1 + 2 * a2 + 2 * a3 + a4);
+    }
+    out.x = x;
+    out.v = v;
+    return out;
+}
+
+/// The end conditions g and their derivative along the length.
+template <class Surface>
+void endConditions(const Surface& surface, const Shot& e, const SimTK::Vec3& s, SimTK::Vec2& g, SimTK::Vec2& dgdl) {
+    const SimTK::Vec3 w = surface.w(e.x);
+    const double wn = w.norm();
+    const SimTK::Vec3 n = w / wn;
+    const SimTK::Vec3 b = n % e.v;
+    const SimTK::Vec3 d = s - e.x;
+    g = SimTK::Vec2(SimTK::dot(d, n), SimTK::dot(d, b));
+    // Along the length: dX = V, dV = the geodesic's acceleration, dn = (I - n n^T) dw / |w|.
+    const SimTK::Vec3 dwv = surface.dw(e.x, e.v);
+    const SimTK::Vec3 dn = (dwv - SimTK::dot(n, dwv) * n) / wn;
+    const SimTK::Vec3 db = dn % e.v + n % acceleration(surface, e.x, e.v);
+    dgdl = SimTK::Vec2(-SimTK::dot(e.v, n) + SimTK::dot(d, dn), -SimTK::dot(e.v, b) + SimTK::dot(d, db));
+}
+
+struct Solution {
+    bool converged = false;
+    double theta = 0, length = 0;
+    SimTK::Vec3 t1, t2, mid;
+};
+
+/// Solves the end conditions for theta and the length, from (theta0, length0).
+/// `start(theta, t1, v1)` gives T1 on P's silhouette and the unit direction
+/// from P through it. `scale` is the surface's size (m), for the tolerances.
+/// Converged only with a positive length, S ahead of T2, and g below 1e-10 scale.
+template <class Surface, class Start>
+Solution solve(const Surface& surface, const Start& start, const SimTK::Vec3& s, double theta0, double length0,
+               double scale) {
+    Solution out;
+    double theta = theta0, length = length0;
+    SimTK::Vec3 t1, v1;
+    auto evaluate = [&](double th, double l, Shot& e, SimTK::Vec2& g, SimTK::Vec2& dgdl) {
+        start(th, t1, v1);
+        e = shoot(surface, t1, v1, l);
+        endConditions(surface, e, s, g, dgdl);
+    };
+    Shot e;
+    SimTK::Vec2 g, dgdl;
+    evaluate(theta, length, e, g, dgdl);
+    constexpr double kTheta = 1e-7;  // rad; forward difference for dg/dtheta (Newton stays superlinear)
+    constexpr double kMaxThetaStep = 0.2, kMaxLengthStep = 0.3;  // rad; fraction of the length
+    for (int iteration = 0; iteration < 60; ++iteration) {
+        if (!std::isfinite(g[0]) || !std::isfinite(g[1])) return out;
+        Shot ed;
+        SimTK::Vec2 gd, unused;
+        evaluate(theta + kTheta, length, ed, gd, unused);
+        const SimTK::Vec2 dgdt = (gd - g) / kTheta;
+        const double det = dgdt[0] * dgdl[1] - dgdt[1] * dgdl[0];
+        if (!(std::fabs(det) > 1e-300)) return out;
+        double stepTheta = -(g[0] * dgdl[1] - g[1] * dgdl[0]) / det;
+        double stepLength = -(dgdt[0] * g[1] - dgdt[1] * g[0]) / det;
+        // A trust region keeps Newton on the way round it started on (elsewhere
+        // lie other geodesics, winding or going round another side).
+        const double reach = std::max(std::fabs(stepTheta) / kMaxThetaStep,
+                                      std::fabs(stepLength) / (kMaxLengthStep * std::max(length, 0.1 * scale)));
+        if (reach > 1) stepTheta /= reach, stepLength /= reach;
+        // Backtrack until |g| does not grow and the length stays positive.
+        double lambda = 1.0;
+        bool accepted = false;
+        Shot en;
+        SimTK::Vec2 gn, dgdln;
+        for (int k = 0; k < 30; ++k) {
+            const double ln = length + lambda * stepLength;
+            if (ln > 0) {
+                evaluate(theta + lambda * stepTheta, ln, en, gn, dgdln);
+                accepted = std::isfinite(gn[0]) && std::isfinite(gn[1]) &&
+                           (gn.norm() <= g.norm() || g.norm() < 1e-14 * scale);
+                if (accepted) break;
+            }
+            lambda *= 0.5;
+        }
+        if (!accepted) break;
+        theta += lambda * stepTheta;
+        length += lambda * stepLength;
+        e = en, g = gn, dgdl = dgdln;
+        if (std::fabs(lambda * stepTheta) < 1e-13 && std::fabs(lambda * stepLength) < 1e-13 * scale) break;
+    }
+    start(theta, t1, v1);
+    out.converged = length > 0 && g.norm() < 1e-10 * scale && SimTK::dot(s - e.x, e.v) > 0;
+    out.theta = theta;
+    out.length = length;
+    out.t1 = t1;
+    out.t2 = e.x;
+    out.mid = e.mid;
+    return out;
+}
+
+}  // namespace sinew::geodesic

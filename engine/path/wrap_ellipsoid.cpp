@@ -1,0 +1,205 @@
+#include "path/wrap_ellipsoid.h"
+
+#include <cmath>
+
+#include "path/surface_geodesic.h"
+
+namespace sinew {
+namespace {
+
+using SimTK::Vec2;
+using SimTK::Vec3;
+
+constexpr double kTwoPi = 2.0 * M_PI;
+
+double wrapAngle(double a) {
+    a = std::fmod(a, kTwoPi);
+    return a < 0 ? a + kTwoPi : a;
+}
+
+Vec3 scaled(const Vec3& x, const Vec3& a) { return {x[0] / a[0], x[1] / a[1], x[2] / a[2]}; }
+Vec3 unscaled(const Vec3& y, const Vec3& a) { return {y[0] * a[0], y[1] * a[1], y[2] * a[2]}; }
+
+// F = sum x_i^2 / a_i^2 - 1: w = grad F / 2, dw = H v / 2 (surface_geodesic.h).
+struct EllipsoidSurface {
+    Vec3 inv2;  // 1 / a_i^2
+    Vec3 w(const Vec3& x) const { return {x[0] * inv2[0], x[1] * inv2[1], x[2] * inv2[2]}; }
+    Vec3 dw(const Vec3&, const Vec3& v) const { return {v[0] * inv2[0], v[1] * inv2[1], v[2] * inv2[2]}; }
+};
+
+// The point of segment a-b nearest the origin.
+Vec3 nearestToOrigin(const Vec3& a, const Vec3& b) {
+    const Vec3 d = b - a;
+    const double dd = SimTK::dot(d, d);
+    const double t = dd > 0 ? std::min(1.0, std::max(0.0, -SimTK::dot(a, d) / dd)) : 0.0;
+    return a + t * d;
+}
+
+// OpenSim's c1 (WrapEllipsoid::wrapLine, "midpoint" method): the surface point
+// nearest the middle of the chord, in scaled coordinates y = x / a. Nearest
+// point x_i = a_i^2 m_i / (a_i^2 + t) with sum (a_i m_i / (a_i^2 + t))^2 = 1
+// (Eberly), t in (-min a_i^2, 0] for m inside: bisection, robust and deterministic.
+Vec3 nearestSurfacePoint(const Vec3& m, const Vec3& a) {
+    const double lo0 = -std::min({a[0] * a[0], a[1] * a[1], a[2] * a[2]});
+    const auto f = [&](double t) {
+        double sum = 0;
+        for (int i = 0; i < 3; ++i) sum += SimTK::square(a[i] * m[i] / (a[i] * a[i] + t));
+        return sum - 1;
+    };
+    double lo = lo0, hi = 0;
+    for (int k = 0; k < 200 && hi - lo > 1e-18 * -lo0; ++k) {
+        const double mid = 0.5 * (lo + hi);
+        (mid > lo0 && f(mid) > 0 ? lo : hi) = mid;
+    }
+    Vec3 x;
+    for (int i = 0; i < 3; ++i) x[i] = a[i] * a[i] * m[i] / (a[i] * a[i] + hi);
+    // On the shortest axis with a zero coordinate the nearest points form a
+    // family; any one will do: the radial one through the middle, scaled.
+    const Vec3 y = scaled(x, a);
+    if (!(std::fabs(y.norm() - 1) < 1e-6)) {
+        const Vec3 ym = scaled(m, a);
+        return ym.norm() > 0 ? unscaled(ym / ym.norm(), a) : Vec3(a[0], 0, 0);
+    }
+    return x;
+}
+
+// The planar curve: the plane through P, S and c1 (a plane in scaled
+// coordinates too) cuts the unit sphere in a circle (centre o, radius rc, basis
+// e1, e2); the path's tangent points there lie on P's and S's silhouettes, and
+// the arc between them goes round c1's side.
+struct Planar {
+    Vec3 a, p, s, ph, sh;
+    Vec3 o, e1, e2;
+    double rc = 0;
+    double theta1 = 0, sweep = 0;
+    int direction = 1;
+    Vec3 t1, t2;
+    double arc = 0, total = 0;
+};
+
+Vec3 onCircle(const Planar& c, double angle) {
+    return c.o + c.rc * (std::cos(angle) * c.e1 + std::sin(angle) * c.e2);
+}
+
+// Length in W of the arc from theta1 over `sweep` (direction d): Simpson's rule
+// on its smooth, non-vanishing speed.
+double planarArc(const Planar& c) {
+    constexpr int kIntervals = 64;
+    const double h = c.sweep / kIntervals;
+    double sum = 0;
+    for (int i = 0; i <= kIntervals; ++i) {
+        const double phi = c.theta1 + c.direction * i * h;
+        const double speed = c.rc * unscaled(-std::sin(phi) * c.e1 + std::cos(phi) * c.e2, c.a).norm();
+        sum += (i == 0 || i == kIntervals ? 1 : (i % 2 ? 4 : 2)) * speed;
+    }
+    return sum * h / 3;
+}
+
+// OpenSim's conditions for wrapping (WrapEllipsoid::wrapLine), its side (c1,
+// flipped onto the quadrant's side), and the planar curve. False: no wrap.
+bool setUp(const Vec3& p, const Vec3& s, const Vec3& a, WrapQuadrant q, Planar& c) {
+    c.a = a, c.p = p, c.s = s;
+    c.ph = scaled(p, a), c.sh = scaled(s, a);
+    if (c.ph.norm() <= 1 || c.sh.norm() <= 1) return false;
+    // OpenSim: no wrap when P and S are within 1e-4 of the same direction from the centre.
+    if (!(std::fabs(SimTK::dot(p / p.norm(), s / s.norm()) - 1.0) >= 1e-4)) return false;
+    // OpenSim: the segment must pass through the ellipsoid.
+    if (nearestToOrigin(c.ph, c.sh).norm() >= 1) return false;
+    // The chord's middle (between the line's two crossings of the surface) and c1.
+    const Vec3 d = c.sh - c.ph;
+    const double tm = -SimTK::dot(c.ph, d) / SimTK::dot(d, d);
+    Vec3 c1 = nearestSurfacePoint(unscaled(c.ph + tm * d, a), a);
+    if (q.axis >= 0 && q.sign * c1[q.axis] < 0) c1[q.axis] = -c1[q.axis];
+    const Vec3 ch = scaled(c1, a);
+    // The plane through P^, S^ and c1^.
+    Vec3 n = d % (ch - c.ph);
+    if (!(n.norm() > 1e-12 * d.norm())) {
+        // c1^ on the chord's line (tangent to it): the plane through the centre instead.
+        n = c.ph % c.sh;
+        if (!(n.norm() > 1e-12 * c.ph.norm() * c.sh.norm())) return false;
+    }
+    n = n / n.norm();
+    const double offset = SimTK::dot(n, c.ph);
+    if (!(std::fabs(offset) < 1)) return false;
+    c.o = offset * n;
+    c.rc = std::sqrt(1 - offset * offset);
+    c.e1 = (c.ph - c.o) / (c.ph - c.o).norm();
+    c.e2 = n % c.e1;
+    const auto inPlane = [&](const Vec3& x) {
+        return Vec2(SimTK::dot(x - c.o, c.e1), SimTK::dot(x - c.o, c.e2)) / c.rc;
+    };
+    const Vec2 p2 = inPlane(c.ph), s2 = inPlane(c.sh), c2 = inPlane(ch);
+    const double angleC = std::atan2(c2[1], c2[0]);
+    // Of the two ways round, the one whose arc holds c1.
+    double bestMiss = 0;
+    for (int dir : {+1, -1}) {
+        const double th1 = std::atan2(p2[1], p2[0]) + dir * std::acos(std::min(1.0, 1.0 / p2.norm()));
+        const double th2 = std::atan2(s2[1], s2[0]) - dir * std::acos(std::min(1.0, 1.0 / s2.norm()));
+        const double sweep = wrapAngle(dir * (th2 - th1));
+        const double along = wrapAngle(dir * (angleC - th1));
+        const double miss = along <= sweep ? 0.0 : std::min(along - sweep, kTwoPi - along);
+        if (dir == +1 || miss < bestMiss) {
+            bestMiss = miss;
+            c.direction = dir;
+            c.theta1 = th1;
+            c.sweep = sweep;
+            c.t2 = unscaled(onCircle(c, th2), a);
+        }
+    }
+    c.t1 = unscaled(onCircle(c, c.theta1), a);
+    c.arc = planarArc(c);
+    c.total = (c.t1 - p).norm() + c.arc + (s - c.t2).norm();
+    return true;
+}
+
+WrapResult planarResult(const Planar& c) {
+    WrapResult out;
+    out.wrapped = true;
+    out.t1 = c.t1;
+    out.t2 = c.t2;
+    out.arc = c.arc;
+    return out;
+}
+
+}  // namespace
+
+WrapResult wrapEllipsoidPlanar(const Vec3& p, const Vec3& s, const Vec3& a, WrapQuadrant q) {
+    Planar c;
+    if (!setUp(p, s, a, q, c)) return WrapResult();
+    return planarResult(c);
+}
+
+WrapResult wrapEllipsoid(const Vec3& p, const Vec3& s, const Vec3& a, WrapQuadrant q) {
+    Planar c;
+    if (!setUp(p, s, a, q, c)) return WrapResult();
+    const EllipsoidSurface surface{Vec3(1 / (a[0] * a[0]), 1 / (a[1] * a[1]), 1 / (a[2] * a[2]))};
+    const double scale = (a[0] + a[1] + a[2]) / 3;
+    // T1 on P's silhouette: in scaled coordinates the circle of centre e / |P^|,
+    // radius rho, e = P^ / |P^|, in the plane of f and g; theta = 0 at the planar curve's T1.
+    const double rp = c.ph.norm();
+    const double rho = std::sqrt(std::max(0.0, 1.0 - 1.0 / (rp * rp)));
+    const Vec3 e = c.ph / rp;
+    Vec3 f = scaled(c.t1, a) - e / rp;
+    f = f - SimTK::dot(f, e) * e;
+    if (!(f.norm() > 1e-12)) return planarResult(c);
+    f = f / f.norm();
+    const Vec3 g = e % f;
+    const auto start = [&](double theta, Vec3& t1, Vec3& v1) {
+        t1 = unscaled(e / rp + rho * (std::cos(theta) * f + std::sin(theta) * g), a);
+        const Vec3 d = t1 - p;
+        v1 = d / d.norm();
+    };
+    const geodesic::Solution sol = geodesic::solve(surface, start, s, 0.0, c.arc, scale);
+    // Round the same way the shortest path is no longer than the planar curve:
+    // a longer geodesic is another one (winding, or round another side).
+    const double total = (sol.t1 - p).norm() + sol.length + (s - sol.t2).norm();
+    if (!sol.converged || !(c.sweep > M_PI || total <= c.total + 1e-9 * scale)) return planarResult(c);
+    WrapResult out;
+    out.wrapped = true;
+    out.t1 = sol.t1;
+    out.t2 = sol.t2;
+    out.arc = sol.length;
+    return out;
+}
+
+}  // namespace sinew
