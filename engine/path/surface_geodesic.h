@@ -26,8 +26,10 @@
 
 namespace sinew::geodesic {
 
-/// Runge-Kutta steps per geodesic.
-constexpr int kSteps = 128;
+/// Runge-Kutta steps per precise geodesic (with half as many for Richardson's
+/// extrapolation), and per coarse one while Newton is far from the solution.
+constexpr int kSteps = 256;
+constexpr int kCoarseSteps = 32;
 
 struct Shot {
     SimTK::Vec3 x, v;  ///< end point and unit direction
@@ -40,13 +42,14 @@ SimTK::Vec3 acceleration(const Surface& surface, const SimTK::Vec3& x, const Sim
     return -(SimTK::dot(v, surface.dw(x, v)) / w.normSqr()) * w;
 }
 
-/// The geodesic from x leaving along unit tangent v, `length` long (m).
+/// The geodesic from x leaving along unit tangent v, `length` long (m), in
+/// `steps` classical Runge-Kutta steps.
 template <class Surface>
-Shot shoot(const Surface& surface, SimTK::Vec3 x, SimTK::Vec3 v, double length) {
-    const double h = length / kSteps;
+Shot shootSteps(const Surface& surface, SimTK::Vec3 x, SimTK::Vec3 v, double length, int steps) {
+    const double h = length / steps;
     Shot out;
-    for (int i = 0; i < kSteps; ++i) {
-        if (i == kSteps / 2) out.mid = x;
+    for (int i = 0; i < steps; ++i) {
+        if (i == steps / 2) out.mid = x;
         const SimTK::Vec3 a1 = acceleration(surface, x, v);
         const SimTK::Vec3 x2 = x + 0.5 * h * v, v2 = v + 0.5 * h * a1;
         const SimTK::Vec3 a2 = acceleration(surface, x2, v2);
@@ -59,6 +62,20 @@ Shot shoot(const Surface& surface, SimTK::Vec3 x, SimTK::Vec3 v, double length) 
     }
     out.x = x;
     out.v = v;
+    return out;
+}
+
+/// The geodesic by kSteps and kSteps / 2 steps, Richardson-extrapolated (the
+/// h^4 error term cancels): the end point to about 1e-11 m on the arcs of
+/// arm26's ellipsoids.
+template <class Surface>
+Shot shoot(const Surface& surface, const SimTK::Vec3& x, const SimTK::Vec3& v, double length) {
+    const Shot fine = shootSteps(surface, x, v, length, kSteps);
+    const Shot coarse = shootSteps(surface, x, v, length, kSteps / 2);
+    Shot out;
+    out.x = fine.x + (fine.x - coarse.x) / 15;
+    out.v = fine.v + (fine.v - coarse.v) / 15;
+    out.mid = fine.mid;
     return out;
 }
 
@@ -94,22 +111,27 @@ Solution solve(const Surface& surface, const Start& start, const SimTK::Vec3& s,
     Solution out;
     double theta = theta0, length = length0;
     SimTK::Vec3 t1, v1;
-    auto evaluate = [&](double th, double l, Shot& e, SimTK::Vec2& g, SimTK::Vec2& dgdl) {
+    // Newton runs on coarse shots first (kCoarseSteps), then finishes on precise
+    // ones; dg/dtheta always comes from coarse shots (a forward difference),
+    // close enough to keep the convergence fast.
+    bool precise = false;
+    auto evaluate = [&](bool fine, double th, double l, Shot& e, SimTK::Vec2& g, SimTK::Vec2& dgdl) {
         start(th, t1, v1);
-        e = shoot(surface, t1, v1, l);
+        e = fine ? shoot(surface, t1, v1, l) : shootSteps(surface, t1, v1, l, kCoarseSteps);
         endConditions(surface, e, s, g, dgdl);
     };
     Shot e;
     SimTK::Vec2 g, dgdl;
-    evaluate(theta, length, e, g, dgdl);
-    constexpr double kTheta = 1e-7;  // rad; forward difference for dg/dtheta (Newton stays superlinear)
+    evaluate(precise, theta, length, e, g, dgdl);
+    constexpr double kTheta = 1e-7;  // rad; forward difference for dg/dtheta
     constexpr double kMaxThetaStep = 0.2, kMaxLengthStep = 0.3;  // rad; fraction of the length
     for (int iteration = 0; iteration < 60; ++iteration) {
         if (!std::isfinite(g[0]) || !std::isfinite(g[1])) return out;
         Shot ed;
-        SimTK::Vec2 gd, unused;
-        evaluate(theta + kTheta, length, ed, gd, unused);
-        const SimTK::Vec2 dgdt = (gd - g) / kTheta;
+        SimTK::Vec2 g0 = g, gd, unused;
+        if (precise) evaluate(false, theta, length, ed, g0, unused);
+        evaluate(false, theta + kTheta, length, ed, gd, unused);
+        const SimTK::Vec2 dgdt = (gd - g0) / kTheta;
         const double det = dgdt[0] * dgdl[1] - dgdt[1] * dgdl[0];
         if (!(std::fabs(det) > 1e-300)) return out;
         double stepTheta = -(g[0] * dgdl[1] - g[1] * dgdl[0]) / det;
@@ -127,21 +149,30 @@ Solution solve(const Surface& surface, const Start& start, const SimTK::Vec3& s,
         for (int k = 0; k < 30; ++k) {
             const double ln = length + lambda * stepLength;
             if (ln > 0) {
-                evaluate(theta + lambda * stepTheta, ln, en, gn, dgdln);
+                evaluate(precise, theta + lambda * stepTheta, ln, en, gn, dgdln);
                 accepted = std::isfinite(gn[0]) && std::isfinite(gn[1]) &&
                            (gn.norm() <= g.norm() || g.norm() < 1e-14 * scale);
                 if (accepted) break;
             }
             lambda *= 0.5;
         }
-        if (!accepted) break;
-        theta += lambda * stepTheta;
-        length += lambda * stepLength;
-        e = en, g = gn, dgdl = dgdln;
-        if (std::fabs(lambda * stepTheta) < 1e-13 && std::fabs(lambda * stepLength) < 1e-13 * scale) break;
+        if (!accepted && !precise) return out;
+        if (accepted) {
+            theta += lambda * stepTheta;
+            length += lambda * stepLength;
+            e = en, g = gn, dgdl = dgdln;
+        }
+        // The next step would be about 1e-5 of this one (the coarse dg/dtheta's
+        // relative error): after a step below 1e-10 the solution is at roundoff.
+        const bool small = std::fabs(lambda * stepTheta) < 1e-10 && std::fabs(lambda * stepLength) < 1e-10 * scale;
+        if (precise && (small || !accepted)) break;
+        if (!precise && std::fabs(lambda * stepTheta) < 1e-8 && std::fabs(lambda * stepLength) < 1e-8 * scale) {
+            precise = true;
+            evaluate(precise, theta, length, e, g, dgdl);
+        }
     }
     start(theta, t1, v1);
-    out.converged = length > 0 && g.norm() < 1e-10 * scale && SimTK::dot(s - e.x, e.v) > 0;
+    out.converged = precise && length > 0 && g.norm() < 1e-10 * scale && SimTK::dot(s - e.x, e.v) > 0;
     out.theta = theta;
     out.length = length;
     out.t1 = t1;

@@ -73,6 +73,7 @@ struct Planar {
     double rc = 0;
     double theta1 = 0, sweep = 0;
     int direction = 1;
+    bool flipped = false;  // round the quadrant's side, away from c1's
     Vec3 t1, t2;
     double arc = 0, total = 0;
 };
@@ -109,15 +110,26 @@ bool setUp(const Vec3& p, const Vec3& s, const Vec3& a, WrapQuadrant q, Planar& 
     const Vec3 d = c.sh - c.ph;
     const double tm = -SimTK::dot(c.ph, d) / SimTK::dot(d, d);
     Vec3 c1 = nearestSurfacePoint(unscaled(c.ph + tm * d, a), a);
-    if (q.axis >= 0 && q.sign * c1[q.axis] < 0) c1[q.axis] = -c1[q.axis];
-    const Vec3 ch = scaled(c1, a);
-    // The plane through P^, S^ and c1^.
-    Vec3 n = d % (ch - c.ph);
-    if (!(n.norm() > 1e-12 * d.norm())) {
-        // c1^ on the chord's line (tangent to it): the plane through the centre instead.
+    const bool flipped = q.axis >= 0 && q.sign * c1[q.axis] < 0;
+    c.flipped = flipped;
+    Vec3 n;
+    if (!flipped) {
+        // The plane through P^, S^ and c1^; c1^ on the chord's line (tangent to
+        // it) leaves the plane through the centre.
+        n = d % (scaled(c1, a) - c.ph);
+        if (!(n.norm() > 1e-12 * d.norm())) n = c.ph % c.sh;
+    } else {
+        // OpenSim flips c1 onto the quadrant's side; the geodesic round that far
+        // side is then near the sphere's path, in the plane through the centre
+        // (a plane through the flipped c1 can hold none), as for Sinew's sphere.
         n = c.ph % c.sh;
-        if (!(n.norm() > 1e-12 * c.ph.norm() * c.sh.norm())) return false;
+        if (!(n.norm() > 1e-12 * c.ph.norm() * c.sh.norm())) {
+            Vec3 axis(0);
+            axis[q.axis] = 1;
+            n = c.ph % axis;
+        }
     }
+    if (!(n.norm() > 0)) return false;
     n = n / n.norm();
     const double offset = SimTK::dot(n, c.ph);
     if (!(std::fabs(offset) < 1)) return false;
@@ -128,28 +140,35 @@ bool setUp(const Vec3& p, const Vec3& s, const Vec3& a, WrapQuadrant q, Planar& 
     const auto inPlane = [&](const Vec3& x) {
         return Vec2(SimTK::dot(x - c.o, c.e1), SimTK::dot(x - c.o, c.e2)) / c.rc;
     };
-    const Vec2 p2 = inPlane(c.ph), s2 = inPlane(c.sh), c2 = inPlane(ch);
+    const Vec2 p2 = inPlane(c.ph), s2 = inPlane(c.sh), c2 = inPlane(scaled(c1, a));
     const double angleC = std::atan2(c2[1], c2[0]);
-    // Of the two ways round, the one whose arc holds c1.
-    double bestMiss = 0;
+    // Of the two ways round, the one whose arc holds c1; when flipped, the one
+    // whose middle is on the quadrant's side (the shorter if both are).
+    double bestMiss = 0, bestTotal = 0;
+    bool found = false;
     for (int dir : {+1, -1}) {
-        const double th1 = std::atan2(p2[1], p2[0]) + dir * std::acos(std::min(1.0, 1.0 / p2.norm()));
+        Planar w = c;
+        w.direction = dir;
+        w.theta1 = std::atan2(p2[1], p2[0]) + dir * std::acos(std::min(1.0, 1.0 / p2.norm()));
         const double th2 = std::atan2(s2[1], s2[0]) - dir * std::acos(std::min(1.0, 1.0 / s2.norm()));
-        const double sweep = wrapAngle(dir * (th2 - th1));
-        const double along = wrapAngle(dir * (angleC - th1));
-        const double miss = along <= sweep ? 0.0 : std::min(along - sweep, kTwoPi - along);
-        if (dir == +1 || miss < bestMiss) {
-            bestMiss = miss;
-            c.direction = dir;
-            c.theta1 = th1;
-            c.sweep = sweep;
-            c.t2 = unscaled(onCircle(c, th2), a);
+        w.sweep = wrapAngle(dir * (th2 - w.theta1));
+        double miss = 0;
+        if (!flipped) {
+            const double along = wrapAngle(dir * (angleC - w.theta1));
+            miss = along <= w.sweep ? 0.0 : std::min(along - w.sweep, kTwoPi - along);
+        } else if (q.sign * onCircle(w, w.theta1 + dir * 0.5 * w.sweep)[q.axis] < 0) {
+            continue;
+        }
+        w.t1 = unscaled(onCircle(w, w.theta1), a);
+        w.t2 = unscaled(onCircle(w, th2), a);
+        w.arc = planarArc(w);
+        w.total = (w.t1 - p).norm() + w.arc + (s - w.t2).norm();
+        if (!found || miss < bestMiss || (miss == bestMiss && w.total < bestTotal)) {
+            bestMiss = miss, bestTotal = w.total, found = true;
+            c = w;
         }
     }
-    c.t1 = unscaled(onCircle(c, c.theta1), a);
-    c.arc = planarArc(c);
-    c.total = (c.t1 - p).norm() + c.arc + (s - c.t2).norm();
-    return true;
+    return found;
 }
 
 WrapResult planarResult(const Planar& c) {
@@ -159,6 +178,61 @@ WrapResult planarResult(const Planar& c) {
     out.t2 = c.t2;
     out.arc = c.arc;
     return out;
+}
+
+// The sphere's path (centre W's origin, radius r) round the way whose middle is
+// on the quadrant's side, the shorter if both are (Sinew's sphere rule), or the
+// one whose middle is nearer that side if neither is; whether or not the
+// segment touches this sphere. T1 and the arc's length.
+bool sphereWayRound(const Vec3& p, const Vec3& s, double r, WrapQuadrant q, Vec3& t1, double& arc) {
+    const Vec3 e1 = p / p.norm();
+    Vec3 n = p % s;
+    if (!(n.norm() > 1e-12 * p.norm() * s.norm())) {
+        Vec3 axis(0);
+        axis[q.axis] = 1;
+        n = e1 % axis;
+        if (!(n.norm() > 1e-12)) return false;
+    }
+    const Vec3 e2 = (n / n.norm()) % e1;
+    const Vec2 s2(SimTK::dot(s, e1), SimTK::dot(s, e2));
+    const double rp = p.norm(), rs = s2.norm();
+    double bestSide = 0, bestArc = 0;
+    bool found = false;
+    for (int d : {+1, -1}) {
+        const double th1 = d * std::acos(r / rp), th2 = std::atan2(s2[1], s2[0]) - d * std::acos(r / rs);
+        const double sweep = wrapAngle(d * (th2 - th1)), middle = th1 + d * 0.5 * sweep;
+        // The straight parts are the same both ways: the arcs decide.
+        const double side = std::min(0.0, q.sign * (std::cos(middle) * e1 + std::sin(middle) * e2)[q.axis]);
+        if (found && (side < bestSide || (side == bestSide && r * sweep >= bestArc))) continue;
+        found = true, bestSide = side, bestArc = r * sweep;
+        t1 = r * (std::cos(th1) * e1 + std::sin(th1) * e2);
+        arc = r * sweep;
+    }
+    return found;
+}
+
+// The geodesic wrap over the ellipsoid of radii a, Newton started from T1 near
+// `t1Guess` (projected onto P's silhouette) and the length `lengthGuess`.
+geodesic::Solution solveFrom(const Vec3& a, const Vec3& p, const Vec3& s, const Vec3& t1Guess, double lengthGuess) {
+    const EllipsoidSurface surface{Vec3(1 / (a[0] * a[0]), 1 / (a[1] * a[1]), 1 / (a[2] * a[2]))};
+    const double scale = (a[0] + a[1] + a[2]) / 3;
+    // T1 on P's silhouette: in scaled coordinates the circle of centre e / |P^|,
+    // radius rho, e = P^ / |P^|, in the plane of f and g; theta = 0 nearest the guess.
+    const Vec3 ph = scaled(p, a);
+    const double rp = ph.norm();
+    const double rho = std::sqrt(std::max(0.0, 1.0 - 1.0 / (rp * rp)));
+    const Vec3 e = ph / rp;
+    Vec3 f = scaled(t1Guess, a) - e / rp;
+    f = f - SimTK::dot(f, e) * e;
+    if (!(f.norm() > 1e-12)) return geodesic::Solution();
+    f = f / f.norm();
+    const Vec3 g = e % f;
+    const auto start = [&](double theta, Vec3& t1, Vec3& v1) {
+        t1 = unscaled(e / rp + rho * (std::cos(theta) * f + std::sin(theta) * g), a);
+        const Vec3 d = t1 - p;
+        v1 = d / d.norm();
+    };
+    return geodesic::solve(surface, start, s, 0.0, lengthGuess, scale);
 }
 
 }  // namespace
@@ -172,28 +246,47 @@ WrapResult wrapEllipsoidPlanar(const Vec3& p, const Vec3& s, const Vec3& a, Wrap
 WrapResult wrapEllipsoid(const Vec3& p, const Vec3& s, const Vec3& a, WrapQuadrant q) {
     Planar c;
     if (!setUp(p, s, a, q, c)) return WrapResult();
-    const EllipsoidSurface surface{Vec3(1 / (a[0] * a[0]), 1 / (a[1] * a[1]), 1 / (a[2] * a[2]))};
     const double scale = (a[0] + a[1] + a[2]) / 3;
-    // T1 on P's silhouette: in scaled coordinates the circle of centre e / |P^|,
-    // radius rho, e = P^ / |P^|, in the plane of f and g; theta = 0 at the planar curve's T1.
-    const double rp = c.ph.norm();
-    const double rho = std::sqrt(std::max(0.0, 1.0 - 1.0 / (rp * rp)));
-    const Vec3 e = c.ph / rp;
-    Vec3 f = scaled(c.t1, a) - e / rp;
-    f = f - SimTK::dot(f, e) * e;
-    if (!(f.norm() > 1e-12)) return planarResult(c);
-    f = f / f.norm();
-    const Vec3 g = e % f;
-    const auto start = [&](double theta, Vec3& t1, Vec3& v1) {
-        t1 = unscaled(e / rp + rho * (std::cos(theta) * f + std::sin(theta) * g), a);
-        const Vec3 d = t1 - p;
-        v1 = d / d.norm();
-    };
-    const geodesic::Solution sol = geodesic::solve(surface, start, s, 0.0, c.arc, scale);
-    // Round the same way the shortest path is no longer than the planar curve:
-    // a longer geodesic is another one (winding, or round another side).
-    const double total = (sol.t1 - p).norm() + sol.length + (s - sol.t2).norm();
-    if (!sol.converged || !(c.sweep > M_PI || total <= c.total + 1e-9 * scale)) return planarResult(c);
+    geodesic::Solution sol;
+    if (!c.flipped) {
+        sol = solveFrom(a, p, s, c.t1, c.arc);
+        // Round c1's side (less than half round) the shortest path is no longer
+        // than the planar curve: a longer geodesic is another one (winding, or
+        // round another side).
+        const double total = (sol.t1 - p).norm() + sol.length + (s - sol.t2).norm();
+        if (!sol.converged || (c.sweep < M_PI && !(total <= c.total + 1e-9 * scale))) return planarResult(c);
+    } else {
+        // Round the far side the path is, as on a sphere, a stationary one that
+        // is not shortest (the sphere's long great-circle arc; it may be longer
+        // than the planar curve), and Newton started from a planar curve tends to
+        // slide off it to the near side. So it is followed from the sphere of the
+        // smallest radius (inside the ellipsoid, so P and S stay outside) as the
+        // radii grow to the ellipsoid's. Near the boundary where c1 flips the
+        // sphere's way is the near one and this gives the same path as above.
+        const double r0 = std::min({a[0], a[1], a[2]});
+        Vec3 t1;
+        double length = 0;
+        if (!sphereWayRound(p, s, r0, q, t1, length)) return planarResult(c);
+        // Radii r0 + t (a - r0), t from 0 to 1, the step halved where Newton fails.
+        double done = 0, step = 0.125;
+        while (done < 1) {
+            const double next = std::min(1.0, done + step);
+            const geodesic::Solution trial = solveFrom(Vec3(r0) + next * (a - Vec3(r0)), p, s, t1, length);
+            if (!trial.converged) {
+                step *= 0.5;
+                if (step < 1.0 / 1024) return planarResult(c);
+                continue;
+            }
+            sol = trial;
+            t1 = sol.t1, length = sol.length;
+            done = next;
+            step = std::min(0.25, 2 * step);
+        }
+        // The branch followed is the sphere's way round (its middle on the
+        // quadrant's side); the geodesic's own middle may then lie a little
+        // beyond the quadrant's plane, where no stationary path is wholly on
+        // its side.
+    }
     WrapResult out;
     out.wrapped = true;
     out.t1 = sol.t1;

@@ -7,6 +7,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <string>
 
 #include "model/model.h"
 #include "path/geometry_workspace.h"

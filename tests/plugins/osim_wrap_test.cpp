@@ -59,8 +59,8 @@ TEST(osim_wrap, Arm26EllipsoidsBendBicepsAndTricepsWithExactMomentArms) {
     }
     const MomentArmCheck c = checkMomentArms(wrapped, 200, 5);
     EXPECT_LT(c.maxError, 1e-8) << c.worst;
-    std::printf("arm26 moment arms vs central differences: max error %.2g m (%ld comparisons)\n", c.maxError,
-                c.comparisons);
+    std::printf("arm26 moment arms vs central differences: max error %.2g m (%ld comparisons; %s)\n", c.maxError,
+                c.comparisons, c.worst.c_str());
 }
 
 }  // namespace

@@ -5,6 +5,8 @@
 #include <cmath>
 #include <fstream>
 
+#include "model/model.h"
+#include "path/geometry_workspace.h"
 #include "plugin/registry.h"
 #include "spec/model_error.h"
 #include "support/command.h"
@@ -76,11 +78,63 @@ TEST_F(yaml_wrap, ReadsAndWritesBackTheSame) {
     EXPECT_EQ(back.joints[0].transform[4].function.x, spec.joints[0].transform[4].function.x);
 }
 
+TEST_F(yaml_wrap, EllipsoidsAndToriRoundTripWithTheSameLengths) {
+    std::string text = edited(kModel, "type: sphere, segment: ground, radius: 0.02",
+                              "type: ellipsoid, segment: ground, dimensions: [0.05, 0.03, 0.02], quadrant: -y");
+    text = edited(text, "type: cylinder, segment: arm, frame: {translation: [0, 0, 0], orientation: [0, 0, 10]}, radius: 0.05, length: 0.1, quadrant: +y",
+                  "type: torus, segment: arm, frame: {translation: [0.1, 0, 0], orientation: [0, 90, 0]}, inner_radius: 0.01, outer_radius: 0.04");
+    const ModelSpec spec = readModelFile(write(text));
+    ASSERT_EQ(spec.wrapSurfaces.size(), 2u);
+    EXPECT_EQ(spec.wrapSurfaces[0].kind, WrapSurfaceKind::Torus);
+    EXPECT_EQ(spec.wrapSurfaces[0].outerRadius, 0.04);
+    EXPECT_EQ(spec.wrapSurfaces[1].kind, WrapSurfaceKind::Ellipsoid);
+    EXPECT_EQ(spec.wrapSurfaces[1].dimensions[1], 0.03);
+    const std::string once = dir_ + "/once.yaml", twice = dir_ + "/twice.yaml";
+    writeModelFile(spec, once);
+    EXPECT_NE(slurp(once).find("type: ellipsoid"), std::string::npos);
+    EXPECT_NE(slurp(once).find("inner_radius: 0.01"), std::string::npos);
+    const ModelSpec back = readModelFile(once);
+    writeModelFile(back, twice);
+    EXPECT_EQ(slurp(once), slurp(twice));
+    // The same lengths over a sweep, some of them wrapped.
+    const Model a(spec), b(back);
+    ModelSpec straight = spec;
+    straight.muscles[0].wraps.clear();
+    const Model c(straight);
+    GeometryWorkspace wa(a), wb(b), wc(c);
+    int wrapped = 0;
+    for (int i = 0; i <= 40; ++i) {
+        const std::vector<double> q = {-1.5 + 3.0 * i / 40};
+        wa.setPose(q);
+        wb.setPose(q);
+        wc.setPose(q);
+        EXPECT_EQ(wa.length(0), wb.length(0)) << q[0];
+        wrapped += wa.length(0) > wc.length(0) + 1e-6;
+    }
+    EXPECT_GT(wrapped, 0);
+}
+
 TEST_F(yaml_wrap, BadWrapsAreLocated) {
-    const std::string badType = edited(kModel, "type: sphere", "type: torus");
-    EXPECT_NE(errorOf(badType).find("model.yaml:15: wrap surface 'ball': type: expected cylinder or sphere, got 'torus'"),
+    const std::string badType = edited(kModel, "type: sphere", "type: cone");
+    EXPECT_NE(errorOf(badType).find(
+                  "model.yaml:15: wrap surface 'ball': type: expected cylinder, sphere, ellipsoid or torus, got 'cone'"),
               std::string::npos)
         << errorOf(badType);
+    // Another type's dimensions, and a torus whose ring is not wider than its tube.
+    const std::string otherKey = edited(kModel, "radius: 0.02}", "radius: 0.02, dimensions: [1, 2, 3]}");
+    EXPECT_NE(errorOf(otherKey).find("model.yaml:15: wrap surface 'ball': dimensions: a sphere has none"),
+              std::string::npos)
+        << errorOf(otherKey);
+    const std::string thin =
+        edited(kModel, "type: sphere, segment: ground, radius: 0.02",
+               "type: torus, segment: ground, inner_radius: 0.02, outer_radius: 0.01");
+    EXPECT_NE(errorOf(thin).find("wrap surface 'ball': outer_radius must be > inner_radius"), std::string::npos)
+        << errorOf(thin);
+    const std::string flat = edited(kModel, "type: sphere, segment: ground, radius: 0.02",
+                                    "type: ellipsoid, segment: ground, dimensions: [0.02, 0, 0.01]");
+    EXPECT_NE(errorOf(flat).find("wrap surface 'ball': dimensions: the y radius must be > 0, got 0"),
+              std::string::npos)
+        << errorOf(flat);
     const std::string noLength = edited(kModel, ", length: 0.1", "");
     EXPECT_NE(errorOf(noLength).find("model.yaml:14: wrap surface 'drum': missing required key 'length'"),
               std::string::npos)
