@@ -14,10 +14,12 @@
 // H the Hessian of F. A surface supplies w(x) = c grad F (any constant c > 0)
 // and dw(x, v) = c H v, the derivative of w along v; then
 // x'' = -(v . dw(x, v) / |w|^2) w, free of c. It is integrated by the
-// classical Runge-Kutta method with a fixed number of steps, so that the
-// computed length is a smooth function of P and S (its discretisation error,
-// below 1e-10 m for the arcs of musculoskeletal models, varies smoothly and
-// does not show in finite differences of the length).
+// classical Runge-Kutta method with fixed numbers of steps, so that the
+// computed length is a smooth function of P and S. Why so accurately: the
+// moment arms take the path as stationary, which for the integrated curve
+// holds only to its discretisation error (the conserved V . dX/dtheta of a
+// geodesic drifts); with 128 plain steps that left 1e-7 m in arm26's moment
+// arms, with 256 and 128 steps Richardson-extrapolated 3e-9 m.
 #pragma once
 
 #include <cmath>
@@ -66,8 +68,7 @@ Shot shootSteps(const Surface& surface, SimTK::Vec3 x, SimTK::Vec3 v, double len
 }
 
 /// The geodesic by kSteps and kSteps / 2 steps, Richardson-extrapolated (the
-/// h^4 error term cancels): the end point to about 1e-11 m on the arcs of
-/// arm26's ellipsoids.
+/// h^4 error term cancels).
 template <class Surface>
 Shot shoot(const Surface& surface, const SimTK::Vec3& x, const SimTK::Vec3& v, double length) {
     const Shot fine = shootSteps(surface, x, v, length, kSteps);

@@ -11,6 +11,7 @@
 #include "path/geometry_workspace.h"
 #include "plugin/registry.h"
 #include "support/moment_arm_check.h"
+#include "path/wrap_ellipsoid.h"
 #include "support/plugins.h"
 
 namespace sinew::test {
@@ -61,6 +62,60 @@ TEST(osim_wrap, Arm26EllipsoidsBendBicepsAndTricepsWithExactMomentArms) {
     EXPECT_LT(c.maxError, 1e-8) << c.worst;
     std::printf("arm26 moment arms vs central differences: max error %.2g m (%ld comparisons; %s)\n", c.maxError,
                 c.comparisons, c.worst.c_str());
+}
+
+// How far Sinew's shortest path over BIClong's ellipsoid is from a planar
+// curve like OpenSim's: in the plane through P, S and c1, round c1's side
+// (wrapEllipsoidPlanar; OpenSim's "midpoint" method, where arm26 asks for
+// "hybrid", which blends in a fan of closest points, so this measures the
+// construction, not OpenSim's exact numbers). Same wrap decision both ways.
+TEST(osim_wrap, Arm26BicepsShortestPathAgainstThePlanarCurve) {
+    loadBuildPlugins();
+    std::string dir;
+    if (!referenceDir("osim-models", dir)) GTEST_SKIP() << "no reference data at " << dir;
+    ModelSpec spec = readModelFile(dir + "/arm26.osim");
+    const WrapSurfaceSpec surface = *spec.findWrapSurface("BIClonghh");
+    for (auto& w : spec.wrapSurfaces) w.active = false;  // the straight stretch's ends
+    const Model model(spec);
+    GeometryWorkspace ws(model);
+    const int m = model.findMuscle("BIClong");
+    const int shoulder = model.coordinateIndex("r_shoulder_elev"), elbow = model.coordinateIndex("r_elbow_flex");
+    const SimTK::Rotation R_SW(SimTK::BodyRotationSequence, surface.frame.orientation[0], SimTK::XAxis,
+                               surface.frame.orientation[1], SimTK::YAxis, surface.frame.orientation[2], SimTK::ZAxis);
+    const SimTK::Vec3 p_SW(surface.frame.translation[0], surface.frame.translation[1], surface.frame.translation[2]);
+    const SimTK::Vec3 radii(surface.dimensions[0], surface.dimensions[1], surface.dimensions[2]);
+    const WrapQuadrant q = parseQuadrant(surface.quadrant);
+    int wrapped = 0;
+    double most = 0, sum = 0, shorter = 0;
+    for (int i = 0; i <= 60; ++i) {
+        std::vector<double> pose = model.defaultPose();
+        pose[shoulder] = -1.5 + 4.6 * i / 60.0;
+        pose[elbow] = 1.0;
+        ws.setPose(pose);
+        std::array<double, 9> R;
+        std::array<double, 3> o;
+        ws.segmentPose(surface.segment, R, o);
+        const SimTK::Mat33 R_GS(R[0], R[1], R[2], R[3], R[4], R[5], R[6], R[7], R[8]);
+        const auto points = ws.activePointsInGround(m);
+        // The wrap's range is points 2-3.
+        const auto inW = [&](const std::array<double, 3>& x) {
+            return ~R_SW * (~R_GS * (SimTK::Vec3(x[0], x[1], x[2]) - SimTK::Vec3(o[0], o[1], o[2])) - p_SW);
+        };
+        const SimTK::Vec3 P = inW(points[1]), S = inW(points[2]);
+        const WrapResult g = wrapEllipsoid(P, S, radii, q), planar = wrapEllipsoidPlanar(P, S, radii, q);
+        ASSERT_EQ(g.wrapped, planar.wrapped);
+        if (!g.wrapped) continue;
+        const double lg = (g.t1 - P).norm() + g.arc + (S - g.t2).norm();
+        const double lp = (planar.t1 - P).norm() + planar.arc + (S - planar.t2).norm();
+        ++wrapped;
+        most = std::max(most, std::fabs(lp - lg));
+        sum += std::fabs(lp - lg);
+        shorter = std::min(shorter, lp - lg);  // round the far side the stationary path can be longer
+    }
+    EXPECT_GT(wrapped, 10);
+    std::printf("arm26 BIClong over BIClonghh, shoulder swept at 57 deg elbow flexion: %d of 61 poses wrap; planar "
+                "curve and Sinew's path differ by %.3f mm on average, %.3f mm at most (planar shorter by up to %.3f mm)\n",
+                wrapped, 1e3 * sum / std::max(1, wrapped), 1e3 * most, std::fabs(1e3 * shorter));
 }
 
 }  // namespace
