@@ -67,12 +67,12 @@ Shot shootSteps(const Surface& surface, SimTK::Vec3 x, SimTK::Vec3 v, double len
     return out;
 }
 
-/// The geodesic by kSteps and kSteps / 2 steps, Richardson-extrapolated (the
+/// The geodesic by `steps` and steps / 2 steps, Richardson-extrapolated (the
 /// h^4 error term cancels).
 template <class Surface>
-Shot shoot(const Surface& surface, const SimTK::Vec3& x, const SimTK::Vec3& v, double length) {
-    const Shot fine = shootSteps(surface, x, v, length, kSteps);
-    const Shot coarse = shootSteps(surface, x, v, length, kSteps / 2);
+Shot shoot(const Surface& surface, const SimTK::Vec3& x, const SimTK::Vec3& v, double length, int steps = kSteps) {
+    const Shot fine = shootSteps(surface, x, v, length, steps);
+    const Shot coarse = shootSteps(surface, x, v, length, steps / 2);
     Shot out;
     out.x = fine.x + (fine.x - coarse.x) / 15;
     out.v = fine.v + (fine.v - coarse.v) / 15;
@@ -106,9 +106,10 @@ struct Solution {
 /// `start(theta, t1, v1)` gives T1 on P's silhouette and the unit direction
 /// from P through it. `scale` is the surface's size (m), for the tolerances.
 /// Converged only with a positive length, S ahead of T2, and g below 1e-10 scale.
+/// `steps`: Runge-Kutta steps of a precise shot (more for sharply curved surfaces).
 template <class Surface, class Start>
 Solution solve(const Surface& surface, const Start& start, const SimTK::Vec3& s, double theta0, double length0,
-               double scale) {
+               double scale, int steps = kSteps) {
     Solution out;
     double theta = theta0, length = length0;
     SimTK::Vec3 t1, v1;
@@ -118,7 +119,7 @@ Solution solve(const Surface& surface, const Start& start, const SimTK::Vec3& s,
     bool precise = false;
     auto evaluate = [&](bool fine, double th, double l, Shot& e, SimTK::Vec2& g, SimTK::Vec2& dgdl) {
         start(th, t1, v1);
-        e = fine ? shoot(surface, t1, v1, l) : shootSteps(surface, t1, v1, l, kCoarseSteps);
+        e = fine ? shoot(surface, t1, v1, l, steps) : shootSteps(surface, t1, v1, l, kCoarseSteps * steps / kSteps);
         endConditions(surface, e, s, g, dgdl);
     };
     Shot e;

@@ -232,7 +232,13 @@ geodesic::Solution solveFrom(const Vec3& a, const Vec3& p, const Vec3& s, const 
         const Vec3 d = t1 - p;
         v1 = d / d.norm();
     };
-    return geodesic::solve(surface, start, s, 0.0, lengthGuess, scale);
+    // The sharpest curvature, at the tip of the longest axis, is a_max / a_min^2
+    // and a geodesic rounding it is about a_min^2 / a_max long: the steps grow
+    // with (a_max / a_min)^2 beyond arm26's shapes (1.75), up to 16 times.
+    const double ratio = std::max({a[0], a[1], a[2]}) / std::min({a[0], a[1], a[2]});
+    const int steps = 2 * static_cast<int>(std::ceil(0.5 * geodesic::kSteps *
+                                                     std::min(16.0, std::max(1.0, SimTK::square(ratio / 1.75)))));
+    return geodesic::solve(surface, start, s, 0.0, lengthGuess, scale, steps);
 }
 
 }  // namespace

@@ -7,6 +7,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <random>
 #include <string>
 
 #include "model/model.h"
@@ -164,6 +165,45 @@ TEST(wrapEllipsoid, QuadrantChoosesTheSide) {
     EXPECT_LT(tangencyError(a, under.t1, p), 1e-9);
     EXPECT_NEAR(total(under, p, s), bruteForce(a, p, s, under).length, 1e-5);
     EXPECT_NEAR(total(free, p, s), bruteForce(a, p, s, free).length, 1e-5);
+}
+
+TEST(wrapEllipsoid, FiniteEverywhereIncludingDegenerateSegments) {
+    // Random segments round shapes from a sphere to a needle, every quadrant,
+    // and the degenerate ones: through the centre, tangent, ends just off the
+    // surface. Every result is finite; a wrapped path is never shorter than
+    // the segment and its tangent points are on the surface.
+    std::mt19937 rng(13);
+    std::uniform_real_distribution<double> u(-1, 1);
+    const Vec3 shapes[] = {{0.03, 0.03, 0.03}, {0.035, 0.02, 0.02}, {0.06, 0.02, 0.015}, {0.1, 0.01, 0.01}};
+    const char* quadrants[] = {"all", "+x", "-y", "+z"};
+    int wrapped = 0, count = 0;
+    for (const Vec3& a : shapes)
+        for (const char* qn : quadrants) {
+            const WrapQuadrant q = parseQuadrant(qn);
+            std::vector<std::pair<Vec3, Vec3>> segments;
+            for (int i = 0; i < 150; ++i)
+                segments.push_back({times(Vec3(u(rng), u(rng), u(rng)), 3 * a), times(Vec3(u(rng), u(rng), u(rng)), 3 * a)});
+            const Vec3 x(a[0] * 2, 0, 0);
+            segments.push_back({x, -x});                                     // through the centre along x
+            segments.push_back({Vec3(0, 2 * a[1], 0), Vec3(0, -2 * a[1], 0)});  // along y
+            segments.push_back({Vec3(-2 * a[0], a[1], 0), Vec3(2 * a[0], a[1], 0)});  // tangent
+            segments.push_back({Vec3(a[0] * (1 + 1e-12), 0, 0), Vec3(-2 * a[0], 0.5 * a[1], 0.1 * a[2])});
+            segments.push_back({Vec3(a[0], 0, 0), Vec3(-2 * a[0], 0.1 * a[1], 0)});  // P on the surface
+            for (const auto& [p, s] : segments) {
+                const WrapResult r = wrapEllipsoid(p, s, a, q);
+                ++count;
+                if (!r.wrapped) continue;
+                ++wrapped;
+                SCOPED_TRACE(testing::Message() << "radii " << a << " " << qn << " P " << p << " S " << s);
+                ASSERT_TRUE(std::isfinite(r.arc) && r.arc >= 0);
+                for (int k = 0; k < 3; ++k) ASSERT_TRUE(std::isfinite(r.t1[k]) && std::isfinite(r.t2[k]));
+                EXPECT_GE(total(r, p, s), (s - p).norm() - 1e-12);
+                EXPECT_NEAR(divide(r.t1, a).norm(), 1.0, 1e-6);
+                EXPECT_NEAR(divide(r.t2, a).norm(), 1.0, 1e-6);
+            }
+        }
+    EXPECT_GT(wrapped, count / 10);
+    std::printf("ellipsoid: %d of %d random and degenerate segments wrap, all finite\n", wrapped, count);
 }
 
 // An arm on a ball-like joint about ground's origin; an ellipsoid on the arm

@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <random>
 
 #include "model/model.h"
 #include "path/geometry_workspace.h"
@@ -163,6 +164,30 @@ TEST(wrapTorus, OpenSimsNoWrapAndQuadrantRules) {
     // OpenSim's sign of 0 is +: the centre circle's z = 0 passes "+z", never "-z".
     EXPECT_TRUE(wrapTorus(p, s, kTube, kRing, parseQuadrant("+z")).wrapped);
     EXPECT_FALSE(wrapTorus(p, s, kTube, kRing, parseQuadrant("-z")).wrapped);
+}
+
+TEST(wrapTorus, FiniteEverywhereIncludingDegenerateSegments) {
+    std::mt19937 rng(17);
+    std::uniform_real_distribution<double> u(-0.1, 0.1);
+    std::vector<std::pair<Vec3, Vec3>> segments;
+    for (int i = 0; i < 400; ++i) segments.push_back({Vec3(u(rng), u(rng), u(rng)), Vec3(u(rng), u(rng), u(rng))});
+    segments.push_back({Vec3(0, 0, 0.05), Vec3(0, 0, -0.05)});          // along the axis
+    segments.push_back({Vec3(0.05, 0, 0.05), Vec3(0.05, 0, -0.05)});    // through the tube's centre circle
+    segments.push_back({Vec3(0.04, 0, 0.05), Vec3(0.04, 0, -0.05)});    // tangent to the inner side
+    segments.push_back({Vec3(-0.08, 0, 0), Vec3(0.08, 0, 0)});          // in the ring's plane
+    int wrapped = 0;
+    for (const char* qn : {"all", "+x", "-y"})
+        for (const auto& [p, s] : segments) {
+            const WrapResult r = wrapTorus(p, s, kTube, kRing, parseQuadrant(qn));
+            if (!r.wrapped) continue;
+            ++wrapped;
+            SCOPED_TRACE(testing::Message() << qn << " P " << p << " S " << s);
+            ASSERT_TRUE(std::isfinite(r.arc) && r.arc >= 0);
+            for (int k = 0; k < 3; ++k) ASSERT_TRUE(std::isfinite(r.t1[k]) && std::isfinite(r.t2[k]));
+            EXPECT_GE(total(r, p, s), (s - p).norm() - 1e-12);
+        }
+    EXPECT_GT(wrapped, 100);
+    std::printf("torus: %d of %zu random and degenerate segments wrap, all finite\n", wrapped, 3 * segments.size());
 }
 
 // An arm on a ball-like joint; a ring on it, its axis along the arm; a muscle
