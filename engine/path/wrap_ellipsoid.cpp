@@ -36,9 +36,9 @@ Vec3 nearestToOrigin(const Vec3& a, const Vec3& b) {
 }
 
 // OpenSim's c1 (WrapEllipsoid::wrapLine, "midpoint" method): the surface point
-// nearest the middle of the chord, in scaled coordinates y = x / a. Nearest
-// point x_i = a_i^2 m_i / (a_i^2 + t) with sum (a_i m_i / (a_i^2 + t))^2 = 1
-// (Eberly), t in (-min a_i^2, 0] for m inside: bisection, robust and deterministic.
+// nearest m, the middle of the chord (inside, in W). Nearest point
+// x_i = a_i^2 m_i / (a_i^2 + t) with sum (a_i m_i / (a_i^2 + t))^2 = 1 (Eberly),
+// t in (-min a_i^2, 0] for m inside: bisection, robust and deterministic.
 Vec3 nearestSurfacePoint(const Vec3& m, const Vec3& a) {
     const double lo0 = -std::min({a[0] * a[0], a[1] * a[1], a[2] * a[2]});
     const auto f = [&](double t) {

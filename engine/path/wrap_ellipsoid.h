@@ -20,10 +20,12 @@ namespace sinew {
 /// Wraps segment P-S (in W) over the ellipsoid of semi-axes `radii` (m, all
 /// > 0). The way round is OpenSim's side: that of c1, the surface point
 /// nearest the middle of the chord ("midpoint" method), moved onto the
-/// quadrant's side by flipping its coordinate if it is not there. The
-/// geodesic is started from the planar curve in the plane through P, S and c1,
-/// and kept only if no longer than it; otherwise that planar curve is the
-/// result (finite, but not stationary: moment arms then inexact).
+/// quadrant's side by flipping its coordinate if it is not there. On c1's side
+/// the geodesic is started from the planar curve in the plane through P, S and
+/// c1, and kept only if no longer than it; round the far side (c1 flipped) it
+/// is followed from the sphere of the smallest radius as the radii grow. If no
+/// geodesic is found, the planar curve is the result (finite, but not
+/// stationary: moment arms then inexact).
 WrapResult wrapEllipsoid(const SimTK::Vec3& p, const SimTK::Vec3& s, const SimTK::Vec3& radii, WrapQuadrant q);
 
 /// The planar curve wrapEllipsoid starts from (in the plane through P, S and
