@@ -22,3 +22,7 @@ add_dependencies(simulation_test sinew_plugin_yaml sinew_plugin_zajac)
 sinew_add_test(rosenbrock_integrator_test unit rosenbrock_integrator_test.cpp ../support/plugins.cpp)
 add_dependencies(rosenbrock_integrator_test sinew_plugin_yaml sinew_plugin_zajac)
 sinew_add_test(atomic_file_test unit atomic_file_test.cpp ../support/command.cpp)
+sinew_add_test(wrap_ellipsoid_test unit wrap_ellipsoid_test.cpp ../support/moment_arm_check.cpp
+               ../support/shortest_path_search.cpp)
+sinew_add_test(wrap_torus_test unit wrap_torus_test.cpp ../support/moment_arm_check.cpp
+               ../support/shortest_path_search.cpp)
