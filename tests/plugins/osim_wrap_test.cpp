@@ -58,7 +58,14 @@ TEST(osim_wrap, Arm26EllipsoidsBendBicepsAndTricepsWithExactMomentArms) {
         std::printf("arm26 %s: over its ellipsoid at %d of 105 poses, up to %.2f mm longer than straight\n", muscle,
                     wraps, 1e3 * most);
     }
-    const MomentArmCheck c = checkMomentArms(wrapped, 200, 5);
+    // Exact against central differences where the paths are stationary: with the
+    // cylinders left out, since Sinew's cylinders are OpenSim's (wrap_geometry.h),
+    // whose moment arms are those of OpenSim's unit tension, not -dL/dq; TRIlong
+    // then wraps over its ellipsoid alone.
+    ModelSpec ellipsoidsOnly = spec;
+    for (auto& w : ellipsoidsOnly.wrapSurfaces)
+        if (w.kind == WrapSurfaceKind::Cylinder) w.active = false;
+    const MomentArmCheck c = checkMomentArms(Model(ellipsoidsOnly), 200, 5);
     EXPECT_LT(c.maxError, 1e-8) << c.worst;
     std::printf("arm26 moment arms vs central differences: max error %.2g m (%ld comparisons; %s)\n", c.maxError,
                 c.comparisons, c.worst.c_str());
