@@ -14,6 +14,7 @@ option(SINEW_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(SINEW_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 option(SINEW_USE_CCACHE "Compile through ccache when it is installed" ON)
 option(SINEW_USE_PCH "Precompile Simbody.h for the engine" ON)
+option(SINEW_BUILD_FUZZERS "Build the libFuzzer targets in fuzz/ (clang; instruments everything)" OFF)
 
 if(SINEW_USE_CCACHE)
   find_program(SINEW_CCACHE ccache)
@@ -36,10 +37,25 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)
 
+if(SINEW_BUILD_FUZZERS)
+  # Every library is instrumented for coverage and checked by ASan and UBSan
+  # (UB aborts, so libFuzzer keeps the input); only the fuzz executables link
+  # libFuzzer itself (fuzz/CMakeLists.txt). Simbody stays uninstrumented.
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "SINEW_BUILD_FUZZERS needs clang (CXX=clang++), got ${CMAKE_CXX_COMPILER_ID}")
+  endif()
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined
+                      -fsanitize=fuzzer-no-link -fno-omit-frame-pointer -g)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
 add_subdirectory(engine)
 add_subdirectory(plugins)
 add_subdirectory(tools/server)
 add_subdirectory(tools/sinew)
+if(SINEW_BUILD_FUZZERS)
+  add_subdirectory(fuzz)
+endif()
 
 if(SINEW_BUILD_TESTS)
   enable_testing()
