@@ -6,11 +6,12 @@
 // from std::exception, aborts: libFuzzer keeps the input as a crash. Any other
 // std::exception (a yaml-cpp or std::stoi error escaping the reader) is a
 // message without file and line: each distinct one is printed once and its
-// input saved in $SINEW_FUZZ_FINDINGS (when set); with SINEW_FUZZ_STRICT=1 it
+// input saved in $SINEW_FUZZ_FINDINGS/other-HASH (when set); with SINEW_FUZZ_STRICT=1 it
 // aborts too.
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
+#include <functional>
 #include <set>
 #include <string>
 
@@ -39,7 +40,10 @@ void reportOtherError(const sinew::fuzz::Outcome& outcome, const uint8_t* data, 
     if (!seen.insert(shapeOf(outcome.message)).second) return;
     std::fprintf(stderr, "\n==sinew-fuzz== other exception #%zu: %s\n", seen.size(), outcome.message.substr(0, 500).c_str());
     if (const char* dir = std::getenv("SINEW_FUZZ_FINDINGS")) {
-        const std::string path = std::string(dir) + "/other-" + std::to_string(seen.size());
+        // Named by the message's shape: in fork mode every job is a new process with its own `seen`.
+        char name[32];
+        std::snprintf(name, sizeof name, "other-%016zx", std::hash<std::string>{}(shapeOf(outcome.message)));
+        const std::string path = std::string(dir) + "/" + name;
         std::ofstream(path, std::ios::binary).write(reinterpret_cast<const char*>(data), static_cast<std::streamsize>(size));
         std::ofstream(path + ".txt") << outcome.message << "\n";
     }
