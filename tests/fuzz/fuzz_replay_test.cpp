@@ -1,5 +1,6 @@
 // Replays the fuzz targets' regression inputs (fuzz/regressions/TARGET/: inputs
-// that once crashed a reader, minimized) and committed seeds (fuzz/seeds/TARGET/)
+// that once crashed a reader, minimized), committed seeds (fuzz/seeds/TARGET/)
+// and the shipped models and plans (and the reference .osim models when present)
 // through the same target functions libFuzzer runs (fuzz/*_fuzzer.cpp), in the
 // ordinary build: each must be read or refused with the reader's own error,
 // never crash or escape as another exception. A file NAME.expect next to an
@@ -62,18 +63,58 @@ const char* kindName(sinew::fuzz::Outcome::Kind kind) {
     return "?";
 }
 
+// The files of `folder` whose names end in `suffix`.
+std::vector<std::string> filesIn(const std::string& folder, const std::string& suffix) {
+    std::vector<std::string> out;
+    if (DIR* d = ::opendir(folder.c_str())) {
+        while (const dirent* e = ::readdir(d)) {
+            const std::string name = e->d_name;
+            if (name[0] != '.' && endsWith(name, suffix)) out.push_back(folder + "/" + name);
+        }
+        ::closedir(d);
+    }
+    return out;
+}
+
+// What tools/fuzz also seeds a target with: the shipped models and plans.
+std::vector<std::string> shippedInputs(const std::string& target) {
+    const std::string models = SINEW_FUZZ_MODELS_DIR;
+    std::vector<std::string> out;
+    auto add = [&](const std::vector<std::string>& files) { out.insert(out.end(), files.begin(), files.end()); };
+    for (const char* model : {"delp1990", "urdf_leg"}) {
+        if (target == "yaml_model") add(filesIn(models + "/" + model, "model.yaml"));
+        if (target == "surgery_plan") add(filesIn(models + "/" + model + "/surgeries", ".yaml"));
+        if (target == "urdf") add(filesIn(models + "/" + model, ".urdf"));
+    }
+    return out;
+}
+
+// The reference models (some use what Sinew does not read: they need only not crash).
+std::vector<std::string> referenceInputs(const std::string& target) {
+    if (target != "osim") return {};
+    return filesIn(std::string(SINEW_FUZZ_REFERENCE_DIR) + "/osim-models", ".osim");
+}
+
 // Returns the number of inputs replayed.
 size_t replay(const std::string& target, Target run) {
     size_t count = 0;
-    for (const char* kind : {"regressions", "seeds"}) {
-        for (const auto& path : inputsIn(kind, target)) {
+    for (const char* kind : {"regressions", "seeds", "shipped", "reference"}) {
+        const std::string k = kind;
+        const auto inputs = k == "shipped" ? shippedInputs(target) : k == "reference" ? referenceInputs(target) : inputsIn(kind, target);
+        for (const auto& path : inputs) {
             SCOPED_TRACE(path);
             const std::string input = readAll(path);
             const auto outcome = run(reinterpret_cast<const uint8_t*>(input.data()), input.size());
             ++count;
             EXPECT_TRUE(outcome.kind == sinew::fuzz::Outcome::Accepted || outcome.kind == sinew::fuzz::Outcome::Rejected)
                 << kindName(outcome.kind) << ": " << outcome.message;
-            if (outcome.kind == sinew::fuzz::Outcome::Rejected) EXPECT_FALSE(outcome.message.empty());
+            if (outcome.kind == sinew::fuzz::Outcome::Rejected) {
+                EXPECT_FALSE(outcome.message.empty());
+            }
+            // The shipped models and plans are meant to read.
+            if (k == "shipped") {
+                EXPECT_EQ(outcome.kind, sinew::fuzz::Outcome::Accepted) << outcome.message;
+            }
             const std::string expect = readAll(path + ".expect");
             if (!expect.empty()) {
                 const std::string wanted = expect.substr(0, expect.find_last_not_of("\n") + 1);
@@ -92,7 +133,7 @@ size_t replay(const std::string& target, Target run) {
 #define SINEW_REPLAY_TEST(target)                                                               \
     TEST(FuzzReplay, target) {                                                                  \
         if (replay(#target, &sinew::fuzz::target_##target) == 0)                                \
-            GTEST_SKIP() << "no input in fuzz/regressions/" #target " or fuzz/seeds/" #target; \
+            GTEST_SKIP() << "no input for " #target " (for osim: ../shared/reference is absent)";   \
     }
 
 SINEW_REPLAY_TEST(yaml_model)
