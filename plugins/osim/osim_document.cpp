@@ -109,8 +109,11 @@ ModelSpec readModel(const std::string& path) {
     spec.sourceFile = path;
     spec.credits = childText(model, "credits");
     spec.gravity = childVec3(ctx, model, "gravity", describe(model), spec.gravity);
+    // OpenSim reads "meters", "METERS", "m" and "M" as meters (Units.cpp); its own
+    // example bouncing_block.osim writes "m".
     const std::string lengthUnits = childText(model, "length_units");
-    if (!lengthUnits.empty() && lengthUnits != "meters")
+    if (!lengthUnits.empty() && lengthUnits != "meters" && lengthUnits != "METERS" && lengthUnits != "m" &&
+        lengthUnits != "M")
         ctx.error(child(model, "length_units"), describe(model), "length_units must be meters, got '" + lengthUnits + "'");
 
     std::unique_ptr<FrameResolver> frames;

@@ -191,6 +191,22 @@ TEST_F(osim_model, MalformedXmlNamesTheLine) {
     EXPECT_NE(e.find("model.osim:" + std::to_string(lineOf(text, "</Bod>")) + ": malformed XML"), std::string::npos) << e;
 }
 
+// OpenSim's spellings of meters read; other length units are refused at their line.
+TEST_F(osim_model, LengthUnitsInOpenSimsSpellingsOfMeters) {
+    for (const char* units : {"meters", "METERS", "m", "M"}) {
+        std::string text = model4("PinJoint", "q0");
+        text.replace(text.find("<Ground"), 0, std::string("<length_units>") + units + "</length_units>\n");
+        EXPECT_EQ(errorOf(text), "") << units;
+    }
+    std::string text = model4("PinJoint", "q0");
+    text.replace(text.find("<Ground"), 0, "<length_units>mm</length_units>\n");
+    const std::string e = errorOf(text);
+    EXPECT_NE(e.find("model.osim:" + std::to_string(lineOf(text, "<length_units>")) +
+                     ": Model 'm': length_units must be meters, got 'mm'"),
+              std::string::npos)
+        << e;
+}
+
 TEST_F(osim_model, UnknownBodyInASocket) {
     std::string text = model4("PinJoint", "q0");
     text.replace(text.find("<socket_parent>/bodyset/b<"), 26, "<socket_parent>/bodyset/c<");
