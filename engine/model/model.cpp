@@ -22,7 +22,22 @@ double toDisplayUnits(MotionType m, double si) { return m == MotionType::Rotatio
 double fromDisplayUnits(MotionType m, double v) { return m == MotionType::Rotational ? v * (M_PI / 180.0) : v; }
 const char* displayUnit(MotionType m) { return m == MotionType::Rotational ? "deg" : "m"; }
 
-bool hasPhysicalInertia(const SegmentSpec& s) {
+std::string inertiaProblem(const SegmentSpec& s) {
+    // A body without mass has no inertia; Simbody refuses one with an
+    // "internal bug" assertion (MassProperties.h) that names no segment.
+    if (s.mass == 0) {
+        for (double v : s.inertia)
+            if (v != 0) return "a segment without mass has no inertia (its mass is 0)";
+        return "";
+    }
+    if (!hasPrincipalMomentsOfABody(s))
+        return "its principal moments must be >= 0 and each at most the sum of the other two (triangle inequality)";
+    return "";
+}
+
+bool hasPhysicalInertia(const SegmentSpec& s) { return inertiaProblem(s).empty(); }
+
+bool hasPrincipalMomentsOfABody(const SegmentSpec& s) {
     // An inertia about the mass centre is I = tr(S) 1 - S with S the second
     // moment of the mass distribution (sum of m r r^T), which is positive
     // semi-definite; so I is physical exactly when its largest principal moment
@@ -109,11 +124,11 @@ SimTK::UnitVec3 unitAxis(const Vec3d& a, int k) {
 SimTK::Body::Rigid makeBody(const SegmentSpec& s, bool dynamics) {
     const SimTK::Vec3 com = toVec3(s.massCenter);
     const auto& I = s.inertia;
-    if (!hasPhysicalInertia(s)) {
+    const std::string problem = inertiaProblem(s);
+    if (!problem.empty()) {
         if (dynamics)
             throw ModelError(s.where, quoted("segment", s.name),
-                             "inertia is not physical: principal moments must be >= 0 and satisfy the triangle "
-                             "inequality (Ixx + Iyy >= Izz, ...); forward dynamics needs a physical inertia");
+                             "inertia is not physical: " + problem + "; forward dynamics needs a physical inertia");
         return SimTK::Body::Rigid(SimTK::MassProperties(s.mass, com, SimTK::Inertia(0).shiftFromMassCenter(com, s.mass)));
     }
     const SimTK::Inertia aboutCom(SimTK::Vec3(I[0], I[1], I[2]), SimTK::Vec3(I[3], I[4], I[5]));

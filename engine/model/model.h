@@ -123,4 +123,12 @@ const char* displayUnit(MotionType motion);
 /// inertia. Importers call it to warn at import, naming file, line and segment.
 bool hasPhysicalInertia(const SegmentSpec& segment);
 
+/// Why a segment's inertia is not physical, as a clause for a message, or ""
+/// when it is: principal moments that break the triangle inequality, or an
+/// inertia on a segment without mass.
+std::string inertiaProblem(const SegmentSpec& segment);
+
+/// The principal-moment test alone (the triangle inequality, in any frame).
+bool hasPrincipalMomentsOfABody(const SegmentSpec& segment);
+
 }  // namespace sinew

@@ -757,18 +757,20 @@ SurgeryPlan readPlan(const std::string& name, Open open) {
     PlanReader reader(name);
     SurgeryPlan plan;
     try {
-        const std::vector<YAML::Node> documents = YAML::LoadAll(*open());
-        if (documents.size() > 1) {
-            // A second document after '---' is never what the author meant, and Load would drop it silently.
-            SecondDocument second;
-            const auto again = open();  // the parser reads it as it goes: it must outlive the parser
-            YAML::Parser parser(*again);
-            while (second.documents < 2 && parser.HandleNextDocument(second)) {}
-            reader.add(reader.loc(second.documents == 2 ? second.mark : documents[1].Mark()), "",
-                       "a second YAML document (after '---'); a surgery plan holds one document");
-        } else {
-            plan = reader.read(documents.empty() ? YAML::Node() : documents[0]);
+        // A second document after '---' is never what the author meant, and Load
+        // would drop it silently. Documents are counted by at most two calls of
+        // the parser: YAML::LoadAll never returns on some malformed text (its
+        // parser keeps finding empty documents; the fuzzer found it).
+        SecondDocument second;
+        {
+            const auto in = open();  // the parser reads it as it goes: it must outlive the parser
+            YAML::Parser parser(*in);
+            for (int k = 0; k < 2 && parser.HandleNextDocument(second); ++k) {}
         }
+        if (second.documents >= 2)
+            reader.add(reader.loc(second.mark), "", "a second YAML document (after '---'); a surgery plan holds one document");
+        else
+            plan = reader.read(YAML::Load(*open()));
     } catch (const YAML::BadFile&) {
         reader.add({name, 0}, "", "cannot open surgery plan file");
     } catch (const YAML::Exception& e) {

@@ -101,9 +101,8 @@ void readBodies(Context& ctx, const XMLElement* model, Layout layout, ModelSpec&
             std::ostringstream values;
             for (size_t k = 0; k < s.inertia.size(); ++k) values << (k ? " " : "") << s.inertia[k];
             ctx.warn("line " + std::to_string(s.where.line) + ": " + element + ": inertia is not physical (Ixx Iyy "
-                     "Izz Ixy Ixz Iyz: " + values.str() + "): its principal moments must be >= 0 and each at most "
-                     "the sum of the other two (triangle inequality); kinematic and static analyses use a point "
-                     "mass here, forward dynamics of this model is refused");
+                     "Izz Ixy Ixz Iyz: " + values.str() + "): " + inertiaProblem(s) + "; kinematic and static analyses "
+                     "use a point mass here, forward dynamics of this model is refused");
         }
         readMeshes(b, s);
         spec.segments.push_back(std::move(s));

@@ -162,9 +162,8 @@ private:
             if (!hasPhysicalInertia(s))
                 options_.warn(s.where.file + ":" + std::to_string(s.where.line) + ": link '" + link.name +
                               "': inertia is not physical (ixx iyy izz ixy ixz iyz in link axes: " + numbers(s.inertia) +
-                              "): its principal moments must be >= 0 and each at most the sum of the other two "
-                              "(triangle inequality); kinematic and static analyses use a point mass here, forward "
-                              "dynamics of this model is refused");
+                              "): " + inertiaProblem(s) + "; kinematic and static analyses use a point mass here, "
+                              "forward dynamics of this model is refused");
         }
         for (const auto& visual : link.visual_array) {
             if (!visual || !visual->geometry || visual->geometry->type != ::urdf::Geometry::MESH) continue;

@@ -1,6 +1,6 @@
 sinew_add_test(delp1990_model_test integration delp1990_model_test.cpp ../support/moment_arm_check.cpp ../support/plugins.cpp)
 add_dependencies(delp1990_model_test sinew_plugin_yaml)
-sinew_add_test(cli_test integration cli_test.cpp ../support/command.cpp)
+sinew_add_test(cli_test integration cli_test.cpp ../support/command.cpp ../support/plugins.cpp)
 add_dependencies(cli_test sinew)
 sinew_add_test(sensitivity_cli_test integration sensitivity_cli_test.cpp ../support/command.cpp)
 add_dependencies(sensitivity_cli_test sinew)

@@ -5,6 +5,7 @@
 #include <algorithm>
 
 #include "support/command.h"
+#include "support/plugins.h"
 
 #include <cstdio>
 #include <cmath>
@@ -555,6 +556,44 @@ TEST(Cli, ASurgeryPlanWithASecondDocumentIsRefused) {
     EXPECT_EQ(r.code, 1);
     EXPECT_NE(r.output.find("nul.yaml:4"), std::string::npos) << r.output;
     EXPECT_NE(r.output.find("a name cannot contain a control character, got 0x00"), std::string::npos) << r.output;
+}
+
+// A plan whose text makes yaml-cpp's LoadAll find empty documents without end
+// (found by the surgery_plan fuzzer: it ran until the time-out) is refused at
+// once, by line.
+TEST(Cli, ASurgeryPlanThatNeverEndsAsYamlIsRefusedAtOnce) {
+    const std::string dir = tempDir();
+    std::ofstream(dir + "/odd.yaml") << "# Medial hamstrings lengths (more hip flexion,\n,surgery_plan: 1\n"
+                                        "na:e: hamstring-lve hamstr ount: 1 cm\n";
+    const CommandResult r = sinew("surgery delp1990 " + dir + "/odd.yaml --out " + dir + "/out");
+    EXPECT_EQ(r.code, 1) << r.output;
+    EXPECT_NE(r.output.find("odd.yaml:2: "), std::string::npos) << r.output;
+    EXPECT_FALSE(exists(dir + "/out"));
+}
+
+// A segment with an inertia but no mass (Simbody's "internal bug" assertion,
+// found by the osim and yaml_model fuzzers): kinematics and statics run, and
+// forward dynamics is refused naming file, line and segment.
+TEST(Cli, AnInertiaWithoutMassIsRefusedOnlyForDynamics) {
+    const std::string dir = tempDir();
+    std::string model = slurp(sinew::test::shippedModel("delp1990"));
+    const std::string pelvis = "{name: pelvis, mass: 11.777,";
+    const size_t at = model.find(pelvis);
+    ASSERT_NE(at, std::string::npos) << "the delp1990 pelvis line changed";
+    model.replace(at, pelvis.size(), "{name: pelvis, mass: 0,");
+    int line = 1;
+    for (size_t i = 0; i < at; ++i) line += model[i] == '\n';
+    std::ofstream(dir + "/model.yaml") << model;
+    CommandResult r = sinew("sweep " + dir + "/model.yaml --vary knee_angle_r=-90:0:45 --out " + dir + "/knee.csv");
+    EXPECT_EQ(r.code, 0) << r.output;
+    EXPECT_EQ(r.output.find("SimTK"), std::string::npos) << r.output;
+    r = sinew("simulate " + dir + "/model.yaml --duration 0.01 --out " + dir + "/run");
+    EXPECT_EQ(r.code, 1) << r.output;
+    EXPECT_NE(r.output.find("model.yaml:" + std::to_string(line) +
+                            ": segment 'pelvis': inertia is not physical: a segment without mass has no inertia"),
+              std::string::npos)
+        << r.output;
+    EXPECT_FALSE(exists(dir + "/run"));
 }
 
 }  // namespace
