@@ -10,12 +10,6 @@ namespace {
 using SimTK::Vec2;
 using SimTK::Vec3;
 
-constexpr double kTwoPi = 2.0 * M_PI;
-
-double wrapAngle(double a) {
-    a = std::fmod(a, kTwoPi);
-    return a < 0 ? a + kTwoPi : a;
-}
 
 Vec3 scaled(const Vec3& x, const Vec3& a) { return {x[0] / a[0], x[1] / a[1], x[2] / a[2]}; }
 Vec3 unscaled(const Vec3& y, const Vec3& a) { return {y[0] * a[0], y[1] * a[1], y[2] * a[2]}; }

@@ -9,12 +9,6 @@ namespace {
 using SimTK::Vec2;
 using SimTK::Vec3;
 
-constexpr double kTwoPi = 2.0 * M_PI;
-
-double wrapAngle(double a) {
-    a = std::fmod(a, kTwoPi);
-    return a < 0 ? a + kTwoPi : a;
-}
 
 // A way round a circle of radius r (centre 0) from P to S, both outside it:
 // direction +1 counter-clockwise, -1 clockwise. The straight part from P meets

@@ -13,6 +13,8 @@
 // of the surface's body), which equal -dL/dq only where that path is shortest.
 #pragma once
 
+#include <cmath>
+
 #include "model/simbody.h"
 
 namespace sinew {
@@ -23,6 +25,14 @@ struct WrapQuadrant {
     int axis = -1;
     int sign = 0;
 };
+constexpr double kTwoPi = 2.0 * M_PI;
+
+/// An angle (rad) brought into [0, 2 pi): the sweep of an arc between two angles.
+inline double wrapAngle(double a) {
+    a = std::fmod(a, kTwoPi);
+    return a < 0 ? a + kTwoPi : a;
+}
+
 /// "all", "+x", "-x", "+y", "-y", "+z", "-z".
 WrapQuadrant parseQuadrant(const std::string& quadrant);
 
