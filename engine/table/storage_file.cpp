@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <ostream>
+#include <vector>
 
 #include "util/atomic_file.h"
 
@@ -9,9 +10,16 @@ namespace sinew {
 
 void writeStorageFile(const Table& table, const std::string& path, const std::string& name,
                       const std::function<bool(size_t)>& isAngle) {
+    std::vector<double> scale(table.numColumns(), 1.0);
+    bool degrees = static_cast<bool>(isAngle);
+    for (size_t c = 0; c < table.numColumns(); ++c) {
+        if (table.column(c).isText) continue;
+        scale[c] = isAngle && isAngle(c) ? 180.0 / M_PI : displayScaleOf(table.column(c).unit);
+        degrees = degrees || scale[c] != 1.0;
+    }
     writeFileAtomically(path, [&](std::ostream& out) {
         out << name << "\nversion=1\nnRows=" << table.numRows() << "\nnColumns=" << table.numColumns()
-            << "\ninDegrees=" << (isAngle ? "yes" : "no") << "\nendheader\n";
+            << "\ninDegrees=" << (degrees ? "yes" : "no") << "\nendheader\n";
         for (size_t c = 0; c < table.numColumns(); ++c) out << (c ? "\t" : "") << table.column(c).name;
         out << '\n';
         for (size_t r = 0; r < table.numRows(); ++r) {
@@ -22,7 +30,7 @@ void writeStorageFile(const Table& table, const std::string& path, const std::st
                     continue;
                 }
                 double v = table.number(r, c);
-                if (isAngle && isAngle(c)) v *= 180.0 / M_PI;
+                if (scale[c] != 1.0) v *= scale[c];
                 out << formatExact(v);
             }
             out << '\n';

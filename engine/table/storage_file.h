@@ -10,8 +10,9 @@
 
 namespace sinew {
 
-/// Writes `table` atomically. Columns for which `isAngle(index)` holds are
-/// converted from radians to degrees and the header says inDegrees=yes.
+/// Writes `table` atomically. Columns stored in radians (Table::Column::unit,
+/// displayUnitOf) and columns for which `isAngle(index)` holds are converted
+/// from radians to degrees; the header then says inDegrees=yes.
 void writeStorageFile(const Table& table, const std::string& path, const std::string& name,
                       const std::function<bool(size_t column)>& isAngle = {});
 

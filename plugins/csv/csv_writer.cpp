@@ -2,6 +2,7 @@
 
 #include <cstdio>
 #include <ostream>
+#include <vector>
 
 #include "table/table.h"
 #include "util/atomic_file.h"
@@ -19,6 +20,9 @@ std::string field(const std::string& s) {
 }  // namespace
 
 void CsvWriter::write(const Table& t, const std::string& path) const {
+    // Numbers as people read them: columns stored in radians in degrees.
+    std::vector<double> scale(t.numColumns());
+    for (size_t c = 0; c < t.numColumns(); ++c) scale[c] = displayScaleOf(t.column(c).unit);
     writeFileAtomically(path, [&](std::ostream& out) {
         for (size_t c = 0; c < t.numColumns(); ++c) out << (c ? "," : "") << field(t.column(c).name);
         out << '\n';
@@ -29,7 +33,8 @@ void CsvWriter::write(const Table& t, const std::string& path) const {
                 if (t.column(c).isText) {
                     out << field(t.text(r, c));
                 } else {
-                    std::snprintf(buf, sizeof buf, "%.10g", t.number(r, c));
+                    const double v = t.number(r, c);
+                    std::snprintf(buf, sizeof buf, "%.10g", scale[c] == 1.0 ? v : v * scale[c]);
                     out << buf;
                 }
             }

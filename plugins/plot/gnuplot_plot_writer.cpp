@@ -67,6 +67,9 @@ std::string columnList(const Table& t) {
     return s;
 }
 
+// A number as people read it: a column stored in radians in degrees.
+double shown(const Table& t, size_t r, size_t c) { return t.displayNumber(r, c); }
+
 struct Series {
     std::string label;
     std::vector<std::pair<double, double>> points;  // (x, y), in x order
@@ -238,7 +241,7 @@ std::string barScript(const Table& t, const PlotRequest& req, const std::string&
     g << "$bars << EOD\n";
     for (size_t r = 0; r < t.numRows(); ++r) {
         g << r + 1;
-        for (size_t y : yCols) g << ' ' << number(t.number(r, y));
+        for (size_t y : yCols) g << ' ' << number(shown(t, r, y));
         g << ' ' << (fCol >= 0 && t.number(r, fCol) != 0.0 ? 1 : 0) << ' ' << dataLabel(t.text(r, cCol)) << '\n';
     }
     g << "EOD\n";
@@ -313,13 +316,13 @@ void GnuplotPlotWriter::plot(const Table& t, const PlotRequest& req, const std::
     std::map<std::string, size_t> seriesIndex;
     for (size_t r = 0; r < t.numRows(); ++r) {
         std::string key;
-        if (sCol >= 0) key = t.column(sCol).isText ? t.text(r, sCol) : number(t.number(r, sCol));
+        if (sCol >= 0) key = t.column(sCol).isText ? t.text(r, sCol) : number(shown(t, r, sCol));
         auto it = seriesIndex.find(key);
         if (it == seriesIndex.end()) {
             it = seriesIndex.emplace(key, series.size()).first;
             series.push_back({sCol >= 0 ? key : req.yColumn, {}});
         }
-        series[it->second].points.emplace_back(t.number(r, xCol), t.number(r, yCol));
+        series[it->second].points.emplace_back(shown(t, r, xCol), shown(t, r, yCol));
     }
     for (auto& s : series)
         std::stable_sort(s.points.begin(), s.points.end(),

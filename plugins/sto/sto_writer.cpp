@@ -174,6 +174,14 @@ std::string StoWriter::quantityName(const std::string& column) {
 }
 
 void StoWriter::write(const Table& t, const std::string& path) const {
+    // Every file says inDegrees=yes: the numbers as people read them, columns
+    // stored in radians (Table::Column::unit) in degrees.
+    std::vector<double> scale(t.numColumns());
+    for (size_t c = 0; c < t.numColumns(); ++c) scale[c] = displayScaleOf(t.column(c).unit);
+    const auto shown = [&t, &scale](size_t r, size_t c) {
+        const double v = t.number(r, c);
+        return scale[c] == 1.0 ? v : v * scale[c];
+    };
     const std::string base = basePath(path);
     const int muscleCol = t.findColumn("muscle");
     const int poseCol = t.findColumn("pose");
@@ -192,7 +200,7 @@ void StoWriter::write(const Table& t, const std::string& path) const {
             b.labels.push_back(safeName(t.column(c).name));
         }
         if (b.labels.empty()) throw PluginError("cannot write '" + path + "': the table has no columns");
-        b.value = [&t](size_t r, size_t c) { return t.number(r, c); };
+        b.value = shown;
         blocks.push_back(std::move(b));
         writeAll(blocks, path);
         return;
@@ -237,7 +245,7 @@ void StoWriter::write(const Table& t, const std::string& path) const {
     for (size_t c : coords) {
         bool varies = false, up = true, down = true;
         for (size_t p = 1; p < np; ++p) {
-            const double a = t.number(poseRow[p - 1], c), b = t.number(poseRow[p], c);
+            const double a = shown(poseRow[p - 1], c), b = shown(poseRow[p], c);
             varies = varies || a != b;
             up = up && b > a;
             down = down && b < a;
@@ -268,8 +276,8 @@ void StoWriter::write(const Table& t, const std::string& path) const {
         Block b;
         b.labels = {"pose"};
         for (size_t c : coords) b.labels.push_back(safeName(t.column(c).name));
-        b.value = [&t, &poseRow, &coords, poseCol](size_t p, size_t c) {
-            return t.number(poseRow[p], c == 0 ? static_cast<size_t>(poseCol) : coords[c - 1]);
+        b.value = [&shown, &poseRow, &coords, poseCol](size_t p, size_t c) {
+            return shown(poseRow[p], c == 0 ? static_cast<size_t>(poseCol) : coords[c - 1]);
         };
         addBlock("Coordinates", "pose and the coordinates", std::move(b));
     }
@@ -277,10 +285,10 @@ void StoWriter::write(const Table& t, const std::string& path) const {
         Block b;
         b.labels = {xLabel};
         b.labels.insert(b.labels.end(), muscleLabels.begin(), muscleLabels.end());
-        b.value = [&t, &poseRow, &cell, nm, xCol, q](size_t p, size_t c) {
-            if (c == 0) return t.number(poseRow[p], xCol);
+        b.value = [&shown, &poseRow, &cell, nm, xCol, q](size_t p, size_t c) {
+            if (c == 0) return shown(poseRow[p], xCol);
             const size_t r = cell[p * nm + c - 1];
-            return r == kNone ? NAN : t.number(r, q);  // a muscle missing at this pose
+            return r == kNone ? NAN : shown(r, q);  // a muscle missing at this pose
         };
         addBlock(quantityName(t.column(q).name), t.column(q).name, std::move(b));
     }

@@ -47,3 +47,8 @@ sinew_add_test(yaml_wrap_test unit yaml_wrap_test.cpp ../support/plugins.cpp ../
 add_dependencies(yaml_wrap_test sinew_plugin_yaml)
 sinew_add_test(osim_wrap_test unit osim_wrap_test.cpp ../support/plugins.cpp ../support/moment_arm_check.cpp)
 add_dependencies(osim_wrap_test sinew_plugin_osim sinew_plugin_thelen2003)
+# Units: the writers show a table's radians in degrees (csv, sto, plot).
+if(TARGET sinew_plugin_sto AND TARGET sinew_plugin_plot)
+  sinew_add_test(writer_units_test unit writer_units_test.cpp ../support/plugins.cpp)
+  add_dependencies(writer_units_test sinew_plugin_csv sinew_plugin_sto sinew_plugin_plot)
+endif()
