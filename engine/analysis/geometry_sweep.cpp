@@ -9,16 +9,20 @@
 
 namespace sinew {
 
+const char* coordinateUnit(MotionType m) { return m == MotionType::Rotational ? "rad" : "m"; }
+const char* momentArmUnit(MotionType m) { return m == MotionType::Rotational ? "m" : ""; }
+const char* momentUnit(MotionType m) { return m == MotionType::Rotational ? "N m" : "N"; }
+
 Table makeSweepTable(const Model& model, const PoseGrid& grid, const std::vector<int>& muscles,
-                     const std::vector<std::string>& extraColumns) {
+                     const std::vector<SweepColumn>& extraColumns) {
     const auto& coords = model.coordinates();
     Table t;
     t.addNumberColumn("pose");
-    for (const auto& c : coords) t.addNumberColumn(c.name);
+    for (const auto& c : coords) t.addNumberColumn(c.name, coordinateUnit(c.motion));
     const int muscleCol = t.addTextColumn("muscle");
-    t.addNumberColumn("mt_length");
-    for (const auto& c : coords) t.addNumberColumn("moment_arm:" + c.name);
-    for (const auto& name : extraColumns) t.addNumberColumn(name);
+    t.addNumberColumn("mt_length", "m");
+    for (const auto& c : coords) t.addNumberColumn("moment_arm:" + c.name, momentArmUnit(c.motion));
+    for (const auto& column : extraColumns) t.addNumberColumn(column.name, column.unit);
     const size_t nm = muscles.size();
     if (grid.size() > kMaxSweepRows / std::max<size_t>(1, nm))
         throw ModelError(SourceLocation{}, "",
@@ -31,9 +35,8 @@ Table makeSweepTable(const Model& model, const PoseGrid& grid, const std::vector
 }
 
 void fillPoseCells(const Model& model, size_t p, const std::vector<double>& q, double* row) {
-    const auto& coords = model.coordinates();
     row[0] = static_cast<double>(p);
-    for (size_t c = 0; c < coords.size(); ++c) row[1 + c] = toDisplayUnits(coords[c].motion, q[c]);
+    std::copy(q.begin(), q.begin() + model.coordinates().size(), row + 1);
 }
 
 void forEachPose(const Model& model, const PoseGrid& grid, int threads, const ProgressCallback& progress,

@@ -1,12 +1,12 @@
 #include "analysis/motion_analysis.h"
 
-#include <cmath>
+#include <algorithm>
 #include <stdexcept>
 
 #include "analysis/geometry_sweep.h"
+#include "analysis/muscle_state.h"
 #include "analysis/muscle_sweep.h"
 #include "model/model.h"
-#include "muscle/muscle_model.h"
 #include "path/geometry_workspace.h"
 
 namespace sinew {
@@ -19,17 +19,21 @@ Table analyzeMotion(const Model& model, const std::vector<double>& times, const 
     const auto& coords = model.coordinates();
     const size_t nc = coords.size(), nm = muscles.size();
     Table t;
-    t.addNumberColumn("time");
+    t.addNumberColumn("time", "s");
     t.addNumberColumn("pose");
-    for (const auto& c : coords) t.addNumberColumn(c.name);
+    for (const auto& c : coords) t.addNumberColumn(c.name, coordinateUnit(c.motion));
     const int muscleCol = t.addTextColumn("muscle");
-    t.addNumberColumn("mt_length");
-    for (const auto& c : coords) t.addNumberColumn("moment_arm:" + c.name);
+    t.addNumberColumn("mt_length", "m");
+    for (const auto& c : coords) t.addNumberColumn("moment_arm:" + c.name, momentArmUnit(c.motion));
     if (options.forces)
-        for (const auto& name : muscleSweepColumns(model)) t.addNumberColumn(name);
+        for (const auto& column : muscleSweepColumns(model)) t.addNumberColumn(column.name, column.unit);
     t.appendRows(poses.size() * nm);
 
     GeometryWorkspace ws(model);
+    MuscleStateOptions stateOptions;
+    stateOptions.activation = a;
+    stateOptions.forces = options.forces;
+    MuscleState s;
     for (size_t f = 0; f < poses.size(); ++f) {
         if (poses[f].size() != nc) throw std::invalid_argument("analyzeMotion: a frame of the wrong size");
         ws.setPose(poses[f]);
@@ -40,17 +44,10 @@ Table analyzeMotion(const Model& model, const std::vector<double>& times, const 
             double* row = t.numbersOfRow(r);
             row[0] = times[f];
             fillPoseCells(model, f, poses[f], row + 1);
-            double* arms = row + 3 + nc;
-            const double lMT = ws.lengthAndMomentArms(muscles[k], arms);
-            row[2 + nc] = lMT;
-            if (!options.forces) continue;
-            const MuscleEquilibrium e = model.muscleModel(muscles[k]).equilibrium(lMT, a);
-            double* out = arms + nc;
-            const double values[7] = {e.fiberLength,     e.normalizedFiberLength, e.pennationAngle * (180.0 / M_PI),
-                                      e.tendonLength,    e.activeFiberForce,      e.passiveFiberForce,
-                                      e.tendonForce};
-            std::copy(values, values + 7, out);
-            for (size_t c = 0; c < nc; ++c) out[7 + c] = e.tendonForce * arms[c];
+            calcMuscleState(model, ws, muscles[k], stateOptions, s);
+            row[2 + nc] = s.musculotendonLength;
+            std::copy(s.momentArms.begin(), s.momentArms.end(), row + 3 + nc);
+            if (options.forces) fillMuscleStateCells(s, row + 3 + 2 * nc);
         }
     }
     return t;

@@ -16,7 +16,7 @@ struct MotionAnalysisOptions {
 };
 
 /// One row per (frame, muscle), frames in order: `time` (s), then the columns of
-/// sweepGeometry (pose = frame index, coordinates in degrees or m, muscle,
+/// sweepGeometry (pose = frame index, coordinates in rad or m, muscle,
 /// mt_length, moment_arm:<c>, exactly 0 for coordinates the muscle does not span)
 /// and, with options.forces, those of sweepMuscles (fiber_length ... moment:<c>).
 /// @param poses every independent coordinate per frame (rad or m), Model::coordinates() order

@@ -5,6 +5,7 @@
 
 #include <vector>
 
+#include "analysis/geometry_sweep.h"
 #include "analysis/parallel.h"
 #include "analysis/pose_grid.h"
 #include "table/table.h"
@@ -12,6 +13,7 @@
 namespace sinew {
 
 class Model;
+struct MuscleState;
 
 struct MuscleSweepOptions {
     double activation = 1.0;      ///< in [0, 1], the same for every muscle
@@ -25,7 +27,8 @@ struct MuscleSweep {
     /// fiber_length (m), normalized_fiber_length, pennation_angle (deg),
     /// tendon_length (m), active_fiber_force, passive_fiber_force,
     /// tendon_force (N), and moment:<coord> (N m) = tendon_force x moment arm
-    /// for every independent coordinate.
+    /// for every independent coordinate (calcMuscleState). Units per column
+    /// as Table::Column::unit says: coordinates in rad or m.
     Table muscles;
     /// With options.totals, one row per pose: pose, the coordinates, then for
     /// each coordinate moment:<c>, active_moment:<c>, passive_moment:<c>, summed
@@ -40,7 +43,11 @@ struct MuscleSweep {
 MuscleSweep sweepMuscles(const Model& model, const PoseGrid& grid, const std::vector<int>& muscles,
                          const MuscleSweepOptions& options);
 
-/// The force columns sweepMuscles adds after the geometry columns.
-std::vector<std::string> muscleSweepColumns(const Model& model);
+/// The force columns sweepMuscles adds after the geometry columns, with their units.
+std::vector<SweepColumn> muscleSweepColumns(const Model& model);
+
+/// Writes a state's muscleSweepColumns cells, in their order and units (needs
+/// a state computed with moment arms and forces).
+void fillMuscleStateCells(const MuscleState& state, double* cells);
 
 }  // namespace sinew

@@ -2,7 +2,7 @@
 // (called at every slider step: one setPose, then a pass over each muscle).
 #include <cmath>
 
-#include "muscle/muscle_model.h"
+#include "analysis/muscle_state.h"
 #include "pose_request.h"
 #include "server_state.h"
 
@@ -39,12 +39,18 @@ Json poseJson(const Session& s, const std::vector<double>& q) {
         segments[seg.name] = {{"R", R}, {"p", p}};
     }
     Json muscles = Json::object();
+    // Length and equilibrium only: the view draws no moment arms.
+    MuscleStateOptions options;
+    options.momentArms = false;
+    MuscleState state;
     for (int k = 0; k < model.numMuscles(); ++k) {
         const MuscleSpec& spec = s.current.muscles[k];
         std::vector<int> indices;
         const auto points = ws.activePointsInGround(k, &indices);
-        const double length = ws.length(k);
-        const MuscleEquilibrium e = model.muscleModel(k).equilibrium(length, s.activationOf(spec.name));
+        options.activation = s.activationOf(spec.name);
+        calcMuscleState(model, ws, k, options, state);
+        const double length = state.musculotendonLength;
+        const MuscleEquilibrium& e = state.equilibrium;
         // Wrap tangent points are not points of the path: no name, index -1.
         Json names = Json::array();
         for (int i : indices) names.push_back(i >= 0 ? spec.path[i].name : std::string());
