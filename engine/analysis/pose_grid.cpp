@@ -11,7 +11,7 @@ namespace sinew {
 
 size_t PoseGrid::size() const {
     size_t n = 1;
-    for (const auto& a : axes) n *= a.values.size();  // bounded by makePoseGrid
+    for (const auto& a : axes) n *= a.values.size();  // bounded by PoseGridBuilder::build
     return n;
 }
 
@@ -38,94 +38,87 @@ std::vector<double> rangeValues(double from, double to, double step, size_t maxC
 }
 
 namespace {
-
-double parseNumber(const std::string& text, const std::string& item) {
-    size_t used = 0;
-    double v = 0;
-    try {
-        v = std::stod(text, &used);
-    } catch (const std::exception&) {
-        used = 0;
-    }
-    while (used < text.size() && text[used] == ' ') ++used;
-    if (text.empty() || used != text.size() || !std::isfinite(v))
-        throw ModelError(SourceLocation{}, "", "'" + item + "': '" + text + "' is not a finite number");
-    return v;
-}
-
-std::pair<int, std::string> splitAssignment(const Model& model, const std::string& item, bool varying) {
-    const size_t eq = item.find('=');
-    if (eq == std::string::npos || eq == 0)
-        throw ModelError(SourceLocation{}, "", "'" + item + "': expected COORD=" + (varying ? "FROM:TO:STEP" : "VALUE"));
-    const int c = model.coordinateIndex(item.substr(0, eq));
-    if (varying && model.coordinates()[c].locked)
-        throw ModelError(SourceLocation{}, "coordinate '" + model.coordinates()[c].name + "'",
-                         "is locked and cannot be varied");
-    return {c, item.substr(eq + 1)};
-}
-
+std::string coordinateElement(const Model& model, int c) { return "coordinate '" + model.coordinates()[c].name + "'"; }
 }  // namespace
 
-PoseGrid makePoseGrid(const Model& model, const std::vector<std::string>& vary, const std::vector<std::string>& set) {
-    PoseGrid grid;
-    grid.base = model.defaultPose();
-    const auto& coords = model.coordinates();
-    for (const auto& item : set) {
-        auto [c, text] = splitAssignment(model, item, false);
-        grid.base[c] = fromDisplayUnits(coords[c].motion, parseNumber(text, item));
+PoseGridBuilder::PoseGridBuilder(const Model& model) : model_(model) { grid_.base = model.defaultPose(); }
+
+void PoseGridBuilder::checkIndex(int coordinate) const {
+    const size_t n = model_.coordinates().size();
+    if (coordinate < 0 || static_cast<size_t>(coordinate) >= n)
+        throw std::invalid_argument("PoseGridBuilder: coordinate index " + std::to_string(coordinate) +
+                                    " is not in [0, " + std::to_string(n) + ")");
+}
+
+PoseGridBuilder& PoseGridBuilder::set(int coordinate, double value) {
+    checkIndex(coordinate);
+    if (!std::isfinite(value))
+        throw ModelError(SourceLocation{}, coordinateElement(model_, coordinate), "value is not finite");
+    grid_.base[coordinate] = value;
+    return *this;
+}
+
+PoseGridBuilder& PoseGridBuilder::vary(int coordinate, std::vector<double> values) {
+    checkIndex(coordinate);
+    const std::string element = coordinateElement(model_, coordinate);
+    if (model_.coordinates()[coordinate].locked)
+        throw ModelError(SourceLocation{}, element, "is locked and cannot be varied");
+    for (const auto& a : grid_.axes)
+        if (a.coordinate == coordinate) throw ModelError(SourceLocation{}, element, "is varied twice");
+    if (values.empty()) throw ModelError(SourceLocation{}, element, "an axis needs at least one value");
+    for (double v : values)
+        if (!std::isfinite(v)) throw ModelError(SourceLocation{}, element, "value is not finite");
+    grid_.axes.push_back({coordinate, std::move(values)});
+    return *this;
+}
+
+PoseGridBuilder& PoseGridBuilder::varyRange(int coordinate, double from, double to, double step) {
+    checkIndex(coordinate);
+    std::vector<double> values;
+    try {
+        values = rangeValues(from, to, step);
+    } catch (const std::invalid_argument& e) {
+        throw ModelError(SourceLocation{}, coordinateElement(model_, coordinate), e.what());
     }
-    for (const auto& item : vary) {
-        auto [c, text] = splitAssignment(model, item, true);
-        for (const auto& a : grid.axes)
-            if (a.coordinate == c)
-                throw ModelError(SourceLocation{}, "coordinate '" + coords[c].name + "'", "is varied twice");
-        PoseGrid::Axis axis;
-        axis.coordinate = c;
-        std::vector<double> display;
-        if (text.find(':') != std::string::npos) {
-            const size_t a = text.find(':'), b = text.find(':', a + 1);
-            if (b == std::string::npos)
-                throw ModelError(SourceLocation{}, "", "'" + item + "': expected COORD=FROM:TO:STEP");
-            try {
-                display = rangeValues(parseNumber(text.substr(0, a), item), parseNumber(text.substr(a + 1, b - a - 1), item),
-                                      parseNumber(text.substr(b + 1), item));
-            } catch (const std::invalid_argument& e) {
-                throw ModelError(SourceLocation{}, "", "'" + item + "': " + e.what());
-            }
-        } else {
-            size_t start = 0;
-            while (start <= text.size()) {
-                size_t comma = text.find(',', start);
-                if (comma == std::string::npos) comma = text.size();
-                display.push_back(parseNumber(text.substr(start, comma - start), item));
-                start = comma + 1;
-            }
-        }
-        for (double v : display) axis.values.push_back(fromDisplayUnits(coords[c].motion, v));
-        grid.axes.push_back(std::move(axis));
-    }
+    return vary(coordinate, std::move(values));
+}
+
+PoseGridBuilder& PoseGridBuilder::varyEvenly(int coordinate, double from, double to, size_t count) {
+    checkIndex(coordinate);
+    if (count < 2)
+        throw ModelError(SourceLocation{}, coordinateElement(model_, coordinate),
+                         "evenly spaced values need a count of at least 2, got " + std::to_string(count));
+    if (count > kMaxPoses)
+        throw ModelError(SourceLocation{}, coordinateElement(model_, coordinate), "too many values in the range");
+    std::vector<double> values;
+    values.reserve(count);
+    const int last = static_cast<int>(count - 1);
+    for (int i = 0; i < static_cast<int>(count); ++i) values.push_back(from + (to - from) * i / last);
+    return vary(coordinate, std::move(values));
+}
+
+PoseGrid PoseGridBuilder::build() const {
     // The grid's size, checked before anything is allocated for it (a product
     // of axes can overflow size_t).
     double poses = 1;
-    for (const auto& a : grid.axes) poses *= static_cast<double>(a.values.size());
-    if (poses > static_cast<double>(kMaxPoses))
-    {
-        char buf[160];
-        std::snprintf(buf, sizeof buf, "the grid has %.4g poses; the limit is %zu: use fewer or coarser --vary axes",
-                      poses, kMaxPoses);
+    for (const auto& a : grid_.axes) poses *= static_cast<double>(a.values.size());
+    if (poses > static_cast<double>(kMaxPoses)) {
+        char buf[120];
+        std::snprintf(buf, sizeof buf, "the grid has %.4g poses; the limit is %zu", poses, kMaxPoses);
         throw ModelError(SourceLocation{}, "", buf);
     }
-    // Every pose of the grid must be reachable: check the extremes of each axis.
-    std::vector<double> q = grid.base;
-    model.checkPose(q);
-    for (const auto& a : grid.axes) {
+    // Every pose of the grid is reachable if the base is and each value of each
+    // axis is with the others at the base (clamping is per coordinate).
+    std::vector<double> q = grid_.base;
+    model_.checkPose(q);
+    for (const auto& a : grid_.axes) {
         for (double v : a.values) {
-            q = grid.base;
+            q = grid_.base;
             q[a.coordinate] = v;
-            model.checkPose(q);
+            model_.checkPose(q);
         }
     }
-    return grid;
+    return grid_;
 }
 
 }  // namespace sinew

@@ -1,7 +1,8 @@
 sinew_add_test(simm_spline_test unit simm_spline_test.cpp)
 target_link_libraries(simm_spline_test PRIVATE Eigen3::Eigen)
 sinew_add_test(moment_arm_test unit moment_arm_test.cpp test_models.cpp ../support/moment_arm_check.cpp)
-sinew_add_test(pose_grid_test unit pose_grid_test.cpp parallel_test.cpp test_models.cpp)
+sinew_add_test(pose_grid_test unit pose_grid_test.cpp pose_grid_builder_test.cpp parallel_test.cpp test_models.cpp)
+target_link_libraries(pose_grid_test PRIVATE sinew_pose_grid_args)  # makePoseGrid, the CLI's grammar
 sinew_add_test(plugin_registry_test unit plugin_registry_test.cpp)
 sinew_add_test(mobilizer_test unit mobilizer_test.cpp)
 sinew_add_test(musculotendon_force_test unit musculotendon_force_test.cpp test_models.cpp ../support/plugins.cpp)
@@ -26,3 +27,6 @@ sinew_add_test(wrap_ellipsoid_test unit wrap_ellipsoid_test.cpp ../support/momen
                ../support/shortest_path_search.cpp)
 sinew_add_test(wrap_torus_test unit wrap_torus_test.cpp ../support/moment_arm_check.cpp
                ../support/shortest_path_search.cpp)
+sinew_add_test(muscle_state_test unit muscle_state_test.cpp ../support/plugins.cpp)
+add_dependencies(muscle_state_test sinew_plugin_yaml sinew_plugin_zajac)
+sinew_add_test(table_test unit table_test.cpp)

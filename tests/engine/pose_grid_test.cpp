@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "analysis/pose_grid.h"
+#include "pose_grid_args.h"
 #include "model/model.h"
 #include "spec/model_error.h"
 #include "test_models.h"

@@ -17,6 +17,7 @@
 #include <benchmark/benchmark.h>
 
 #include <malloc.h>
+#include <cmath>
 #include <random>
 
 #include "analysis/geometry_sweep.h"
@@ -38,8 +39,17 @@ const Model& delp1990() {
     return *m;
 }
 
+// knee_angle_r=-120:0:1.875, hip_flexion_r=-10:90:3.125 (degrees), as the
+// command line would build it: each value converted from degrees.
 PoseGrid benchmarkGrid(const Model& m) {
-    return makePoseGrid(m, {"knee_angle_r=-120:0:1.875", "hip_flexion_r=-10:90:3.125"}, {});
+    const auto radians = [](std::vector<double> degrees) {
+        for (double& v : degrees) v *= M_PI / 180.0;
+        return degrees;
+    };
+    return PoseGridBuilder(m)
+        .vary(m.coordinateIndex("knee_angle_r"), radians(rangeValues(-120, 0, 1.875)))
+        .vary(m.coordinateIndex("hip_flexion_r"), radians(rangeValues(-10, 90, 3.125)))
+        .build();
 }
 
 std::vector<int> allMuscles(const Model& m) {

@@ -106,17 +106,19 @@ void addSweepEndpoint(ServerState& state) {
             if (override < 0 || override > 1) throw badRequest(what + ": activation must lie in [0, 1]");
         }
 
-        PoseGrid grid;
-        grid.base = poseFromJson(*model, body.contains("pose") ? &body["pose"] : nullptr, what + ": pose");
-        PoseGrid::Axis axis;
-        axis.coordinate = x;
-        for (int i = 0; i < points; ++i) axis.values.push_back(lo + (hi - lo) * i / (points - 1));
-        grid.axes.push_back(axis);
+        PoseGridBuilder builder(*model);
+        const std::vector<double> base =
+            poseFromJson(*model, body.contains("pose") ? &body["pose"] : nullptr, what + ": pose");
+        for (size_t c = 0; c < base.size(); ++c) builder.set(static_cast<int>(c), base[c]);
+        // The requested range's ends first, so that a refusal names the end the
+        // request gave (build() checks every value, the first failing one named).
         for (double v : {lo, hi}) {
-            std::vector<double> q = grid.base;
+            std::vector<double> q = base;
             q[x] = v;
             model->checkPose(q);
         }
+        const PoseGrid grid = builder.varyEvenly(x, lo, hi, static_cast<size_t>(points)).build();
+        const PoseGrid::Axis& axis = grid.axes[0];
 
         // sweepMuscles takes one activation: one sweep per distinct activation.
         std::map<double, std::vector<int>> byActivation;
@@ -131,7 +133,7 @@ void addSweepEndpoint(ServerState& state) {
             if (col < 0) throw badRequest(what + ": no column " + column);
             for (size_t k = 0; k < group.size(); ++k) {
                 auto& v = values[group[k]];
-                for (int p = 0; p < points; ++p) v.push_back(sweep.muscles.number(p * group.size() + k, col));
+                for (int p = 0; p < points; ++p) v.push_back(sweep.muscles.displayNumber(p * group.size() + k, col));
             }
         }
 

@@ -7,6 +7,7 @@
 #include <iostream>
 
 #include "analysis/pose_grid.h"
+#include "pose_grid_args.h"
 #include "analysis/sensitivity.h"
 #include "common.h"
 #include "util/atomic_file.h"
