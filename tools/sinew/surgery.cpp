@@ -9,8 +9,10 @@
 #include "common.h"
 #include "model/model.h"
 #include "plugin/registry.h"
+#include "pose_grid_args.h"
 #include "spec/model_error.h"
 #include "surgery/surgery.h"
+#include "table/table_peak.h"
 #include "util/atomic_file.h"
 #include "util/model_path.h"
 
@@ -37,12 +39,13 @@ Table comparisonTable(const Model& model, const Table& pre, const Table& post) {
     const auto& coords = model.coordinates();
     Table t;
     t.addNumberColumn("pose");
-    for (const auto& c : coords) t.addNumberColumn(c.name);
+    for (size_t c = 0; c < coords.size(); ++c) t.addNumberColumn(coords[c].name, pre.column(1 + c).unit);
     const char* kinds[3] = {"moment", "active_moment", "passive_moment"};
     for (const auto& c : coords)
         for (const char* k : kinds) {
-            t.addNumberColumn(std::string("pre_") + k + ":" + c.name);
-            t.addNumberColumn(std::string("post_") + k + ":" + c.name);
+            const std::string unit = pre.column(pre.findColumn(std::string(k) + ":" + c.name)).unit;
+            t.addNumberColumn(std::string("pre_") + k + ":" + c.name, unit);
+            t.addNumberColumn(std::string("post_") + k + ":" + c.name, unit);
         }
     // Text columns: a change relative to a pre-operative 0 is an empty field
     // (docs/surgery-plans.md), as the printed summary's "n/a", not "nan".
@@ -78,11 +81,11 @@ Table comparisonTable(const Model& model, const Table& pre, const Table& post) {
 // split by sign, so a transferred muscle moves from one curve to the other.
 Table directionCurves(const Model& model, int x, const Table& pre, const Table& post, size_t numMuscles) {
     const auto& cx = model.coordinates()[x];
-    Table t;
-    t.addNumberColumn(cx.name);
-    t.addTextColumn("curve");
-    t.addNumberColumn("moment");
     const int preCol = pre.findColumn("moment:" + cx.name), postCol = post.findColumn("moment:" + cx.name);
+    Table t;
+    t.addNumberColumn(cx.name, pre.column(1 + x).unit);
+    t.addTextColumn("curve");
+    t.addNumberColumn("moment", pre.column(preCol).unit);
     const size_t poses = pre.numRows() / numMuscles;
     t.appendRows(poses * 4);
     const char* names[4] = {"pre, muscles moving it negative", "post, muscles moving it negative",
@@ -119,7 +122,7 @@ void printSummary(const Model& model, const PoseGrid& grid, const Table& pre, co
     // The first pose, the pose at 0 and the last pose, each once.
     std::vector<size_t> rows = {0};
     for (size_t r = 1; r + 1 < pre.numRows(); ++r)
-        if (std::abs(pre.number(r, 1 + x)) < 1e-9) rows.push_back(r);
+        if (std::abs(pre.displayNumber(r, 1 + x)) < 1e-9) rows.push_back(r);
     if (pre.numRows() > 1) rows.push_back(pre.numRows() - 1);
     for (const char* k : {"moment", "active_moment", "passive_moment"}) {
         const std::string name = std::string(k) + ":" + cx.name;
@@ -130,20 +133,19 @@ void printSummary(const Model& model, const PoseGrid& grid, const Table& pre, co
             char percent[32] = "n/a";
             if (!std::isnan(change)) std::snprintf(percent, sizeof percent, "%+.1f%%", change);
             std::printf("  at %s = %7.2f %s: %9.2f -> %9.2f (change %+.2f N m, %s of |pre|)\n", cx.name.c_str(),
-                        pre.number(r, 1 + x), u, pre.number(r, a), post.number(r, b),
+                        pre.displayNumber(r, 1 + x), u, pre.number(r, a), post.number(r, b),
                         post.number(r, b) - pre.number(r, a), percent);
         }
+        // The peak in each direction (findPeak's minimum and maximum), printed
+        // when the moment goes that way before or after the operation.
         for (int sign : {-1, 1}) {
-            size_t pa = 0, pb = 0;
-            for (size_t r = 0; r < pre.numRows(); ++r) {
-                if (sign * pre.number(r, a) > sign * pre.number(pa, a)) pa = r;
-                if (sign * post.number(r, b) > sign * post.number(pb, b)) pb = r;
-            }
-            if (sign * pre.number(pa, a) <= 0 && sign * post.number(pb, b) <= 0) continue;
+            const PeakKind kind = sign < 0 ? PeakKind::Minimum : PeakKind::Maximum;
+            const auto pa = findPeak(pre, a, kind), pb = findPeak(post, b, kind);
+            if (!pa || !pb || (sign * pa->value <= 0 && sign * pb->value <= 0)) continue;
+            const double xa = pre.displayNumber(pa->row, 1 + x), xb = post.displayNumber(pb->row, 1 + x);
             std::printf("  peak %s: %9.2f at %.2f %s -> %9.2f at %.2f %s (%+.2f N m, %+.2f %s)\n",
-                        sign < 0 ? "negative" : "positive", pre.number(pa, a), pre.number(pa, 1 + x), u,
-                        post.number(pb, b), post.number(pb, 1 + x), u, post.number(pb, b) - pre.number(pa, a),
-                        post.number(pb, 1 + x) - pre.number(pa, 1 + x), u);
+                        sign < 0 ? "negative" : "positive", pa->value, xa, u, pb->value, xb, u,
+                        pb->value - pa->value, xb - xa, u);
         }
     }
 }

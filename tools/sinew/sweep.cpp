@@ -10,7 +10,9 @@
 #include "common.h"
 #include "model/model.h"
 #include "plugin/registry.h"
+#include "pose_grid_args.h"
 #include "spec/model_error.h"
+#include "table/table_peak.h"
 #include "util/atomic_file.h"
 #include "util/model_path.h"
 
@@ -30,29 +32,15 @@ struct SweepOptions {
     ModelSource source;
 };
 
-// Unit of an output column, for labels.
-std::string unitOf(const Model& model, const std::string& column) {
-    auto coordinateUnit = [&](const std::string& name) {
-        const int c = model.findCoordinate(name);
-        return c >= 0 ? std::string(displayUnit(model.coordinates()[c].motion)) : std::string();
-    };
-    // About a translational coordinate a moment arm is dimensionless and a
-    // "moment" is a force.
-    const auto about = [&](const std::string& prefix) {
-        const int c = model.findCoordinate(column.substr(column.find(':') + 1));
-        return column.find(prefix) != std::string::npos && c >= 0 &&
-               model.coordinates()[c].motion == MotionType::Translational;
-    };
-    if (column.rfind("moment_arm:", 0) == 0) return about("moment_arm:") ? "" : "m";
-    if (column.find("moment:") != std::string::npos) return about("moment:") ? "N" : "N m";
-    if (column == "mt_length" || column == "fiber_length" || column == "tendon_length") return "m";
-    if (column == "pennation_angle") return "deg";
-    if (column.size() > 6 && column.compare(column.size() - 6, 6, "_force") == 0) return "N";
-    return coordinateUnit(column);
+// The unit a column is shown in (the table's unit per column, radians as
+// degrees), for labels; "" for text, counts, ratios and unknown columns.
+std::string unitOf(const Table& t, const std::string& column) {
+    const int c = t.findColumn(column);
+    return c < 0 ? std::string() : displayUnitOf(t.column(c).unit).unit;
 }
 
-std::string labelOf(const Model& model, const std::string& column) {
-    const std::string u = unitOf(model, column);
+std::string labelOf(const Table& t, const std::string& column) {
+    const std::string u = unitOf(t, column);
     return u.empty() ? column : column + " (" + u + ")";
 }
 
@@ -63,36 +51,34 @@ void printPivot(const Model& model, const PoseGrid& grid, const std::vector<int>
     const int col = t.findColumn(column);
     if (col < 0 || t.column(col).isText)
         throw ModelError(SourceLocation{}, "", "--print: no numeric column '" + column + "' in the sweep output");
-    const bool mm = unitOf(model, column) == "m" &&
-                    (column.rfind("moment_arm:", 0) != 0 ||
-                     model.coordinates()[model.coordinateIndex(column.substr(11))].motion == MotionType::Rotational);
-    std::printf("%s%s\n", column.c_str(), mm ? " (mm)" : unitOf(model, column).empty() ? "" : (" (" + unitOf(model, column) + ")").c_str());
+    // Moment arms about translations are in m per m (unit ""): never in mm.
+    const std::string unit = unitOf(t, column);
+    const bool mm = unit == "m";
+    std::printf("%s%s\n", column.c_str(), mm ? " (mm)" : unit.empty() ? "" : (" (" + unit + ")").c_str());
     for (const auto& a : grid.axes) std::printf("%10.10s", model.coordinates()[a.coordinate].name.c_str());
     for (int m : muscles) std::printf(" %10.10s", model.muscleName(m).c_str());
     std::printf("\n");
     const size_t nm = muscles.size();
     for (size_t p = 0; p < grid.size(); ++p) {
-        for (const auto& a : grid.axes) std::printf("%10.2f", t.number(p * nm, 1 + a.coordinate));
-        for (size_t k = 0; k < nm; ++k) std::printf(" %10.2f", t.number(p * nm + k, col) * (mm ? 1000.0 : 1.0));
+        for (const auto& a : grid.axes) std::printf("%10.2f", t.displayNumber(p * nm, 1 + a.coordinate));
+        for (size_t k = 0; k < nm; ++k) std::printf(" %10.2f", t.displayNumber(p * nm + k, col) * (mm ? 1000.0 : 1.0));
         std::printf("\n");
     }
 }
 
 // For each coordinate whose total moments are not all zero: the peak of each
-// total and the pose where it occurs.
+// total (its largest magnitude, findPeak) and the pose where it occurs.
 void printTotalsSummary(const Model& model, const PoseGrid& grid, const Table& totals) {
     std::printf("peak total moments over %zu poses (N m):\n", grid.size());
     for (const auto& c : model.coordinates()) {
         for (const char* kind : {"moment:", "active_moment:", "passive_moment:"}) {
             const int col = totals.findColumn(kind + c.name);
-            size_t best = 0;
-            for (size_t r = 1; r < totals.numRows(); ++r)
-                if (std::abs(totals.number(r, col)) > std::abs(totals.number(best, col))) best = r;
-            if (totals.numRows() == 0 || totals.number(best, col) == 0.0) continue;
-            std::printf("  %-36s %9.2f at", (kind + c.name).c_str(), totals.number(best, col));
+            const auto peak = findPeak(totals, col, PeakKind::LargestMagnitude);
+            if (!peak || peak->value == 0.0) continue;
+            std::printf("  %-36s %9.2f at", (kind + c.name).c_str(), totals.displayNumber(peak->row, col));
             for (const auto& a : grid.axes) {
                 const auto& ac = model.coordinates()[a.coordinate];
-                std::printf(" %s = %.4g %s", ac.name.c_str(), totals.number(best, 1 + a.coordinate),
+                std::printf(" %s = %.4g %s", ac.name.c_str(), totals.displayNumber(peak->row, 1 + a.coordinate),
                             displayUnit(ac.motion));
             }
             std::printf("\n");
@@ -134,8 +120,6 @@ int runSweep(const SweepOptions& o) {
         plot.xColumn = x;
         plot.yColumn = o.plotY;
         plot.seriesColumn = "muscle";
-        plot.xLabel = labelOf(*model, x);
-        plot.yLabel = labelOf(*model, o.plotY);
         plot.total = o.plotTotal;
     }
 
@@ -147,6 +131,8 @@ int runSweep(const SweepOptions& o) {
     const MuscleSweep result = sweepMuscles(*model, grid, muscles, options);
     if (plotter && result.muscles.findColumn(o.plotY) < 0)
         throw ModelError(SourceLocation{}, "", "--y: no column '" + o.plotY + "' in the sweep output");
+    plot.xLabel = labelOf(result.muscles, plot.xColumn);
+    plot.yLabel = labelOf(result.muscles, plot.yColumn);
 
     if (!o.print.empty()) printPivot(*model, grid, muscles, result.muscles, o.print);
     OutputSet outputs;  // all files or none
