@@ -99,11 +99,11 @@ std::vector<std::vector<double>> posesOf(const Model& model, const MotionTable& 
 // MuscleAnalysis layout: one table per quantity, time then one column per muscle.
 Table quantityTable(const Table& t, const std::string& column, const std::vector<int>& muscles, const Model& model,
                     size_t frames) {
-    Table q;
-    q.addNumberColumn("time");
-    for (int m : muscles) q.addNumberColumn(model.muscleName(m));
-    q.appendRows(frames);
     const int col = t.findColumn(column);
+    Table q;  // the units of the analysis, so that the writer shows radians in degrees
+    q.addNumberColumn("time", t.column(0).unit);
+    for (int m : muscles) q.addNumberColumn(model.muscleName(m), t.column(col).unit);
+    q.appendRows(frames);
     const size_t nm = muscles.size();
     for (size_t f = 0; f < frames; ++f) {
         q.set(f, 0, t.number(f * nm, 0));
