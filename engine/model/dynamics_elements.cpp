@@ -1,8 +1,6 @@
 #include "model/dynamics_elements.h"
 
 #include <cmath>
-#include <set>
-#include <tuple>
 
 #include "model/function_adapter.h"
 #include "spec/model_error.h"
@@ -45,7 +43,7 @@ JointMoment jointMoment(const DynamicsSpec& d, const ModelCoordinate& c, double 
 
 class PassiveJointForce final : public SimTK::Force::Custom::Implementation {
 public:
-    explicit PassiveJointForce(const Model::Impl& m) : m_(m) {}
+    explicit PassiveJointForce(const Skeleton& m) : m_(m) {}
     void calcForce(const SimTK::State& s, SimTK::Vector_<SimTK::SpatialVec>&, SimTK::Vector_<SimTK::Vec3>&,
                    SimTK::Vector& mobilityForces) const override {
         for (size_t c = 0; c < m_.coordinates.size(); ++c)
@@ -60,32 +58,7 @@ public:
     }
 
 private:
-    const Model::Impl& m_;
-};
-
-// A conditional path point enters or leaves the path where its coordinate
-// crosses a range end, and the path length jumps there. An event at each
-// crossing makes the integrator stop exactly at it and restart on the other
-// side, instead of shrinking its steps against the jump (and then, at the
-// smallest step, crossing it with an unseen error).
-class PathPointCrossing final : public SimTK::TriggeredEventHandler {
-public:
-    PathPointCrossing(const Model::Impl& m, int muscle, int point, bool upper)
-        : SimTK::TriggeredEventHandler(SimTK::Stage::Position), m_(m), muscle_(muscle), point_(point), upper_(upper) {
-        getTriggerInfo().setTriggerOnRisingSignTransition(true).setTriggerOnFallingSignTransition(true);
-    }
-    SimTK::Real getValue(const SimTK::State& s) const override {
-        if (static_cast<size_t>(muscle_) >= m_.paths.size()) return 1.0;  // the builder realizes before binding paths
-        const CompiledPathPoint& cp = m_.paths[muscle_].points[point_];
-        if (cp.activeCoordinate < 0) return 1.0;
-        return s.getQ()[m_.qIndex[cp.activeCoordinate]] - (upper_ ? cp.activeMax : cp.activeMin);
-    }
-    void handleEvent(SimTK::State&, SimTK::Real, bool& shouldTerminate) const override { shouldTerminate = false; }
-
-private:
-    const Model::Impl& m_;
-    int muscle_, point_;
-    bool upper_;
+    const Skeleton& m_;
 };
 
 // All of one mobilizer's coordinates follow functions of time.
@@ -107,23 +80,24 @@ private:
     std::vector<std::shared_ptr<const ScalarFunction>> q_;
 };
 
+// Forward dynamics of a moving joint whose whole subtree is massless is
+// undefined: Simbody's accelerations come out NaN without an exception.
+void refuseMasslessMovingSubtrees(const ModelSpec& spec) {
+    DiagnosticList problems;
+    for (const JointSpec* j : masslessMovingJoints(spec))
+        problems.add(j->where, "joint '" + j->name + "'",
+                     "moves segment '" + j->child + "', which has no mass and carries nothing with mass: forward "
+                     "dynamics would be undefined (NaN accelerations). Give it mass, or lock or weld the joint");
+    problems.throwIfAny();
+}
+
 }  // namespace
 
-void addDynamicsElements(Model::Impl& m, const ModelOptions& options) {
+void addDynamicsElements(Skeleton& m, const ModelOptions& options) {
     const ModelSpec& spec = m.spec;
+    refuseMasslessMovingSubtrees(spec);
     SimTK::Force::Gravity(m.forces, m.matter, SimTK::Vec3(spec.gravity[0], spec.gravity[1], spec.gravity[2]));
     SimTK::Force::Custom(m.forces, new PassiveJointForce(m));
-
-    // One event per distinct (coordinate, range) of the conditional points.
-    std::set<std::tuple<std::string, double, double>> seen;
-    for (size_t i = 0; i < spec.muscles.size(); ++i)
-        for (size_t k = 0; k < spec.muscles[i].path.size(); ++k) {
-            const PathPointSpec& p = spec.muscles[i].path[k];
-            if (p.kind != PathPointKind::Conditional || !seen.insert({p.coordinate, p.rangeMin, p.rangeMax}).second)
-                continue;
-            for (bool upper : {false, true})
-                m.system.addEventHandler(new PathPointCrossing(m, static_cast<int>(i), static_cast<int>(k), upper));
-        }
 
     // Prescribed coordinates, and locked ones (held at their default value
     // unless prescribed): a Motion where a mobilizer is driven whole (exact:
@@ -167,7 +141,7 @@ void addDynamicsElements(Model::Impl& m, const ModelOptions& options) {
     }
 }
 
-std::vector<double> prescribedForces(const Model::Impl& m, const SimTK::State& s) {
+std::vector<double> prescribedForces(const Skeleton& m, const SimTK::State& s) {
     SimTK::Vector motion;
     m.matter.findMotionForces(s, motion);
     std::vector<double> out;
@@ -186,7 +160,7 @@ std::vector<double> prescribedForces(const Model::Impl& m, const SimTK::State& s
     return out;
 }
 
-std::vector<double> passiveJointMoments(const Model::Impl& m, const SimTK::State& s) {
+std::vector<double> passiveJointMoments(const Skeleton& m, const SimTK::State& s) {
     std::vector<double> out;
     for (size_t c = 0; c < m.coordinates.size(); ++c)
         out.push_back(
@@ -194,7 +168,7 @@ std::vector<double> passiveJointMoments(const Model::Impl& m, const SimTK::State
     return out;
 }
 
-void passiveJointSlopes(const Model::Impl& m, const SimTK::State& s, std::vector<double>& stiffness,
+void passiveJointSlopes(const Skeleton& m, const SimTK::State& s, std::vector<double>& stiffness,
                         std::vector<double>& damping) {
     const size_t n = m.coordinates.size();
     stiffness.resize(n);

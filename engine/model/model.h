@@ -3,13 +3,17 @@
 // Everything that changes per evaluation (pose, caches) lives in a workspace
 // with its own SimTK::State (engine/path/geometry_workspace.h), so one Model can
 // be evaluated by many threads at once. Simbody stays behind Model::Impl.
+//
+// Declared on the floor `model`, which builds its skeleton (model/skeleton.h);
+// constructed by the assembly (engine/assembly/model.cpp), which attaches the
+// paths and muscles of the floors above to that skeleton.
 #pragma once
 
+#include <functional>
+#include <map>
 #include <memory>
 #include <string>
 #include <vector>
-
-#include <map>
 
 #include "math/scalar_function.h"
 #include "spec/model_spec.h"
@@ -28,10 +32,15 @@ struct ModelCoordinate {
 };
 
 class MuscleModel;
+class MuscleModelFactory;
+
+/// Finds the factory of the muscle model named by a MuscleSpec::model; throws
+/// (a std::exception whose message names the known models) when there is none.
+using MuscleModelLookup = std::function<const MuscleModelFactory&(const std::string& model)>;
 
 struct ModelOptions {
-    /// Create each muscle's force model (through the registry: the muscle-model
-    /// plugins must be loaded) and add it to the system as a force element.
+    /// Create each muscle's force model (with `muscleModels`) and add it to the
+    /// system as a force element.
     bool muscleForces = false;
     /// Use every muscle's rigid-tendon variant.
     bool rigidTendon = false;
@@ -52,12 +61,17 @@ struct ModelOptions {
     /// Independent coordinates driven as q(t) (rad or m), by name, with dynamics
     /// (locked coordinates are held at their defaults in any case).
     std::map<std::string, std::shared_ptr<const ScalarFunction>> prescribed;
+    /// Where muscle models come from, with muscleForces. Empty: the plugin
+    /// registry's muscle models (PluginRegistry::muscleModel; the plugins must be
+    /// loaded), chosen by the Model constructor, never by the builder steps.
+    MuscleModelLookup muscleModels;
 };
 
 class Model {
 public:
-    /// Validates and builds. Throws ModelError naming the element on anything
-    /// the builder cannot represent.
+    /// Validates and builds (engine/assembly/model.cpp). Throws ModelError
+    /// naming the element on anything the builder cannot represent, or on a
+    /// muscle model that `options.muscleModels` does not know.
     explicit Model(ModelSpec spec, ModelOptions options = {});
     ~Model();
     Model(const Model&) = delete;

@@ -109,15 +109,14 @@ double GeometryWorkspace::lengthAndMomentArms(int muscle, double* momentArms) co
         const Vec3& g = w.g[i];
         const ActivePoint& p = pts[i];
         const Vec3 moment = p.p_G % g;
-        const uint64_t depends = w.m.dependsOn[p.body];
+        const IndexSet& depends = w.m.dependsOn[p.body];
         for (int c : spanned) {
-            if (!((depends >> c) & 1)) continue;
+            if (!depends.contains(c)) continue;
             const double* S = &w.screw[c * 6];
             w.dLdq[c] += moment[0] * S[0] + moment[1] * S[1] + moment[2] * S[2] + g[0] * S[3] + g[1] * S[4] +
                          g[2] * S[5];
         }
-        for (uint64_t f = w.m.followersMoving[p.body]; f; f &= f - 1) {
-            const int i = __builtin_ctzll(f);
+        for (const int i : w.m.followersMoving[p.body]) {
             const double* S = &w.followerScrew[i * 6];
             w.dLdq[w.m.followers[i].coordinate] += moment[0] * S[0] + moment[1] * S[1] + moment[2] * S[2] +
                                                    g[0] * S[3] + g[1] * S[4] + g[2] * S[5];

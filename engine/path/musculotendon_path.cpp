@@ -103,11 +103,11 @@ void compileMusculotendonPaths(Model::Impl& m) {
         // moment arms about such a coordinate are not zero (Rajagopal's
         // gastrocnemii about the hip and pelvis, up to 0.6 mm); they are kept.
         const bool rigidMotionCounts = path.numPathWraps > 1;
-        auto splitsPath = [&](const std::vector<uint64_t>& movedBits, int bit) {
+        auto splitsPath = [&](const std::vector<IndexSet>& movedBy, int index) {
             bool moved = false, still = false;
-            for (const auto& p : path.points) ((movedBits[p.body] >> bit) & 1 ? moved : still) = true;
+            for (const auto& p : path.points) (movedBy[p.body].contains(index) ? moved : still) = true;
             // A wrap surface's body carries tangent points.
-            for (const auto& w : path.wraps) ((movedBits[w.body] >> bit) & 1 ? moved : still) = true;
+            for (const auto& w : path.wraps) (movedBy[w.body].contains(index) ? moved : still) = true;
             return moved && (still || rigidMotionCounts);
         };
         std::vector<int> spanned;

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "math/scalar_function.h"
+#include "model/model.h"
 #include "model/simbody.h"
 #include "path/wrap_geometry.h"
 
@@ -51,5 +52,9 @@ struct MusculotendonPath {
     std::vector<CompiledWrap> wraps;     ///< applied in order
     int numPathWraps = 0;                ///< the muscle's wraps, inactive surfaces included (OpenSim counts them)
 };
+
+/// Binds every muscle's path points to bodies and computes which coordinates
+/// each muscle spans, into model.paths, model.spanned and model.muscleByName.
+void compileMusculotendonPaths(Model::Impl& model);
 
 }  // namespace sinew

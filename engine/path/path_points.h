@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "model/model_impl.h"
+#include "path/musculotendon_path.h"
 
 namespace sinew {
 
