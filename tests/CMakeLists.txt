@@ -19,6 +19,7 @@ function(sinew_add_test name label)
 endfunction()
 
 add_subdirectory(engine)
+add_subdirectory(layering)
 add_subdirectory(plugins)
 add_subdirectory(integration)
 add_subdirectory(validation)

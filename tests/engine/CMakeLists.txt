@@ -26,3 +26,4 @@ sinew_add_test(wrap_ellipsoid_test unit wrap_ellipsoid_test.cpp ../support/momen
                ../support/shortest_path_search.cpp)
 sinew_add_test(wrap_torus_test unit wrap_torus_test.cpp ../support/moment_arm_check.cpp
                ../support/shortest_path_search.cpp)
+sinew_add_test(long_chain_test unit long_chain_test.cpp ../support/moment_arm_check.cpp)
