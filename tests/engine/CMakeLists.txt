@@ -27,3 +27,4 @@ sinew_add_test(wrap_ellipsoid_test unit wrap_ellipsoid_test.cpp ../support/momen
 sinew_add_test(wrap_torus_test unit wrap_torus_test.cpp ../support/moment_arm_check.cpp
                ../support/shortest_path_search.cpp)
 sinew_add_test(long_chain_test unit long_chain_test.cpp ../support/moment_arm_check.cpp)
+sinew_add_test(model_assembly_test unit model_assembly_test.cpp test_models.cpp)

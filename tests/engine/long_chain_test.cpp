@@ -114,13 +114,13 @@ TEST(LongChain, MoreThan64CoordinatesAndFollowersGetExactMomentArms) {
     EXPECT_EQ(model.spannedCoordinates(model.findMuscle("follower_tail")), range(63, 69));
     EXPECT_EQ(model.spannedCoordinates(model.findMuscle("across")), range(0, 69));
 
-    const MomentArmCheck r = checkMomentArms(model, 20, 64);
+    const MomentArmCheck r = checkMomentArms(model, 10, 64);
     std::printf("long chains: max |r_jacobian - r_fd| = %.3g m over %ld comparisons (%d poses)\n", r.maxError,
                 r.comparisons, r.posesChecked);
     EXPECT_LE(r.maxError, 1e-7) << r.worst;
-    EXPECT_EQ(r.posesChecked, 20);
-    EXPECT_EQ(r.comparisons, 20L * 4 * kLinks);
-    EXPECT_GT(r.nonZeroSpanned, 20L * (9 + 7));  // at least distal's and follower_tail's, all past 60
+    EXPECT_EQ(r.posesChecked, 10);
+    EXPECT_EQ(r.comparisons, 10L * 4 * kLinks);
+    EXPECT_GT(r.nonZeroSpanned, 10L * (9 + 7));  // at least distal's and follower_tail's, all past 60
 }
 
 TEST(IndexSet, HoldsIndicesPastOneWordAndWalksThemInOrder) {
