@@ -85,7 +85,7 @@ Model::Model(ModelSpec spec, ModelOptions options) : impl_(std::make_unique<Impl
     buildSkeleton(m, options.dynamics);
     attachPaths(m);
     if (options.muscleForces || options.dynamics)
-        attachMuscles(m, options, options.muscleModels ? options.muscleModels : MuscleModelLookup(registeredMuscleModel));
+        attachMuscles(m, options, options.muscleModelFactory ? options.muscleModelFactory : MuscleModelLookup(registeredMuscleModel));
     if (options.dynamics) {
         addDynamicsElements(m, options);
         addPathPointEvents(m);

@@ -39,15 +39,16 @@ class MuscleModelFactory;
 using MuscleModelLookup = std::function<const MuscleModelFactory&(const std::string& model)>;
 
 struct ModelOptions {
-    /// Create each muscle's force model (with `muscleModels`) and add it to the
-    /// system as a force element.
+    /// Create each muscle's force model (with `muscleModelFactory`) and add it to
+    /// the system as a force element.
     bool muscleForces = false;
     /// Use every muscle's rigid-tendon variant.
     bool rigidTendon = false;
-    /// Build for forward dynamics (implies muscleForces; engine/model/dynamics_elements.h):
-    /// gravity, each muscle's activation and (compliant tendon) fiber length as
-    /// continuous states driven by `excitations`, the passive joint structures of
-    /// ModelSpec::dynamics, and an event at each conditional path point's range ends.
+    /// Build for forward dynamics (implies muscleForces; engine/model/dynamics_elements.h,
+    /// engine/assembly/path_point_events.h): gravity, each muscle's activation and
+    /// (compliant tendon) fiber length as continuous states driven by `excitations`,
+    /// the passive joint structures of ModelSpec::dynamics, and an event at each
+    /// conditional path point's range ends.
     bool dynamics = false;
     /// With dynamics, muscles whose tendon slack length is below this many
     /// optimal fiber lengths get the rigid-tendon variant: such tendons stretch
@@ -64,14 +65,14 @@ struct ModelOptions {
     /// Where muscle models come from, with muscleForces. Empty: the plugin
     /// registry's muscle models (PluginRegistry::muscleModel; the plugins must be
     /// loaded), chosen by the Model constructor, never by the builder steps.
-    MuscleModelLookup muscleModels;
+    MuscleModelLookup muscleModelFactory;
 };
 
 class Model {
 public:
     /// Validates and builds (engine/assembly/model.cpp). Throws ModelError
     /// naming the element on anything the builder cannot represent, or on a
-    /// muscle model that `options.muscleModels` does not know.
+    /// muscle model that `options.muscleModelFactory` does not know.
     explicit Model(ModelSpec spec, ModelOptions options = {});
     ~Model();
     Model(const Model&) = delete;

@@ -1,5 +1,5 @@
 // The assembly of a Model (engine/assembly/model.cpp): muscle models come from
-// the lookup ModelOptions::muscleModels passes in, and only a Model built
+// the lookup ModelOptions::muscleModelFactory passes in, and only a Model built
 // without one takes the plugin registry's.
 #include <gtest/gtest.h>
 
@@ -55,7 +55,7 @@ TEST(ModelAssembly, MuscleModelsComeFromTheLookupTheOptionsPass) {
     std::vector<std::string> asked;
     ModelOptions options;
     options.muscleForces = true;
-    options.muscleModels = [&](const std::string& name) -> const MuscleModelFactory& {
+    options.muscleModelFactory = [&](const std::string& name) -> const MuscleModelFactory& {
         asked.push_back(name);
         return factory;
     };
@@ -69,7 +69,7 @@ TEST(ModelAssembly, MuscleModelsComeFromTheLookupTheOptionsPass) {
 TEST(ModelAssembly, AMuscleModelTheLookupDoesNotKnowNamesFileLineAndMuscle) {
     ModelOptions options;
     options.muscleForces = true;
-    options.muscleModels = [](const std::string& name) -> const MuscleModelFactory& {
+    options.muscleModelFactory = [](const std::string& name) -> const MuscleModelFactory& {
         throw std::out_of_range("no muscle model '" + name + "' (known: constant_tension)");
     };
     try {
@@ -85,7 +85,7 @@ TEST(ModelAssembly, AMuscleModelTheLookupDoesNotKnowNamesFileLineAndMuscle) {
 
 TEST(ModelAssembly, WithoutMuscleForcesNoLookupIsAsked) {
     ModelOptions options;
-    options.muscleModels = [](const std::string&) -> const MuscleModelFactory& {
+    options.muscleModelFactory = [](const std::string&) -> const MuscleModelFactory& {
         throw std::logic_error("asked for a muscle model without muscleForces");
     };
     const Model model(armWithModel("hill_type"), options);
