@@ -30,3 +30,5 @@ sinew_add_test(wrap_torus_test unit wrap_torus_test.cpp ../support/moment_arm_ch
 sinew_add_test(muscle_state_test unit muscle_state_test.cpp ../support/plugins.cpp)
 add_dependencies(muscle_state_test sinew_plugin_yaml sinew_plugin_zajac)
 sinew_add_test(table_test unit table_test.cpp)
+sinew_add_test(long_chain_test unit long_chain_test.cpp ../support/moment_arm_check.cpp)
+sinew_add_test(model_assembly_test unit model_assembly_test.cpp test_models.cpp)
