@@ -6,6 +6,7 @@
 #include <fstream>
 #include <set>
 
+#include "spec/diagnostics.h"
 #include "spec/model_error.h"
 
 namespace sinew {
@@ -53,7 +54,7 @@ bool parseDouble(const std::string& s, double& v) {
 
 }  // namespace
 
-MotionTable readMotionFile(const std::string& path) {
+MotionTable readMotionFile(const std::string& path, const DiagnosticPolicy& diagnostics) {
     std::ifstream in(path);
     if (!in) throw ModelError({path, 0}, "", "cannot open the motion file");
     MotionTable m;
@@ -143,9 +144,12 @@ MotionTable readMotionFile(const std::string& path) {
     if (m.rows.empty()) fail("no rows of data");
     const auto disagree = [&](int line, const char* key, long header, size_t data, const char* what) {
         if (header < 0 || static_cast<size_t>(header) == data) return;
-        m.warnings.push_back(path + ":" + std::to_string(line) + ": the header says " + key + "=" +
-                             std::to_string(header) + " but the file has " + std::to_string(data) + " " + what +
-                             " (OpenSim would trust the header; Sinew reads all " + std::to_string(data) + ")");
+        const Diagnostic d{{path, line}, "",
+                           std::string("the header says ") + key + "=" + std::to_string(header) + " but the file has " +
+                               std::to_string(data) + " " + what + " (OpenSim would trust the header; Sinew reads all " +
+                               std::to_string(data) + ")"};
+        m.warnings.push_back(d.str());
+        diagnostics.warning(d);
     };
     disagree(headerRowsLine, "nRows", headerRows, m.rows.size(), "rows of data");
     disagree(headerColumnsLine, "nColumns", headerColumns, labels.size(), "columns (time included)");

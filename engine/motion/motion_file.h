@@ -15,6 +15,8 @@
 #include <string>
 #include <vector>
 
+#include "spec/diagnostics.h"
+
 namespace sinew {
 
 /// A motion read from a file: values exactly as written (no unit conversion).
@@ -28,7 +30,8 @@ struct MotionTable {
     std::vector<int> lines;                     ///< lines[i]: line (from 1) of row i, for messages
     /// What the reader noticed but read past, each naming the file and line:
     /// a header `nRows` or `nColumns` that disagrees with the data (OpenSim's
-    /// Storage trusts the header; Sinew reads the data and says so). Tools print these.
+    /// Storage trusts the header; Sinew reads the data and says so). The text
+    /// (Diagnostic::str()) of the warnings given to readMotionFile's policy.
     std::vector<std::string> warnings;
 };
 
@@ -36,8 +39,9 @@ struct MotionTable {
 /// @throws ModelError naming file and line: unreadable file, no `endheader`, no
 /// time column, a row of the wrong width, a value that is not a number, time
 /// going backwards, duplicate labels. A header count that disagrees with the
-/// data is a warning (MotionTable::warnings), not an error.
-MotionTable readMotionFile(const std::string& path);
+/// data is a warning (to `diagnostics`, and kept in MotionTable::warnings), not
+/// an error.
+MotionTable readMotionFile(const std::string& path, const DiagnosticPolicy& diagnostics = {});
 
 /// The coordinate a column label holds the value of: a plain label is itself
 /// (`knee_angle_r`); a path label `/jointset/knee_r/knee_angle_r/value` gives

@@ -1,7 +1,6 @@
 #include "plugin/registry.h"
 
 #include <algorithm>
-#include <iostream>
 #include <cstdlib>
 #include <dirent.h>
 #include <dlfcn.h>
@@ -22,12 +21,13 @@ const char* toString(PluginKind kind) {
     return "?";
 }
 
-void ImportOptions::warn(const std::string& message) const {
-    if (warning)
-        warning(message);
-    else
-        std::cerr << "warning: " << message << '\n';
+DiagnosticPolicy ImportOptions::policy() const {
+    DiagnosticPolicy p = diagnostics;
+    if (warning) p.setActionForWarnings([sink = warning](const Diagnostic& d) { sink(d.str()); });
+    return p;
 }
+
+void ImportOptions::warn(const Diagnostic& d) const { policy().warning(d); }
 
 ModelSpec ModelImporter::readOverlay(const std::string& path, ModelSpec, const ImportOptions&) const {
     throw PluginError("'" + path + "' cannot be a muscle overlay: its format has no overlays (use a .yaml file)");

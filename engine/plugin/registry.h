@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "muscle/muscle_model.h"
+#include "spec/diagnostics.h"
 #include "spec/model_spec.h"
 
 namespace sinew {
@@ -32,11 +33,20 @@ struct ImportOptions {
     /// Join the root segment to ground with a free (6-dof) joint instead of a
     /// weld: for formats whose root has no joint to ground (URDF). `--floating-base`.
     bool floatingBase = false;
-    /// Receives each warning of the import (a parser's own warnings, something
-    /// dropped). Empty: written to stderr as "warning: MESSAGE".
+    /// Where each warning of the import goes (a parser's own warnings,
+    /// something dropped), with file, line and element. By default written to
+    /// stderr as "warning: FILE:LINE: ELEMENT: MESSAGE" (spec/diagnostics.h).
+    DiagnosticPolicy diagnostics;
+    /// Older form of a warning sink: when set, each warning's text
+    /// (Diagnostic::str()) goes here instead of to `diagnostics`' warning action.
+    /// Prefer `diagnostics.setActionForWarnings`.
     std::function<void(const std::string&)> warning;
 
-    void warn(const std::string& message) const;
+    /// The policy readers report to: `diagnostics`, its warnings sent to
+    /// `warning` when that is set.
+    DiagnosticPolicy policy() const;
+    /// policy().warning(d).
+    void warn(const Diagnostic& d) const;
 };
 
 /// Reads (and optionally writes) a model file format, chosen by file extension.

@@ -1,5 +1,4 @@
 #include <cstring>
-#include <iostream>
 #include <memory>
 #include <sstream>
 
@@ -100,16 +99,17 @@ void readBodies(Context& ctx, const XMLElement* model, Layout layout, ModelSpec&
         if (!hasPhysicalInertia(s)) {
             std::ostringstream values;
             for (size_t k = 0; k < s.inertia.size(); ++k) values << (k ? " " : "") << s.inertia[k];
-            ctx.warn("line " + std::to_string(s.where.line) + ": " + element + ": inertia is not physical (Ixx Iyy "
-                     "Izz Ixy Ixz Iyz: " + values.str() + "): " + inertiaProblem(s) + "; kinematic and static analyses "
-                     "use a point mass here, forward dynamics of this model is refused");
+            ctx.warn(s.where.line, element,
+                     "inertia is not physical (Ixx Iyy Izz Ixy Ixz Iyz: " + values.str() + "): " + inertiaProblem(s) +
+                         "; kinematic and static analyses use a point mass here, forward dynamics of this model is "
+                         "refused");
         }
         readMeshes(b, s);
         spec.segments.push_back(std::move(s));
     }
 }
 
-ModelSpec readModel(const std::string& path) {
+ModelSpec readModel(const std::string& path, const DiagnosticPolicy& diagnostics) {
     const XmlText xml = readXmlText(path, "OpenSim model");
     tinyxml2::XMLDocument doc;
     doc.Parse(xml.text.c_str(), xml.text.size());
@@ -122,7 +122,7 @@ ModelSpec readModel(const std::string& path) {
     if (doc.Error()) throw ModelError({path, doc.ErrorLineNum()}, "", std::string("malformed XML: ") + doc.ErrorName());
 
     Context ctx(path);
-    for (const Diagnostic& w : xml.warnings) ctx.warn("line " + std::to_string(w.where.line) + ": " + w.message);
+    for (const Diagnostic& w : xml.warnings) ctx.warn(w.where.line, w.element, w.message);
     const XMLElement* root = doc.RootElement();
     if (!root)
         throw ModelError({path, 1}, "",
@@ -137,7 +137,8 @@ ModelSpec readModel(const std::string& path) {
     // 4.x files (document version 30500 and later) have a JointSet and sockets.
     const Layout layout = child(model, "JointSet") ? Layout::Sockets : Layout::JointsInBodies;
     if (layout == Layout::Sockets && version > 0 && version < 30500)
-        ctx.warn("document version " + std::to_string(version) + " with a JointSet: read as the 4.x layout");
+        ctx.warn(root->GetLineNum(), "", "document version " + std::to_string(version) +
+                                             " with a JointSet: read as the 4.x layout");
 
     ModelSpec spec;
     spec.name = nameOf(model);
@@ -162,9 +163,9 @@ ModelSpec readModel(const std::string& path) {
         listNotImported(ctx, model, set);
     ctx.throwIfErrors();
 
-    spec.importWarnings = ctx.warnings();
     validateModelSpec(spec);
-    for (const auto& w : spec.importWarnings) std::cerr << "warning: " << path << ": " << w << '\n';
+    // Only a model that is read has its warnings reported, as before.
+    ctx.report(diagnostics, spec);
     return spec;
 }
 

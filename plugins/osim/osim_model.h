@@ -3,14 +3,17 @@
 
 #include <string>
 
+#include "spec/diagnostics.h"
 #include "spec/model_spec.h"
 
 namespace sinew::osim {
 
 /// Reads and validates an .osim file (4.x layout with sockets, or the 2.x/3.x
 /// layout with joints inside bodies). What is read but not used goes to
-/// ModelSpec::importWarnings (and to stderr, once).
+/// `diagnostics` (each with file, line and element, once the file is read) and
+/// to ModelSpec::importWarnings (as "line N: ELEMENT: MESSAGE"); nothing is
+/// written to stderr but by the policy.
 /// @throws ModelError with every problem found, each naming file, line and element.
-ModelSpec readModel(const std::string& path);
+ModelSpec readModel(const std::string& path, const DiagnosticPolicy& diagnostics = {});
 
 }  // namespace sinew::osim

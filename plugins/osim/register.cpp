@@ -9,6 +9,9 @@ namespace {
 class OsimModelImporter final : public sinew::ModelImporter {
 public:
     sinew::ModelSpec read(const std::string& path) const override { return sinew::osim::readModel(path); }
+    sinew::ModelSpec read(const std::string& path, const sinew::ImportOptions& options) const override {
+        return sinew::osim::readModel(path, options.policy());
+    }
 };
 
 }  // namespace

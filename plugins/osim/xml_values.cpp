@@ -7,15 +7,24 @@
 
 namespace sinew::osim {
 
-std::vector<std::string> Context::warnings() const {
-    std::vector<std::string> out;
+std::vector<Diagnostic> Context::warnings() const {
+    std::vector<Diagnostic> out;
     if (!notImported_.empty()) {
         std::string line = "not imported (Sinew has no counterpart yet): ";
         for (size_t i = 0; i < notImported_.size(); ++i) line += (i ? "; " : "") + notImported_[i];
-        out.push_back(line);
+        out.push_back({{file_, 0}, "", line});
     }
     out.insert(out.end(), warnings_.begin(), warnings_.end());
     return out;
+}
+
+void Context::report(const DiagnosticPolicy& diagnostics, ModelSpec& spec) const {
+    for (const Diagnostic& d : warnings()) {
+        std::string text = d.where.line > 0 ? "line " + std::to_string(d.where.line) + ": " : "";
+        if (!d.element.empty()) text += d.element + ": ";
+        spec.importWarnings.push_back(text + d.message);
+        diagnostics.warning(d);
+    }
 }
 
 std::string nameOf(const XMLElement* e) {

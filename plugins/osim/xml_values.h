@@ -6,6 +6,7 @@
 
 #include <tinyxml2.h>
 
+#include "spec/diagnostics.h"
 #include "spec/model_error.h"
 #include "spec/model_spec.h"
 
@@ -14,7 +15,8 @@ namespace sinew::osim {
 using tinyxml2::XMLElement;
 
 /// What the whole import shares: the file, the problems found so far, and the
-/// elements that were read but not carried over (reported once, as a warning).
+/// warnings to report once the file has been read (the elements read but not
+/// carried over go in one of them).
 class Context {
 public:
     explicit Context(std::string file) : file_(std::move(file)) {}
@@ -30,17 +32,24 @@ public:
     }
     /// Something read but not used, e.g. "ConstraintSet: WeldConstraint 'w'"; one warning lists all.
     void notImported(const std::string& what) { notImported_.push_back(what); }
-    /// A free-form warning line.
-    void warn(const std::string& line) { warnings_.push_back(line); }
+    /// A warning, reported by report() if the import succeeds. `line` 0: about the whole file.
+    void warn(int line, const std::string& element, const std::string& message) {
+        warnings_.push_back({{file_, line}, element, message});
+    }
+    void warn(const std::string& message) { warn(0, "", message); }
 
     void throwIfErrors() const { errors_.throwIfAny(); }
-    /// The warning lines, the not-imported list first.
-    std::vector<std::string> warnings() const;
+    /// The warnings, the not-imported list first.
+    std::vector<Diagnostic> warnings() const;
+    /// Hands every warning to `diagnostics` and lists it in spec.importWarnings
+    /// as "line N: ELEMENT: MESSAGE" (without the file, which the spec names).
+    void report(const DiagnosticPolicy& diagnostics, ModelSpec& spec) const;
 
 private:
     std::string file_;
     DiagnosticList errors_;
-    std::vector<std::string> notImported_, warnings_;
+    std::vector<std::string> notImported_;
+    std::vector<Diagnostic> warnings_;
 };
 
 /// "CustomJoint 'knee_r'": how messages name an element.

@@ -74,7 +74,7 @@ class Converter {
 public:
     Converter(const ::urdf::ModelInterface& model, const UrdfOutline& outline, const std::string& file,
               const ImportOptions& options)
-        : model_(model), outline_(outline), file_(file), options_(options) {}
+        : model_(model), outline_(outline), file_(file), options_(options), diagnostics_(options.policy()) {}
 
     ModelSpec convert() {
         ModelSpec spec;
@@ -106,7 +106,7 @@ private:
         if (!outline_.linkLine.count("ground")) return;
         const ::urdf::Link& link = *model_.getLink("ground");
         const SourceLocation where = outline_.link(file_, "ground");
-        const std::string at = where.file + ":" + std::to_string(where.line) + ": link 'ground': ";
+        const std::string element = "link 'ground'";
         if (root == "ground" && !options_.floatingBase) {
             rootIsGround_ = true;
             std::vector<std::string> unused;
@@ -117,16 +117,18 @@ private:
             for (size_t k = 0; k < unused.size(); ++k)
                 list += (k == 0 ? "" : k + 1 == unused.size() ? " and " : ", ") + unused[k];
             if (!unused.empty())
-                options_.warn(at + "the root link is taken as Sinew's ground frame; its " + list +
-                              (unused.size() == 1 ? " is" : " are") + " not used");
+                diagnostics_.warning(where, element,
+                                     "the root link is taken as Sinew's ground frame; its " + list +
+                                         (unused.size() == 1 ? " is" : " are") + " not used");
             return;
         }
         std::string name = "ground_link";
         for (int k = 2; outline_.linkLine.count(name); ++k) name = "ground_link_" + std::to_string(k);
         renamed_["ground"] = name;
-        options_.warn(at + "'ground' is Sinew's fixed frame, and this link is " +
-                      (root == "ground" ? std::string("the floating base") : "not the URDF's root") +
-                      ": it is read as segment '" + name + "'");
+        diagnostics_.warning(where, element,
+                             "'ground' is Sinew's fixed frame, and this link is " +
+                                 (root == "ground" ? std::string("the floating base") : "not the URDF's root") +
+                                 ": it is read as segment '" + name + "'");
     }
 
     // The segment a URDF link becomes.
@@ -153,17 +155,18 @@ private:
                 // Exporters write a placeholder inertia on frames they give no
                 // mass (the ODRI Bolt's feet); without mass it means nothing, and
                 // Simbody cannot hold it.
-                options_.warn(s.where.file + ":" + std::to_string(s.where.line) + ": link '" + link.name +
-                              "': has mass 0 and a non-zero inertia; the inertia is ignored");
+                diagnostics_.warning(s.where, "link '" + link.name + "'",
+                                     "has mass 0 and a non-zero inertia; the inertia is ignored");
                 s.inertia = {0, 0, 0, 0, 0, 0};
             }
             // Kinematics and static analyses do not need inertia; forward
             // dynamics does, and the builder refuses it then.
             if (!hasPhysicalInertia(s))
-                options_.warn(s.where.file + ":" + std::to_string(s.where.line) + ": link '" + link.name +
-                              "': inertia is not physical (ixx iyy izz ixy ixz iyz in link axes: " + numbers(s.inertia) +
-                              "): " + inertiaProblem(s) + "; kinematic and static analyses use a point mass here, "
-                              "forward dynamics of this model is refused");
+                diagnostics_.warning(s.where, "link '" + link.name + "'",
+                                     "inertia is not physical (ixx iyy izz ixy ixz iyz in link axes: " +
+                                         numbers(s.inertia) + "): " + inertiaProblem(s) +
+                                         "; kinematic and static analyses use a point mass here, "
+                                         "forward dynamics of this model is refused");
         }
         for (const auto& visual : link.visual_array) {
             if (!visual || !visual->geometry || visual->geometry->type != ::urdf::Geometry::MESH) continue;
@@ -274,9 +277,9 @@ private:
         // such a mimic (joint_state_publisher skips fixed joints before it reads
         // <mimic>; KDL's parser makes them rigid): so does Sinew, with a warning.
         if (uj.mimic && uj.type == ::urdf::Joint::FIXED)
-            options_.warn(j.where.file + ":" + std::to_string(j.where.line) + ": joint '" + uj.name +
-                          "': a fixed joint has no coordinate to couple: its <mimic joint=\"" +
-                          uj.mimic->joint_name + "\"/> is ignored");
+            diagnostics_.warning(j.where, "joint '" + uj.name + "'",
+                                 "a fixed joint has no coordinate to couple: its <mimic joint=\"" +
+                                     uj.mimic->joint_name + "\"/> is ignored");
         else if (uj.mimic)
             addMimic(uj, j, spec);
         spec.joints.push_back(std::move(j));
@@ -337,16 +340,18 @@ private:
     // another joint is fine: the builder makes it a driven frame, without a body.
     void checkDynamics(const ModelSpec& spec) {
         for (const JointSpec* j : masslessMovingJoints(spec))
-            options_.warn(j->where.file + ":" + std::to_string(j->where.line) + ": joint '" + j->name +
-                          "': moves link '" + j->child + "', which has no mass and carries nothing with mass: its "
-                          "acceleration would be undefined (NaN), so forward dynamics of this model is refused. "
-                          "Give link '" + j->child + "' an <inertial> with mass, or make the joint fixed");
+            diagnostics_.warning(j->where, "joint '" + j->name + "'",
+                                 "moves link '" + j->child + "', which has no mass and carries nothing with mass: its "
+                                 "acceleration would be undefined (NaN), so forward dynamics of this model is "
+                                 "refused. Give link '" + j->child + "' an <inertial> with mass, or make the joint "
+                                 "fixed");
     }
 
     const ::urdf::ModelInterface& model_;
     const UrdfOutline& outline_;
     std::string file_;
     const ImportOptions& options_;
+    const DiagnosticPolicy diagnostics_;
     DiagnosticList problems_;
     bool rootIsGround_ = false;               // the root link "ground" is Sinew's ground
     std::map<std::string, std::string> renamed_;  // URDF link -> segment
@@ -355,8 +360,9 @@ private:
 }  // namespace
 
 ModelSpec readUrdf(const std::string& path, const ImportOptions& options) {
+    const DiagnosticPolicy diagnostics = options.policy();
     const XmlText xml = readXmlText(path, "URDF");
-    for (const Diagnostic& w : xml.warnings) options.warn(w.str());
+    for (const Diagnostic& w : xml.warnings) diagnostics.warning(w);
     const std::string& text = xml.text;
     DiagnosticList problems;
     const UrdfOutline outline = outlineUrdf(text, path, problems);
@@ -374,13 +380,13 @@ ModelSpec readUrdf(const std::string& path, const ImportOptions& options) {
         if (m.error)
             errors.push_back({SourceLocation{path, 0}, "urdfdom", m.text});
         else
-            options.warn(path + ": urdfdom: " + m.text);
+            diagnostics.warning(SourceLocation{path, 0}, "urdfdom", m.text);
     }
     if (!model) {
         if (errors.empty()) errors.push_back({SourceLocation{path, 0}, "urdfdom", "could not read the file"});
         throw ModelError(errors);
     }
-    for (const auto& e : errors) options.warn(e.str());
+    for (const auto& e : errors) diagnostics.warning(e);
 
     ModelSpec spec = Converter(*model, outline, path, options).convert();
     validateModelSpec(spec);

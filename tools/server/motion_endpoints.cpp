@@ -12,7 +12,9 @@ namespace sinew::server {
 namespace {
 constexpr size_t kMaxFrames = 200000;
 
-Json motionJson(const Model& model, const MotionTable& table) {
+// `warnings`: the reader's, as text with `shownName` for the file read.
+Json motionJson(const Model& model, const MotionTable& table, const std::vector<Diagnostic>& warnings,
+                const std::string& shownName) {
     if (table.time.size() > kMaxFrames) throw badRequest("motion: more than 200000 frames");
     Json coordinates = Json::object(), ignored = Json::array(), outOfRange = Json::array();
     for (size_t j = 0; j < table.labels.size(); ++j) {
@@ -37,8 +39,13 @@ Json motionJson(const Model& model, const MotionTable& table) {
         // Kept as recorded; a pose outside a clamped range is refused, so the player must clamp.
         if (outside) outOfRange.push_back(name);
     }
+    Json said = Json::array();
+    for (Diagnostic d : warnings) {
+        if (d.where.file == table.file) d.where.file = shownName;
+        said.push_back(d.str());
+    }
     return {{"time", table.time}, {"coordinates", coordinates}, {"ignored", ignored}, {"out_of_range", outOfRange},
-            {"units", {{"time", "s"}, {"rotations", "deg"}, {"translations", "m"}}}};
+            {"warnings", said}, {"units", {{"time", "s"}, {"rotations", "deg"}, {"translations", "m"}}}};
 }
 }  // namespace
 
@@ -50,10 +57,11 @@ void addMotionEndpoints(ServerState& state) {
         const auto files = motionFiles(state);
         auto it = std::find_if(files.begin(), files.end(), [&](const auto& f) { return f.first == name; });
         if (it == files.end()) throw notFound("motion '" + name + "' is not among the model's motions");
-        const MotionTable table = readMotionFile(it->second);
+        std::vector<Diagnostic> warnings;  // this request's own: answered, not printed
+        const MotionTable table = readMotionFile(it->second, DiagnosticPolicy::collecting(warnings));
         auto s = requestSession(state, req);
         std::lock_guard<std::mutex> lock(s->mutex);
-        sendJson(res, motionJson(*s->model, table));
+        sendJson(res, motionJson(*s->model, table, warnings, name));
     }));
 
     state.http.Post("/api/motion", guarded([&state](const httplib::Request& req, httplib::Response& res) {
@@ -74,8 +82,9 @@ void addMotionEndpoints(ServerState& state) {
             if (!out) throw std::runtime_error("cannot write a temporary motion file");
         }
         MotionTable table;
+        std::vector<Diagnostic> warnings;
         try {
-            table = readMotionFile(path);
+            table = readMotionFile(path, DiagnosticPolicy::collecting(warnings));
         } catch (const std::exception& e) {
             // Messages name the temporary path: give the client's name instead.
             std::string message = e.what();
@@ -84,7 +93,7 @@ void addMotionEndpoints(ServerState& state) {
         }
         auto s = requestSession(state, req);
         std::lock_guard<std::mutex> lock(s->mutex);
-        sendJson(res, motionJson(*s->model, table));
+        sendJson(res, motionJson(*s->model, table, warnings, name));
     }));
 }
 

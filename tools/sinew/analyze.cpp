@@ -63,14 +63,14 @@ std::vector<std::vector<double>> posesOf(const Model& model, const MotionTable& 
         return names.size() > 8 ? s + ", ... (" + std::to_string(names.size()) + " in all)" : s;
     };
     if (!ignored.empty())
-        std::cerr << "warning: " << motion.file << ": columns that are not coordinates of the model are ignored: "
-                  << list(ignored) << '\n';
+        commandDiagnostics().warning(SourceLocation{motion.file, motion.labelLine}, "",
+                                     "columns that are not coordinates of the model are ignored: " + list(ignored));
     std::vector<std::string> missing;
     for (size_t c = 0; c < model.coordinates().size(); ++c)
         if (!given.count(static_cast<int>(c))) missing.push_back(model.coordinates()[c].name);
     if (!missing.empty())
-        std::cerr << "warning: " << motion.file << ": not in the motion, held at their defaults: " << list(missing)
-                  << '\n';
+        commandDiagnostics().warning(SourceLocation{motion.file, 0}, "",
+                                     "not in the motion, held at their defaults: " + list(missing));
 
     std::vector<std::vector<double>> poses;
     for (size_t i = 0; i < motion.rows.size(); ++i) {

@@ -17,6 +17,13 @@
 
 namespace sinew {
 
+const DiagnosticPolicy& commandDiagnostics() {
+    static const DiagnosticPolicy policy;  // immutable: prints each warning on stderr
+    return policy;
+}
+
+void warn(const std::string& message) { commandDiagnostics().warning(SourceLocation{}, "", message); }
+
 void addImportOptions(CLI::App* command, ModelSource& source) {
     command->add_flag("--floating-base", source.import.floatingBase,
                       "join the root segment to ground with a free 6-dof joint instead of a weld (URDF)");
@@ -91,16 +98,14 @@ std::unique_ptr<Model> loadModel(const std::string& argument, ModelOptions optio
         std::string names;
         for (size_t i = 0; i < missing.size() && i < 4; ++i) names += (i ? ", " : "") + missing[i];
         if (missing.size() > 4) names += ", ...";
-        std::cerr << "warning: " << missing.size() << " mesh file(s) not found (" << names
-                  << "); put them in the model's geometry/ folder or set SINEW_GEOMETRY_PATH\n";
+        warn(std::to_string(missing.size()) + " mesh file(s) not found (" + names +
+             "); put them in the model's geometry/ folder or set SINEW_GEOMETRY_PATH");
     }
     return std::make_unique<Model>(std::move(spec), options);
 }
 
 MotionTable readMotion(const std::string& path) {
-    MotionTable t = readMotionFile(path);
-    for (const auto& w : t.warnings) std::cerr << "warning: " << w << '\n';
-    return t;
+    return readMotionFile(path, commandDiagnostics());
 }
 
 namespace {

@@ -16,6 +16,13 @@ namespace sinew {
 /// Exit codes: 0 success, 1 model or input error, 2 usage error.
 enum ExitCode { kExitOk = 0, kExitInputError = 1, kExitUsageError = 2 };
 
+/// Where every command's warnings go: stderr, as "warning: FILE:LINE: ELEMENT:
+/// MESSAGE" (DiagnosticPolicy's default). Readers get it through ModelSource
+/// and readMotion; a command's own warnings use warn().
+const DiagnosticPolicy& commandDiagnostics();
+/// A warning of the command itself, about no file: "warning: MESSAGE".
+void warn(const std::string& message);
+
 /// How a command reads its model: import options and an optional muscle overlay.
 struct ModelSource {
     ImportOptions import;
@@ -54,7 +61,7 @@ ModelSpec loadModelSpec(const std::string& argument, const ModelSource& source =
 std::unique_ptr<Model> loadModel(const std::string& argument, ModelOptions options = {}, bool needMeshes = false,
                                  const ModelSource& source = {});
 
-/// Reads a motion file (readMotionFile) and prints its warnings on stderr.
+/// Reads a motion file (readMotionFile), its warnings to commandDiagnostics().
 MotionTable readMotion(const std::string& path);
 
 /// Refuses, before any work is done, outputs that cannot be written: a folder

@@ -118,7 +118,7 @@ int runSensitivity(const SensitivityCliOptions& o) {
     std::printf("wrote %zu rows (one per muscle) to %s\n", t.numRows(), o.out.c_str());
     if (plotter) std::printf("wrote plot to %s\n", o.plot.c_str());
     std::fflush(stdout);  // the warnings follow the summary they are about
-    for (const auto& w : result.warnings) std::cerr << "warning: " << w << '\n';
+    for (const auto& w : result.warnings) warn(w);
     return kExitOk;
 }
 }  // namespace

@@ -50,11 +50,10 @@ int runServe(const ServeOptions& o) {
     config.motionFiles = o.motions;
     ModelSpec spec = loadModelSpec(o.model);
     if (!isFolder(o.webRoot))
-        std::fprintf(stderr, "warning: no front end in %s (tools/setup builds it); serving the API only\n",
-                     o.webRoot.c_str());
+        warn("no front end in " + o.webRoot + " (tools/setup builds it); serving the API only");
     if (!isLoopback(o.host))
-        std::fprintf(stderr, "warning: listening on %s, not 127.0.0.1: anyone who can reach this machine can "
-                             "read and edit the model and write files to %s\n", o.host.c_str(), o.saveDir.c_str());
+        warn("listening on " + o.host + ", not 127.0.0.1: anyone who can reach this machine can read and edit the "
+             "model and write files to " + o.saveDir);
 
     // Ctrl-C and SIGTERM are taken by one thread, which stops the server; every
     // other thread (httplib's pool too) inherits the blocked mask.

@@ -163,7 +163,9 @@ int runSurgery(const SurgeryOptions& o) {
         checkOutputPaths({o.out + "/model.yaml", o.out + "/pre.csv", o.out + "/post.csv", o.out + "/comparison.csv",
                           o.out + "/moments.png"},
                          {modelFile, o.plan});
-    const ModelSpec preSpec = readModelFile(modelFile);
+    ImportOptions import;
+    import.diagnostics = commandDiagnostics();
+    const ModelSpec preSpec = readModelFile(modelFile, import);
     const SurgeryPlan plan = readSurgeryPlan(o.plan);
     ModelSpec postSpec = applySurgeryPlan(preSpec, plan);
     const Model pre(preSpec, ModelOptions{true, o.rigidTendon});
@@ -211,7 +213,7 @@ int runSurgery(const SurgeryOptions& o) {
             });
             plotted = true;
         } catch (const std::exception& e) {
-            std::fprintf(stderr, "warning: no plot: %s\n", e.what());
+            warn(std::string("no plot: ") + e.what());
         }
     }
     outputs.commit();
