@@ -8,13 +8,16 @@
 #include "model/model.h"
 #include "muscle/muscle_model.h"
 #include "path/geometry_workspace.h"
+#include "spec/model_error.h"
 
 namespace sinew {
 
 Table analyzeMotion(const Model& model, const std::vector<double>& times, const std::vector<std::vector<double>>& poses,
                     const std::vector<int>& muscles, const MotionAnalysisOptions& options) {
     const double a = options.activation;
-    if (!(a >= 0.0 && a <= 1.0)) throw std::invalid_argument("activation must lie in [0, 1]");
+    // A value the user chose: bad input, as the CLI and the server say it.
+    if (!(a >= 0.0 && a <= 1.0))
+        throw ModelError(SourceLocation{}, "", "activation must lie in [0, 1], got " + std::to_string(a));
     if (times.size() != poses.size()) throw std::invalid_argument("analyzeMotion: one time per frame");
     const auto& coords = model.coordinates();
     const size_t nc = coords.size(), nm = muscles.size();

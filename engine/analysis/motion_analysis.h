@@ -21,7 +21,8 @@ struct MotionAnalysisOptions {
 /// and, with options.forces, those of sweepMuscles (fiber_length ... moment:<c>).
 /// @param poses every independent coordinate per frame (rad or m), Model::coordinates() order
 /// @pre with forces, the model is built with ModelOptions::muscleForces.
-/// @throws std::invalid_argument for an activation outside [0, 1] or a frame of the wrong size.
+/// @throws ModelError for an activation outside [0, 1] (bad input); std::invalid_argument
+///         for a frame of the wrong size or not one time per frame (a caller's defect).
 Table analyzeMotion(const Model& model, const std::vector<double>& times, const std::vector<std::vector<double>>& poses,
                     const std::vector<int>& muscles, const MotionAnalysisOptions& options);
 

@@ -8,6 +8,7 @@
 #include "model/model.h"
 #include "muscle/muscle_model.h"
 #include "path/geometry_workspace.h"
+#include "spec/model_error.h"
 
 namespace sinew {
 
@@ -21,7 +22,9 @@ std::vector<std::string> muscleSweepColumns(const Model& model) {
 MuscleSweep sweepMuscles(const Model& model, const PoseGrid& grid, const std::vector<int>& muscles,
                          const MuscleSweepOptions& options) {
     const double a = options.activation;
-    if (!(a >= 0.0 && a <= 1.0)) throw std::invalid_argument("activation must lie in [0, 1]");
+    // A value the user chose: bad input, as the CLI and the server say it.
+    if (!(a >= 0.0 && a <= 1.0))
+        throw ModelError(SourceLocation{}, "", "activation must lie in [0, 1], got " + std::to_string(a));
     const auto& coords = model.coordinates();
     const size_t nc = coords.size();
     const size_t nm = muscles.size();

@@ -35,8 +35,8 @@ struct MuscleSweep {
     Table totals;
 };
 
-/// @pre model built with ModelOptions::muscleForces. Throws std::invalid_argument
-/// for an activation outside [0, 1].
+/// @pre model built with ModelOptions::muscleForces. Throws ModelError for an
+/// activation outside [0, 1] (bad input).
 MuscleSweep sweepMuscles(const Model& model, const PoseGrid& grid, const std::vector<int>& muscles,
                          const MuscleSweepOptions& options);
 

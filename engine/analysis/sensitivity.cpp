@@ -175,7 +175,7 @@ ModelSpec scaleMuscleParameter(const ModelSpec& spec, const std::vector<std::str
     return out;
 }
 
-ActiveForcePeak findActiveForcePeak(GeometryWorkspace& ws, const Model& forceModel, int muscle, int coordinate,
+ActiveForcePeak calcActiveForcePeak(GeometryWorkspace& ws, const Model& forceModel, int muscle, int coordinate,
                                     std::vector<double> pose, double from, double to) {
     if (!(std::isfinite(from) && std::isfinite(to) && from < to))
         throw ModelError(SourceLocation{}, "",
@@ -269,8 +269,8 @@ Sensitivity calcSensitivity(const Model& model, const SensitivityOptions& o) {
             const ModelCoordinate& c = coords[r.coordinate];
             const double from = o.customRange ? o.rangeFrom : c.rangeMin;
             const double to = o.customRange ? o.rangeTo : c.rangeMax;
-            r.before = findActiveForcePeak(ws, model, m, r.coordinate, base, from, to);
-            r.after = findActiveForcePeak(ws, changed, m, r.coordinate, base, from, to);
+            r.before = calcActiveForcePeak(ws, model, m, r.coordinate, base, from, to);
+            r.after = calcActiveForcePeak(ws, changed, m, r.coordinate, base, from, to);
             std::vector<double> q = base;
             q[r.coordinate] = r.before.angle;
             ws.setPose(q);

@@ -71,14 +71,14 @@ struct ActiveForcePeak {
     bool atRangeEnd = false;   ///< within 0.01 deg of `from` or `to`
 };
 
-/// Finds the peak over [from, to] (rad), the other coordinates at `pose`: a scan
+/// Computes the peak over [from, to] (rad), the other coordinates at `pose`: a scan
 /// at steps of at most 0.5 deg, then Brent's minimization (parabolic steps,
 /// golden-section fallback) of minus the force in the bracket around the best
 /// sample, to kSensitivitySearchTolerance. Lengths come from `workspace` (of a
 /// model with the same geometry as `forceModel`); forces from
 /// forceModel.muscleModel(muscle), so a model that differs only in muscle
 /// parameters can share the geometry of another.
-ActiveForcePeak findActiveForcePeak(GeometryWorkspace& workspace, const Model& forceModel, int muscle,
+ActiveForcePeak calcActiveForcePeak(GeometryWorkspace& workspace, const Model& forceModel, int muscle,
                                     int coordinate, std::vector<double> pose, double from, double to);
 
 /// Parses a relative change: "5%", "-5%", "+2.5 %" or a plain fraction "0.05"

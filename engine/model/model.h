@@ -75,6 +75,7 @@ public:
 
     int numMuscles() const;
     const std::string& muscleName(int muscle) const;
+    /// Index of the muscle (0 .. numMuscles()-1), or -1 if none has this name.
     int findMuscle(const std::string& name) const;
     /// Resolves a comma-separated list of muscle names, `group:NAME` and `all`,
     /// without duplicates, in model order. Throws ModelError for unknown names.

@@ -174,7 +174,7 @@ void MusculotendonForce::setStateDerivatives(const SimTK::State& state, double f
     if (!rigidTendon_) zdot[fiberZ_] = fiberVelocity;
 }
 
-const MuscleDynamics& MusculotendonForce::findDynamics(const SimTK::State& state) const {
+const MuscleDynamics& MusculotendonForce::getDynamics(const SimTK::State& state) const {
     return SimTK::Value<std::vector<MuscleDynamics>>::downcast(forces_.getCacheEntry(state, dynamicsCache_))
         .get()[muscle_];
 }

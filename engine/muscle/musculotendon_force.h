@@ -66,8 +66,9 @@ public:
     /// With dynamics: da/dt (and dlM/dt, given the fiber velocity found with the force) into zdot.
     void setStateDerivatives(const SimTK::State& state, double fiberVelocity, SimTK::Vector& zdot) const;
     /// With dynamics, the state realized to Dynamics: the muscle's state as the
-    /// force evaluation found it (no recomputation).
-    const MuscleDynamics& findDynamics(const SimTK::State& state) const;
+    /// force evaluation found it, read from the cache (no recomputation; a
+    /// `get`, as Simbody's getters of realized quantities).
+    const MuscleDynamics& getDynamics(const SimTK::State& state) const;
     /// d(da/dt)/da at the state (1/s): -1/tau of the active time constant.
     double calcActivationRateSlope(const SimTK::State& state) const;
     /// Simbody z indices of the activation and (hasFiberState()) fiber-length states.

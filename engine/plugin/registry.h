@@ -148,6 +148,7 @@ public:
     void add(PluginEntry entry);
 
     const std::vector<PluginEntry>& entries() const { return entries_; }
+    /// The entry of this kind and name, or nullptr.
     const PluginEntry* find(PluginKind kind, const std::string& name) const;
     /// The importer for this file's extension; throws PluginError naming the known ones.
     const ModelImporter& importerFor(const std::string& path) const;

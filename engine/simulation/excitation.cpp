@@ -6,6 +6,8 @@
 #include <stdexcept>
 #include <vector>
 
+#include "spec/model_error.h"
+
 namespace sinew {
 
 namespace {
@@ -65,7 +67,7 @@ std::vector<double> numbers(const std::string& text, const std::string& whole, c
             used = 0;
         }
         if (used == 0 || used != item.size() || !std::isfinite(v))
-            throw std::invalid_argument("excitation '" + whole + "': '" + item + "' is not a number");
+            throw ModelError(SourceLocation{}, "", "excitation '" + whole + "': '" + item + "' is not a number");
         out.push_back(v);
     }
     return out;
@@ -73,15 +75,15 @@ std::vector<double> numbers(const std::string& text, const std::string& whole, c
 
 void checkRange(double lo, double hi, const std::string& whole) {
     if (lo < 0 || hi > 1)
-        throw std::invalid_argument("excitation '" + whole + "' leaves [0, 1]");
+        throw ModelError(SourceLocation{}, "", "excitation '" + whole + "' leaves [0, 1]");
 }
 
 }  // namespace
 
 std::shared_ptr<const ScalarFunction> parseExcitation(const std::string& text) {
     const auto fail = [&](const std::string& why) {
-        return std::invalid_argument("excitation '" + text + "': " + why +
-                                     " (expected U, step:U0:U1@T or sin:MEAN:AMPLITUDE:HZ)");
+        return ModelError(SourceLocation{}, "",
+                          "excitation '" + text + "': " + why + " (expected U, step:U0:U1@T or sin:MEAN:AMPLITUDE:HZ)");
     };
     if (text.rfind("step:", 0) == 0) {
         const std::string rest = text.substr(5);

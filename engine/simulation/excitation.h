@@ -11,7 +11,7 @@ namespace sinew {
 /// Parses one excitation: "U" (constant), "step:U0:U1@T" (U0 before T s, U1
 /// from T on), or "sin:MEAN:AMPLITUDE:HZ" (MEAN + AMPLITUDE sin(2 pi HZ t)).
 /// Values outside [0, 1] are refused (a sinusoid's extremes included). Throws
-/// std::invalid_argument naming the text.
+/// ModelError (bad input) naming the text.
 std::shared_ptr<const ScalarFunction> parseExcitation(const std::string& text);
 
 /// u(t) by linear interpolation of samples (t strictly increasing), held

@@ -156,7 +156,7 @@ void RosenbrockIntegrator::buildJacobian() {
     bool posed = false;
     for (size_t i = 0; i < m_.muscleForces.size(); ++i) {
         const MusculotendonForce& f = *m_.muscleForces[i];
-        const double c = f.rigidTendon() ? f.findDynamics(s).tendonForcePerPathSpeed : 0.0;
+        const double c = f.rigidTendon() ? f.getDynamics(s).tendonForcePerPathSpeed : 0.0;
         if (!(c > 0)) continue;
         if (!posed) {
             std::vector<double> pose(m_.coordinates.size());
@@ -177,7 +177,7 @@ void RosenbrockIntegrator::buildJacobian() {
     std::fill(zSlope_.begin(), zSlope_.end(), 0.0);
     for (const MusculotendonForce* f : m_.muscleForces) {
         zSlope_[f->activationZ()] = f->calcActivationRateSlope(s);
-        if (f->hasFiberState()) zSlope_[f->fiberLengthZ()] = f->findDynamics(s).fiberVelocityPerFiberLength;
+        if (f->hasFiberState()) zSlope_[f->fiberLengthZ()] = f->getDynamics(s).fiberVelocityPerFiberLength;
     }
     factoredH_ = -1.0;
 }

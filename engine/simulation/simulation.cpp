@@ -382,7 +382,7 @@ private:
 IntegratorKind parseIntegrator(const std::string& name) {
     for (const auto& i : kIntegrators)
         if (name == i.name) return i.kind;
-    throw std::invalid_argument("unknown integrator '" + name + "' (expected one of: " + integratorNames() + ")");
+    throw ModelError(SourceLocation{}, "", "unknown integrator '" + name + "' (expected one of: " + integratorNames() + ")");
 }
 
 const char* integratorNames() {
@@ -392,15 +392,15 @@ const char* integratorNames() {
 SimulationResult simulate(const ModelSpec& spec, const SimulationOptions& o) {
     const SourceLocation file{spec.sourceFile, 0};
     if (!(o.duration > 0) || !std::isfinite(o.duration))
-        throw std::invalid_argument("duration must be finite and > 0 s");
+        throw ModelError(SourceLocation{}, "", "duration must be finite and > 0 s");
     if (!(o.reportInterval > 0) || !std::isfinite(o.reportInterval))
-        throw std::invalid_argument("report interval must be finite and > 0 s");
-    if (!(o.accuracy > 0 && o.accuracy < 1)) throw std::invalid_argument("accuracy must be in (0, 1)");
+        throw ModelError(SourceLocation{}, "", "report interval must be finite and > 0 s");
+    if (!(o.accuracy > 0 && o.accuracy < 1)) throw ModelError(SourceLocation{}, "", "accuracy must be in (0, 1)");
     if (o.duration / o.reportInterval + 1 > kMaxReportRows)
-        throw std::invalid_argument("a report interval of " + numberText(o.reportInterval) + " s over " +
-                                    numberText(o.duration) + " s gives more than " + std::to_string(kMaxReportRows) +
-                                    " rows; give a longer interval");
-    if (!(o.maxWallTime > 0)) throw std::invalid_argument("the wall-time limit must be > 0 s");
+        throw ModelError(SourceLocation{}, "",
+                         "a report interval of " + numberText(o.reportInterval) + " s over " + numberText(o.duration) +
+                             " s gives more than " + std::to_string(kMaxReportRows) + " rows; give a longer interval");
+    if (!(o.maxWallTime > 0)) throw ModelError(SourceLocation{}, "", "the wall-time limit must be > 0 s");
 
     ModelOptions mo;
     mo.muscleForces = true;

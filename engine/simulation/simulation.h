@@ -26,7 +26,7 @@ enum class IntegratorKind {
 };
 /// "rk-merson", "rk3", "rk-feldberg", "cpodes" (BDF, for stiff systems),
 /// "semi-explicit-euler2", "verlet", "rosenbrock" (ROS2, linearly implicit in
-/// the muscles' damping: rosenbrock_integrator.h); throws std::invalid_argument naming them.
+/// the muscles' damping: rosenbrock_integrator.h); throws ModelError naming them.
 IntegratorKind parseIntegrator(const std::string& name);
 const char* integratorNames();
 
@@ -98,8 +98,8 @@ struct SimulationResult {
 /// Builds the model for dynamics (muscle-model plugins must be loaded) and
 /// integrates it from the initial pose, with every muscle's fiber in isometric
 /// equilibrium at its initial activation (= its excitation at t = 0). Throws
-/// ModelError for bad names or an unreachable initial pose, std::invalid_argument
-/// for options out of range (more than kMaxReportRows rows); a run that diverges
+/// ModelError for bad names, an unreachable initial pose or options out of range
+/// (more than kMaxReportRows rows); a run that diverges
 /// or overruns maxWallTime returns completed = false with the rows before it.
 SimulationResult simulate(const ModelSpec& spec, const SimulationOptions& options);
 

@@ -1,6 +1,6 @@
 // ModelSpec: the plain-data description of a musculoskeletal model.
 //
-// Importers (plugins/yaml, later urdf and osim) fill a ModelSpec; the builder
+// Importers (plugins/yaml, plugins/urdf, plugins/osim) fill a ModelSpec; the builder
 // (engine/model) turns it into a Simbody system. Nothing here includes Simbody,
 // so every tool and plugin can use it cheaply. Everything is in SI units:
 // metres, kilograms, newtons, seconds, radians. Degrees appear only in files.
@@ -236,6 +236,7 @@ struct ModelSpec {
     /// example wrap surfaces an .osim file gives its muscles); not saved.
     std::vector<std::string> importWarnings;
 
+    /// The element with this name, or nullptr (find: cheap, never throws).
     const SegmentSpec* findSegment(const std::string& name) const;
     const MuscleSpec* findMuscle(const std::string& name) const;
     const WrapSurfaceSpec* findWrapSurface(const std::string& name) const;
@@ -260,6 +261,7 @@ struct MuscleParameterInfo {
 };
 /// max_isometric_force, optimal_fiber_length, tendon_slack_length, pennation_angle, ...
 const std::vector<MuscleParameterInfo>& knownMuscleParameters();
+/// The parameter with this name, or nullptr.
 const MuscleParameterInfo* findMuscleParameter(const std::string& name);
 
 }  // namespace sinew

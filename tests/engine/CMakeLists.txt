@@ -26,3 +26,5 @@ sinew_add_test(wrap_ellipsoid_test unit wrap_ellipsoid_test.cpp ../support/momen
                ../support/shortest_path_search.cpp)
 sinew_add_test(wrap_torus_test unit wrap_torus_test.cpp ../support/moment_arm_check.cpp
                ../support/shortest_path_search.cpp)
+sinew_add_test(diagnostics_test unit diagnostics_test.cpp ../support/plugins.cpp ../support/command.cpp)
+add_dependencies(diagnostics_test sinew_plugin_yaml sinew_plugin_zajac)

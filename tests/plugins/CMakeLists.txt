@@ -47,3 +47,7 @@ sinew_add_test(yaml_wrap_test unit yaml_wrap_test.cpp ../support/plugins.cpp ../
 add_dependencies(yaml_wrap_test sinew_plugin_yaml)
 sinew_add_test(osim_wrap_test unit osim_wrap_test.cpp ../support/plugins.cpp ../support/moment_arm_check.cpp)
 add_dependencies(osim_wrap_test sinew_plugin_osim sinew_plugin_thelen2003)
+if(TARGET sinew_plugin_urdf)
+  sinew_add_test(reader_diagnostics_test unit reader_diagnostics_test.cpp ../support/plugins.cpp ../support/command.cpp)
+  add_dependencies(reader_diagnostics_test sinew_plugin_osim sinew_plugin_urdf sinew_plugin_yaml)
+endif()

@@ -29,6 +29,10 @@ int main(int argc, char** argv) {
         app.exit(e);
         return kExitUsageError;
     }
+    // Bad input is a ModelError (or PluginError: a plugin that cannot load);
+    // std::invalid_argument is a defect of a caller, and a std::runtime_error a
+    // failure of the system (a disk full): all reach the user as "error: ..."
+    // with exit 1 (docs/architecture.md, "Diagnostics and errors").
     try {
         loadDefaultPlugins(pluginPath);
         return run();

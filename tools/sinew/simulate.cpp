@@ -76,7 +76,7 @@ void addExcitations(const Model& model, const std::vector<std::string>& items, S
         std::shared_ptr<const ScalarFunction> u;
         try {
             u = parseExcitation(text);
-        } catch (const std::invalid_argument& e) {
+        } catch (const ModelError& e) {
             throw ModelError(kCommandLine, "--excite " + target, e.what());
         }
         for (int m : model.selectMuscles(target)) options.excitations[model.muscleName(m)] = u;
@@ -215,7 +215,7 @@ int runSimulate(const SimulateOptions& o) {
     options.rigidTendonBelowRatio = o.rigidBelow;
     try {
         options.integrator = parseIntegrator(o.integrator);
-    } catch (const std::invalid_argument& e) {
+    } catch (const ModelError& e) {
         throw ModelError(kCommandLine, "--integrator", e.what());
     }
     if (!o.excitationFile.empty()) readExcitationFile(kinematics, o.excitationFile, options);
