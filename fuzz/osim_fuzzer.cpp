@@ -9,7 +9,7 @@ SINEW_FUZZ_TARGET(osim) {
     const std::string path = writeScratchFile("input.osim", data, size);
     return run([&] {
         ImportOptions options;
-        options.warning = [](const std::string&) {};
+        options.diagnostics = DiagnosticPolicy::quiet();
         Model model(readModelFile(path, options));
     });
 }

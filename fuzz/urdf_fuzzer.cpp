@@ -11,7 +11,7 @@ SINEW_FUZZ_TARGET(urdf) {
     return run([&] {
         ImportOptions options;
         options.floatingBase = size > 0 && (data[size - 1] & 1);
-        options.warning = [](const std::string&) {};
+        options.diagnostics = DiagnosticPolicy::quiet();
         Model model(readModelFile(path, options));
     });
 }

@@ -15,7 +15,7 @@ SINEW_FUZZ_TARGET(yaml_model) {
     const std::string path = writeScratchFile("input.yaml", data, size);
     return run([&] {
         ImportOptions options;
-        options.warning = [](const std::string&) {};
+        options.diagnostics = DiagnosticPolicy::quiet();
         ModelSpec spec = readModelFile(path, options);
         const std::string written = scratchFolder() + "/written.yaml";
         writeModelFile(spec, written);

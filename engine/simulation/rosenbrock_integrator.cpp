@@ -10,6 +10,7 @@
 #include "muscle/muscle_model.h"
 #include "muscle/musculotendon_force.h"
 #include "path/geometry_workspace.h"
+#include "spec/model_error.h"
 
 namespace sinew {
 
@@ -93,8 +94,9 @@ RosenbrockIntegrator::RosenbrockIntegrator(const Model& model, double accuracy)
     nu_ = m_.defaultState.getNU();
     nz_ = m_.defaultState.getNZ();
     if (nq_ != nu_)
-        throw std::invalid_argument("the rosenbrock integrator needs u = dq/dt for every mobilizer (nq = nu); use "
-                                    "rk-merson");
+        // The user's choice of integrator for this model: bad input, not a defect.
+        throw ModelError(SourceLocation{}, "",
+                         "the rosenbrock integrator needs u = dq/dt for every mobilizer (nq = nu); use rk-merson");
     constrained_ = m_.matter.getNumConstraints() > 0;
     std::vector<bool> prescribed(m_.coordinates.size(), false);
     for (const auto& p : m_.prescribed) prescribed[p.coordinate] = true;

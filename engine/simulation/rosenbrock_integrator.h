@@ -52,7 +52,7 @@ class GeometryWorkspace;
 class RosenbrockIntegrator {
 public:
     /// @param accuracy  relative accuracy, as Simbody's Integrator::setAccuracy.
-    /// Throws std::invalid_argument when some mobilizer has u != dq/dt (nq != nu).
+    /// Throws ModelError when some mobilizer has u != dq/dt (nq != nu).
     RosenbrockIntegrator(const Model& model, double accuracy);
     ~RosenbrockIntegrator();
 
