@@ -15,3 +15,5 @@ sinew_add_test(simulate_cli_test integration simulate_cli_test.cpp ../support/co
 add_dependencies(simulate_cli_test sinew)
 sinew_add_test(cli_options_test integration cli_options_test.cpp)
 target_link_libraries(cli_options_test PRIVATE sinew_commands)
+sinew_add_test(cli_diagnostics_test integration cli_diagnostics_test.cpp ../support/command.cpp)
+add_dependencies(cli_diagnostics_test sinew sinew_plugin_osim)
