@@ -5,6 +5,7 @@
 
 #include "model/model.h"
 #include "path/geometry_workspace.h"
+#include "spec/model_error.h"
 
 namespace sinew {
 
@@ -15,7 +16,10 @@ void calcMuscleState(const Model& model, const GeometryWorkspace& ws, int muscle
                                     std::to_string(model.numMuscles()) + ")");
     if (&ws.model() != &model) throw std::invalid_argument("calcMuscleState: the workspace belongs to another model");
     const double a = options.activation;
-    if (!(a >= 0.0 && a <= 1.0)) throw std::invalid_argument("activation must lie in [0, 1]");
+    // A bad activation is bad input (a user chose it), not a caller's mistake:
+    // a ModelError, as in sweepMuscles and analyzeMotion (docs/architecture.md).
+    if (!(a >= 0.0 && a <= 1.0))
+        throw ModelError(SourceLocation{}, "", "activation must lie in [0, 1], got " + std::to_string(a));
     const size_t nc = model.coordinates().size();
 
     if (options.momentArms) {

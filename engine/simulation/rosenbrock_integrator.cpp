@@ -10,6 +10,7 @@
 #include "muscle/muscle_model.h"
 #include "muscle/musculotendon_force.h"
 #include "path/geometry_workspace.h"
+#include "spec/model_error.h"
 
 namespace sinew {
 
@@ -93,8 +94,9 @@ RosenbrockIntegrator::RosenbrockIntegrator(const Model& model, double accuracy)
     nu_ = m_.defaultState.getNU();
     nz_ = m_.defaultState.getNZ();
     if (nq_ != nu_)
-        throw std::invalid_argument("the rosenbrock integrator needs u = dq/dt for every mobilizer (nq = nu); use "
-                                    "rk-merson");
+        // The user's choice of integrator for this model: bad input, not a defect.
+        throw ModelError(SourceLocation{}, "",
+                         "the rosenbrock integrator needs u = dq/dt for every mobilizer (nq = nu); use rk-merson");
     constrained_ = m_.matter.getNumConstraints() > 0;
     std::vector<bool> prescribed(m_.coordinates.size(), false);
     for (const auto& p : m_.prescribed) prescribed[p.coordinate] = true;
@@ -156,7 +158,7 @@ void RosenbrockIntegrator::buildJacobian() {
     bool posed = false;
     for (size_t i = 0; i < m_.muscleForces.size(); ++i) {
         const MusculotendonForce& f = *m_.muscleForces[i];
-        const double c = f.rigidTendon() ? f.findDynamics(s).tendonForcePerPathSpeed : 0.0;
+        const double c = f.rigidTendon() ? f.getDynamics(s).tendonForcePerPathSpeed : 0.0;
         if (!(c > 0)) continue;
         if (!posed) {
             std::vector<double> pose(m_.coordinates.size());
@@ -177,7 +179,7 @@ void RosenbrockIntegrator::buildJacobian() {
     std::fill(zSlope_.begin(), zSlope_.end(), 0.0);
     for (const MusculotendonForce* f : m_.muscleForces) {
         zSlope_[f->activationZ()] = f->calcActivationRateSlope(s);
-        if (f->hasFiberState()) zSlope_[f->fiberLengthZ()] = f->findDynamics(s).fiberVelocityPerFiberLength;
+        if (f->hasFiberState()) zSlope_[f->fiberLengthZ()] = f->getDynamics(s).fiberVelocityPerFiberLength;
     }
     factoredH_ = -1.0;
 }

@@ -12,6 +12,7 @@
 #include "analysis/muscle_sweep.h"
 #include "model/model.h"
 #include "path/geometry_workspace.h"
+#include "spec/model_error.h"
 #include "support/plugins.h"
 
 namespace sinew::test {
@@ -140,8 +141,13 @@ TEST(MuscleState, RefusesBadArguments) {
     EXPECT_NE(invalidArgumentOf([&] { calcMuscleState(m, ws, -1, {}); }).find("muscle index -1"), std::string::npos);
     MuscleStateOptions o;
     o.activation = 1.5;
-    EXPECT_NE(invalidArgumentOf([&] { calcMuscleState(m, ws, 0, o); }).find("activation must lie in [0, 1]"),
-              std::string::npos);
+    // A bad activation is bad input: a ModelError, as everywhere else.
+    try {
+        calcMuscleState(m, ws, 0, o);
+        ADD_FAILURE() << "activation 1.5 was accepted";
+    } catch (const ModelError& e) {
+        EXPECT_NE(std::string(e.what()).find("activation must lie in [0, 1], got 1.5"), std::string::npos) << e.what();
+    }
     const Model geometryOnly(delp1990Spec());
     GeometryWorkspace other(geometryOnly);
     other.setPose(geometryOnly.defaultPose());
