@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <functional>
 #include <limits>
+#include <memory>
 #include <set>
 #include <stdexcept>
 
@@ -177,10 +178,14 @@ ModelSpec scaleMuscleParameter(const ModelSpec& spec, const std::vector<std::str
 
 ActiveForcePeak findActiveForcePeak(GeometryWorkspace& ws, const Model& forceModel, int muscle, int coordinate,
                                     std::vector<double> pose, double from, double to) {
+    return findActiveForcePeak(ws, forceModel.muscleModel(muscle), muscle, coordinate, std::move(pose), from, to);
+}
+
+ActiveForcePeak findActiveForcePeak(GeometryWorkspace& ws, const MuscleModel& mm, int muscle, int coordinate,
+                                    std::vector<double> pose, double from, double to) {
     if (!(std::isfinite(from) && std::isfinite(to) && from < to))
         throw ModelError(SourceLocation{}, "",
                          "search range [" + degrees(from) + ", " + degrees(to) + "] deg is empty or not finite");
-    const MuscleModel& mm = forceModel.muscleModel(muscle);
     auto force = [&](double q) {
         pose[coordinate] = q;
         ws.setPose(pose);
@@ -236,18 +241,16 @@ Sensitivity calcSensitivity(const Model& model, const SensitivityOptions& o) {
     for (int m : o.muscles)
         if (m < 0 || m >= model.numMuscles()) throw std::invalid_argument("calcSensitivity: muscle index out of range");
 
-    // The changed model: the same geometry, the selected muscles' parameter
-    // scaled. Each muscle keeps the tendon variant it has in `model` (which may
-    // have been built with ModelOptions::rigidTendon).
+    // The changed muscles: the same geometry (so no new Model), the selected
+    // muscles' parameter scaled, each keeping the tendon variant it has in
+    // `model` (which may have been built with ModelOptions::rigidTendon):
+    // MuscleModel::withParameters precomputes only that muscle's force model.
     std::vector<std::string> names;
     for (int m : o.muscles) names.push_back(model.muscleName(m));
-    ModelSpec changedSpec = scaleMuscleParameter(model.spec(), names, o.parameter, o.change);
-    for (int m = 0; m < model.numMuscles(); ++m) {
-        auto it = std::find_if(changedSpec.muscles.begin(), changedSpec.muscles.end(),
-                               [&](const MuscleSpec& s) { return s.name == model.muscleName(m); });
-        if (it != changedSpec.muscles.end()) it->rigidTendon = model.muscleModel(m).rigidTendon();
-    }
-    const Model changed(std::move(changedSpec), ModelOptions{true, false});
+    const ModelSpec changedSpec = scaleMuscleParameter(model.spec(), names, o.parameter, o.change);
+    std::vector<std::unique_ptr<MuscleModel>> changed(model.numMuscles());
+    for (int m : o.muscles)
+        if (!changed[m]) changed[m] = model.muscleModel(m).withParameters(*changedSpec.findMuscle(model.muscleName(m)));
 
     struct Row {
         int coordinate = -1;
@@ -270,13 +273,13 @@ Sensitivity calcSensitivity(const Model& model, const SensitivityOptions& o) {
             const double from = o.customRange ? o.rangeFrom : c.rangeMin;
             const double to = o.customRange ? o.rangeTo : c.rangeMax;
             r.before = findActiveForcePeak(ws, model, m, r.coordinate, base, from, to);
-            r.after = findActiveForcePeak(ws, changed, m, r.coordinate, base, from, to);
+            r.after = findActiveForcePeak(ws, *changed[m], m, r.coordinate, base, from, to);
             std::vector<double> q = base;
             q[r.coordinate] = r.before.angle;
             ws.setPose(q);
             const double lMT = ws.lengthAndMomentArms(m, arms.data());
             r.momentArm = arms[r.coordinate];
-            r.forceAfterAtTheta0 = changed.muscleModel(m).equilibrium(lMT, 1.0).activeFiberForce;
+            r.forceAfterAtTheta0 = changed[m]->equilibrium(lMT, 1.0).activeFiberForce;
             ++done;
         }
     });

@@ -16,6 +16,7 @@ namespace sinew {
 
 class Model;
 class GeometryWorkspace;
+class MuscleModel;
 
 /// The angle tolerance of the peak search (rad): 1e-4 degrees, 100 times finer
 /// than the 0.01 degrees the results are promised to.
@@ -56,9 +57,10 @@ struct Sensitivity {
 };
 
 /// @pre model built with ModelOptions::muscleForces (else std::invalid_argument).
-/// Builds a second Model from a copy of model.spec() with the parameter of the
-/// selected muscles scaled by (1 + change), keeping each muscle's rigid- or
-/// compliant-tendon variant. Throws ModelError for an unknown parameter, a change
+/// Makes, for each selected muscle, a second muscle model with its parameter
+/// scaled by (1 + change) (MuscleModel::withParameters, no second Model: the
+/// geometry is the same), keeping the muscle's rigid- or compliant-tendon
+/// variant; the muscle model must support that (all of Sinew's do). Throws ModelError for an unknown parameter, a change
 /// <= -100 %, an unknown, locked, translational or unspanned coordinate, a muscle
 /// that spans no unlocked rotational coordinate, or a range that is empty or not
 /// finite.
@@ -79,6 +81,10 @@ struct ActiveForcePeak {
 /// forceModel.muscleModel(muscle), so a model that differs only in muscle
 /// parameters can share the geometry of another.
 ActiveForcePeak findActiveForcePeak(GeometryWorkspace& workspace, const Model& forceModel, int muscle,
+                                    int coordinate, std::vector<double> pose, double from, double to);
+/// The same with the force from `forceModel` (a muscle model with changed
+/// parameters: MuscleModel::withParameters), the lengths of `muscle` from `workspace`.
+ActiveForcePeak findActiveForcePeak(GeometryWorkspace& workspace, const MuscleModel& forceModel, int muscle,
                                     int coordinate, std::vector<double> pose, double from, double to);
 
 /// Parses a relative change: "5%", "-5%", "+2.5 %" or a plain fraction "0.05"

@@ -25,6 +25,11 @@ public:
     double value(double x) const override { return a_ * x + b_; }
     double derivative(double, int order) const override { return order == 1 ? a_ : 0.0; }
     bool isConstant() const override { return a_ == 0.0; }
+    bool refit(const FunctionSpec& s) override {
+        if (s.kind != FunctionKind::Linear) return false;
+        a_ = s.slope, b_ = s.intercept;
+        return true;
+    }
 
 private:
     double a_, b_;
@@ -42,6 +47,11 @@ public:
             default: return 0.0;
         }
     }
+    bool refit(const FunctionSpec& s) override {
+        if (s.kind != FunctionKind::Spline || s.x.size() != s_.x().size()) return false;
+        s_ = SimmSpline(s.x, s.y);
+        return true;
+    }
 
 private:
     SimmSpline s_;
@@ -53,6 +63,11 @@ public:
     double value(double x) const override { return k_ * f_->value(x); }
     double derivative(double x, int order) const override { return k_ * f_->derivative(x, order); }
     bool isConstant() const override { return k_ == 0.0 || f_->isConstant(); }
+    bool refit(const FunctionSpec& s) override {
+        if (s.kind != FunctionKind::Multiplier || s.inner.size() != 1 || !f_->refit(s.inner.front())) return false;
+        k_ = s.scale;
+        return true;
+    }
 
 private:
     double k_;
@@ -66,6 +81,11 @@ class PiecewiseLinear final : public ScalarFunction {
 public:
     PiecewiseLinear(std::vector<double> x, std::vector<double> y) : x_(std::move(x)), y_(std::move(y)) {
         for (size_t i = 0; i + 1 < x_.size(); ++i) slope_.push_back((y_[i + 1] - y_[i]) / (x_[i + 1] - x_[i]));
+    }
+    bool refit(const FunctionSpec& s) override {
+        if (s.kind != FunctionKind::PiecewiseLinear || s.x.size() != x_.size()) return false;
+        *this = PiecewiseLinear(s.x, s.y);
+        return true;
     }
     double value(double x) const override {
         const size_t i = piece(x);
@@ -91,6 +111,11 @@ private:
 class Polynomial final : public ScalarFunction {
 public:
     explicit Polynomial(std::vector<double> c) : c_(std::move(c)) {}
+    bool refit(const FunctionSpec& s) override {
+        if (s.kind != FunctionKind::Polynomial || s.coefficients.size() != c_.size()) return false;
+        c_ = s.coefficients;
+        return true;
+    }
     double value(double x) const override { return horner(c_, x); }
     double derivative(double x, int order) const override {
         std::vector<double> d = c_;
@@ -116,11 +141,19 @@ private:
 
 class Natural final : public ScalarFunction {
 public:
-    Natural(int degree, std::vector<double> x, std::vector<double> y) : s_(degree, std::move(x), std::move(y)) {}
+    Natural(int degree, std::vector<double> x, std::vector<double> y)
+        : degree_(degree), size_(x.size()), s_(degree, std::move(x), std::move(y)) {}
     double value(double x) const override { return s_.value(x); }
     double derivative(double x, int order) const override { return s_.derivative(x, order); }
+    bool refit(const FunctionSpec& s) override {
+        if (s.kind != FunctionKind::NaturalSpline || s.degree != degree_ || s.x.size() != size_) return false;
+        s_ = NaturalSpline(s.degree, s.x, s.y);
+        return true;
+    }
 
 private:
+    int degree_;
+    size_t size_;
     NaturalSpline s_;
 };
 

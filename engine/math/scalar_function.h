@@ -19,6 +19,15 @@ public:
     virtual double derivative(double x, int order) const = 0;
     /// True if the value never changes with x.
     virtual bool isConstant() const { return false; }
+    /// Fits the function again, in place, to `spec`: of the kind it was built
+    /// from (makeFunction) with as many knots (or coefficients). Everything that
+    /// shares this object (a composed joint function, a mobilizer's adapter)
+    /// then evaluates the new function, exactly as one made by makeFunction(spec).
+    /// Returns false and changes nothing for another kind or size. Not while
+    /// the function is being evaluated (engine/model/joint_function_parameters.h).
+    /// @pre spec is valid (validateModelSpec's checkFunction).
+    /// @throws std::invalid_argument as makeFunction would (a singular natural spline), changing nothing.
+    virtual bool refit(const FunctionSpec& spec) { (void)spec; return false; }
 };
 
 /// @pre spec is valid (validateModelSpec).

@@ -87,15 +87,17 @@ struct Resolved {
     std::string coordinate;  // independent coordinate, "" for a constant
     std::shared_ptr<const ScalarFunction> function;
     bool identity = false;
+    std::shared_ptr<ScalarFunction> own;  // the axis's own function before composing, null for a constant
 };
 
 Resolved resolve(const TransformAxisSpec& a, const std::map<std::string, Coupling>& couplings) {
     Resolved r;
-    std::shared_ptr<const ScalarFunction> f = makeFunction(a.function);
+    std::shared_ptr<ScalarFunction> f = makeFunction(a.function);
     if (a.coordinate.empty() || f->isConstant()) {
         r.function = makeConstant(f->value(0.0));
         return r;
     }
+    r.own = f;
     auto it = couplings.find(a.coordinate);
     if (it == couplings.end()) {
         r.coordinate = a.coordinate;
@@ -172,8 +174,12 @@ Model::Model(ModelSpec specIn, ModelOptions options) : impl_(std::make_unique<Im
     validateModelSpec(spec);
 
     std::map<std::string, Coupling> couplings;
-    for (const auto& c : spec.couplings)
-        couplings[c.dependent] = {c.independent, makeFunction(c.function), isIdentity(c.function)};
+    m.options = options;
+    for (const auto& c : spec.couplings) {
+        std::shared_ptr<ScalarFunction> g = makeFunction(c.function);
+        if (!g->isConstant()) m.couplingFunctions[c.name] = g;
+        couplings[c.dependent] = {c.independent, g, isIdentity(c.function)};
+    }
 
     // Build joints from ground outwards, in file order where the tree allows.
     std::vector<const JointSpec*> order;
@@ -223,6 +229,7 @@ Model::Model(ModelSpec specIn, ModelOptions options) : impl_(std::make_unique<Im
 
         std::array<Resolved, 6> axes;
         for (int k = 0; k < 6; ++k) axes[k] = resolve(j.transform[k], couplings);
+        for (int k = 0; k < 6; ++k) m.jointFunctions[j.name][k] = axes[k].own;
 
         // The joint's coordinates all follow one coordinate of another joint.
         const bool coupledToOther = anyDependent && external;
@@ -428,6 +435,7 @@ Model::Model(ModelSpec specIn, ModelOptions options) : impl_(std::make_unique<Im
 Model::~Model() = default;
 
 const ModelSpec& Model::spec() const { return impl_->spec; }
+uint64_t Model::parameterVersion() const { return impl_->parameterVersion; }
 const std::vector<ModelCoordinate>& Model::coordinates() const { return impl_->coordinates; }
 
 int Model::findCoordinate(const std::string& name) const {

@@ -5,6 +5,7 @@
 // be evaluated by many threads at once. Simbody stays behind Model::Impl.
 #pragma once
 
+#include <cstdint>
 #include <memory>
 #include <string>
 #include <vector>
@@ -102,6 +103,13 @@ public:
 
     struct Impl;
     const Impl& impl() const { return *impl_; }
+    /// For the in-place parameter setters only (muscle_parameters.h,
+    /// path_parameters.h, joint_function_parameters.h): a change between
+    /// evaluations, never while another thread evaluates this Model.
+    Impl& updImpl() { return *impl_; }
+    /// Incremented by every in-place parameter change: a workspace compares it
+    /// with the value it realized its pose at.
+    uint64_t parameterVersion() const;
 
 private:
     std::unique_ptr<Impl> impl_;

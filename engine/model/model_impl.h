@@ -79,6 +79,20 @@ struct Model::Impl {
     /// by every muscle's force element (allocated by the first one).
     mutable SimTK::CacheEntryIndex pathPoses;
 
+    /// What the model was built with (an in-place parameter change keeps each
+    /// muscle's tendon variant and refuses one that would change it).
+    ModelOptions options;
+    /// Counts in-place parameter changes (engine/muscle/muscle_parameters.h,
+    /// engine/path/path_parameters.h, engine/model/joint_function_parameters.h):
+    /// a workspace that realized its pose before the latest one realizes it again.
+    uint64_t parameterVersion = 0;
+    /// The function built for each joint's six axes (null where the builder
+    /// folded a constant into the mobilizer) and for each coupling (null if
+    /// constant), by name: shared by every composed function, mobilizer and
+    /// driven frame that evaluates it, and refit in place (ScalarFunction::refit).
+    std::map<std::string, std::array<std::shared_ptr<ScalarFunction>, 6>> jointFunctions;
+    std::map<std::string, std::shared_ptr<ScalarFunction>> couplingFunctions;
+
     /// With ModelOptions::dynamics: the prescribed coordinates, each driven by
     /// a Motion of its whole mobilizer (constraint invalid) or by a constraint.
     struct PrescribedCoordinate {

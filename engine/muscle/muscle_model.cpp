@@ -10,6 +10,15 @@ namespace {
 }
 }  // namespace
 
+namespace {
+[[noreturn]] void noParameterChange() {
+    throw std::logic_error("this muscle model cannot change its parameters in place (MuscleModel::setParameters)");
+}
+}  // namespace
+
+void MuscleModel::setParameters(const MuscleSpec&) { noParameterChange(); }
+std::unique_ptr<MuscleModel> MuscleModel::withParameters(const MuscleSpec&) const { noParameterChange(); }
+
 double MuscleModel::activationRate(double, double) const { noDynamics(); }
 MuscleDynamics MuscleModel::fiberDynamics(double, double, double) const { noDynamics(); }
 MuscleDynamics MuscleModel::rigidTendonDynamics(double, double, double) const { noDynamics(); }

@@ -48,10 +48,24 @@ struct MuscleDynamics {
 };
 
 /// One muscle's force model, built once per muscle from its MuscleSpec.
-/// Immutable and thread-safe: equilibrium() is const and keeps no state.
+/// Thread-safe: equilibrium() is const and keeps no state. Its parameters
+/// change only through setParameters(), between evaluations (the Model that
+/// owns it is then not being evaluated: engine/muscle/muscle_parameters.h).
 class MuscleModel {
 public:
     virtual ~MuscleModel() = default;
+    /// Precomputes again from `muscle`'s parameters and curves, in place (the
+    /// force elements that refer to this object then use the new values),
+    /// keeping this instance's tendon variant (rigidTendon()). The result is
+    /// exactly that of the factory's create() with the same variant. Strong
+    /// guarantee: throws ModelError naming the muscle, as create() does, and
+    /// then changes nothing. The default throws std::logic_error (a model
+    /// that cannot change its parameters: its Model must be rebuilt).
+    virtual void setParameters(const MuscleSpec& muscle);
+    /// A new instance from `muscle` with this instance's tendon variant (for
+    /// analyses that compare a changed muscle with a model they may not
+    /// change). Throws as setParameters() does.
+    virtual std::unique_ptr<MuscleModel> withParameters(const MuscleSpec& muscle) const;
     /// Isometric equilibrium at musculotendon length `lMT` (m) and activation
     /// `a` in [0, 1]. Never throws for a finite lMT > 0: a slack tendon gives
     /// zero force. Throws std::invalid_argument for a non-finite lMT or a outside [0, 1].

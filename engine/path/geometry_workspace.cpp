@@ -32,6 +32,7 @@ struct GeometryWorkspace::Impl {
     mutable std::vector<ActivePoint> points;
     mutable std::vector<Vec3> g;
     mutable std::vector<double> dLdq;
+    uint64_t parameterVersion = 0;  // the model's, when the pose was last realized
 
     Impl(const Model& mdl) : model(mdl), m(mdl.impl()), state(mdl.impl().defaultState) {
         pose = mdl.defaultPose();
@@ -45,7 +46,13 @@ struct GeometryWorkspace::Impl {
         update();
     }
 
+    // A parameter changed in place since the pose was realized (joint_function_parameters.h).
+    void refresh() {
+        if (model.parameterVersion() != parameterVersion) update();
+    }
+
     void update() {
+        parameterVersion = model.parameterVersion();
         m.setCoordinateValues(state, pose);
         m.system.realize(state, SimTK::Stage::Position);
         const int nb = m.matter.getNumBodies();
@@ -87,12 +94,14 @@ const std::vector<double>& GeometryWorkspace::pose() const { return impl_->pose;
 const Model& GeometryWorkspace::model() const { return impl_->model; }
 
 double GeometryWorkspace::length(int muscle) const {
+    impl_->refresh();
     impl_->evaluatePoints(muscle);
     return pathLength(impl_->points);
 }
 
 double GeometryWorkspace::lengthAndMomentArms(int muscle, double* momentArms) const {
     Impl& w = *impl_;
+    w.refresh();
     w.evaluatePoints(muscle);
     const auto& pts = w.points;
     const int nc = static_cast<int>(w.m.coordinates.size());
@@ -130,6 +139,7 @@ double GeometryWorkspace::lengthAndMomentArms(int muscle, double* momentArms) co
 
 std::vector<std::array<double, 3>> GeometryWorkspace::activePointsInGround(int muscle,
                                                                           std::vector<int>* pathIndices) const {
+    impl_->refresh();
     impl_->evaluatePoints(muscle);
     std::vector<std::array<double, 3>> out;
     if (pathIndices) pathIndices->clear();
@@ -142,6 +152,7 @@ std::vector<std::array<double, 3>> GeometryWorkspace::activePointsInGround(int m
 
 void GeometryWorkspace::segmentPose(const std::string& segment, std::array<double, 9>& R,
                                     std::array<double, 3>& p) const {
+    impl_->refresh();
     const Impl& w = *impl_;
     Mat33 Rg;
     Vec3 pg;

@@ -102,6 +102,26 @@ private:
 
 }  // namespace
 
+void checkMuscleParameter(const std::string& key, double value, const SourceLocation& where,
+                          const std::string& element, DiagnosticList& out) {
+    const MuscleParameterInfo* info = findMuscleParameter(key);
+    if (!info) {
+        std::string knownNames;
+        for (const auto& p : knownMuscleParameters()) knownNames += (knownNames.empty() ? "" : ", ") + std::string(p.name);
+        out.add(where, element, "unknown parameter '" + key + "' (known: " + knownNames + ")");
+    } else if (!std::isfinite(value)) {
+        out.add(where, element, key + " must be finite, got " + num(value));
+    } else if (info->dimension == ParameterDimension::Angle) {
+        // cos(pennation) scales fiber force onto the tendon; at 90 degrees none is transmitted.
+        if (value < 0 || value >= M_PI / 2)
+            out.add(where, element, key + " must be in [0, 90) degrees, got " + inUnits(value, MotionType::Rotational));
+    } else if (info->mustBePositive && !(value > 0)) {
+        out.add(where, element, key + " must be > 0, got " + num(value));
+    } else if (!info->mustBePositive && value < 0) {
+        out.add(where, element, key + " must be >= 0, got " + num(value));
+    }
+}
+
 void checkFunction(const FunctionSpec& f, const std::string& element, const std::string& what,
                    const SourceLocation& owner, DiagnosticList& out) {
     const SourceLocation& where = either(f.where, owner);
@@ -456,24 +476,7 @@ private:
         for (const auto& [key, value] : m.parameters) {
             const auto w = m.parameterWhere.find(key);
             const SourceLocation& where = w == m.parameterWhere.end() ? m.where : either(w->second, m.where);
-            const MuscleParameterInfo* info = findMuscleParameter(key);
-            if (!info) {
-                std::string knownNames;
-                for (const auto& p : knownMuscleParameters())
-                    knownNames += (knownNames.empty() ? "" : ", ") + std::string(p.name);
-                out_.add(where, element, "unknown parameter '" + key + "' (known: " + knownNames + ")");
-            } else if (!std::isfinite(value)) {
-                out_.add(where, element, key + " must be finite, got " + num(value));
-            } else if (info->dimension == ParameterDimension::Angle) {
-                // cos(pennation) scales fiber force onto the tendon; at 90 degrees none is transmitted.
-                if (value < 0 || value >= M_PI / 2)
-                    out_.add(where, element,
-                             key + " must be in [0, 90) degrees, got " + inUnits(value, MotionType::Rotational));
-            } else if (info->mustBePositive && !(value > 0)) {
-                out_.add(where, element, key + " must be > 0, got " + num(value));
-            } else if (!info->mustBePositive && value < 0) {
-                out_.add(where, element, key + " must be >= 0, got " + num(value));
-            }
+            checkMuscleParameter(key, value, where, element, out_);
         }
         for (const char* required : {"max_isometric_force", "optimal_fiber_length", "tendon_slack_length"})
             if (!m.parameters.count(required))

@@ -25,4 +25,10 @@ void validateModelSpec(const ModelSpec& spec);
 void checkFunction(const FunctionSpec& f, const std::string& element, const std::string& what,
                    const SourceLocation& owner, DiagnosticList& out);
 
+/// The checks validateModelSpec makes of one muscle parameter (a known name,
+/// finite, its sign or range), for code that changes a parameter of a built
+/// model (engine/muscle/muscle_parameters.h). Adds one line for `element` at `where`.
+void checkMuscleParameter(const std::string& key, double value, const SourceLocation& where,
+                          const std::string& element, DiagnosticList& out);
+
 }  // namespace sinew

@@ -35,6 +35,12 @@ public:
     /// Throws ModelError naming the muscle for missing or inconsistent parameters.
     Millard2012Muscle(const MuscleSpec& muscle, bool rigidTendon);
     MuscleEquilibrium equilibrium(double lMT, double a) const override;
+    // A new object from the changed spec, then assigned: as create() would
+    // build it, and nothing changes if the constructor throws.
+    void setParameters(const MuscleSpec& muscle) override { *this = Millard2012Muscle(muscle, muscle_.rigidTendon); }
+    std::unique_ptr<MuscleModel> withParameters(const MuscleSpec& muscle) const override {
+        return std::make_unique<Millard2012Muscle>(muscle, muscle_.rigidTendon);
+    }
     bool rigidTendon() const override { return muscle_.rigidTendon; }
 
 private:

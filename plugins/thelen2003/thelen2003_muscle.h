@@ -2,6 +2,8 @@
 // them, in static equilibrium: the "thelen2003" muscle model (README.md).
 #pragma once
 
+#include <memory>
+
 #include "fixed_width_equilibrium.h"
 
 namespace sinew::thelen2003 {
@@ -27,6 +29,12 @@ public:
     /// Throws ModelError naming the muscle for missing or bad parameters.
     Thelen2003Muscle(const MuscleSpec& muscle, bool rigidTendon);
     MuscleEquilibrium equilibrium(double lMT, double a) const override;
+    // A new object from the changed spec, then assigned: as create() would
+    // build it, and nothing changes if the constructor throws.
+    void setParameters(const MuscleSpec& muscle) override { *this = Thelen2003Muscle(muscle, muscle_.rigidTendon); }
+    std::unique_ptr<MuscleModel> withParameters(const MuscleSpec& muscle) const override {
+        return std::make_unique<Thelen2003Muscle>(muscle, muscle_.rigidTendon);
+    }
     bool rigidTendon() const override { return muscle_.rigidTendon; }
 
 private:

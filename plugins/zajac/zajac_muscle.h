@@ -65,6 +65,12 @@ public:
     ZajacMuscle(const MuscleSpec& muscle, bool rigidTendon);
 
     MuscleEquilibrium equilibrium(double lMT, double a) const override;
+    // A new object from the changed spec, then assigned: as create() would
+    // build it, and nothing changes if the constructor throws.
+    void setParameters(const MuscleSpec& muscle) override { *this = ZajacMuscle(muscle, rigid_); }
+    std::unique_ptr<MuscleModel> withParameters(const MuscleSpec& muscle) const override {
+        return std::make_unique<ZajacMuscle>(muscle, rigid_);
+    }
     bool rigidTendon() const override { return rigid_; }
 
     // Forward dynamics (zajac_dynamics.cpp).
