@@ -27,4 +27,4 @@ sinew_add_test(wrap_ellipsoid_test unit wrap_ellipsoid_test.cpp ../support/momen
 sinew_add_test(wrap_torus_test unit wrap_torus_test.cpp ../support/moment_arm_check.cpp
                ../support/shortest_path_search.cpp)
 sinew_add_test(parameter_change_test unit parameter_change_test.cpp ../support/plugins.cpp)
-add_dependencies(parameter_change_test sinew_plugin_yaml sinew_plugin_zajac)
+add_dependencies(parameter_change_test sinew_plugin_yaml sinew_plugin_zajac sinew_plugin_thelen2003 sinew_plugin_millard2012)

@@ -24,6 +24,7 @@
 #include "muscle/musculotendon_force.h"
 #include "path/geometry_workspace.h"
 #include "path/path_parameters.h"
+#include "plugin/registry.h"
 #include "spec/model_error.h"
 #include "support/plugins.h"
 
@@ -324,6 +325,68 @@ TEST_F(ParameterChange, ParameterVersionGrowsWithEveryChange) {
     const uint64_t v = model->parameterVersion();
     setMuscleParameter(*model, 0, MuscleParameter::MaxIsometricForce, 500.0);
     EXPECT_GT(model->parameterVersion(), v);
+}
+
+// Each muscle-model plugin precomputes again in place exactly as its factory
+// creates (both tendon variants), and withParameters makes the same.
+TEST(MuscleModelParameters, EveryPluginMatchesItsFactory) {
+    test::loadBuildPlugins();
+    for (const char* name : {"zajac", "thelen2003", "millard2012"}) {
+        for (bool rigid : {false, true}) {
+            MuscleSpec ms = *test::delp1990Spec().findMuscle("soleus_r");
+            ms.model = name;
+            ms.curves.clear();
+            const MuscleModelFactory& factory = PluginRegistry::instance().muscleModel(name);
+            std::unique_ptr<MuscleModel> inPlace = factory.create(ms, rigid);
+            ms.parameters["tendon_slack_length"] *= 0.93;
+            ms.parameters["optimal_fiber_length"] *= 1.07;
+            ms.parameters["max_isometric_force"] *= 1.2;
+            ms.parameters["pennation_angle"] = 0.3;
+            inPlace->setParameters(ms);
+            const std::unique_ptr<MuscleModel> copy = factory.create(ms, !rigid)->withParameters(ms);
+            const std::unique_ptr<MuscleModel> fresh = factory.create(ms, rigid);
+            EXPECT_EQ(inPlace->rigidTendon(), rigid) << name;
+            EXPECT_EQ(copy->rigidTendon(), !rigid) << name;
+            const std::unique_ptr<MuscleModel> freshCopy = factory.create(ms, !rigid);
+            const double lTs = ms.parameters.at("tendon_slack_length"), l0 = ms.parameters.at("optimal_fiber_length");
+            for (double lMT = lTs + 0.3 * l0; lMT < lTs + 1.6 * l0; lMT += 0.05 * l0)
+                for (double a : {0.0, 0.4, 1.0}) {
+                    const MuscleEquilibrium x = inPlace->equilibrium(lMT, a), y = fresh->equilibrium(lMT, a);
+                    EXPECT_EQ(x.tendonForce, y.tendonForce) << name << " lMT " << lMT;
+                    EXPECT_EQ(x.fiberLength, y.fiberLength) << name << " lMT " << lMT;
+                    EXPECT_EQ(x.pennationAngle, y.pennationAngle) << name;
+                    EXPECT_EQ(copy->equilibrium(lMT, a).tendonForce, freshCopy->equilibrium(lMT, a).tendonForce) << name;
+                }
+            // A refused change leaves the model as it was.
+            MuscleSpec bad = ms;
+            bad.parameters["optimal_fiber_length"] = -1.0;
+            EXPECT_THROW(inPlace->setParameters(bad), ModelError) << name;
+            EXPECT_EQ(inPlace->equilibrium(lTs + l0, 1.0).tendonForce, fresh->equilibrium(lTs + l0, 1.0).tendonForce);
+        }
+    }
+}
+
+// A Model built for dynamics chooses a rigid tendon below a ratio lTs/l0: a
+// change across it would change the states, so it is refused; one that keeps
+// the variant matches a rebuild, the default fiber-length state included.
+TEST(DynamicsParameterChange, TendonVariantIsKeptOrTheChangeRefused) {
+    ModelOptions o;
+    o.dynamics = true;
+    o.rigidTendonBelowRatio = 1.0;
+    Model model(test::delp1990Spec(), o);
+    const int soleus = model.findMuscle("soleus_r");
+    const double l0 = model.spec().muscles[soleus].parameters.at("optimal_fiber_length");
+    ASSERT_FALSE(model.muscleModel(soleus).rigidTendon());
+    EXPECT_THROW(setMuscleParameter(model, soleus, MuscleParameter::TendonSlackLength, 0.5 * l0), ModelError);
+    EXPECT_FALSE(model.muscleModel(soleus).rigidTendon());
+    setMuscleParameter(model, soleus, MuscleParameter::OptimalFiberLength, 1.1 * l0);
+    const Model rebuilt(model.spec(), o);
+    const MusculotendonForce& a = *model.impl().muscleForces[soleus];
+    const MusculotendonForce& b = *rebuilt.impl().muscleForces[soleus];
+    ASSERT_TRUE(a.hasFiberState());
+    EXPECT_EQ(a.getFiberLength(model.impl().defaultState), b.getFiberLength(rebuilt.impl().defaultState));
+    EXPECT_EQ(model.muscleModel(soleus).fiberDynamics(0.35, 0.04, 0.5).fiberVelocity,
+              rebuilt.muscleModel(soleus).fiberDynamics(0.35, 0.04, 0.5).fiberVelocity);
 }
 
 }  // namespace
