@@ -1,5 +1,6 @@
 # `sinew serve` in-process on a free loopback port, spoken to with httplib::Client.
 sinew_add_test(server_test integration server_api_test.cpp server_bad_request_test.cpp server_fixture.cpp
+               session_edit_test.cpp
                ../support/plugins.cpp)
 target_link_libraries(server_test PRIVATE sinew_server)
 add_dependencies(server_test sinew_plugin_yaml sinew_plugin_zajac)

@@ -1,6 +1,8 @@
 // The muscle editor: PATCH a muscle, restore it, snap a path point to bone.
-// Every edit is made on a copy of the session's spec and rebuilt (validating
-// it) before it replaces the session's model: a refused edit changes nothing.
+// Every edit is made on a copy of the session's spec and checked before it
+// replaces the session's: a refused edit changes nothing. An edit of values
+// only (parameters, point locations) changes the model in place; any other is
+// rebuilt (Session::editMuscle).
 #include <cmath>
 
 #include "model_json.h"
@@ -32,7 +34,7 @@ void addMuscleEndpoints(ServerState& state) {
                 throw badRequest("muscle '" + name + "': activation must lie in [0, 1], got " + body["activation"].dump());
         }
         const bool rebuild = body.contains("parameters") || body.contains("path") || body.contains("rigid_tendon");
-        if (rebuild) s->replaceCurrent(std::move(edited));
+        if (rebuild) s->editMuscle(m, edited.muscles[m]);
         s->activation[name] = activation;
         sendJson(res, muscleJson(s->current, s->current.muscles[m], activation));
     }));
@@ -44,9 +46,7 @@ void addMuscleEndpoints(ServerState& state) {
         const int m = muscleIndex(s->current, name);
         const MuscleSpec* original = s->original->findMuscle(name);
         if (!original) throw badRequest("muscle '" + name + "' is not in the model as loaded");
-        ModelSpec edited = s->current;
-        edited.muscles[m] = *original;
-        s->replaceCurrent(std::move(edited));
+        s->editMuscle(m, *original);
         s->activation.erase(name);
         sendJson(res, muscleJson(s->current, s->current.muscles[m], 1.0));
     }));
@@ -82,9 +82,9 @@ void addMuscleEndpoints(ServerState& state) {
             }
         if (best.distance < 0)
             throw badRequest(what + ": segment '" + point.segment + "' has no bone-surface mesh available");
-        ModelSpec edited = s->current;
-        edited.muscles[m].path[index].location = best.point;
-        s->replaceCurrent(std::move(edited));
+        MuscleSpec edited = s->current.muscles[m];
+        edited.path[index].location = best.point;
+        s->editMuscle(m, edited);
         sendJson(res, {{"location", best.point}, {"distance", best.distance}, {"mesh", meshFile},
                        {"muscle", muscleJson(s->current, s->current.muscles[m], s->activationOf(name))}});
     }));

@@ -3,6 +3,8 @@
 #include <cstdio>
 #include <random>
 
+#include "muscle/muscle_parameters.h"
+
 namespace sinew::server {
 
 ModelOptions sessionModelOptions() {
@@ -17,6 +19,18 @@ void Session::replaceCurrent(ModelSpec spec) {
     current = std::move(spec);
     workspace = std::move(ws);  // the old workspace refers to the old model: drop it first
     model = std::move(built);
+}
+
+void Session::editMuscle(int muscle, const MuscleSpec& edited) {
+    // A parameter edit (the common one: dragging a slider) changes the model in
+    // place, about a thousand times cheaper than building it again.
+    if (model && setMuscleInPlace(*model, muscle, edited)) {
+        current.muscles[muscle] = edited;
+        return;
+    }
+    ModelSpec spec = current;
+    spec.muscles[muscle] = edited;
+    replaceCurrent(std::move(spec));
 }
 
 double Session::activationOf(const std::string& muscle) const {

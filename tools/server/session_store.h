@@ -31,6 +31,11 @@ struct Session {
     /// so that an edit the builder refuses leaves the session as it was.
     /// Throws ModelError naming the element.
     void replaceCurrent(ModelSpec spec);
+    /// Makes muscle `muscle` of the current model `edited`: in place, without
+    /// rebuilding, when only parameter values, point locations or moving-point
+    /// knots differ (setMuscleInPlace), else through replaceCurrent. Either
+    /// way a refused edit leaves the session as it was. Throws ModelError.
+    void editMuscle(int muscle, const MuscleSpec& edited);
     double activationOf(const std::string& muscle) const;
 };
 
