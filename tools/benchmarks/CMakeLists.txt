@@ -1,5 +1,5 @@
 add_executable(sinew_bench geometry_bench.cpp simulation_bench.cpp analyze_bench.cpp server_bench.cpp
-               model_file_bench.cpp wrap_bench.cpp)
+               model_file_bench.cpp wrap_bench.cpp params_bench.cpp)
 target_link_libraries(sinew_bench PRIVATE sinew_engine sinew_server benchmark::benchmark)
 target_compile_definitions(sinew_bench PRIVATE SINEW_PLUGIN_DIR="${SINEW_PLUGIN_OUTPUT_DIR}"
   SINEW_MODELS_DIR="${PROJECT_SOURCE_DIR}/models" SINEW_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
