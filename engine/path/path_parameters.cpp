@@ -1,6 +1,8 @@
 #include "path/path_parameters.h"
 
 #include <cmath>
+#include <cstdio>
+#include <stdexcept>
 
 #include "model/model_impl.h"
 #include "spec/model_error.h"
@@ -31,9 +33,16 @@ void recompilePathPoint(Model& model, int muscle, int point) {
     Model::Impl& m = model.updImpl();
     const PathPointSpec& ps = m.spec.muscles.at(muscle).path.at(point);
     CompiledPathPoint& cp = m.paths.at(muscle).points.at(point);
-    // As compileMusculotendonPaths (musculotendon_path.cpp) compiles it.
+    // As compileMusculotendonPaths (musculotendon_path.cpp) compiles it; the
+    // functions are made first, so that a refused one changes nothing.
     if (ps.kind == PathPointKind::Moving) {
-        for (int k = 0; k < 3; ++k) cp.moving[k] = makeFunction(ps.moving[k]);
+        std::array<std::shared_ptr<const ScalarFunction>, 3> moving;
+        try {
+            for (int k = 0; k < 3; ++k) moving[k] = makeFunction(ps.moving[k]);
+        } catch (const std::invalid_argument& e) {
+            throw ModelError(ps.where, "muscle '" + m.spec.muscles[muscle].name + "' point '" + ps.name + "'", e.what());
+        }
+        cp.moving = std::move(moving);
     } else {
         cp.station = toVec3(ps.location);
     }
@@ -66,8 +75,13 @@ void setMovingPathPointKnots(Model& model, int muscle, int point, int axis, cons
     if (axis < 0 || axis > 2) throw ModelError(p.where, element, "axis " + std::to_string(axis) + " is not in 0..2 (x, y, z)");
     const char* axes[3] = {"moving x", "moving y", "moving z"};
     FunctionSpec changed = withKnots(p.moving[axis], knots, p.where, element, axes[axis]);
-    p.moving[axis] = std::move(changed);
-    recompilePathPoint(model, muscle, point);
+    std::swap(p.moving[axis], changed);
+    try {
+        recompilePathPoint(model, muscle, point);
+    } catch (...) {
+        std::swap(p.moving[axis], changed);
+        throw;
+    }
 }
 
 }  // namespace sinew
