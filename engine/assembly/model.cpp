@@ -81,6 +81,7 @@ void attachMuscles(Model::Impl& m, const ModelOptions& options, const MuscleMode
 Model::Model(ModelSpec spec, ModelOptions options) : impl_(std::make_unique<Impl>()) {
     Impl& m = *impl_;
     m.spec = std::move(spec);
+    m.options = options;
     validateModelSpec(m.spec);
     buildSkeleton(m, options.dynamics);
     attachPaths(m);

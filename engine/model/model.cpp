@@ -69,6 +69,7 @@ std::string quoted(const char* kind, const std::string& name) { return std::stri
 // the assembly's (engine/assembly/model.cpp).
 
 const ModelSpec& Model::spec() const { return impl_->spec; }
+uint64_t Model::parameterVersion() const { return impl_->parameterVersion; }
 const std::vector<ModelCoordinate>& Model::coordinates() const { return impl_->coordinates; }
 
 int Model::findCoordinate(const std::string& name) const {

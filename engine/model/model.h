@@ -9,6 +9,7 @@
 // paths and muscles of the floors above to that skeleton.
 #pragma once
 
+#include <cstdint>
 #include <functional>
 #include <map>
 #include <memory>
@@ -118,6 +119,13 @@ public:
 
     struct Impl;
     const Impl& impl() const { return *impl_; }
+    /// For the in-place parameter setters only (muscle_parameters.h,
+    /// path_parameters.h, joint_function_parameters.h): a change between
+    /// evaluations, never while another thread evaluates this Model.
+    Impl& updImpl() { return *impl_; }
+    /// Incremented by every in-place parameter change: a workspace compares it
+    /// with the value it realized its pose at.
+    uint64_t parameterVersion() const;
 
 private:
     std::unique_ptr<Impl> impl_;

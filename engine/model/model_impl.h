@@ -35,6 +35,10 @@ struct Model::Impl : Skeleton {
     /// Lazy Position-stage cache of the body poses the muscle paths need, shared
     /// by every muscle's force element (allocated by the first one).
     mutable SimTK::CacheEntryIndex pathPoses;
+
+    /// What the model was built with (an in-place parameter change keeps each
+    /// muscle's tendon variant and refuses one that would change it).
+    ModelOptions options;
 };
 
 }  // namespace sinew

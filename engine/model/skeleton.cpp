@@ -44,15 +44,17 @@ struct Resolved {
     std::string coordinate;  // independent coordinate, "" for a constant
     std::shared_ptr<const ScalarFunction> function;
     bool identity = false;
+    std::shared_ptr<ScalarFunction> own;  // the axis's own function before composing, null for a constant
 };
 
 Resolved resolve(const TransformAxisSpec& a, const Couplings& couplings) {
     Resolved r;
-    std::shared_ptr<const ScalarFunction> f = makeFunction(a.function);
+    std::shared_ptr<ScalarFunction> f = makeFunction(a.function);
     if (a.coordinate.empty() || f->isConstant()) {
         r.function = makeConstant(f->value(0.0));
         return r;
     }
+    r.own = f;
     auto it = couplings.find(a.coordinate);
     if (it == couplings.end()) {
         r.coordinate = a.coordinate;
@@ -150,8 +152,11 @@ JointCoordinates classifyCoordinates(const JointSpec& j, const Couplings& coupli
 class SkeletonBuilder {
 public:
     SkeletonBuilder(Skeleton& m, bool dynamics) : m_(m), spec_(m.spec), dynamics_(dynamics) {
-        for (const auto& c : spec_.couplings)
-            couplings_[c.dependent] = {c.independent, makeFunction(c.function), isIdentity(c.function)};
+        for (const auto& c : spec_.couplings) {
+            std::shared_ptr<ScalarFunction> g = makeFunction(c.function);
+            if (!g->isConstant()) m.couplingFunctions[c.name] = g;
+            couplings_[c.dependent] = {c.independent, g, isIdentity(c.function)};
+        }
         for (const auto& j : spec_.joints) parents_.insert(j.parent);
     }
 
@@ -219,6 +224,7 @@ private:
         const JointCoordinates jc = classifyCoordinates(j, couplings_);
         std::array<Resolved, 6> axes;
         for (int k = 0; k < 6; ++k) axes[k] = resolve(j.transform[k], couplings_);
+        for (int k = 0; k < 6; ++k) m_.jointFunctions[j.name][k] = axes[k].own;
         const SegmentSpec& child = *spec_.findSegment(j.child);
         if (jc.coupledToOther && child.mass == 0.0 && !parents_.count(j.child))
             addDrivenFrame(j, axes);

@@ -5,7 +5,10 @@
 // (engine/assembly) into the same system before its topology is closed.
 #pragma once
 
+#include <array>
+#include <cstdint>
 #include <map>
+#include <memory>
 #include <string>
 #include <utility>
 #include <vector>
@@ -75,6 +78,17 @@ struct Skeleton {
     /// followersMoving[b] holds follower f when f's mobilizer is body b's or an ancestor's.
     std::vector<IndexSet> followersMoving;
     std::map<std::string, std::string> mobilizerKind;  ///< per joint
+
+    /// Counts in-place parameter changes (engine/muscle/muscle_parameters.h,
+    /// engine/path/path_parameters.h, engine/model/joint_function_parameters.h):
+    /// a workspace that realized its pose before the latest one realizes it again.
+    uint64_t parameterVersion = 0;
+    /// The function built for each joint's six axes (null where the builder
+    /// folded a constant into the mobilizer) and for each coupling (null if
+    /// constant), by name: shared by every composed function, mobilizer and
+    /// driven frame that evaluates it, and refit in place (ScalarFunction::refit).
+    std::map<std::string, std::array<std::shared_ptr<ScalarFunction>, 6>> jointFunctions;
+    std::map<std::string, std::shared_ptr<ScalarFunction>> couplingFunctions;
 
     /// With ModelOptions::dynamics: the prescribed coordinates, each driven by
     /// a Motion of its whole mobilizer (constraint invalid) or by a constraint.

@@ -34,3 +34,5 @@ sinew_add_test(long_chain_test unit long_chain_test.cpp ../support/moment_arm_ch
 sinew_add_test(model_assembly_test unit model_assembly_test.cpp test_models.cpp)
 sinew_add_test(diagnostics_test unit diagnostics_test.cpp ../support/plugins.cpp ../support/command.cpp)
 add_dependencies(diagnostics_test sinew_plugin_yaml sinew_plugin_zajac)
+sinew_add_test(parameter_change_test unit parameter_change_test.cpp ../support/plugins.cpp)
+add_dependencies(parameter_change_test sinew_plugin_yaml sinew_plugin_zajac sinew_plugin_thelen2003 sinew_plugin_millard2012)
