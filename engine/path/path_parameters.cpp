@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "model/model_impl.h"
+#include "path/musculotendon_path.h"
 #include "spec/model_error.h"
 
 namespace sinew {

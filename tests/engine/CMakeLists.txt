@@ -36,3 +36,4 @@ sinew_add_test(diagnostics_test unit diagnostics_test.cpp ../support/plugins.cpp
 add_dependencies(diagnostics_test sinew_plugin_yaml sinew_plugin_zajac)
 sinew_add_test(parameter_change_test unit parameter_change_test.cpp ../support/plugins.cpp)
 add_dependencies(parameter_change_test sinew_plugin_yaml sinew_plugin_zajac sinew_plugin_thelen2003 sinew_plugin_millard2012)
+target_link_libraries(parameter_change_test PRIVATE sinew_pose_grid_args)

@@ -16,6 +16,7 @@
 
 #include "analysis/muscle_sweep.h"
 #include "analysis/pose_grid.h"
+#include "pose_grid_args.h"  // makePoseGrid, the CLI's grammar (tools/sinew)
 #include "model/joint_function_parameters.h"
 #include "model/model.h"
 #include "model/model_impl.h"
