@@ -1,6 +1,7 @@
 # The link check must fail when a floor's objects call a floor it does not
 # depend on: the same objects against a table in which analysis no longer sees
-# assembly, whose Model constructor the analyses call.
+# assembly, whose Model muscle queries (numMuscles, muscleModel, ...) the
+# analyses call.
 cmake_minimum_required(VERSION 3.16)
 include(${FLOORS_FILE})
 list(REMOVE_ITEM SINEW_FLOOR_CLOSURE_analysis assembly)
@@ -16,7 +17,7 @@ execute_process(COMMAND ${CMAKE_COMMAND} -DNM=${NM} -DCXXFILT=${CXXFILT} -DOBJEC
                         -P ${CMAKE_CURRENT_LIST_DIR}/check_links.cmake
                 RESULT_VARIABLE result OUTPUT_VARIABLE out ERROR_VARIABLE err)
 set(out "${out}${err}")
-set(expected "sinew_analysis.dir/analysis/[a-z_]+.cpp.o: analysis -> assembly: needs sinew::Model::Model\\(sinew::ModelSpec, sinew::ModelOptions\\)")
+set(expected "sinew_analysis.dir/analysis/[a-z_]+.cpp.o: analysis -> assembly: needs sinew::Model::(numMuscles|muscleModel|muscleName)")
 if(result EQUAL 0 OR NOT out MATCHES "${expected}")
   message(FATAL_ERROR "the link check did not report analysis -> assembly as '${expected}':\n${out}")
 endif()
