@@ -3,8 +3,7 @@ file(GLOB SINEW_ENGINE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*/*
 add_library(sinew_engine SHARED ${SINEW_ENGINE_SOURCES})
 target_include_directories(sinew_engine PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(sinew_engine PUBLIC SimTKsimbody SimTKmath SimTKcommon Threads::Threads ${CMAKE_DL_LIBS})
-# Surgery plans are YAML (engine/surgery/surgery_plan_reader.cpp).
-target_link_libraries(sinew_engine PRIVATE yaml-cpp thread_pool::thread_pool)
+target_link_libraries(sinew_engine PRIVATE thread_pool::thread_pool)
 target_compile_definitions(sinew_engine PRIVATE
   SINEW_VERSION="${PROJECT_VERSION}"
   SINEW_SOURCE_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")

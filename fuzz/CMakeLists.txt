@@ -3,7 +3,8 @@
 # build is instrumented (top-level CMakeLists.txt); these executables also
 # link libFuzzer's driver. The plugins are loaded from the build's plugin folder.
 add_library(sinew_fuzz_support STATIC fuzz_support.cpp)
-target_link_libraries(sinew_fuzz_support PUBLIC sinew_engine)
+# The plan reader (surgery_plan target) is a library of its own, outside the engine.
+target_link_libraries(sinew_fuzz_support PUBLIC sinew_engine sinew_surgery_plan_reader)
 target_compile_definitions(sinew_fuzz_support PUBLIC
   SINEW_FUZZ_PLUGIN_DIR="${SINEW_PLUGIN_OUTPUT_DIR}"
   SINEW_FUZZ_MODELS_DIR="${PROJECT_SOURCE_DIR}/models"

@@ -18,6 +18,11 @@
 #include "surgery/surgery.h"
 
 namespace sinew {
+
+const SourceLocation& SurgeryOperation::at(const std::string& key) const {
+    const auto it = keyWhere.find(key);
+    return it == keyWhere.end() ? where : it->second;
+}
 namespace {
 
 std::string num(double v) {

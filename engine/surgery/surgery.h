@@ -3,7 +3,8 @@
 // the purpose of the model: see before operating what a tendon lengthening,
 // transfer or rerouting does to the force and moment the muscles can produce.
 //
-// Plans are YAML files documented in docs/surgery-plans.md.
+// Plans are YAML files documented in docs/surgery-plans.md, read by
+// plugins/yaml/surgery_plan_reader.cpp.
 #pragma once
 
 #include <map>
@@ -57,6 +58,11 @@ struct SurgeryPlan {
     std::string file;
     std::vector<SurgeryOperation> operations;
 };
+
+// Reading a plan file is not the engine's: these two are defined with the YAML
+// support library in plugins/yaml/surgery_plan_reader.cpp (CMake target
+// sinew_surgery_plan_reader, which their callers link), so that the engine
+// does not link yaml-cpp.
 
 /// Reads a plan. Throws ModelError naming file:line, the operation's index and
 /// the reason for malformed input (unknown operation or key, malformed amount

@@ -3,34 +3,17 @@
 // (docs/model-format.md, "What counts as an angle").
 #pragma once
 
-#include <cmath>
 #include <cstddef>
 
 #include "spec/model_spec.h"
+#include "units.h"
 
 namespace sinew::yamlmodel {
 
-/// The one degree-to-radian factor: a file angle d is d * kRadiansPerDegree inside.
-constexpr double kRadiansPerDegree = M_PI / 180.0;
-
-/// How a number in the file becomes SI: times `factor`, or divided by it (a
-/// slope per degree). `factor` is kRadiansPerDegree or 1, and 1 is exact.
-struct Scale {
-    double factor = 1.0;
-    bool divides = false;
-
-    double toSI(double fileValue) const { return divides ? fileValue / factor : fileValue * factor; }
-    /// A first guess at the file value whose toSI() is `si` (the writer refines it).
-    double guessFileValue(double si) const { return divides ? si * factor : si / factor; }
-    bool isIdentity() const { return factor == 1.0; }
-};
-
-/// The scales of a function's numbers: `x` for the abscissae, `y` for what it
-/// yields (spline y, constant value, linear intercept), `slope` for y per x.
-/// A multiplier's scale is a plain number and its inner function has the same scales.
-struct FunctionScales {
-    Scale x, y, slope;
-};
+// The scale types and the degree factor are the YAML support library's (support/units.h).
+using yaml::FunctionScales;
+using yaml::kRadiansPerDegree;
+using yaml::Scale;
 
 /// @param angleFactor kRadiansPerDegree for a file in degrees, 1 for radians.
 Scale angleScale(bool isAngle, double angleFactor);

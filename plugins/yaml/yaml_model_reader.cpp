@@ -19,6 +19,9 @@
 #include "yaml_values.h"
 
 namespace sinew::yamlmodel {
+// The document, its guards and typed values: the YAML support library (support/).
+using namespace sinew::yaml;
+
 namespace {
 
 const char* const kAxisNames[6] = {"rotation1", "rotation2", "rotation3",

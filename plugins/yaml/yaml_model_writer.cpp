@@ -13,6 +13,9 @@
 #include "yaml_model.h"
 
 namespace sinew::yamlmodel {
+// Numbers and scales: the YAML support library (support/numbers.h, support/units.h).
+using namespace sinew::yaml;
+
 namespace {
 
 constexpr size_t kWidth = 100;  // a map that fits on one line this wide is written in flow style

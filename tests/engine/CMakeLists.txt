@@ -9,6 +9,7 @@ add_dependencies(musculotendon_force_test sinew_plugin_yaml sinew_plugin_zajac)
 sinew_add_test(sensitivity_test unit sensitivity_test.cpp ../support/plugins.cpp)
 add_dependencies(sensitivity_test sinew_plugin_zajac sinew_plugin_yaml)
 sinew_add_test(surgery_test unit surgery_test.cpp ../support/plugins.cpp ../support/moment_arm_check.cpp)
+target_link_libraries(surgery_test PRIVATE sinew_surgery_plan_reader)
 add_dependencies(surgery_test sinew_plugin_yaml sinew_plugin_zajac)
 sinew_add_test(coupled_joint_test unit coupled_joint_test.cpp test_models.cpp ../support/moment_arm_check.cpp
                ../support/plugins.cpp)

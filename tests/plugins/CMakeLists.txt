@@ -1,6 +1,9 @@
 sinew_add_test(yaml_model_test unit yaml_model_test.cpp)
 # The test loads the plugin at run time, so it must be built first.
 add_dependencies(yaml_model_test sinew_plugin_yaml)
+# The YAML support library both readers share, and the plan reader over it.
+sinew_add_test(yaml_support_test unit yaml_support_test.cpp)
+target_link_libraries(yaml_support_test PRIVATE sinew_yaml_support sinew_surgery_plan_reader)
 
 # The sto and plot writers (plugins/sto, plugins/plot), loaded at run time; only
 # when their plugin targets exist (plugins/CMakeLists.txt adds their folders).

@@ -42,5 +42,5 @@ add_library(sinew_server STATIC
   static_files.cpp
   router.cpp)
 target_include_directories(sinew_server PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(sinew_server PUBLIC sinew_engine sinew_httplib nlohmann_json::nlohmann_json
-  PRIVATE tinyxml2::tinyxml2)
+target_link_libraries(sinew_server PUBLIC sinew_engine sinew_surgery_plan_reader sinew_httplib
+  nlohmann_json::nlohmann_json PRIVATE tinyxml2::tinyxml2)

@@ -3,9 +3,9 @@
 
 #include <string>
 
-#include "file_units.h"
+#include "units.h"
 
-namespace sinew::yamlmodel {
+namespace sinew::yaml {
 
 /// Parses a YAML number (also .nan, .inf, -.inf); false if `text` is not one.
 /// `outOfRange`, if given, tells a number too large (or too small) for a double, such as 1e400.
@@ -20,4 +20,4 @@ std::string formatNumber(double value);
 /// instead, which is then stable over further saves.
 std::string formatInFileUnits(double si, const Scale& scale);
 
-}  // namespace sinew::yamlmodel
+}  // namespace sinew::yaml

@@ -1,4 +1,6 @@
-// A model file's YAML as a compact tree, built from yaml-cpp's event parser.
+// A Sinew YAML file (a model, a surgery plan) as a compact tree, built from
+// yaml-cpp's event parser. Both readers go through here, so both refuse the same
+// hostile input the same way.
 //
 // YAML::Load's node tree costs hundreds of bytes per node (a node, its data
 // and a shared memory holder, each allocated apart), so a 50 MB file of
@@ -23,11 +25,12 @@
 #include <cstdint>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 #include <yaml-cpp/mark.h>
 
-namespace sinew::yamlmodel {
+namespace sinew::yaml {
 
 class Document;
 
@@ -70,6 +73,9 @@ struct DocumentProblem {
 
 class Document {
 public:
+    /// @param kind what the file is, for messages: "a model file", "a surgery plan".
+    explicit Document(std::string kind = "a model file") : kind_(std::move(kind)) {}
+
     /// How deep collections may nest. A model's deepest legitimate nesting is
     /// about ten (muscles > muscle > path > point > moving > x > multiplier ...).
     static constexpr int kMaxNesting = 100;
@@ -78,6 +84,8 @@ public:
     /// one YAML document of text; throws YAML::BadFile when it cannot be opened
     /// and YAML::ParserException for malformed YAML.
     bool load(const std::string& path, DocumentProblem& problem);
+    /// The same for YAML text held in memory (a plan a browser sends).
+    bool loadText(const std::string& text, DocumentProblem& problem);
 
     /// The document's root; a null node for an empty file.
     Node root() const { return nodes_.size() == 0 ? Node() : Node(this, root_); }
@@ -123,6 +131,7 @@ private:
     static constexpr uint32_t kTextChunkBits = 20;
     bool parse(std::istream& in, DocumentProblem& problem);
 
+    std::string kind_;
     Chunked<Entry> nodes_;
     std::vector<std::unique_ptr<char[]>> text_;
     size_t textUsed_ = 0;  ///< in the last chunk of text_
@@ -130,4 +139,4 @@ private:
     uint32_t root_ = 0;
 };
 
-}  // namespace sinew::yamlmodel
+}  // namespace sinew::yaml

@@ -6,7 +6,7 @@
 #include <cstring>
 #include <limits>
 
-namespace sinew::yamlmodel {
+namespace sinew::yaml {
 namespace {
 
 bool sameBits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
@@ -103,4 +103,4 @@ std::string formatInFileUnits(double si, const Scale& scale) {
     return text.empty() ? formatNumber(nearest) : text;
 }
 
-}  // namespace sinew::yamlmodel
+}  // namespace sinew::yaml

@@ -4,13 +4,14 @@
 #include <cstdio>
 #include <fstream>
 #include <limits>
+#include <sstream>
 #include <streambuf>
 
 #include <yaml-cpp/eventhandler.h>
 #include <yaml-cpp/exceptions.h>
 #include <yaml-cpp/parser.h>
 
-namespace sinew::yamlmodel {
+namespace sinew::yaml {
 
 // ---- Node -----------------------------------------------------------------
 
@@ -58,7 +59,7 @@ namespace {
 // refused too: its NUL bytes are not characters, and nobody means it.
 class TextOnly : public std::streambuf {
 public:
-    explicit TextOnly(std::istream& source) : source_(source) {}
+    TextOnly(std::istream& source, const std::string& kind) : source_(source), kind_(kind) {}
 
     bool bad() const { return bad_; }
     const DocumentProblem& problem() const { return problem_; }
@@ -76,7 +77,7 @@ protected:
             const auto b = [&](std::streamsize i) { return i < n ? static_cast<unsigned char>(buffer_[i]) : 0x100; };
             if ((b(0) == 0xFE && b(1) == 0xFF) || (b(0) == 0xFF && b(1) == 0xFE) ||
                 (b(0) == 0 && b(1) == 0 && b(2) == 0xFE && b(3) == 0xFF)) {
-                fail(0, "the file is UTF-16 or UTF-32 text; a model file is UTF-8 (save it as UTF-8)");
+                fail(0, "the file is UTF-16 or UTF-32 text; " + kind_ + " is UTF-8 (save it as UTF-8)");
                 return traits_type::eof();
             }
         }
@@ -88,8 +89,7 @@ protected:
                 char what[64];
                 std::snprintf(what, sizeof what, "a control character (byte 0x%02X)", c);
                 fail(line_, std::string(c == 0 ? "a NUL byte" : what) +
-                                " in the file; a model file is text (write it as an escape in double quotes "
-                                "if it is meant)");
+                                " in the file; " + kind_ + " is text (write it as an escape in double quotes if it is meant)");
                 break;
             }
         }
@@ -107,6 +107,7 @@ private:
     }
 
     std::istream& source_;
+    const std::string& kind_;
     char buffer_[1 << 16];
     int line_ = 0;
     bool first_ = true;
@@ -134,7 +135,7 @@ public:
 
     void OnDocumentStart(const YAML::Mark& mark) override {
         if (++documents_ > 1)
-            throw Stop{{mark, "a second YAML document (after '---'); a model file holds one document"}};
+            throw Stop{{mark, "a second YAML document (after '---'); " + d_.kind_ + " holds one document"}};
     }
     void OnDocumentEnd() override {}
 
@@ -294,7 +295,7 @@ bool Document::parse(std::istream& in, DocumentProblem& problem) {
     textUsed_ = 0;
     children_.clear();
     root_ = 0;
-    TextOnly filter(in);
+    TextOnly filter(in, kind_);
     std::istream text(&filter);
     DocumentBuilder builder(*this);
     try {
@@ -321,4 +322,9 @@ bool Document::load(const std::string& path, DocumentProblem& problem) {
     return parse(in, problem);
 }
 
-}  // namespace sinew::yamlmodel
+bool Document::loadText(const std::string& text, DocumentProblem& problem) {
+    std::istringstream in(text);
+    return parse(in, problem);
+}
+
+}  // namespace sinew::yaml

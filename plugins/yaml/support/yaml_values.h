@@ -1,20 +1,24 @@
-// Typed values of a model file (text, numbers, lists, functions) read from its
-// YAML tree (yaml_document.h). Each problem is recorded with its file and line and reading
+// Typed values of a Sinew YAML file (text, numbers, lists, functions) read from
+// its YAML tree (yaml_document.h), for the model reader and the surgery plan
+// reader alike. Each problem is recorded with its file and line and reading
 // goes on, so that one load reports all of them.
 #pragma once
 
 #include <array>
 #include <cstddef>
+#include <optional>
+#include <string_view>
 #include <string>
 #include <unordered_map>
 #include <utility>
 #include <vector>
 
-#include "file_units.h"
-#include "yaml_document.h"
 #include "spec/model_error.h"
+#include "spec/model_spec.h"
+#include "units.h"
+#include "yaml_document.h"
 
-namespace sinew::yamlmodel {
+namespace sinew::yaml {
 
 /// A value in the file with what is needed to report on it.
 struct Value {
@@ -59,6 +63,9 @@ public:
     void add(const YAML::Mark& m, const std::string& element, const std::string& message) {
         out_.add({loc(m), element, message});
     }
+    void add(const SourceLocation& where, const std::string& element, const std::string& message) {
+        out_.add({where, element, message});
+    }
     /// Problems found in another file (a skeleton, an include), kept with their own locations.
     void addFound(const ModelError& e) {
         for (const auto& d : e.diagnostics()) out_.add(d);
@@ -70,8 +77,14 @@ private:
     Found& out_;
 };
 
+/// The name of `names` nearest to a misspelt `name` (at most two edits, and
+/// fewer than half its letters), or "" when none is that near.
+std::string nearestName(const std::string& name, const std::vector<std::string>& names);
+
 /// "'abc'", "a list", "nothing": what the file has where something else was expected.
 std::string describe(const Node& n);
+/// The value under the first `key` of `map`, or nothing (also when `map` is not a map).
+std::optional<Node> valueOf(const Node& map, std::string_view key);
 /// The text under `key` in `map`, or "" (to name an element before reading it).
 std::string peekText(const Node& map, const char* key);
 
@@ -106,7 +119,8 @@ size_t itemCount(Problems& problems, const Value& list, const std::string& eleme
 Value item(const Value& list, size_t i);
 
 /// One YAML map's entries, in file order, checked against the keys allowed
-/// there (unknown and duplicate keys are problems). Looking keys up, rather
+/// there (unknown and duplicate keys are problems; an unknown key near an
+/// allowed one says "did you mean"). Looking keys up, rather
 /// than walking the map, lets an element read them in the order it needs:
 /// a joint's coordinates before the functions whose units depend on them.
 class Fields {
@@ -142,4 +156,4 @@ private:
     static constexpr size_t kIndexedFrom = 16;
 };
 
-}  // namespace sinew::yamlmodel
+}  // namespace sinew::yaml

@@ -5,7 +5,7 @@
 
 #include "numbers.h"
 
-namespace sinew::yamlmodel {
+namespace sinew::yaml {
 namespace {
 
 const char* const kFunctionTypes = "constant, linear, spline, multiplier, piecewise_linear, polynomial, natural_spline";
@@ -21,6 +21,35 @@ std::string itemCount(size_t n) { return std::to_string(n) + (n == 1 ? " item" :
 
 }  // namespace
 
+std::string nearestName(const std::string& name, const std::vector<std::string>& names) {
+    // Levenshtein distance with transpositions (Damerau's "optimal string alignment").
+    auto distance = [](const std::string& a, const std::string& b) {
+        std::vector<std::vector<size_t>> d(a.size() + 1, std::vector<size_t>(b.size() + 1));
+        for (size_t i = 0; i <= a.size(); ++i) d[i][0] = i;
+        for (size_t j = 0; j <= b.size(); ++j) d[0][j] = j;
+        for (size_t i = 1; i <= a.size(); ++i)
+            for (size_t j = 1; j <= b.size(); ++j) {
+                d[i][j] = std::min({d[i - 1][j] + 1, d[i][j - 1] + 1, d[i - 1][j - 1] + (a[i - 1] != b[j - 1])});
+                if (i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1])
+                    d[i][j] = std::min(d[i][j], d[i - 2][j - 2] + 1);
+            }
+        return d[a.size()][b.size()];
+    };
+    constexpr size_t kLongest = 64;  // a key longer than this is no misspelling: not worth the table
+    std::string best;
+    size_t bestDistance = 3;
+    if (name.size() > kLongest) return best;
+    for (const auto& candidate : names) {
+        if (candidate.size() > kLongest) continue;
+        const size_t dist = distance(name, candidate);
+        if (dist < bestDistance && 2 * dist < name.size()) {
+            best = candidate;
+            bestDistance = dist;
+        }
+    }
+    return best;
+}
+
 Value ownElement(const Value& v) { return {v.node, v.mark, "", v.keyMark}; }
 
 std::string describe(const Node& n) {
@@ -30,10 +59,15 @@ std::string describe(const Node& n) {
     return "nothing";
 }
 
-std::string peekText(const Node& map, const char* key) {
+std::optional<Node> valueOf(const Node& map, std::string_view key) {
     for (size_t i = 0; i < map.size() && map.IsMap(); ++i)
-        if (map.key(i).IsScalar() && map.key(i).Text() == key && map.value(i).IsScalar()) return map.value(i).Scalar();
-    return "";
+        if (map.key(i).IsScalar() && map.key(i).Text() == key) return map.value(i);
+    return std::nullopt;
+}
+
+std::string peekText(const Node& map, const char* key) {
+    const std::optional<Node> value = valueOf(map, key);
+    return value && value->IsScalar() ? value->Scalar() : "";
 }
 
 void Found::add(Diagnostic d) {
@@ -98,14 +132,18 @@ Fields::Fields(Problems& problems, const Value& map, std::string element, const 
             continue;
         }
         const std::string name = key.Scalar();
-        if (!allowed.empty() && std::find(allowed.begin(), allowed.end(), name) == allowed.end())
+        if (!allowed.empty() && std::find(allowed.begin(), allowed.end(), name) == allowed.end()) {
+            const std::string near = nearestName(name, allowed);
             problems_.add(key.Mark(), element_,
-                          at(map.path, "unknown key '" + name + "' (expected one of: " + expected() + ")"));
+                          at(map.path, "unknown key '" + printable(name) + "' (expected one of: " + expected() + ")" +
+                                           (near.empty() ? "" : "; did you mean '" + near + "'?")));
+        }
         else if (find(name))
             problems_.add(key.Mark(), element_, at(map.path, "duplicate key '" + name + "'"));
         else {
             entries_.push_back(
-                {name, Value{value, value.IsNull() ? key.Mark() : value.Mark(), join(map.path, name), key.Mark()}});
+                {name, Value{value, value.IsNull() || value.Mark().is_null() ? key.Mark() : value.Mark(),
+                             join(map.path, name), key.Mark()}});
             if (entries_.size() == kIndexedFrom)
                 for (size_t k = 0; k < entries_.size(); ++k) index_.emplace(entries_[k].first, k);
             else if (entries_.size() > kIndexedFrom)
@@ -316,4 +354,4 @@ bool parse(Problems& problems, const Value& v, const std::string& element, Funct
     return true;
 }
 
-}  // namespace sinew::yamlmodel
+}  // namespace sinew::yaml
