@@ -5,6 +5,19 @@
 
 namespace sinew {
 
+const char* functionKindName(FunctionKind kind) {
+    switch (kind) {
+        case FunctionKind::Constant: return "constant";
+        case FunctionKind::Linear: return "linear";
+        case FunctionKind::Spline: return "spline";
+        case FunctionKind::Multiplier: return "multiplier";
+        case FunctionKind::PiecewiseLinear: return "piecewise_linear";
+        case FunctionKind::Polynomial: return "polynomial";
+        case FunctionKind::NaturalSpline: return "natural_spline";
+    }
+    return "constant";
+}
+
 FunctionSpec FunctionSpec::constant(double v) {
     FunctionSpec f;
     f.kind = FunctionKind::Constant;

@@ -23,6 +23,8 @@ struct SourceLocation {
 
 /// A scalar function of one variable: joint motion, couplers, muscle curves.
 enum class FunctionKind { Constant, Linear, Spline, Multiplier, PiecewiseLinear, Polynomial, NaturalSpline };
+/// The model format's name of a kind: "constant", "piecewise_linear", ...
+const char* functionKindName(FunctionKind kind);
 
 struct FunctionSpec {
     FunctionKind kind = FunctionKind::Constant;

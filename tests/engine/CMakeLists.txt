@@ -27,3 +27,6 @@ sinew_add_test(wrap_ellipsoid_test unit wrap_ellipsoid_test.cpp ../support/momen
                ../support/shortest_path_search.cpp)
 sinew_add_test(wrap_torus_test unit wrap_torus_test.cpp ../support/moment_arm_check.cpp
                ../support/shortest_path_search.cpp)
+sinew_add_test(model_difference_test unit model_difference_test.cpp test_models.cpp ../support/plugins.cpp)
+target_link_libraries(model_difference_test PRIVATE sinew_surgery_plan_reader)
+add_dependencies(model_difference_test sinew_plugin_yaml sinew_plugin_zajac)

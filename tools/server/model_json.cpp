@@ -40,18 +40,7 @@ bool hasKnots(FunctionKind k) {
     return k == FunctionKind::Spline || k == FunctionKind::PiecewiseLinear || k == FunctionKind::NaturalSpline;
 }
 
-const char* kindName(FunctionKind k) {
-    switch (k) {
-    case FunctionKind::Constant: return "constant";
-    case FunctionKind::Linear: return "linear";
-    case FunctionKind::Spline: return "spline";
-    case FunctionKind::Multiplier: return "multiplier";
-    case FunctionKind::PiecewiseLinear: return "piecewise_linear";
-    case FunctionKind::Polynomial: return "polynomial";
-    case FunctionKind::NaturalSpline: return "natural_spline";
-    }
-    return "constant";
-}
+const char* kindName(FunctionKind k) { return functionKindName(k); }
 
 Json functionJson(const FunctionSpec& f, double xScale, double yScale) {
     Json j = {{"kind", kindName(f.kind)}, {"editable", hasKnots(f.kind)}};

@@ -5,6 +5,7 @@
 #include "model_file.h"
 #include "model_json.h"
 #include "server_state.h"
+#include "surgery/model_difference.h"
 #include "surgery/surgery.h"
 
 namespace sinew::server {
@@ -36,14 +37,12 @@ void addSurgeryEndpoints(ServerState& state) {
         std::lock_guard<std::mutex> lock(s->mutex);
         auto post = std::make_unique<ModelSpec>(applySurgeryPlan(s->current, plan));
         auto model = std::make_unique<Model>(*post, sessionModelOptions());
-        // The muscles the plan changed: those whose description differs.
+        // The muscles the plan changed, added or removed, each once, in the order
+        // compareModels gives them (the post-operative model's, then the removed).
         Json changed = Json::array();
-        for (const auto& m : post->muscles) {
-            const MuscleSpec* before = s->current.findMuscle(m.name);
-            if (!before || muscleJson(s->current, *before, 1) != muscleJson(*post, m, 1)) changed.push_back(m.name);
-        }
-        for (const auto& m : s->current.muscles)
-            if (!post->findMuscle(m.name)) changed.push_back(m.name);
+        for (const ModelChange& c : compareModels(s->current, *post))
+            if (c.elementKind == "muscle" && (changed.empty() || changed.back() != c.element))
+                changed.push_back(c.element);
         Json operations = Json::array();
         for (const auto& op : plan.operations) operations.push_back(op.description);
         s->postop = std::move(model);
