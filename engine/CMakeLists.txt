@@ -48,7 +48,7 @@ set(SINEW_FLOORS_INCLUDE_DIR ${floors_dir} CACHE INTERNAL "the engine floors' in
 add_library(sinew_engine SHARED)
 target_include_directories(sinew_engine PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(sinew_engine PUBLIC SimTKsimbody SimTKmath SimTKcommon Threads::Threads ${CMAKE_DL_LIBS})
-target_link_libraries(sinew_engine PRIVATE yaml-cpp thread_pool::thread_pool)
+target_link_libraries(sinew_engine PRIVATE thread_pool::thread_pool)
 
 foreach(name IN LISTS SINEW_FLOORS)
   # The floor's include folder: a link per visible folder (stale ones removed).
@@ -76,8 +76,6 @@ endforeach()
 target_compile_definitions(sinew_util PRIVATE SINEW_SOURCE_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")
 target_compile_definitions(sinew_plugin PRIVATE SINEW_VERSION="${PROJECT_VERSION}")
 target_link_libraries(sinew_analysis PRIVATE thread_pool::thread_pool)
-# Surgery plans are YAML (engine/surgery/surgery_plan_reader.cpp).
-target_link_libraries(sinew_surgery PRIVATE yaml-cpp)
 
 if(SINEW_USE_PCH)
   # Simbody.h costs ~5 s per file; the wrapper keeps NDEBUG out of it. One
