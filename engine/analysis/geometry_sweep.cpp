@@ -57,7 +57,7 @@ Table sweepGeometry(const Model& model, const PoseGrid& grid, const std::vector<
     const size_t nm = muscles.size();
     Table t = makeSweepTable(model, grid, muscles, {});
     // Workers fill disjoint rows, so no locks are needed.
-    forEachPose(model, grid, threads, {}, [&](size_t p, const GeometryWorkspace& ws, const std::vector<double>& cells) {
+    forEachPose(model, grid, threads, {}, [&](size_t p, GeometryWorkspace& ws, const std::vector<double>& cells) {
         for (size_t k = 0; k < nm; ++k) {
             double* row = t.numbersOfRow(p * nm + k);
             std::copy(cells.begin(), cells.end(), row);

@@ -34,7 +34,7 @@ void fillPoseCells(const Model& model, size_t p, const std::vector<double>& pose
 /// The loop every sweep shares: on `threads` threads (parallelFor), each with
 /// its own GeometryWorkspace, sets each pose of the grid and calls
 /// visit(p, workspace, poseCells), poseCells holding fillPoseCells' 1 + nc cells.
-using PoseVisitor = std::function<void(size_t p, const GeometryWorkspace& ws, const std::vector<double>& poseCells)>;
+using PoseVisitor = std::function<void(size_t p, GeometryWorkspace& ws, const std::vector<double>& poseCells)>;
 void forEachPose(const Model& model, const PoseGrid& grid, int threads, const ProgressCallback& progress,
                  const PoseVisitor& visit);
 

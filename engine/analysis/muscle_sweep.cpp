@@ -40,7 +40,7 @@ MuscleSweep sweepMuscles(const Model& model, const PoseGrid& grid, const std::ve
 
     // Workers fill disjoint rows (and their own poses' totals), so no locks are needed.
     forEachPose(model, grid, options.threads, options.progress,
-                [&](size_t p, const GeometryWorkspace& ws, const std::vector<double>& poseCells) {
+                [&](size_t p, GeometryWorkspace& ws, const std::vector<double>& poseCells) {
             double* total = options.totals ? out.totals.numbersOfRow(p) : nullptr;
             if (total) std::copy(poseCells.begin(), poseCells.end(), total);
             for (size_t k = 0; k < nm; ++k) {

@@ -13,6 +13,7 @@
 #include "muscle/muscle_model.h"
 #include "muscle/musculotendon_force.h"
 #include "plugin/registry.h"
+#include "spec/argument_check.h"
 #include "spec/model_error.h"
 #include "spec/validate.h"
 
@@ -149,6 +150,7 @@ void refuseMasslessMovingSubtrees(const ModelSpec& spec) {
 }  // namespace
 
 void Model::Impl::setCoordinateValues(SimTK::State& state, const std::vector<double>& pose) const {
+    checkArgumentSize("pose", pose.size(), coordinates.size(), "one per independent coordinate");
     SimTK::Vector& q = state.updQ();
     for (size_t c = 0; c < pose.size(); ++c) q[qIndex[c]] = pose[c];
     for (const auto& fm : followers) q[fm.q] = pose[fm.coordinate];

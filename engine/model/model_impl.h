@@ -75,9 +75,6 @@ struct Model::Impl {
     std::vector<std::unique_ptr<MuscleModel>> muscleModels;  ///< per muscle, with ModelOptions::muscleForces
     std::vector<const MusculotendonForce*> muscleForces;     ///< owned by the force subsystem (or its MusculotendonForceSet)
     std::vector<SimTK::ForceIndex> muscleForceIndex;
-    /// Lazy Position-stage cache of the body poses the muscle paths need, shared
-    /// by every muscle's force element (allocated by the first one).
-    mutable SimTK::CacheEntryIndex pathPoses;
 
     /// With ModelOptions::dynamics: the prescribed coordinates, each driven by
     /// a Motion of its whole mobilizer (constraint invalid) or by a constraint.

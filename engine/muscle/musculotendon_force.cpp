@@ -1,6 +1,7 @@
 #include "muscle/musculotendon_force.h"
 
 #include <algorithm>
+#include <stdexcept>
 
 #include "math/scalar_function.h"
 #include "muscle/muscle_model.h"
@@ -8,23 +9,7 @@
 
 namespace sinew {
 
-namespace {
-// Scratch reused per thread, since Simbody may evaluate forces on several states at once.
-thread_local std::vector<ActivePoint> points;
-thread_local std::vector<SimTK::Vec3> directions;
-
-// Static use: the poses of a state, found once per pose for all the muscles'
-// elements (a lazy Position-stage cache entry of the force subsystem).
-const PathPoses& cachedPathPoses(const Model::Impl& m, const SimTK::State& s) {
-    const SimTK::Subsystem& sub = m.forces;
-    if (sub.isCacheValueRealized(s, m.pathPoses))
-        return SimTK::Value<PathPoses>::downcast(sub.getCacheEntry(s, m.pathPoses));
-    PathPoses& pp = SimTK::Value<PathPoses>::updDowncast(sub.updCacheEntry(s, m.pathPoses));
-    pp.update(m, s, false);
-    sub.markCacheValueRealized(s, m.pathPoses);
-    return pp;
-}
-}  // namespace
+using Excitations = std::vector<std::shared_ptr<const ScalarFunction>>;
 
 void PathPoses::update(const Model::Impl& m, const SimTK::State& s, bool velocities) {
     q.resize(m.coordinates.size());
@@ -52,9 +37,13 @@ MusculotendonForce::MusculotendonForce(const Model::Impl& model, int muscle, con
 
 void MusculotendonForce::realizeTopology(SimTK::State& state) const {
     if (!dynamics_) {
-        if (!model_.pathPoses.isValid())
-            model_.pathPoses =
-                forces_.allocateLazyCacheEntry(state, SimTK::Stage::Position, new SimTK::Value<PathPoses>());
+        // One set of poses and one scratch per State for all the muscles
+        // (Simbody evaluates the elements of one State one after another).
+        if (muscle_ == 0) {
+            posesCache_ = forces_.allocateLazyCacheEntry(state, SimTK::Stage::Position, new SimTK::Value<PathPoses>());
+            scratchCache_ =
+                forces_.allocateLazyCacheEntry(state, SimTK::Stage::Topology, new SimTK::Value<MuscleScratch>());
+        }
         activation_ = forces_.allocateDiscreteVariable(state, SimTK::Stage::Dynamics, new SimTK::Value<double>(1.0));
         return;
     }
@@ -78,16 +67,48 @@ void MusculotendonForce::setFiberLength(SimTK::State& state, double lM) const {
 
 double MusculotendonForce::getFiberLength(const SimTK::State& state) const { return forces_.getZ(state)[fiberZ_]; }
 
-double MusculotendonForce::getExcitation(const SimTK::State& state) const {
-    return excitation_ ? std::clamp(excitation_->value(state.getTime()), 0.0, 1.0) : 0.0;
+namespace {
+double excitationAt(const std::shared_ptr<const ScalarFunction>& u, double t) {
+    return u ? std::clamp(u->value(t), 0.0, 1.0) : 0.0;
+}
+}  // namespace
+
+const std::shared_ptr<const ScalarFunction>& MusculotendonForce::findExcitation(const SimTK::State& state) const {
+    if (!dynamics_) return excitation_;
+    return SimTK::Value<Excitations>::downcast(forces_.getDiscreteVariable(state, excitations_)).get()[muscle_];
 }
 
-double MusculotendonForce::pathAt(const SimTK::State& state, const PathPoses& pp, double* speed) const {
-    // One look-up of each thread-local (each costs a __tls_get_addr call in a shared library).
-    std::vector<ActivePoint>& pts = points;
-    std::vector<SimTK::Vec3>& dirs = directions;
+void MusculotendonForce::setExcitation(SimTK::State& state, std::shared_ptr<const ScalarFunction> excitation) const {
+    if (!dynamics_) throw std::logic_error("a muscle's excitation is an input of forward dynamics only");
+    SimTK::Value<Excitations>::updDowncast(forces_.updDiscreteVariable(state, excitations_)).upd()[muscle_] =
+        std::move(excitation);
+}
+
+double MusculotendonForce::getExcitation(const SimTK::State& state) const {
+    return excitationAt(findExcitation(state), state.getTime());
+}
+
+MuscleScratch& MusculotendonForce::scratch(const SimTK::State& state) const {
+    const SimTK::CacheEntryIndex index = dynamics_ ? scratchCache_ : model_.muscleForces[0]->scratchCache_;
+    return SimTK::Value<MuscleScratch>::updDowncast(forces_.updCacheEntry(state, index)).upd();
+}
+
+const PathPoses& MusculotendonForce::cachedPathPoses(const SimTK::State& s) const {
+    const SimTK::CacheEntryIndex index = model_.muscleForces[0]->posesCache_;
+    if (forces_.isCacheValueRealized(s, index))
+        return SimTK::Value<PathPoses>::downcast(forces_.getCacheEntry(s, index));
+    PathPoses& pp = SimTK::Value<PathPoses>::updDowncast(forces_.updCacheEntry(s, index));
+    pp.update(model_, s, false);
+    forces_.markCacheValueRealized(s, index);
+    return pp;
+}
+
+double MusculotendonForce::pathAt(const SimTK::State& state, const PathPoses& pp, PathScratch& path,
+                                  double* speed) const {
+    std::vector<ActivePoint>& pts = path.points;
+    std::vector<SimTK::Vec3>& dirs = path.directions;
     collectActivePoints(model_.paths[muscle_], PoseView{pp.q.data(), pp.R.data(), pp.p.data(), pp.driven.data()},
-                        pts);
+                        pts, path.wraps);
     const double L = pathLengthAndDirections(pts, dirs);
     if (speed) {
         // dL/dt = sum_i g_i . v_i: each point's velocity is its body's at the
@@ -105,39 +126,42 @@ double MusculotendonForce::pathAt(const SimTK::State& state, const PathPoses& pp
 }
 
 double MusculotendonForce::calcLength(const SimTK::State& state) const {
-    thread_local PathPoses pp;
-    pp.update(model_, state, false);
-    return pathAt(state, pp, nullptr);
+    MuscleScratch& w = scratch(state);
+    w.poses.update(model_, state, false);
+    return pathAt(state, w.poses, w.path, nullptr);
 }
 
-MuscleDynamics MusculotendonForce::calcDynamics(const SimTK::State& state, const PathPoses& pp) const {
+MuscleDynamics MusculotendonForce::calcDynamics(const SimTK::State& state, const PathPoses& pp,
+                                                PathScratch& path) const {
     // Activation is a state the integrator moves; the muscle sees it within [0, 1].
     const double a = std::clamp(getActivation(state), 0.0, 1.0);
     if (rigidTendon_) {
         double vMT = 0.0;
-        const double L = pathAt(state, pp, &vMT);
+        const double L = pathAt(state, pp, path, &vMT);
         return muscleModel_.rigidTendonDynamics(L, vMT, a);
     }
-    return muscleModel_.fiberDynamics(pathAt(state, pp, nullptr), getFiberLength(state), a);
+    return muscleModel_.fiberDynamics(pathAt(state, pp, path, nullptr), getFiberLength(state), a);
 }
 
 MuscleDynamics MusculotendonForce::calcDynamics(const SimTK::State& state) const {
-    thread_local PathPoses pp;
-    pp.update(model_, state, rigidTendon_);
-    return calcDynamics(state, pp);
+    MuscleScratch& w = scratch(state);
+    w.poses.update(model_, state, rigidTendon_);
+    return calcDynamics(state, w.poses, w.path);
 }
 
 double MusculotendonForce::calcTendonForce(const SimTK::State& state) const {
     if (dynamics_) return calcDynamics(state).tendonForce;
-    return muscleModel_.equilibrium(pathAt(state, cachedPathPoses(model_, state), nullptr), getActivation(state))
+    return muscleModel_
+        .equilibrium(pathAt(state, cachedPathPoses(state), scratch(state).path, nullptr), getActivation(state))
         .tendonForce;
 }
 
-void MusculotendonForce::applyTension(double T, const PathPoses& pp, SimTK::Vector_<SimTK::SpatialVec>& bodyForces,
+void MusculotendonForce::applyTension(double T, const PathPoses& pp, const PathScratch& path,
+                                      SimTK::Vector_<SimTK::SpatialVec>& bodyForces,
                                       SimTK::Vector& mobilityForces) const {
     if (T == 0.0) return;
-    const std::vector<ActivePoint>& pts = points;
-    const std::vector<SimTK::Vec3>& dirs = directions;
+    const std::vector<ActivePoint>& pts = path.points;
+    const std::vector<SimTK::Vec3>& dirs = path.directions;
     // Simbody's force vectors are contiguous; their element access is out of line.
     SimTK::SpatialVec* F = &bodyForces[0];
     for (size_t i = 0; i < pts.size(); ++i) {
@@ -155,22 +179,23 @@ void MusculotendonForce::applyTension(double T, const PathPoses& pp, SimTK::Vect
 void MusculotendonForce::calcForce(const SimTK::State& state, SimTK::Vector_<SimTK::SpatialVec>& bodyForces,
                                    SimTK::Vector_<SimTK::Vec3>&, SimTK::Vector& mobilityForces) const {
     if (dynamics_) return;  // evaluated by the MusculotendonForceSet
-    const PathPoses& pp = cachedPathPoses(model_, state);
-    const double T = muscleModel_.equilibrium(pathAt(state, pp, nullptr), getActivation(state)).tendonForce;
-    applyTension(T, pp, bodyForces, mobilityForces);
+    const PathPoses& pp = cachedPathPoses(state);
+    PathScratch& path = scratch(state).path;
+    const double T = muscleModel_.equilibrium(pathAt(state, pp, path, nullptr), getActivation(state)).tendonForce;
+    applyTension(T, pp, path, bodyForces, mobilityForces);
 }
 
-MuscleDynamics MusculotendonForce::applyDynamics(const SimTK::State& state, const PathPoses& pp,
+MuscleDynamics MusculotendonForce::applyDynamics(const SimTK::State& state, const PathPoses& pp, PathScratch& path,
                                                  SimTK::Vector_<SimTK::SpatialVec>& bodyForces,
                                                  SimTK::Vector& mobilityForces) const {
-    const MuscleDynamics d = calcDynamics(state, pp);  // leaves the path in the scratch
-    applyTension(d.tendonForce, pp, bodyForces, mobilityForces);
+    const MuscleDynamics d = calcDynamics(state, pp, path);  // leaves the path in `path`
+    applyTension(d.tendonForce, pp, path, bodyForces, mobilityForces);
     return d;
 }
 
-void MusculotendonForce::setStateDerivatives(const SimTK::State& state, double fiberVelocity,
+void MusculotendonForce::setStateDerivatives(const SimTK::State& state, double excitation, double fiberVelocity,
                                              SimTK::Vector& zdot) const {
-    zdot[activationZ_] = muscleModel_.activationRate(getExcitation(state), getActivation(state));
+    zdot[activationZ_] = muscleModel_.activationRate(excitation, getActivation(state));
     if (!rigidTendon_) zdot[fiberZ_] = fiberVelocity;
 }
 
@@ -197,23 +222,39 @@ void MusculotendonForceSet::realizeTopology(SimTK::State& state) const {
     dynamics_ = forces_.allocateCacheEntry(
         state, SimTK::Stage::Dynamics,
         new SimTK::Value<std::vector<MuscleDynamics>>(std::vector<MuscleDynamics>(muscles_.size())));
-    for (const auto& m : muscles_) m->dynamicsCache_ = dynamics_;
+    scratch_ = forces_.allocateLazyCacheEntry(state, SimTK::Stage::Topology, new SimTK::Value<MuscleScratch>());
+    // The excitations the Model was built with are the State's defaults; a
+    // run sets its own (setExcitation). They change zdot only, but a discrete
+    // variable invalidates at least Stage::Dynamics in Simbody's contract.
+    Excitations defaults;
+    for (const auto& m : muscles_) defaults.push_back(m->excitation_);
+    excitations_ =
+        forces_.allocateDiscreteVariable(state, SimTK::Stage::Dynamics, new SimTK::Value<Excitations>(defaults));
+    for (const auto& m : muscles_) {
+        m->dynamicsCache_ = dynamics_;
+        m->scratchCache_ = scratch_;
+        m->excitations_ = excitations_;
+    }
 }
 
 void MusculotendonForceSet::calcForce(const SimTK::State& state, SimTK::Vector_<SimTK::SpatialVec>& bodyForces,
                                       SimTK::Vector_<SimTK::Vec3>&, SimTK::Vector& mobilityForces) const {
-    thread_local PathPoses pp;
-    pp.update(model_, state, needVelocities_);
+    MuscleScratch& w = SimTK::Value<MuscleScratch>::updDowncast(forces_.updCacheEntry(state, scratch_)).upd();
+    w.poses.update(model_, state, needVelocities_);
     std::vector<MuscleDynamics>& d =
         SimTK::Value<std::vector<MuscleDynamics>>::updDowncast(forces_.updCacheEntry(state, dynamics_));
-    for (size_t i = 0; i < muscles_.size(); ++i) d[i] = muscles_[i]->applyDynamics(state, pp, bodyForces, mobilityForces);
+    for (size_t i = 0; i < muscles_.size(); ++i)
+        d[i] = muscles_[i]->applyDynamics(state, w.poses, w.path, bodyForces, mobilityForces);
 }
 
 void MusculotendonForceSet::realizeAcceleration(const SimTK::State& state) const {
     const std::vector<MuscleDynamics>& d =
         SimTK::Value<std::vector<MuscleDynamics>>::downcast(forces_.getCacheEntry(state, dynamics_));
+    const Excitations& u = SimTK::Value<Excitations>::downcast(forces_.getDiscreteVariable(state, excitations_)).get();
     SimTK::Vector& zdot = forces_.updZDot(state);
-    for (size_t i = 0; i < muscles_.size(); ++i) muscles_[i]->setStateDerivatives(state, d[i].fiberVelocity, zdot);
+    const double t = state.getTime();
+    for (size_t i = 0; i < muscles_.size(); ++i)
+        muscles_[i]->setStateDerivatives(state, excitationAt(u[i], t), d[i].fiberVelocity, zdot);
 }
 
 }  // namespace sinew

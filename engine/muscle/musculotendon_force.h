@@ -31,12 +31,23 @@ struct PathPoses {
     void update(const Model::Impl& m, const SimTK::State& s, bool velocities);
 };
 
+/// The scratch of the force elements' path evaluations: body poses found for
+/// one evaluation and one path's points and directions. Simbody calls the
+/// elements const from its realize loop, with nothing but the State; so the
+/// scratch is a cache entry of the State (its own arena, one per State and so
+/// per thread), not a thread_local global nor a mutable member.
+struct MuscleScratch {
+    PathPoses poses;
+    PathScratch path;
+};
+
 class MusculotendonForce final : public SimTK::Force::Custom::Implementation {
 public:
     /// Static use: activation is a discrete variable (default 1), the force the
     /// isometric equilibrium's. With `dynamics`, activation and, unless the
     /// tendon is rigid, the fiber length are continuous states (Simbody z)
-    /// excited by `excitation` (null: u = 0); the element is then evaluated by a
+    /// excited by `excitation` (null: u = 0; the State's default, which
+    /// setExcitation() changes per run); the element is then evaluated by a
     /// MusculotendonForceSet rather than added to the system itself.
     MusculotendonForce(const Model::Impl& model, int muscle, const MuscleModel& muscleModel,
                        const SimTK::GeneralForceSubsystem& forces, bool dynamics = false,
@@ -46,11 +57,17 @@ public:
     void setActivation(SimTK::State& state, double a) const;
     double getActivation(const SimTK::State& state) const;
     bool hasFiberState() const { return dynamics_ && !rigidTendon_; }
+    /// True if built for forward dynamics.
+    bool isDynamic() const { return dynamics_; }
     bool rigidTendon() const { return rigidTendon_; }
     /// Fiber length state (m); only with hasFiberState().
     void setFiberLength(SimTK::State& state, double lM) const;
     double getFiberLength(const SimTK::State& state) const;
     double getExcitation(const SimTK::State& state) const;
+    /// With dynamics: the excitation u(t) in the state (null: u = 0), a
+    /// per-run input rather than part of the Model. Invalidates Stage::Dynamics.
+    void setExcitation(SimTK::State& state, std::shared_ptr<const ScalarFunction> excitation) const;
+    const std::shared_ptr<const ScalarFunction>& findExcitation(const SimTK::State& state) const;
     /// Tendon force (N) at the state's pose and activation (state realized to Position;
     /// to Velocity with dynamics and a rigid tendon).
     double calcTendonForce(const SimTK::State& state) const;
@@ -58,13 +75,16 @@ public:
     double calcLength(const SimTK::State& state) const;
     /// With dynamics: everything about the muscle at the state (realized to Velocity).
     MuscleDynamics calcDynamics(const SimTK::State& state) const;
-    /// The same at poses already found for this state (with velocities for a rigid tendon).
-    MuscleDynamics calcDynamics(const SimTK::State& state, const PathPoses& poses) const;
+    /// The same at poses already found for this state (with velocities for a
+    /// rigid tendon), with the path's points left in `path`.
+    MuscleDynamics calcDynamics(const SimTK::State& state, const PathPoses& poses, PathScratch& path) const;
     /// With dynamics, at poses already found: applies the tendon force and returns the muscle's state.
-    MuscleDynamics applyDynamics(const SimTK::State& state, const PathPoses& poses,
+    MuscleDynamics applyDynamics(const SimTK::State& state, const PathPoses& poses, PathScratch& path,
                                  SimTK::Vector_<SimTK::SpatialVec>& bodyForces, SimTK::Vector& mobilityForces) const;
-    /// With dynamics: da/dt (and dlM/dt, given the fiber velocity found with the force) into zdot.
-    void setStateDerivatives(const SimTK::State& state, double fiberVelocity, SimTK::Vector& zdot) const;
+    /// With dynamics: da/dt (and dlM/dt, given the fiber velocity found with the
+    /// force) into zdot, at the excitation u.
+    void setStateDerivatives(const SimTK::State& state, double excitation, double fiberVelocity,
+                             SimTK::Vector& zdot) const;
     /// With dynamics, the state realized to Dynamics: the muscle's state as the
     /// force evaluation found it (no recomputation).
     const MuscleDynamics& findDynamics(const SimTK::State& state) const;
@@ -81,22 +101,36 @@ public:
 
 private:
     // The path's length and (with `speed`) lengthening speed at `poses`; leaves
-    // the active points and their directions in per-thread scratch.
-    double pathAt(const SimTK::State& state, const PathPoses& poses, double* speed) const;
-    void applyTension(double T, const PathPoses& poses, SimTK::Vector_<SimTK::SpatialVec>& bodyForces,
-                      SimTK::Vector& mobilityForces) const;
+    // the active points and their directions in `path`.
+    double pathAt(const SimTK::State& state, const PathPoses& poses, PathScratch& path, double* speed) const;
+    void applyTension(double T, const PathPoses& poses, const PathScratch& path,
+                      SimTK::Vector_<SimTK::SpatialVec>& bodyForces, SimTK::Vector& mobilityForces) const;
+    // The scratch cache entry of the state (static: muscle 0's; dynamics: the set's).
+    MuscleScratch& scratch(const SimTK::State& state) const;
+    // Static use: the poses of a state, found once per pose for all muscles.
+    const PathPoses& cachedPathPoses(const SimTK::State& state) const;
 
     const Model::Impl& model_;
     int muscle_;
     const MuscleModel& muscleModel_;
     const SimTK::GeneralForceSubsystem& forces_;
     bool dynamics_, rigidTendon_;
-    std::shared_ptr<const ScalarFunction> excitation_;
+    std::shared_ptr<const ScalarFunction> excitation_;  ///< the State's default excitation
+    // Indices of this element's state variables and cache entries in every
+    // State of the system. Simbody hands them out only in realizeTopology,
+    // which it declares const (Force::Custom::Implementation); they are set
+    // once, when the Model realizes its topology, and are the same for every
+    // State, so they are the element's topology, not per-evaluation caches
+    // (Simbody's own force elements keep their indices the same way).
     mutable SimTK::DiscreteVariableIndex activation_;
     mutable SimTK::ZIndex activationZ_, fiberZ_;
-    // Where the MusculotendonForceSet keeps every muscle's MuscleDynamics of an evaluation.
+    // Static use, muscle 0 only: the shared Position-stage poses and the scratch.
+    mutable SimTK::CacheEntryIndex posesCache_, scratchCache_;
+    // Set by the MusculotendonForceSet: where it keeps every muscle's
+    // MuscleDynamics of an evaluation, the scratch, and the excitations.
     friend class MusculotendonForceSet;
     mutable SimTK::CacheEntryIndex dynamicsCache_;
+    mutable SimTK::DiscreteVariableIndex excitations_;
 };
 
 /// Every muscle of a model built for dynamics, as one force element: the body
@@ -117,7 +151,12 @@ private:
     const SimTK::GeneralForceSubsystem& forces_;
     std::vector<std::unique_ptr<MusculotendonForce>> muscles_;
     bool needVelocities_ = false;
-    mutable SimTK::CacheEntryIndex dynamics_;  // per muscle, found with the forces
+    // Topology indices (allocated in realizeTopology, see MusculotendonForce):
+    // every muscle's MuscleDynamics, found with the forces; the evaluation's
+    // MuscleScratch; and the excitations, one u(t) per muscle, a discrete
+    // variable so that each run sets its own on the State.
+    mutable SimTK::CacheEntryIndex dynamics_, scratch_;
+    mutable SimTK::DiscreteVariableIndex excitations_;
 };
 
 }  // namespace sinew

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "path/path_points.h"
+#include "spec/argument_check.h"
 
 namespace sinew {
 
@@ -29,9 +30,14 @@ struct GeometryWorkspace::Impl {
     std::vector<Mat33> R_GB;
     std::vector<Vec3> p_GB;
     std::vector<DrivenPose> driven;
-    mutable std::vector<ActivePoint> points;
-    mutable std::vector<Vec3> g;
-    mutable std::vector<double> dLdq;
+    // Scratch of one path evaluation, reused (no allocation once warm).
+    std::vector<ActivePoint> points;
+    std::vector<Vec3> g;
+    std::vector<double> dLdq;
+    WrapScratch wraps;
+    // Per body: the coordinates whose own mobilizer moves it (its own or an
+    // ancestor's), and the followers that do; for the station Jacobians.
+    std::vector<std::vector<int>> bodyCoordinates, bodyFollowers;
 
     Impl(const Model& mdl) : model(mdl), m(mdl.impl()), state(mdl.impl().defaultState) {
         pose = mdl.defaultPose();
@@ -42,6 +48,16 @@ struct GeometryWorkspace::Impl {
         p_GB.resize(nb);
         driven.resize(m.drivenFrames.size());
         dLdq.assign(m.coordinates.size(), 0.0);
+        bodyCoordinates.resize(nb);
+        bodyFollowers.resize(nb);
+        for (int b = 1; b < nb; ++b)
+            for (SimTK::MobilizedBodyIndex a(b); a != SimTK::GroundIndex;
+                 a = m.matter.getMobilizedBody(a).getParentMobilizedBody().getMobilizedBodyIndex()) {
+                for (size_t c = 0; c < m.coordinates.size(); ++c)
+                    if (m.coordinateBody[c] == a) bodyCoordinates[b].push_back(static_cast<int>(c));
+                for (size_t f = 0; f < m.followers.size(); ++f)
+                    if (m.followers[f].body == a) bodyFollowers[b].push_back(static_cast<int>(f));
+            }
         update();
     }
 
@@ -71,27 +87,67 @@ struct GeometryWorkspace::Impl {
         }
     }
 
-    void evaluatePoints(int muscle) const {
-        collectActivePoints(m.paths[muscle], PoseView{pose.data(), R_GB.data(), p_GB.data(), driven.data()}, points);
+    void evaluatePoints(int muscle) {
+        checkArgumentIndex("muscle", muscle, m.paths.size());
+        collectActivePoints(m.paths[muscle], PoseView{pose.data(), R_GB.data(), p_GB.data(), driven.data()}, points,
+                            wraps);
+    }
+
+    // The segment's host body and the pose of its frame in ground.
+    SimTK::MobilizedBodyIndex segmentFrame(const std::string& segment, Mat33& R, Vec3& p, int& drivenFrame) const {
+        drivenFrame = -1;
+        if (segment == "ground") {
+            R = Mat33(1);
+            p = Vec3(0);
+            return SimTK::GroundIndex;
+        }
+        const auto it = m.segments.find(segment);
+        if (it == m.segments.end()) throw std::invalid_argument("no segment '" + segment + "' in the model");
+        const SegmentPlacement& sp = it->second;
+        R = R_GB[sp.body];
+        p = p_GB[sp.body];
+        if (sp.drivenFrame >= 0) {
+            const DrivenPose& dp = driven[sp.drivenFrame];
+            p = p + R * dp.b;
+            R = R * dp.A;
+            drivenFrame = sp.drivenFrame;
+        }
+        return sp.body;
     }
 };
 GeometryWorkspace::GeometryWorkspace(const Model& model) : impl_(std::make_unique<Impl>(model)) {}
 GeometryWorkspace::~GeometryWorkspace() = default;
 
-void GeometryWorkspace::setPose(const std::vector<double>& pose) {
-    impl_->pose = pose;
+void GeometryWorkspace::setPose(const std::vector<double>& pose) { setPose(pose.data(), pose.size()); }
+
+void GeometryWorkspace::setPose(const double* pose, size_t size) {
+    checkArgumentSize("pose", size, impl_->m.coordinates.size(), "one per independent coordinate");
+    std::copy(pose, pose + size, impl_->pose.begin());
     impl_->update();
 }
+
+SimTK::State& GeometryWorkspace::updState() { return impl_->state; }
+const SimTK::State& GeometryWorkspace::getState() const { return impl_->state; }
 
 const std::vector<double>& GeometryWorkspace::pose() const { return impl_->pose; }
 const Model& GeometryWorkspace::model() const { return impl_->model; }
 
-double GeometryWorkspace::length(int muscle) const {
+double GeometryWorkspace::length(int muscle) {
     impl_->evaluatePoints(muscle);
     return pathLength(impl_->points);
 }
 
-double GeometryWorkspace::lengthAndMomentArms(int muscle, double* momentArms) const {
+double GeometryWorkspace::lengthAndMomentArms(int muscle, std::vector<double>& momentArms) {
+    momentArms.resize(impl_->m.coordinates.size());
+    return lengthAndMomentArms(muscle, momentArms.data());
+}
+
+double GeometryWorkspace::lengthAndMomentArms(int muscle, double* momentArms, size_t size) {
+    checkArgumentSize("moment arms", size, impl_->m.coordinates.size(), "one per independent coordinate");
+    return lengthAndMomentArms(muscle, momentArms);
+}
+
+double GeometryWorkspace::lengthAndMomentArms(int muscle, double* momentArms) {
     Impl& w = *impl_;
     w.evaluatePoints(muscle);
     const auto& pts = w.points;
@@ -129,7 +185,7 @@ double GeometryWorkspace::lengthAndMomentArms(int muscle, double* momentArms) co
 }
 
 std::vector<std::array<double, 3>> GeometryWorkspace::activePointsInGround(int muscle,
-                                                                          std::vector<int>* pathIndices) const {
+                                                                          std::vector<int>* pathIndices) {
     impl_->evaluatePoints(muscle);
     std::vector<std::array<double, 3>> out;
     if (pathIndices) pathIndices->clear();
@@ -142,26 +198,61 @@ std::vector<std::array<double, 3>> GeometryWorkspace::activePointsInGround(int m
 
 void GeometryWorkspace::segmentPose(const std::string& segment, std::array<double, 9>& R,
                                     std::array<double, 3>& p) const {
-    const Impl& w = *impl_;
     Mat33 Rg;
     Vec3 pg;
-    if (segment == "ground") {
-        Rg = Mat33(1);
-        pg = Vec3(0);
-    } else {
-        const SegmentPlacement& sp = w.m.segments.at(segment);
-        Rg = w.R_GB[sp.body];
-        pg = w.p_GB[sp.body];
-        if (sp.drivenFrame >= 0) {
-            const DrivenPose& dp = w.driven[sp.drivenFrame];
-            pg = pg + Rg * dp.b;
-            Rg = Rg * dp.A;
-        }
-    }
+    int drivenFrame;
+    impl_->segmentFrame(segment, Rg, pg, drivenFrame);
     for (int i = 0; i < 3; ++i) {
         p[i] = pg[i];
         for (int j = 0; j < 3; ++j) R[i * 3 + j] = Rg(i, j);
     }
+}
+
+void GeometryWorkspace::stationJacobian(const std::string& segment, const std::array<double, 3>& station,
+                                        std::array<double, 3>& p_G, double* J, size_t size) const {
+    const Impl& w = *impl_;
+    const size_t nc = w.m.coordinates.size();
+    checkArgumentSize("station Jacobian", size, 3 * nc, "3 x the number of independent coordinates");
+    Mat33 R_GS;
+    Vec3 p_GS;
+    int drivenFrame;
+    const SimTK::MobilizedBodyIndex body = w.segmentFrame(segment, R_GS, p_GS, drivenFrame);
+    const Vec3 p_S(station[0], station[1], station[2]);
+    const Vec3 p = p_GS + R_GS * p_S;
+    for (int i = 0; i < 3; ++i) p_G[i] = p[i];
+    std::fill(J, J + 3 * nc, 0.0);
+    // dp/dq_c = v_c + w_c x p for each screw that moves the body (its
+    // coordinates' own mobilizers and its followers', whose H already holds
+    // the coupling's derivative), plus the driven frame's own motion
+    // R_GH (dA p_S + db) along its coordinate.
+    const auto addScrew = [&](const double* S, int c) {
+        const Vec3 w_c(S[0], S[1], S[2]), v_c(S[3], S[4], S[5]);
+        const Vec3 d = v_c + w_c % p;
+        for (int i = 0; i < 3; ++i) J[i * nc + c] += d[i];
+    };
+    for (int c : w.bodyCoordinates[body]) addScrew(&w.screw[c * 6], c);
+    for (int f : w.bodyFollowers[body]) addScrew(&w.followerScrew[f * 6], w.m.followers[f].coordinate);
+    if (drivenFrame >= 0) {
+        const DrivenPose& dp = w.driven[drivenFrame];
+        const Vec3 d = w.R_GB[body] * (dp.dA * p_S + dp.db);
+        const int c = w.m.drivenFrames[drivenFrame].coordinate;
+        for (int i = 0; i < 3; ++i) J[i * nc + c] += d[i];
+    }
+}
+
+int GeometryWorkspace::findLandmark(const std::string& name) const {
+    const auto& landmarks = impl_->m.spec.landmarks;
+    for (size_t i = 0; i < landmarks.size(); ++i)
+        if (landmarks[i].name == name) return static_cast<int>(i);
+    return -1;
+}
+
+void GeometryWorkspace::landmarkJacobian(const std::string& name, std::array<double, 3>& p_G, double* J,
+                                         size_t size) const {
+    const int i = findLandmark(name);
+    if (i < 0) throw std::invalid_argument("no landmark '" + name + "' in the model");
+    const LandmarkSpec& l = impl_->m.spec.landmarks[i];
+    stationJacobian(l.segment, {l.location[0], l.location[1], l.location[2]}, p_G, J, size);
 }
 
 }  // namespace sinew

@@ -1,15 +1,25 @@
 // Musculotendon lengths and moment arms at a pose.
 //
-// A GeometryWorkspace owns a SimTK::State for one Model; make one per thread.
-// setPose() realizes positions and the system Jacobian once; then each muscle's
-// length and moment arms cost only a pass over its points (Jacobian computed once
-// per pose, not once per muscle).
+// A GeometryWorkspace owns a SimTK::State for one Model and all the scratch its
+// evaluations need (allocated at construction: nothing thread_local, nothing
+// mutable behind a const method); make one per thread. It is the path part of
+// a Workspace (muscle/workspace.h). setPose() realizes positions and the system
+// Jacobian once; then each muscle's length and moment arms cost only a pass
+// over its points (Jacobian computed once per pose, not once per muscle).
+//
+// Every entry checks its arguments (spec/argument_check.h): a pose or output of
+// the wrong size, a muscle index out of range, an unknown segment or landmark
+// throw std::invalid_argument naming what was expected and what was got.
 #pragma once
 
 #include <array>
 #include <memory>
 #include <string>
 #include <vector>
+
+namespace SimTK {
+class State;
+}
 
 namespace sinew {
 
@@ -23,28 +33,55 @@ public:
     GeometryWorkspace& operator=(const GeometryWorkspace&) = delete;
 
     /// Sets every independent coordinate (rad or m, in Model::coordinates()
-    /// order) and realizes kinematics. Does not check ranges (Model::checkPose).
+    /// order) and realizes kinematics. Does not check ranges (Model::checkPose);
+    /// throws std::invalid_argument unless there is one value per coordinate.
     void setPose(const std::vector<double>& pose);
+    void setPose(const double* pose, size_t size);
     const std::vector<double>& pose() const;
 
     /// Musculotendon length (m): the sum of the straight segments between the
     /// active path points, in ground.
-    double length(int muscle) const;
+    double length(int muscle);
 
     /// Length (returned) and the moment arm about every independent coordinate,
     /// r_c = -dL/dq_c (m per rad, or dimensionless for translations), written to
     /// momentArms[0 .. numCoordinates). Exact: from the system Jacobian, the
     /// derivative of moving points, and the coupling derivative of driven frames.
-    /// Coordinates the muscle does not span get exactly 0.
-    double lengthAndMomentArms(int muscle, double* momentArms) const;
+    /// Coordinates the muscle does not span get exactly 0. The caller sizes
+    /// `momentArms` (unchecked: prefer the overloads below).
+    double lengthAndMomentArms(int muscle, double* momentArms);
+    /// The same, with `momentArms` resized to the number of coordinates.
+    double lengthAndMomentArms(int muscle, std::vector<double>& momentArms);
+    /// The same into momentArms[0 .. size); throws std::invalid_argument unless
+    /// size is the number of coordinates.
+    double lengthAndMomentArms(int muscle, double* momentArms, size_t size);
 
     /// The active path points in ground (m), for drawing and tests.
     /// With `pathIndices`, also which path point each one is (an index into the
     /// muscle's MuscleSpec::path), -1 for a wrap's tangent points.
-    std::vector<std::array<double, 3>> activePointsInGround(int muscle, std::vector<int>* pathIndices = nullptr) const;
+    std::vector<std::array<double, 3>> activePointsInGround(int muscle, std::vector<int>* pathIndices = nullptr);
 
     /// Pose of a segment's frame in ground: rotation (row-major 3x3) and origin (m).
     void segmentPose(const std::string& segment, std::array<double, 9>& R_GS, std::array<double, 3>& p_GS) const;
+
+    /// Position in ground (m) of the point `p_S` (m, in the segment's frame) and
+    /// its Jacobian d p_G / d q over the independent coordinates, row-major
+    /// 3 x n (jacobian[i * n + c]; m per rad, or dimensionless for a
+    /// translation). A coordinate moves the point through its own mobilizer and
+    /// through every follower and driven frame coupled to it (the chain rule,
+    /// as in the moment arms). `jacobian` holds `size` = 3 n values.
+    void stationJacobian(const std::string& segment, const std::array<double, 3>& p_S, std::array<double, 3>& p_G,
+                         double* jacobian, size_t size) const;
+    /// The same for a landmark (ModelSpec::landmarks) by name.
+    void landmarkJacobian(const std::string& landmark, std::array<double, 3>& p_G, double* jacobian,
+                          size_t size) const;
+    /// Index of a landmark in ModelSpec::landmarks, or -1.
+    int findLandmark(const std::string& name) const;
+
+    /// The state, realized to Position at pose(). A caller that changes its q
+    /// (simulate() does) calls setPose() again before asking for geometry.
+    SimTK::State& updState();
+    const SimTK::State& getState() const;
 
     const Model& model() const;
 

@@ -60,7 +60,7 @@ void removeTangentPoints(std::vector<ActivePoint>& pts, int k) {
 
 // OpenSim's cached location in ground of each wrap's two tangent points,
 // once read (path_points.h).
-using SeenLocations = std::vector<std::array<std::optional<SimTK::Vec3>, 2>>;
+using SeenLocations = decltype(WrapScratch::seen);
 
 // OpenSim reads a point's location in ground: a tangent point's is kept from then on.
 void see(const ActivePoint& pt, SeenLocations& seen) {
@@ -135,13 +135,12 @@ std::optional<WrapStatus> applyWrap(const CompiledWrap& w, int k, const PoseView
 // OpenSim's GeometryPath::applyWrapObjects: with several wraps, each in turn
 // is taken out and applied again to the path the others left, up to 8 rounds,
 // until the length changes by less than 0.5 mm in a round.
-void applyWraps(const MusculotendonPath& path, const PoseView& v, std::vector<ActivePoint>& pts) {
+void applyWraps(const MusculotendonPath& path, const PoseView& v, std::vector<ActivePoint>& pts, WrapScratch& scratch) {
     const int n = static_cast<int>(path.wraps.size());
     const int rounds = path.numPathWraps < 2 ? 1 : 8;
-    // Per-thread scratch: no allocation per evaluation once warm.
-    thread_local std::vector<int> order;
-    thread_local std::vector<WrapStatus> status;
-    thread_local SeenLocations seen;
+    std::vector<int>& order = scratch.order;
+    std::vector<WrapStatus>& status = scratch.status;
+    SeenLocations& seen = scratch.seen;
     order.resize(n);
     for (int i = 0; i < n; ++i) order[i] = i;
     status.assign(n, WrapStatus::NoWrap);
@@ -171,7 +170,8 @@ void applyWraps(const MusculotendonPath& path, const PoseView& v, std::vector<Ac
 
 }  // namespace
 
-void collectActivePoints(const MusculotendonPath& path, const PoseView& v, std::vector<ActivePoint>& out) {
+void collectActivePoints(const MusculotendonPath& path, const PoseView& v, std::vector<ActivePoint>& out,
+                         WrapScratch& scratch) {
     out.clear();
     int index = -1;
     for (const CompiledPathPoint& cp : path.points) {
@@ -206,7 +206,7 @@ void collectActivePoints(const MusculotendonPath& path, const PoseView& v, std::
         p.pathIndex = index;
         out.push_back(p);
     }
-    if (!path.wraps.empty()) applyWraps(path, v, out);
+    if (!path.wraps.empty()) applyWraps(path, v, out, scratch);
 }
 
 double pathLength(const std::vector<ActivePoint>& pts) {

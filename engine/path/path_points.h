@@ -4,6 +4,8 @@
 // that the force applied is exactly T times the moment arms computed.
 #pragma once
 
+#include <array>
+#include <optional>
 #include <vector>
 
 #include "model/model_impl.h"
@@ -43,6 +45,24 @@ struct PoseView {
     const DrivenPose* driven;        ///< per driven frame
 };
 
+/// Scratch of the wrapping (the order wraps are applied in, their status, and
+/// OpenSim's first-read tangent point locations), owned by the caller (a
+/// GeometryWorkspace, or a cache entry of the State for the force elements) so
+/// that evaluations allocate nothing once warm and share nothing between threads.
+struct WrapScratch {
+    std::vector<int> order;
+    std::vector<WrapStatus> status;
+    std::vector<std::array<std::optional<SimTK::Vec3>, 2>> seen;
+};
+
+/// What one path evaluation needs besides the poses: its active points, their
+/// directions (pathLengthAndDirections) and the wrapping scratch.
+struct PathScratch {
+    std::vector<ActivePoint> points;
+    std::vector<SimTK::Vec3> directions;
+    WrapScratch wraps;
+};
+
 /// Fills `out` with the active points of `path` (conditional points outside
 /// their range left out; moving points clamped to their coordinate's range),
 /// then applies the path's wraps as OpenSim's GeometryPath::applyWrapObjects
@@ -61,7 +81,8 @@ struct PoseView {
 /// the pose; PathWrapPoint::setLocation does not invalidate it), while the
 /// wrapping itself and the point of application use its current location:
 /// ActivePoint::seen_G and p_G.
-void collectActivePoints(const MusculotendonPath& path, const PoseView& pose, std::vector<ActivePoint>& out);
+void collectActivePoints(const MusculotendonPath& path, const PoseView& pose, std::vector<ActivePoint>& out,
+                         WrapScratch& scratch);
 
 /// Length of the path through `points` (straight stretches between their
 /// seen_G), and for each point g_i = e_{i-1} - e_i, the sum of the unit vectors

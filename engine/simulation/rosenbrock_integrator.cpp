@@ -85,7 +85,13 @@ bool allFinite(const SimTK::Vector& v) {
 }  // namespace
 
 RosenbrockIntegrator::RosenbrockIntegrator(const Model& model, double accuracy)
-    : model_(model), m_(model.impl()), accuracy_(accuracy) {
+    : RosenbrockIntegrator(model, nullptr, accuracy) {}
+
+RosenbrockIntegrator::RosenbrockIntegrator(const Model& model, GeometryWorkspace& workspace, double accuracy)
+    : RosenbrockIntegrator(model, &workspace, accuracy) {}
+
+RosenbrockIntegrator::RosenbrockIntegrator(const Model& model, GeometryWorkspace* workspace, double accuracy)
+    : model_(model), m_(model.impl()), accuracy_(accuracy), workspace_(workspace) {
     // Where a crossing must be located: a crossing step this short is taken
     // without error test; its error is bounded by its length times the jump.
     window_ = 1e-3 * accuracy;
@@ -103,7 +109,10 @@ RosenbrockIntegrator::RosenbrockIntegrator(const Model& model, double accuracy)
             free_.push_back(m_.uIndex[c]);
             freeCoordinate_.push_back(static_cast<int>(c));
         }
-    if (!m_.muscleForces.empty()) workspace_ = std::make_unique<GeometryWorkspace>(model);
+    if (!workspace_ && !m_.muscleForces.empty()) {
+        ownWorkspace_ = std::make_unique<GeometryWorkspace>(model);
+        workspace_ = ownWorkspace_.get();
+    }
     const size_t nf = free_.size();
     damping_.assign(nf * nf, 0.0);
     lu_.assign(nf * nf, 0.0);
@@ -225,7 +234,7 @@ void RosenbrockIntegrator::factor(double h) {
 // (I - gamma h J) k = r with J as in the header: the free coordinates' q and u
 // rows through the speeds (k_q = r_q + gh k_u), the other q and u explicit
 // (k = r), the z rows diagonal.
-void RosenbrockIntegrator::solve(const SimTK::Vector& r, SimTK::Vector& k) const {
+void RosenbrockIntegrator::solve(const SimTK::Vector& r, SimTK::Vector& k) {
     const int nf = static_cast<int>(free_.size());
     k = r;
     const double* rq = r.getContiguousScalarData();

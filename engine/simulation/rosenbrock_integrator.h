@@ -54,6 +54,9 @@ public:
     /// @param accuracy  relative accuracy, as Simbody's Integrator::setAccuracy.
     /// Throws std::invalid_argument when some mobilizer has u != dq/dt (nq != nu).
     RosenbrockIntegrator(const Model& model, double accuracy);
+    /// The same, evaluating moment arms in `workspace` (made for `model`, and
+    /// outliving the integrator) instead of one of its own.
+    RosenbrockIntegrator(const Model& model, GeometryWorkspace& workspace, double accuracy);
     ~RosenbrockIntegrator();
 
     /// Starts from `state` (prescribed motion applied, constraints projected,
@@ -76,10 +79,11 @@ public:
     SimTK::Matrix calcApproximateJacobian();
 
 private:
+    RosenbrockIntegrator(const Model& model, GeometryWorkspace* workspace, double accuracy);
     void takeStep(double tMax);
     void buildJacobian();
     void factor(double h);
-    void solve(const SimTK::Vector& r, SimTK::Vector& k) const;
+    void solve(const SimTK::Vector& r, SimTK::Vector& k);
     double errorNorm(const SimTK::Vector& err) const;
     void evaluate(SimTK::State& s, double t, const SimTK::Vector& y) const;
     void finishStep(SimTK::State& s) const;
@@ -90,7 +94,8 @@ private:
     const Model& model_;
     const Model::Impl& m_;
     double accuracy_, window_;
-    std::unique_ptr<GeometryWorkspace> workspace_;
+    std::unique_ptr<GeometryWorkspace> ownWorkspace_;  // without a workspace given
+    GeometryWorkspace* workspace_ = nullptr;
     SimTK::State a_, b_;
     SimTK::State* current_ = &a_;
     SimTK::State* work_ = &b_;
@@ -110,7 +115,7 @@ private:
     double factoredH_ = -1.0;
     double gammaH_ = 0.0;
     SimTK::Vector y0_, f0_, k1_, k2_, rhs_, y_, err_, uScale_, zScale_;
-    mutable std::vector<double> b_free_, arms_;
+    std::vector<double> b_free_, arms_;  // scratch of solve() and buildJacobian(), sized once
     double h_ = 0.0;                   // the next step to try
     double pendingCrossing_ = -1.0;    // a crossing just ahead, estimated time
     int steps_ = 0, attempts_ = 0, events_ = 0;

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <csignal>
 #include <cstdio>
+#include <set>
 #include <sstream>
 #include <stdexcept>
 #include <sys/stat.h>
@@ -14,7 +15,9 @@
 #include "model/model_impl.h"
 #include "muscle/muscle_model.h"
 #include "muscle/musculotendon_force.h"
+#include "muscle/workspace.h"
 #include "path/geometry_workspace.h"
+#include "spec/argument_check.h"
 #include "simulation/rosenbrock_integrator.h"
 #include "spec/model_error.h"
 
@@ -79,8 +82,10 @@ std::string timeText(double t) { return "t = " + numberText(t) + " s"; }
 // Builds the output tables' columns and fills one row per report.
 class Recorder {
 public:
-    Recorder(const Model& model, SimulationResult& r, bool keepRows)
-        : model_(model), m_(model.impl()), r_(r), workspace_(model), keepRows_(keepRows) {
+    Recorder(const Model& model, SimulationResult& r, bool keepRows, GeometryWorkspace& workspace,
+             MuscleScratch& scratch)
+        : model_(model), m_(model.impl()), r_(r), workspace_(workspace), scratch_(scratch), keepRows_(keepRows),
+          pose_(model.coordinates().size()), moment_(model.coordinates().size()), arms_(model.coordinates().size()) {
         r.states.addNumberColumn("time");
         for (const auto& c : m_.coordinates) r.states.addNumberColumn(c.name);
         for (const auto& c : m_.coordinates) r.states.addNumberColumn(c.name + "_u");
@@ -113,21 +118,22 @@ public:
         ++r_.numRows;
         double* st = rowOf(r_.states);
         *st++ = s.getTime();
-        std::vector<double> pose(nc);
+        std::vector<double>& pose = pose_;
         for (size_t c = 0; c < nc; ++c) *st++ = pose[c] = s.getQ()[m_.qIndex[c]];
         for (size_t c = 0; c < nc; ++c) *st++ = s.getU()[m_.uIndex[c]];
         double* mu = rowOf(r_.muscles);
         *mu++ = s.getTime();
         double* mo = rowOf(r_.moments);
         *mo++ = s.getTime();
-        std::vector<double> moment(nc, 0.0), arms(nc);
+        std::vector<double>&moment = moment_, &arms = arms_;
+        std::fill(moment.begin(), moment.end(), 0.0);
         workspace_.setPose(pose);
-        poses_.update(m_, s, true);  // once for every muscle of the row
+        scratch_.poses.update(m_, s, true);  // once for every muscle of the row
         for (int i = 0; i < nm; ++i) {
             const MusculotendonForce& f = *m_.muscleForces[i];
             *st++ = f.getActivation(s);
             if (f.hasFiberState()) *st++ = f.getFiberLength(s);
-            const MuscleDynamics d = f.calcDynamics(s, poses_);
+            const MuscleDynamics d = f.calcDynamics(s, scratch_.poses, scratch_.path);
             for (double v : {d.tendonForce, d.fiberLength, d.fiberVelocity, f.getActivation(s), f.getExcitation(s)})
                 *mu++ = v;
             workspace_.lengthAndMomentArms(i, arms.data());
@@ -203,9 +209,10 @@ private:
     const Model& model_;
     const Model::Impl& m_;
     SimulationResult& r_;
-    GeometryWorkspace workspace_;
-    PathPoses poses_;
+    GeometryWorkspace& workspace_;
+    MuscleScratch& scratch_;
     bool keepRows_;
+    std::vector<double> pose_, moment_, arms_;  // one row's, sized once
 };
 
 // CPODES (SUNDIALS C code inside SimTKmath) prints a message block on stderr
@@ -365,7 +372,8 @@ private:
 
 class RosenbrockStepper final : public Stepper {
 public:
-    RosenbrockStepper(const Model& model, double accuracy) : integrator_(model, accuracy) {}
+    RosenbrockStepper(const Model& model, GeometryWorkspace& workspace, double accuracy)
+        : integrator_(model, workspace, accuracy) {}
     void initialize(const SimTK::State& s) override { integrator_.initialize(s); }
     void stepTo(double t, int maxSteps) override { integrator_.stepTo(t, maxSteps); }
     const SimTK::State& getState() const override { return integrator_.getState(); }
@@ -389,8 +397,9 @@ const char* integratorNames() {
     return "rk-merson, rk3, rk-feldberg, cpodes, semi-explicit-euler2, verlet, rosenbrock";
 }
 
-SimulationResult simulate(const ModelSpec& spec, const SimulationOptions& o) {
-    const SourceLocation file{spec.sourceFile, 0};
+namespace {
+
+void checkOptions(const SimulationOptions& o) {
     if (!(o.duration > 0) || !std::isfinite(o.duration))
         throw std::invalid_argument("duration must be finite and > 0 s");
     if (!(o.reportInterval > 0) || !std::isfinite(o.reportInterval))
@@ -401,27 +410,90 @@ SimulationResult simulate(const ModelSpec& spec, const SimulationOptions& o) {
                                     numberText(o.duration) + " s gives more than " + std::to_string(kMaxReportRows) +
                                     " rows; give a longer interval");
     if (!(o.maxWallTime > 0)) throw std::invalid_argument("the wall-time limit must be > 0 s");
+}
 
+// Each excitation's muscle index, or ModelError for a name the model lacks.
+std::vector<std::shared_ptr<const ScalarFunction>> excitationsByMuscle(const ModelSpec& spec,
+                                                                       const SimulationOptions& o) {
+    const SourceLocation file{spec.sourceFile, 0};
+    std::vector<std::shared_ptr<const ScalarFunction>> u(spec.muscles.size());
+    for (const auto& [name, f] : o.excitations) {
+        size_t i = 0;
+        while (i < spec.muscles.size() && spec.muscles[i].name != name) ++i;
+        if (i == spec.muscles.size()) throw ModelError(file, "muscle '" + name + "'", "no such muscle to excite");
+        u[i] = f;
+    }
+    return u;
+}
+
+// What of `o` a Model must have been built with (simulationModelOptions), as
+// far as the built system shows it.
+void checkBuiltFor(const Model& model, const SimulationOptions& o) {
+    const Model::Impl& m = model.impl();
+    const ModelSpec& spec = model.spec();
+    const char* hint = "; build the Model with simulationModelOptions(options)";
+    // A dynamics Model has gravity and the passive joints as forces besides
+    // its muscles, whose elements are then dynamic (model/dynamics_elements.h).
+    const bool dynamic = m.muscleForces.empty() ? model.numMuscles() == 0 && m.forces.getNumForces() >= 2
+                                                : m.muscleForces[0]->isDynamic();
+    if (!dynamic) throw std::invalid_argument(std::string("the Model was not built for dynamics") + hint);
+    for (int i = 0; i < model.numMuscles(); ++i) {
+        const MuscleSpec& ms = spec.muscles[i];
+        const bool forced = o.rigidTendon || ms.rigidTendon ||
+                            ms.parameter("tendon_slack_length", 0.0) <
+                                o.rigidTendonBelowRatio * ms.parameter("optimal_fiber_length", 0.0);
+        if (forced && !m.muscleForces[i]->rigidTendon())
+            throw std::invalid_argument("muscle '" + ms.name +
+                                        "' has a compliant tendon in the Model but the options make it rigid" + hint);
+    }
+    std::set<int> asked, built;
+    for (const auto& [name, f] : o.prescribed) asked.insert(model.coordinateIndex(name));
+    for (const auto& p : m.prescribed) built.insert(p.coordinate);
+    if (asked != built) {
+        std::string names;
+        for (int c : built) names += (names.empty() ? "" : ", ") + model.coordinates()[c].name;
+        throw std::invalid_argument("the options prescribe other coordinates than the Model was built to prescribe (" +
+                                    (names.empty() ? std::string("none") : names) + ")" + hint);
+    }
+}
+
+}  // namespace
+
+ModelOptions simulationModelOptions(const SimulationOptions& o) {
     ModelOptions mo;
     mo.muscleForces = true;
     mo.dynamics = true;
     mo.rigidTendon = o.rigidTendon;
     mo.rigidTendonBelowRatio = o.rigidTendonBelowRatio;
-    mo.excitations.resize(spec.muscles.size());
-    for (const auto& [name, f] : o.excitations) {
-        size_t i = 0;
-        while (i < spec.muscles.size() && spec.muscles[i].name != name) ++i;
-        if (i == spec.muscles.size()) throw ModelError(file, "muscle '" + name + "'", "no such muscle to excite");
-        mo.excitations[i] = f;
-    }
     mo.prescribed = o.prescribed;
-    const Model model(spec, mo);
+    return mo;
+}
+
+SimulationResult simulate(const ModelSpec& spec, const SimulationOptions& o) {
+    checkOptions(o);
+    excitationsByMuscle(spec, o);  // bad names before the (longer) build, as always
+    const Model model(spec, simulationModelOptions(o));
+    Workspace workspace(model);
+    return simulate(model, workspace, o);
+}
+
+SimulationResult simulate(const Model& model, Workspace& workspace, const SimulationOptions& o) {
+    checkOptions(o);
+    if (&workspace.model() != &model) throw std::invalid_argument("the workspace was made for another Model");
+    const ModelSpec& spec = model.spec();
+    const SourceLocation file{spec.sourceFile, 0};
     const Model::Impl& m = model.impl();
+    const std::vector<std::shared_ptr<const ScalarFunction>> excitations = excitationsByMuscle(spec, o);
+    checkBuiltFor(model, o);
 
     // Initial state: pose and speeds, prescribed coordinates at their t = 0
     // values, constraints (mimic joints, partial prescriptions) satisfied.
-    SimTK::State s = m.defaultState;
+    // The run starts from the Model's default state, whatever the workspace
+    // held before: two runs on one workspace are two fresh runs.
+    SimTK::State& s = workspace.updState();
+    s = m.defaultState;
     s.setTime(0.0);
+    for (int i = 0; i < model.numMuscles(); ++i) m.muscleForces[i]->setExcitation(s, excitations[i]);
     std::vector<double> pose = model.defaultPose();
     const auto unlocked = [&](const std::string& name, const char* what) {
         const int c = model.coordinateIndex(name);
@@ -454,6 +526,16 @@ SimulationResult simulate(const ModelSpec& spec, const SimulationOptions& o) {
     m.system.realize(s, SimTK::Stage::Time);
     m.system.prescribe(s);
     if (m.matter.getNumConstraints() > 0) m.system.project(s, 1e-10);
+    // The motions are the Model's (build-time); the options' must be the same
+    // functions, checked where they start.
+    for (const auto& [name, f] : o.prescribed) {
+        const int c = model.coordinateIndex(name);
+        const double q = s.getQ()[m.qIndex[c]], q0 = pose[c];
+        if (!(std::fabs(q - q0) <= 1e-8 * (1 + std::fabs(q0))))
+            throw std::invalid_argument("the prescribed motion of '" + name +
+                                        "' is not the one the Model was built with (build-time: see "
+                                        "simulationModelOptions)");
+    }
 
     // Muscles: activation = excitation at t = 0, fibers in isometric equilibrium there.
     m.system.realize(s, SimTK::Stage::Position);
@@ -468,9 +550,10 @@ SimulationResult simulate(const ModelSpec& spec, const SimulationOptions& o) {
     }
 
     SimulationResult r;
-    Recorder recorder(model, r, o.keepRows);
+    Recorder recorder(model, r, o.keepRows, workspace.geometry(), workspace.muscleScratch());
     std::unique_ptr<Stepper> stepper;
-    if (o.integrator == IntegratorKind::Rosenbrock) stepper = std::make_unique<RosenbrockStepper>(model, o.accuracy);
+    if (o.integrator == IntegratorKind::Rosenbrock)
+        stepper = std::make_unique<RosenbrockStepper>(model, workspace.geometry(), o.accuracy);
     else stepper = std::make_unique<SimbodyStepper>(o.integrator, m.system, o.accuracy);
     CapturedOutput integratorOutput;
     const bool capture = o.integrator == IntegratorKind::CPodes;

@@ -10,10 +10,13 @@
 #include <vector>
 
 #include "math/scalar_function.h"
+#include "model/model.h"
 #include "spec/model_spec.h"
 #include "table/table.h"
 
 namespace sinew {
+
+class Workspace;
 
 enum class IntegratorKind {
     RungeKuttaMerson,
@@ -101,6 +104,32 @@ struct SimulationResult {
 /// ModelError for bad names or an unreachable initial pose, std::invalid_argument
 /// for options out of range (more than kMaxReportRows rows); a run that diverges
 /// or overruns maxWallTime returns completed = false with the rows before it.
+/// The same as building Model(spec, simulationModelOptions(options)) and a
+/// Workspace on it, and calling the overload below.
 SimulationResult simulate(const ModelSpec& spec, const SimulationOptions& options);
+
+/// The ModelOptions of a Model that simulate(model, workspace, options) can
+/// run: built for dynamics, with the options' tendon choices (rigidTendon,
+/// rigidTendonBelowRatio) and prescribed motions. These stay build-time: which
+/// muscles have a fiber-length state and which mobilizers are driven by a
+/// Motion or a constraint is the system's topology, and Simbody's
+/// PrescribedMotion constraint takes its function when it is built (it cannot
+/// read one from the State). Excitations are not among them: they are per run.
+ModelOptions simulationModelOptions(const SimulationOptions& options);
+
+/// Runs on an existing Model (built once with simulationModelOptions() of
+/// options with the same tendon choices and prescribed motions) and a
+/// Workspace made for it: the excitations, initial values and speeds,
+/// integrator, duration and outputs of `options` are per run, held in the
+/// workspace's State, so that one Model and Workspace run any number of
+/// different simulations, each the same as on a fresh build. The run starts
+/// from the Model's default state whatever the workspace held; afterwards the
+/// workspace's pose is the last row's. Throws as the overload above, and
+/// std::invalid_argument when the workspace is another Model's, or the Model
+/// was not built for dynamics, has a compliant tendon that `options` make rigid,
+/// or prescribes other coordinates or (checked at t = 0) other motions than
+/// `options`. (A tendon the Model made rigid, where `options` would leave it
+/// compliant, cannot be told from a muscle model that is always rigid: not checked.)
+SimulationResult simulate(const Model& model, Workspace& workspace, const SimulationOptions& options);
 
 }  // namespace sinew

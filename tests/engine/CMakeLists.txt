@@ -26,3 +26,7 @@ sinew_add_test(wrap_ellipsoid_test unit wrap_ellipsoid_test.cpp ../support/momen
                ../support/shortest_path_search.cpp)
 sinew_add_test(wrap_torus_test unit wrap_torus_test.cpp ../support/moment_arm_check.cpp
                ../support/shortest_path_search.cpp)
+sinew_add_test(workspace_test unit workspace_test.cpp ../support/plugins.cpp)
+add_dependencies(workspace_test sinew_plugin_yaml sinew_plugin_zajac)
+sinew_add_test(marker_jacobian_test unit marker_jacobian_test.cpp test_models.cpp ../support/plugins.cpp)
+add_dependencies(marker_jacobian_test sinew_plugin_yaml sinew_plugin_zajac)

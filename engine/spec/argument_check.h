@@ -1,0 +1,30 @@
+// Checks of the arguments a public entry receives from its caller (a CLI, the
+// server, Python): a size or an index that does not fit the model is an error
+// that names what was expected and what was got, never an out-of-bounds read.
+// As Pinocchio's PINOCCHIO_CHECK_ARGUMENT_SIZE, one function per kind of check,
+// used by every entry (Model::Impl, GeometryWorkspace, Workspace, simulate).
+#pragma once
+
+#include <cstddef>
+#include <stdexcept>
+#include <string>
+
+namespace sinew {
+
+/// Throws std::invalid_argument "<what>: expected <expected> values (<of>), got <got>"
+/// unless got == expected. `of` says what the values are, e.g. "one per independent coordinate".
+inline void checkArgumentSize(const char* what, size_t got, size_t expected, const char* of) {
+    if (got == expected) return;
+    throw std::invalid_argument(std::string(what) + ": expected " + std::to_string(expected) + " values (" + of +
+                                "), got " + std::to_string(got));
+}
+
+/// Throws std::invalid_argument "<what> index <index> is out of range: the model has <count>"
+/// unless 0 <= index < count.
+inline void checkArgumentIndex(const char* what, long index, size_t count) {
+    if (index >= 0 && static_cast<size_t>(index) < count) return;
+    throw std::invalid_argument(std::string(what) + " index " + std::to_string(index) +
+                                " is out of range: the model has " + std::to_string(count));
+}
+
+}  // namespace sinew
