@@ -4,6 +4,8 @@
 //   Jacobian/1thread     setPose (realize Position + one system Jacobian) and
 //                        43 x lengthAndMomentArms, one thread.
 //   SetPoseOnly          the per-pose part alone (what the muscles do not cost).
+//   LandmarkJacobian     setPose and the position and d p/d q of every landmark
+//                        (what inverse kinematics needs per pose); per landmark.
 //   Sweep/threads:N      sweepGeometry over 2048 poses on N threads (real time).
 //   MuscleSweep/threads/totals  sweepMuscles over the same grid: equilibrium
 //                        forces and moments of all 43 muscles, with (1) and
@@ -22,6 +24,7 @@
 #include "analysis/geometry_sweep.h"
 #include "analysis/muscle_sweep.h"
 #include "model/model.h"
+#include "muscle/workspace.h"
 #include "path/geometry_workspace.h"
 #include "plugin/registry.h"
 
@@ -85,6 +88,27 @@ void BM_SetPoseOnly(benchmark::State& state) {
     perPoseMuscle(state, m.numMuscles());
 }
 BENCHMARK(BM_SetPoseOnly)->Name("SetPoseOnly");
+
+void BM_LandmarkJacobian(benchmark::State& state) {
+    const Model& m = delp1990();
+    Workspace ws(m);
+    const auto poses = randomPoses(m, 256);
+    std::array<double, 3> p{};
+    std::vector<double> J;
+    const auto& landmarks = m.spec().landmarks;
+    size_t i = 0;
+    for (auto _ : state) {
+        ws.setPose(poses[i++ % poses.size()]);
+        for (const auto& l : landmarks) {
+            ws.landmarkJacobian(l.name, p, J);
+            benchmark::DoNotOptimize(J.data());
+        }
+    }
+    state.counters["per_landmark"] = benchmark::Counter(static_cast<double>(landmarks.size()),
+                                                        benchmark::Counter::kIsIterationInvariantRate |
+                                                            benchmark::Counter::kInvert);
+}
+BENCHMARK(BM_LandmarkJacobian)->Name("LandmarkJacobian/1thread");
 
 void BM_Sweep(benchmark::State& state) {
     const Model& m = delp1990();
