@@ -38,8 +38,10 @@ struct GeometryWorkspace::Impl {
     // Per body: the coordinates whose own mobilizer moves it (its own or an
     // ancestor's), and the followers that do; for the station Jacobians.
     std::vector<std::vector<int>> bodyCoordinates, bodyFollowers;
+    size_t numMuscles;  // for the index checks, without a division per call
 
-    Impl(const Model& mdl) : model(mdl), m(mdl.impl()), state(mdl.impl().defaultState) {
+    Impl(const Model& mdl)
+        : model(mdl), m(mdl.impl()), state(mdl.impl().defaultState), numMuscles(mdl.impl().paths.size()) {
         pose = mdl.defaultPose();
         const int nb = m.matter.getNumBodies();
         screw.assign(m.coordinates.size() * 6, 0.0);
@@ -88,7 +90,7 @@ struct GeometryWorkspace::Impl {
     }
 
     void evaluatePoints(int muscle) {
-        checkArgumentIndex("muscle", muscle, m.paths.size());
+        checkArgumentIndex("muscle", muscle, numMuscles);
         collectActivePoints(m.paths[muscle], PoseView{pose.data(), R_GB.data(), p_GB.data(), driven.data()}, points,
                             wraps);
     }
