@@ -9,7 +9,7 @@
 
 namespace sinew {
 
-void calcMuscleState(const Model& model, const GeometryWorkspace& ws, int muscle, const MuscleStateOptions& options,
+void calcMuscleState(const Model& model, GeometryWorkspace& ws, int muscle, const MuscleStateOptions& options,
                      MuscleState& state) {
     if (muscle < 0 || muscle >= model.numMuscles())
         throw std::invalid_argument("calcMuscleState: muscle index " + std::to_string(muscle) + " is not in [0, " +
@@ -57,7 +57,7 @@ void calcMuscleState(const Model& model, const GeometryWorkspace& ws, int muscle
     }
 }
 
-MuscleState calcMuscleState(const Model& model, const GeometryWorkspace& ws, int muscle,
+MuscleState calcMuscleState(const Model& model, GeometryWorkspace& ws, int muscle,
                             const MuscleStateOptions& options) {
     MuscleState state;
     calcMuscleState(model, ws, muscle, options, state);

@@ -52,11 +52,11 @@ struct MuscleState {
 /// @throws std::invalid_argument for a muscle index out of range, a workspace of
 /// another model, or an activation outside [0, 1]; std::logic_error for forces
 /// on a model built without ModelOptions::muscleForces.
-void calcMuscleState(const Model& model, const GeometryWorkspace& workspace, int muscle,
+void calcMuscleState(const Model& model, GeometryWorkspace& workspace, int muscle,
                      const MuscleStateOptions& options, MuscleState& state);
 
 /// The same, returning a new MuscleState.
-MuscleState calcMuscleState(const Model& model, const GeometryWorkspace& workspace, int muscle,
+MuscleState calcMuscleState(const Model& model, GeometryWorkspace& workspace, int muscle,
                             const MuscleStateOptions& options);
 
 }  // namespace sinew

@@ -32,9 +32,6 @@ struct Model::Impl : Skeleton {
     std::vector<std::unique_ptr<MuscleModel>> muscleModels;  ///< per muscle
     std::vector<const MusculotendonForce*> muscleForces;     ///< owned by the force subsystem (or its MusculotendonForceSet)
     std::vector<SimTK::ForceIndex> muscleForceIndex;
-    /// Lazy Position-stage cache of the body poses the muscle paths need, shared
-    /// by every muscle's force element (allocated by the first one).
-    mutable SimTK::CacheEntryIndex pathPoses;
 
     /// What the model was built with (an in-place parameter change keeps each
     /// muscle's tendon variant and refuses one that would change it).

@@ -5,6 +5,7 @@
 
 #include "model/joint_adapters.h"
 #include "model/spatial_function_mobilizer.h"
+#include "spec/argument_check.h"
 #include "spec/model_error.h"
 
 namespace sinew {
@@ -15,6 +16,7 @@ SimTK::MobilizedBodyIndex Skeleton::placement(const std::string& segment) const 
 }
 
 void Skeleton::setCoordinateValues(SimTK::State& state, const std::vector<double>& pose) const {
+    checkArgumentSize("pose", pose.size(), coordinates.size(), "one per independent coordinate");
     SimTK::Vector& q = state.updQ();
     for (size_t c = 0; c < pose.size(); ++c) q[qIndex[c]] = pose[c];
     for (const auto& fm : followers) q[fm.q] = pose[fm.coordinate];

@@ -109,7 +109,7 @@ void expectSameAsRebuilt(const Model& inPlace, const std::string& what) {
 
 // A workspace made before a change, evaluated after it without a new pose, and
 // one of a rebuilt model at the same pose.
-void expectWorkspaceFresh(const GeometryWorkspace& before, const Model& inPlace, const std::string& what) {
+void expectWorkspaceFresh(GeometryWorkspace& before, const Model& inPlace, const std::string& what) {
     const Model rebuilt(inPlace.spec(), kForces);
     GeometryWorkspace ws(rebuilt);
     ws.setPose(before.pose());
