@@ -1,7 +1,12 @@
 #include "muscle/workspace.h"
 
+#include <stdexcept>
+
 #include "model/model.h"
+#include "model/model_impl.h"
+#include "muscle/muscle_model.h"
 #include "muscle/musculotendon_force.h"
+#include "path/musculotendon_path.h"
 #include "spec/argument_check.h"
 
 namespace sinew {
@@ -32,8 +37,11 @@ std::vector<std::array<double, 3>> Workspace::activePointsInGround(int muscle, s
 }
 
 MuscleEquilibrium Workspace::muscleEquilibrium(int muscle, double activation) {
-    checkArgumentIndex("muscle", muscle, static_cast<size_t>(model_.numMuscles()));
-    const MuscleModel& mm = model_.muscleModel(muscle);  // std::logic_error without muscle forces
+    // Model's muscle queries are the assembly's, a floor above: read Impl.
+    const Model::Impl& m = model_.impl();
+    checkArgumentIndex("muscle", muscle, m.paths.size());
+    if (m.muscleModels.empty()) throw std::logic_error("Model built without ModelOptions::muscleForces");
+    const MuscleModel& mm = *m.muscleModels[muscle];
     return mm.equilibrium(geometry_.length(muscle), activation);
 }
 
