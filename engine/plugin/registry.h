@@ -41,6 +41,12 @@ struct ImportOptions {
     /// (Diagnostic::str()) goes here instead of to `diagnostics`' warning action.
     /// Prefer `diagnostics.setActionForWarnings`.
     std::function<void(const std::string&)> warning;
+    /// The model files whose reading led to this one, outermost first, as
+    /// given. A reader of a format that names other model files (the native
+    /// format's `skeleton:`) appends its own file before reading them, so that
+    /// a cycle is refused with the chain in the message, without any state
+    /// outside the call (no thread_local list).
+    std::vector<std::string> filesBeingRead;
 
     /// The policy readers report to: `diagnostics`, its warnings sent to
     /// `warning` when that is set.

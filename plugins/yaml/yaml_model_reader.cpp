@@ -72,36 +72,28 @@ std::string besideFile(const std::string& file, const std::string& path) {
     return slash == std::string::npos ? path : file.substr(0, slash + 1) + path;
 }
 
-// The native files being read on this thread, outermost first, so that a
+// Whether `path` is among the files whose reading led here
+// (ImportOptions::filesBeingRead, outermost first, this file last), so that a
 // skeleton naming the file itself or one of the files that led to it is
-// refused instead of recursing until the stack overflows.
-class BeingRead {
+// refused instead of recursing until the stack overflows. The chain travels
+// with the options of each nested read: no state outside the call.
+class FilesBeingRead {
 public:
-    explicit BeingRead(const std::string& path) { chain().push_back({canonical(path), path}); }
-    ~BeingRead() { chain().pop_back(); }
-    BeingRead(const BeingRead&) = delete;
-    BeingRead& operator=(const BeingRead&) = delete;
-
     /// "" when `path` is not being read; else what it is, for a message.
-    static std::string cycleTo(std::string path) {
+    static std::string cycleTo(std::string path, const std::vector<std::string>& chain) {
         if (isDirectory(path)) path += "/model.yaml";  // as readModelFile does
         const std::string file = canonical(path);
-        const auto& c = chain();
-        for (size_t i = 0; i < c.size(); ++i) {
-            if (c[i].first != file) continue;
-            if (i + 1 == c.size()) return "this file itself: a skeleton cannot be the model that names it";
+        for (size_t i = 0; i < chain.size(); ++i) {
+            if (canonical(chain[i]) != file) continue;
+            if (i + 1 == chain.size()) return "this file itself: a skeleton cannot be the model that names it";
             std::string files;
-            for (size_t k = i; k < c.size(); ++k) files += c[k].second + " -> ";
-            return "already being read: skeletons would name each other forever (" + files + c[i].second + ")";
+            for (size_t k = i; k < chain.size(); ++k) files += chain[k] + " -> ";
+            return "already being read: skeletons would name each other forever (" + files + chain[i] + ")";
         }
         return "";
     }
 
 private:
-    static std::vector<std::pair<std::string, std::string>>& chain() {
-        thread_local std::vector<std::pair<std::string, std::string>> files;  // canonical, as given
-        return files;
-    }
     static bool isDirectory(const std::string& path) {
         struct stat st;
         return ::stat(path.c_str(), &st) == 0 && S_ISDIR(st.st_mode);
@@ -229,7 +221,7 @@ void ModelReader::readSkeleton(const Value& v, ModelSpec& spec) {
     std::string path;
     if (!parse(problems_, v, "skeleton", path)) return;
     const std::string file = besideFile(problems_.file(), path);
-    if (const std::string cycle = BeingRead::cycleTo(file); !cycle.empty()) {
+    if (const std::string cycle = FilesBeingRead::cycleTo(file, options_.filesBeingRead); !cycle.empty()) {
         problems_.add(v.mark, "skeleton", "'" + path + "' is " + cycle);
         complete_ = false;
         return;
@@ -633,8 +625,9 @@ void addValidationProblems(Found& found, const std::string& path, const ModelErr
 }  // namespace
 
 namespace {
-ModelSpec readFile(const std::string& path, const ImportOptions& options, ModelSpec* base) {
-    const BeingRead reading(path);
+ModelSpec readFile(const std::string& path, const ImportOptions& outer, ModelSpec* base) {
+    ImportOptions options = outer;
+    options.filesBeingRead.push_back(path);
     Found found(path);
     Problems problems(path, found);
     ModelSpec spec;
