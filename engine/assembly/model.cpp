@@ -11,6 +11,7 @@
 #include "muscle/musculotendon_force.h"
 #include "path/musculotendon_path.h"
 #include "plugin/registry.h"
+#include "spec/argument_check.h"
 #include "spec/model_error.h"
 #include "spec/validate.h"
 
@@ -97,7 +98,10 @@ Model::Model(ModelSpec spec, ModelOptions options) : impl_(std::make_unique<Impl
 Model::~Model() = default;
 
 int Model::numMuscles() const { return static_cast<int>(impl_->paths.size()); }
-const std::string& Model::muscleName(int i) const { return impl_->paths.at(i).muscle; }
+const std::string& Model::muscleName(int i) const {
+    checkArgumentIndex("muscle", i, impl_->paths.size());
+    return impl_->paths[i].muscle;
+}
 
 int Model::findMuscle(const std::string& name) const {
     auto it = impl_->muscleByName.find(name);
@@ -142,13 +146,17 @@ std::vector<int> Model::selectMuscles(const std::string& list) const {
     return out;
 }
 
-const std::vector<int>& Model::spannedCoordinates(int muscle) const { return impl_->spanned.at(muscle); }
+const std::vector<int>& Model::spannedCoordinates(int muscle) const {
+    checkArgumentIndex("muscle", muscle, impl_->spanned.size());
+    return impl_->spanned[muscle];
+}
 
 bool Model::hasMuscleForces() const { return !impl_->muscleModels.empty() || impl_->spec.muscles.empty(); }
 
 const MuscleModel& Model::muscleModel(int muscle) const {
     if (impl_->muscleModels.empty()) throw std::logic_error("Model built without ModelOptions::muscleForces");
-    return *impl_->muscleModels.at(muscle);
+    checkArgumentIndex("muscle", muscle, impl_->muscleModels.size());
+    return *impl_->muscleModels[muscle];
 }
 
 }  // namespace sinew

@@ -93,7 +93,8 @@ std::vector<double> Model::defaultPose() const { return impl_->defaultPose(); }
 void Model::checkPose(const std::vector<double>& q) const {
     const auto& cs = impl_->coordinates;
     if (q.size() != cs.size())
-        throw ModelError(SourceLocation{}, "", "a pose needs " + std::to_string(cs.size()) + " coordinate values");
+        throw ModelError(SourceLocation{}, "", "a pose needs " + std::to_string(cs.size()) + " coordinate values, got " +
+                                                   std::to_string(q.size()));
     for (size_t i = 0; i < cs.size(); ++i) {
         const auto& c = cs[i];
         const double v = toDisplayUnits(c.motion, q[i]);

@@ -125,6 +125,29 @@ TEST(WorkspaceArguments, MuscleIndicesOutOfRangeAreRefused) {
     }
 }
 
+TEST(WorkspaceArguments, ModelsMuscleQueriesRefuseIndicesOutOfRange) {
+    const Model& model = delp1990Static();
+    const int nm = model.numMuscles();
+    for (int bad : {-1, nm}) {
+        for (const std::string& message :
+             {invalidArgument([&] { model.muscleName(bad); }), invalidArgument([&] { model.spannedCoordinates(bad); }),
+              invalidArgument([&] { model.muscleModel(bad); })}) {
+            EXPECT_NE(message.find("muscle index " + std::to_string(bad)), std::string::npos) << message;
+            EXPECT_NE(message.find("the model has " + std::to_string(nm)), std::string::npos) << message;
+        }
+    }
+    // checkPose is about user data (a pose from a file or a request): a ModelError with both sizes.
+    try {
+        model.checkPose(std::vector<double>(3, 0.0));
+        ADD_FAILURE() << "a pose of 3 values was accepted";
+    } catch (const ModelError& e) {
+        EXPECT_NE(std::string(e.what()).find("a pose needs " + std::to_string(model.coordinates().size()) +
+                                             " coordinate values, got 3"),
+                  std::string::npos)
+            << e.what();
+    }
+}
+
 TEST(WorkspaceArguments, UnknownLandmarksAndSegmentsAreNamed) {
     const Model& model = delp1990Static();
     Workspace ws(model);
