@@ -36,6 +36,13 @@ find_package(thread_pool CONFIG REQUIRED)  # Debian libthread-pool-dev: the swee
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)
+# Calls between functions of one shared library (libsinew_engine, a plugin)
+# may bind locally and be inlined: nothing interposes Sinew's own symbols, and
+# without it each call to an exported function (Model::muscleModel,
+# SimmSpline::piece, ...) goes through the PLT and cannot be inlined.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  add_compile_options(-fno-semantic-interposition)
+endif()
 
 if(SINEW_BUILD_FUZZERS)
   # Every library is instrumented for coverage and checked by ASan and UBSan

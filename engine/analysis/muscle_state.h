@@ -55,6 +55,23 @@ struct MuscleState {
 void calcMuscleState(const Model& model, GeometryWorkspace& workspace, int muscle,
                      const MuscleStateOptions& options, MuscleState& state);
 
+/// Where the per-coordinate values go when the caller holds them (a sweep
+/// writes straight into its table rows): each points to one cell per
+/// independent coordinate, and is needed exactly when calcMuscleState would
+/// fill the MuscleState vector of the same name.
+struct MuscleStateCells {
+    double* momentArms = nullptr;
+    double* moments = nullptr;
+    double* passiveMoments = nullptr;
+    double* activeMoments = nullptr;
+};
+
+/// The same assembly, the scalars into `state` (its vectors untouched) and the
+/// per-coordinate values into `cells`; std::invalid_argument for a cell
+/// pointer the options need that is null. The vector form above calls it.
+void calcMuscleState(const Model& model, GeometryWorkspace& workspace, int muscle,
+                     const MuscleStateOptions& options, MuscleState& state, const MuscleStateCells& cells);
+
 /// The same, returning a new MuscleState.
 MuscleState calcMuscleState(const Model& model, GeometryWorkspace& workspace, int muscle,
                             const MuscleStateOptions& options);

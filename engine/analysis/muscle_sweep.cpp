@@ -25,12 +25,18 @@ std::vector<SweepColumn> muscleSweepColumns(const Model& model) {
     return c;
 }
 
+void fillEquilibriumCells(const MuscleEquilibrium& e, double* cells) {
+    cells[0] = e.fiberLength;
+    cells[1] = e.normalizedFiberLength;
+    cells[2] = e.pennationAngle * (180.0 / M_PI);
+    cells[3] = e.tendonLength;
+    cells[4] = e.activeFiberForce;
+    cells[5] = e.passiveFiberForce;
+    cells[6] = e.tendonForce;
+}
+
 void fillMuscleStateCells(const MuscleState& s, double* cells) {
-    const MuscleEquilibrium& e = s.equilibrium;
-    const double values[7] = {e.fiberLength,        e.normalizedFiberLength, e.pennationAngle * (180.0 / M_PI),
-                              e.tendonLength,       e.activeFiberForce,      e.passiveFiberForce,
-                              e.tendonForce};
-    std::copy(values, values + 7, cells);
+    fillEquilibriumCells(s.equilibrium, cells);
     std::copy(s.moments.begin(), s.moments.end(), cells + 7);
 }
 
@@ -65,19 +71,22 @@ MuscleSweep sweepMuscles(const Model& model, const PoseGrid& grid, const std::ve
                 [&](size_t p, GeometryWorkspace& ws, const std::vector<double>& poseCells) {
             double* total = options.totals ? out.totals.numbersOfRow(p) : nullptr;
             if (total) std::copy(poseCells.begin(), poseCells.end(), total);
-            MuscleState s;  // one per pose: its vectors serve every muscle of the pose
+            MuscleState s;  // the scalars; the moment arms and moments go straight into the row
+            std::vector<double> passiveMoments(total ? nc : 0), activeMoments(total ? nc : 0);
             for (size_t k = 0; k < nm; ++k) {
                 double* row = out.muscles.numbersOfRow(p * nm + k);
                 std::copy(poseCells.begin(), poseCells.end(), row);
-                calcMuscleState(model, ws, muscles[k], stateOptions, s);
+                double* equilibriumCells = row + 2 + 2 * nc;
+                double* moments = equilibriumCells + 7;
+                calcMuscleState(model, ws, muscles[k], stateOptions, s,
+                                {row + 2 + nc, moments, passiveMoments.data(), activeMoments.data()});
                 row[1 + nc] = s.musculotendonLength;
-                std::copy(s.momentArms.begin(), s.momentArms.end(), row + 2 + nc);
-                fillMuscleStateCells(s, row + 2 + 2 * nc);
+                fillEquilibriumCells(s.equilibrium, equilibriumCells);
                 if (total) {
                     for (size_t c = 0; c < nc; ++c) {
-                        total[1 + nc + 3 * c] += s.moments[c];
-                        total[1 + nc + 3 * c + 1] += s.activeMoments[c];
-                        total[1 + nc + 3 * c + 2] += s.passiveMoments[c];
+                        total[1 + nc + 3 * c] += moments[c];
+                        total[1 + nc + 3 * c + 1] += activeMoments[c];
+                        total[1 + nc + 3 * c + 2] += passiveMoments[c];
                     }
                 }
             }

@@ -14,6 +14,7 @@ namespace sinew {
 
 class Model;
 struct MuscleState;
+struct MuscleEquilibrium;
 
 struct MuscleSweepOptions {
     double activation = 1.0;      ///< in [0, 1], the same for every muscle
@@ -49,5 +50,7 @@ std::vector<SweepColumn> muscleSweepColumns(const Model& model);
 /// Writes a state's muscleSweepColumns cells, in their order and units (needs
 /// a state computed with moment arms and forces).
 void fillMuscleStateCells(const MuscleState& state, double* cells);
+/// The first seven of those cells alone: the equilibrium (pennation in degrees).
+void fillEquilibriumCells(const MuscleEquilibrium& equilibrium, double* cells);
 
 }  // namespace sinew

@@ -38,6 +38,13 @@ struct GeometryWorkspace::Impl {
     // Per body: the coordinates whose own mobilizer moves it (its own or an
     // ancestor's), and the followers that do; for the station Jacobians.
     std::vector<std::vector<int>> bodyCoordinates, bodyFollowers;
+    // The skeleton's dependsOn and followersMoving (IndexSets) unpacked for the
+    // moment-arm loop, which asks them once per (point, spanned coordinate):
+    // movedBy[b * nc + c] is 1 when coordinate c's own mobilizer moves body b,
+    // and followersMoving[b] lists in increasing order the followers that do
+    // (the order of the sums, hence every bit of the moment arms, as before).
+    std::vector<unsigned char> movedBy;
+    std::vector<std::vector<int>> followersMoving;
     size_t numMuscles;  // for the index checks, without a division per call
     uint64_t parameterVersion = 0;  // the model's, when the pose was last realized
 
@@ -61,6 +68,13 @@ struct GeometryWorkspace::Impl {
                 for (size_t f = 0; f < m.followers.size(); ++f)
                     if (m.followers[f].body == a) bodyFollowers[b].push_back(static_cast<int>(f));
             }
+        const size_t nc = m.coordinates.size();
+        movedBy.assign(static_cast<size_t>(nb) * nc, 0);
+        followersMoving.resize(nb);
+        for (int b = 0; b < nb && b < static_cast<int>(m.dependsOn.size()); ++b) {
+            for (int c : m.dependsOn[b]) movedBy[b * nc + c] = 1;
+            for (int f : m.followersMoving[b]) followersMoving[b].push_back(f);
+        }
         update();
     }
 
@@ -176,14 +190,14 @@ double GeometryWorkspace::lengthAndMomentArms(int muscle, double* momentArms) {
         const Vec3& g = w.g[i];
         const ActivePoint& p = pts[i];
         const Vec3 moment = p.p_G % g;
-        const IndexSet& depends = w.m.dependsOn[p.body];
+        const unsigned char* moved = &w.movedBy[static_cast<size_t>(p.body) * nc];
         for (int c : spanned) {
-            if (!depends.contains(c)) continue;
+            if (!moved[c]) continue;
             const double* S = &w.screw[c * 6];
             w.dLdq[c] += moment[0] * S[0] + moment[1] * S[1] + moment[2] * S[2] + g[0] * S[3] + g[1] * S[4] +
                          g[2] * S[5];
         }
-        for (const int i : w.m.followersMoving[p.body]) {
+        for (const int i : w.followersMoving[p.body]) {
             const double* S = &w.followerScrew[i * 6];
             w.dLdq[w.m.followers[i].coordinate] += moment[0] * S[0] + moment[1] * S[1] + moment[2] * S[2] +
                                                    g[0] * S[3] + g[1] * S[4] + g[2] * S[5];
