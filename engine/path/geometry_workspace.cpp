@@ -80,11 +80,11 @@ struct GeometryWorkspace::Impl {
 
     // A parameter changed in place since the pose was realized (joint_function_parameters.h).
     void refresh() {
-        if (model.parameterVersion() != parameterVersion) update();
+        if (m.parameterVersion != parameterVersion) update();  // a load, not a call
     }
 
     void update() {
-        parameterVersion = model.parameterVersion();
+        parameterVersion = m.parameterVersion;
         m.setCoordinateValues(state, pose);
         m.system.realize(state, SimTK::Stage::Position);
         const int nb = m.matter.getNumBodies();
@@ -186,6 +186,7 @@ double GeometryWorkspace::lengthAndMomentArms(int muscle, double* momentArms) {
     // dp/dq_c = v_c + w_c x p for a point moved by c: g . dp/dq_c = g.v_c + (p x g).w_c;
     // plus g . ds/dq_c for a point whose own location depends on c.
     const double L = pathLengthAndDirections(pts, w.g);
+    const bool anyFollowers = !w.m.followers.empty();  // most models have none: skip the walk
     for (size_t i = 0; i < pts.size(); ++i) {
         const Vec3& g = w.g[i];
         const ActivePoint& p = pts[i];
@@ -197,10 +198,12 @@ double GeometryWorkspace::lengthAndMomentArms(int muscle, double* momentArms) {
             w.dLdq[c] += moment[0] * S[0] + moment[1] * S[1] + moment[2] * S[2] + g[0] * S[3] + g[1] * S[4] +
                          g[2] * S[5];
         }
-        for (const int i : w.followersMoving[p.body]) {
-            const double* S = &w.followerScrew[i * 6];
-            w.dLdq[w.m.followers[i].coordinate] += moment[0] * S[0] + moment[1] * S[1] + moment[2] * S[2] +
-                                                   g[0] * S[3] + g[1] * S[4] + g[2] * S[5];
+        if (anyFollowers) {
+            for (const int i : w.followersMoving[p.body]) {
+                const double* S = &w.followerScrew[i * 6];
+                w.dLdq[w.m.followers[i].coordinate] += moment[0] * S[0] + moment[1] * S[1] + moment[2] * S[2] +
+                                                       g[0] * S[3] + g[1] * S[4] + g[2] * S[5];
+            }
         }
         if (p.coordinate >= 0) w.dLdq[p.coordinate] += SimTK::dot(g, p.ds_G);
     }
