@@ -92,6 +92,12 @@ const WrapSurfaceSpec* ModelSpec::findWrapSurface(const std::string& n) const {
     return nullptr;
 }
 
+const MarkerSpec* ModelSpec::findMarker(const std::string& n) const {
+    for (const auto& m : markers)
+        if (m.name == n) return &m;
+    return nullptr;
+}
+
 const CoordinateSpec* ModelSpec::findCoordinate(const std::string& n) const {
     for (const auto& j : joints)
         for (const auto& c : j.coordinates)

@@ -195,6 +195,19 @@ struct LandmarkSpec {
     SourceLocation where;
 };
 
+/// A motion-capture marker on a segment, as OpenSim's Marker: what inverse
+/// kinematics fits to a marker file (.trc) and scaling measures between.
+/// Unlike a landmark (an anatomical site that surgery plans name), a marker's
+/// place is a guess that marker placement may move, unless it is `fixed`
+/// (OpenSim's <fixed>: "do not move when placing markers").
+struct MarkerSpec {
+    std::string name;
+    std::string segment;
+    Vec3d location{0, 0, 0};            ///< m, segment frame
+    bool fixed = false;
+    SourceLocation where;
+};
+
 struct MuscleGroupSpec {
     std::string name;
     std::vector<std::string> muscles;
@@ -231,6 +244,7 @@ struct ModelSpec {
     std::vector<NamedCurveSpec> curves;
     std::vector<MuscleSpec> muscles;
     std::vector<LandmarkSpec> landmarks;
+    std::vector<MarkerSpec> markers;
     std::vector<MuscleGroupSpec> groups;
     DynamicsSpec dynamics;
     std::vector<WrapSurfaceSpec> wrapSurfaces;
@@ -242,6 +256,7 @@ struct ModelSpec {
     const SegmentSpec* findSegment(const std::string& name) const;
     const MuscleSpec* findMuscle(const std::string& name) const;
     const WrapSurfaceSpec* findWrapSurface(const std::string& name) const;
+    const MarkerSpec* findMarker(const std::string& name) const;
     /// The coordinate with this name in any joint, or nullptr.
     const CoordinateSpec* findCoordinate(const std::string& name) const;
 };
