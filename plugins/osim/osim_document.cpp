@@ -30,17 +30,20 @@ void listNotImported(Context& ctx, const XMLElement* model, const char* set) {
         ctx.notImported(std::string(set) + ": " + describe(e));
 }
 
+// OpenSim's markers become ModelSpec::markers (what IK fits and scaling
+// measures), with <fixed> ("do not move when placing markers").
 void readMarkers(Context& ctx, const XMLElement* model, Layout layout, const FrameResolver* frames, ModelSpec& spec) {
     const XMLElement* objects = child(child(model, "MarkerSet"), "objects");
     for (const XMLElement* e = objects ? objects->FirstChildElement("Marker") : nullptr; e;
          e = e->NextSiblingElement("Marker")) {
-        LandmarkSpec l;
-        l.name = nameOf(e);
-        l.where = ctx.at(e);
+        MarkerSpec m;
+        m.name = nameOf(e);
+        m.where = ctx.at(e);
+        m.fixed = childFlag(ctx, e, "fixed", describe(e), false);
         const Vec3d location = childVec3(ctx, e, "location", describe(e));
         if (layout == Layout::JointsInBodies) {
-            l.segment = childText(e, "body");
-            l.location = location;
+            m.segment = childText(e, "body");
+            m.location = location;
         } else {
             const XMLElement* s = child(e, "socket_parent_frame");
             Placement where;
@@ -48,10 +51,10 @@ void readMarkers(Context& ctx, const XMLElement* model, Layout layout, const Fra
                 if (!s) ctx.error(e, describe(e), "Marker has no <socket_parent_frame>");
                 continue;
             }
-            l.segment = where.segment;
-            l.location = transformPoint(where.frame, location);
+            m.segment = where.segment;
+            m.location = transformPoint(where.frame, location);
         }
-        spec.landmarks.push_back(std::move(l));
+        spec.markers.push_back(std::move(m));
     }
 }
 
