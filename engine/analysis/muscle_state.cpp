@@ -23,7 +23,7 @@ void calcMuscleState(const Model& model, GeometryWorkspace& ws, int muscle, cons
     const bool moments = options.forces && options.momentArms;
     const bool passive = moments && options.passiveMoments;
     if ((options.momentArms && !cells.momentArms) || (moments && !cells.moments) ||
-        (passive && (!cells.passiveMoments || !cells.activeMoments)))
+        (!cells.passiveMoments != !cells.activeMoments))
         throw std::invalid_argument("calcMuscleState: a cell pointer these options fill is null");
 
     state.musculotendonLength =
@@ -44,7 +44,7 @@ void calcMuscleState(const Model& model, GeometryWorkspace& ws, int muscle, cons
     const size_t nc = model.coordinates().size();
     const double* arms = cells.momentArms;
     double* moment = cells.moments;
-    if (!passive) {
+    if (!passive || !cells.passiveMoments) {
         for (size_t c = 0; c < nc; ++c) moment[c] = force * arms[c];
         return;
     }

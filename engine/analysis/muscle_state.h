@@ -57,8 +57,11 @@ void calcMuscleState(const Model& model, GeometryWorkspace& workspace, int muscl
 
 /// Where the per-coordinate values go when the caller holds them (a sweep
 /// writes straight into its table rows): each points to one cell per
-/// independent coordinate, and is needed exactly when calcMuscleState would
-/// fill the MuscleState vector of the same name.
+/// independent coordinate. momentArms and moments are needed exactly when
+/// calcMuscleState would fill the MuscleState vector of the same name;
+/// passiveMoments and activeMoments may both be null (with passiveMoments
+/// options the scalar passiveTendonForce is still computed), for a caller that
+/// sums passiveTendonForce x r_c itself (a sweep's totals) without storing them.
 struct MuscleStateCells {
     double* momentArms = nullptr;
     double* moments = nullptr;
@@ -68,7 +71,8 @@ struct MuscleStateCells {
 
 /// The same assembly, the scalars into `state` (its vectors untouched) and the
 /// per-coordinate values into `cells`; std::invalid_argument for a cell
-/// pointer the options need that is null. The vector form above calls it.
+/// pointer the options need that is null (or only one of passiveMoments and
+/// activeMoments given). The vector form above calls it.
 void calcMuscleState(const Model& model, GeometryWorkspace& workspace, int muscle,
                      const MuscleStateOptions& options, MuscleState& state, const MuscleStateCells& cells);
 

@@ -72,21 +72,24 @@ MuscleSweep sweepMuscles(const Model& model, const PoseGrid& grid, const std::ve
             double* total = options.totals ? out.totals.numbersOfRow(p) : nullptr;
             if (total) std::copy(poseCells.begin(), poseCells.end(), total);
             MuscleState s;  // the scalars; the moment arms and moments go straight into the row
-            std::vector<double> passiveMoments(total ? nc : 0), activeMoments(total ? nc : 0);
             for (size_t k = 0; k < nm; ++k) {
                 double* row = out.muscles.numbersOfRow(p * nm + k);
                 std::copy(poseCells.begin(), poseCells.end(), row);
-                double* equilibriumCells = row + 2 + 2 * nc;
+                double* arms = row + 2 + nc;
+                double* equilibriumCells = arms + nc;
                 double* moments = equilibriumCells + 7;
-                calcMuscleState(model, ws, muscles[k], stateOptions, s,
-                                {row + 2 + nc, moments, passiveMoments.data(), activeMoments.data()});
+                // No passive/active cells: the totals sum passiveTendonForce x r_c
+                // here, in the one pass over the coordinates that adds the moments.
+                calcMuscleState(model, ws, muscles[k], stateOptions, s, {arms, moments, nullptr, nullptr});
                 row[1 + nc] = s.musculotendonLength;
                 fillEquilibriumCells(s.equilibrium, equilibriumCells);
                 if (total) {
+                    const double passive = s.passiveTendonForce;
                     for (size_t c = 0; c < nc; ++c) {
+                        const double passiveMoment = passive * arms[c];
                         total[1 + nc + 3 * c] += moments[c];
-                        total[1 + nc + 3 * c + 1] += activeMoments[c];
-                        total[1 + nc + 3 * c + 2] += passiveMoments[c];
+                        total[1 + nc + 3 * c + 1] += moments[c] - passiveMoment;
+                        total[1 + nc + 3 * c + 2] += passiveMoment;
                     }
                 }
             }
