@@ -221,6 +221,7 @@ public:
         checkCurves();
         checkMuscles();
         checkLandmarks();
+        checkMarkers();
         checkGroups();
         checkWrapSurfaces();
         out_.throwIfAny();
@@ -526,6 +527,20 @@ private:
             checkSegmentRef(l.segment, element, l.where);
             if (!allFinite(l.location))
                 out_.add(l.where, element, "location must be finite, got " + listText(l.location));
+        }
+    }
+
+    // Markers are their own name space (OpenSim's MarkerSet): a marker may share
+    // a landmark's name, as ASIS the anatomical site and the marker stuck on it.
+    void checkMarkers() {
+        UniqueNames names(out_);
+        for (size_t i = 0; i < spec_.markers.size(); ++i) {
+            const MarkerSpec& m = spec_.markers[i];
+            const std::string element = label("marker", m.name, i);
+            names.add(m.name, element, m.where);
+            checkSegmentRef(m.segment, element, m.where);
+            if (!allFinite(m.location))
+                out_.add(m.where, element, "location must be finite, got " + listText(m.location));
         }
     }
 

@@ -10,7 +10,7 @@ namespace sinew {
 /// names (non-empty, unique, references resolve), the joint tree (each segment
 /// the child of exactly one joint, no cycle, everything reaches ground),
 /// functions, coordinate ranges, couplings, muscle parameters and paths,
-/// landmarks and groups.
+/// landmarks, markers and groups.
 ///
 /// Every problem is collected in one pass, located by the element's `where`
 /// (MuscleSpec::parameterWhere for parameters), then all are thrown together.

@@ -15,7 +15,7 @@ namespace sinew::yamlmodel {
 /// @throws ModelError with every problem found, each with file and line.
 ModelSpec readModel(const std::string& path, const ImportOptions& options = {});
 
-/// Parses a muscle overlay (curves, muscles, landmarks, groups that reference
+/// Parses a muscle overlay (curves, muscles, landmarks, markers, groups that reference
 /// `base` by name), adds it to `base` and validates the result.
 /// @throws ModelError with every problem found, each with file and line.
 ModelSpec readOverlay(const std::string& path, ModelSpec base, const ImportOptions& options = {});

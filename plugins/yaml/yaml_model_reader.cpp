@@ -131,6 +131,7 @@ private:
     MuscleSpec readMuscle(const Value& v, size_t index, const ModelSpec& spec);
     PathPointSpec readPathPoint(const Value& v, const std::string& muscle, size_t index, const ModelSpec& spec);
     LandmarkSpec readLandmark(const Value& v, size_t index);
+    MarkerSpec readMarker(const Value& v, size_t index);
     WrapSurfaceSpec readWrapSurface(const Value& v, size_t index);
     PathWrapSpec readPathWrap(const Value& v, const std::string& muscle, size_t index);
     MuscleGroupSpec readGroup(const Value& v, size_t index);
@@ -153,10 +154,11 @@ ModelSpec ModelReader::read(const Node& root) {
         return spec;
     }
     if (!checkVersion(root)) return spec;
-    const std::vector<std::string> overlayKeys = {"sinew_model", "units", "curves", "muscles", "landmarks", "groups"};
+    const std::vector<std::string> overlayKeys = {"sinew_model", "units",   "curves", "muscles",
+                                                  "landmarks",   "markers", "groups"};
     const std::vector<std::string> modelKeys = {
-        "sinew_model", "name",   "credits",  "units",   "gravity",   "dynamics", "skeleton",     "include",
-        "segments",    "joints", "couplings", "curves", "muscles",   "landmarks", "groups",      "wrap_surfaces"};
+        "sinew_model", "name",   "credits",   "units",  "gravity", "dynamics",  "skeleton", "include",      "segments",
+        "joints",      "couplings", "curves", "muscles", "landmarks", "markers", "groups",   "wrap_surfaces"};
     const Fields f(problems_, Value{root, root.Mark(), "", root.Mark()}, "", base_ ? overlayKeys : modelKeys);
     if (!f.ok()) return spec;
     if (!f.find("sinew_model"))
@@ -198,6 +200,7 @@ ModelSpec ModelReader::read(const Node& root) {
     each("wrap_surfaces", false, spec.wrapSurfaces, [&](const Value& v, size_t i) { return readWrapSurface(v, i); });
     each("muscles", false, spec.muscles, [&](const Value& v, size_t i) { return readMuscle(v, i, spec); });
     each("landmarks", false, spec.landmarks, [&](const Value& v, size_t i) { return readLandmark(v, i); });
+    each("markers", false, spec.markers, [&](const Value& v, size_t i) { return readMarker(v, i); });
     each("groups", false, spec.groups, [&](const Value& v, size_t i) { return readGroup(v, i); });
     if (const Value* include = base_ ? nullptr : f.find("include")) readIncludes(*include, spec);
 
@@ -602,6 +605,20 @@ LandmarkSpec ModelReader::readLandmark(const Value& v, size_t index) {
     f.required("segment", l.segment);
     f.required("location", l.location);
     return l;
+}
+
+// A motion-capture marker: like a landmark, plus OpenSim's <fixed> ("do not
+// move when placing markers"), false unless given.
+MarkerSpec ModelReader::readMarker(const Value& v, size_t index) {
+    MarkerSpec m;
+    m.where = problems_.loc(v.mark);
+    const Fields f = elementFields(problems_, v, "marker", index, {"name", "segment", "location", "fixed"});
+    if (!f.ok()) return m;
+    f.required("name", m.name);
+    f.required("segment", m.segment);
+    f.required("location", m.location);
+    f.optional("fixed", m.fixed);
+    return m;
 }
 
 MuscleGroupSpec ModelReader::readGroup(const Value& v, size_t index) {

@@ -277,6 +277,15 @@ Out landmark(const LandmarkSpec& l) {
     return m;
 }
 
+Out marker(const MarkerSpec& k) {
+    Out m = Out::map();
+    m.add("name", name(k.name))
+        .add("segment", name(k.segment))
+        .add("location", numbers(k.location))
+        .add("fixed", boolean(k.fixed));
+    return m;
+}
+
 Out group(const MuscleGroupSpec& g) {
     Out m = Out::map();
     m.add("name", name(g.name)).add("muscles", names(g.muscles));
@@ -367,6 +376,8 @@ void writeModel(const ModelSpec& spec, std::ostream& out) {
     root.add("muscles", listOf(spec.muscles, [&](const MuscleSpec& m) { return muscle(spec, m); }))
         .add("landmarks", listOf(spec.landmarks, landmark))
         .add("groups", listOf(spec.groups, group));
+    // Last, and only when there are some, so that files without markers read and write as before.
+    if (!spec.markers.empty()) root.add("markers", listOf(spec.markers, marker));
 
     Emitter e(out);
     e.comment("Sinew model, format version 1 (docs/model-format.md).");

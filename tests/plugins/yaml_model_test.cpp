@@ -109,6 +109,9 @@ muscles:
           x: {type: spline, x: [-120, 0], y: [-0.03, -0.02]}
           y: {type: constant, value: -0.05}
           z: {type: constant, value: 0}
+markers:
+  - {name: R.Thigh, segment: thigh, location: [0.02, -0.2, 0.06], fixed: true}
+  - {name: R.Shank, segment: shank, location: [0.01, -0.15, 0.05]}
 landmarks:
   - {name: knee_center, segment: shank, location: [0, 0, 0]}
 groups:
@@ -220,6 +223,7 @@ void same(const PathPointSpec& a, const PathPointSpec& b, const std::string& wha
 void same(const MuscleCurveSpec& a, const MuscleCurveSpec& b, const std::string& what);
 void same(const MuscleSpec& a, const MuscleSpec& b, const std::string& what);
 void same(const LandmarkSpec& a, const LandmarkSpec& b, const std::string& what);
+void same(const MarkerSpec& a, const MarkerSpec& b, const std::string& what);
 void same(const MuscleGroupSpec& a, const MuscleGroupSpec& b, const std::string& what);
 
 template <class T>
@@ -325,6 +329,12 @@ void same(const LandmarkSpec& a, const LandmarkSpec& b, const std::string& w) {
     same(a.segment, b.segment, w + ".segment");
     same(a.location, b.location, w + ".location");
 }
+void same(const MarkerSpec& a, const MarkerSpec& b, const std::string& w) {
+    same(a.name, b.name, w + ".name");
+    same(a.segment, b.segment, w + ".segment");
+    same(a.location, b.location, w + ".location");
+    same(a.fixed, b.fixed, w + ".fixed");
+}
 void same(const MuscleGroupSpec& a, const MuscleGroupSpec& b, const std::string& w) {
     same(a.name, b.name, w + ".name");
     same(a.muscles, b.muscles, w + ".muscles");
@@ -342,6 +352,7 @@ void same(const ModelSpec& a, const ModelSpec& b) {
     same(a.curves, b.curves, "curves");
     same(a.muscles, b.muscles, "muscles");
     same(a.landmarks, b.landmarks, "landmarks");
+    same(a.markers, b.markers, "markers");
     same(a.groups, b.groups, "groups");
 }
 
@@ -444,7 +455,25 @@ TEST_F(yaml_model, ReadsRadiansWhenTheFileSaysSo) {
     EXPECT_EQ(spec.joints[1].transform[3].function.slope, 0.0001);
 }
 
-// ---- bad input: each message names the element and the line ----------------------
+TEST_F(yaml_model, ReadsMarkers) {
+    const ModelSpec spec = readModelFile(write(kLeg));
+    ASSERT_EQ(spec.markers.size(), 2u);
+    const MarkerSpec& thigh = spec.markers[0];
+    EXPECT_EQ(thigh.name, "R.Thigh");
+    EXPECT_EQ(thigh.segment, "thigh");
+    EXPECT_EQ(thigh.location, (Vec3d{0.02, -0.2, 0.06}));  // lengths: meters, unconverted
+    EXPECT_TRUE(thigh.fixed);
+    EXPECT_FALSE(spec.markers[1].fixed);  // fixed defaults to false (OpenSim's default)
+    EXPECT_EQ(spec.findMarker("R.Shank"), &spec.markers[1]);
+    EXPECT_EQ(thigh.where.line, lineOf(kLeg, "{name: R.Thigh"));
+    // Markers are their own name space: a marker may take a landmark's name.
+    const std::string shared = edited(kLeg, "{name: R.Shank,", "{name: knee_center,");
+    EXPECT_EQ(readModelFile(write(shared)).markers[1].name, "knee_center");
+    // And they may sit on ground (a lab's reference marker).
+    const std::string onGround = edited(kLeg, "{name: R.Shank, segment: shank", "{name: R.Shank, segment: ground");
+    EXPECT_EQ(readModelFile(write(onGround)).markers[1].segment, "ground");
+}
+
 
 TEST_F(yaml_model, UnknownSegment) {
     const std::string text = edited(kLeg, "{name: p3, segment: patella", "{name: p3, segment: patela");
@@ -515,6 +544,51 @@ TEST_F(yaml_model, DuplicateNames) {
     expectProblem(error, lineOf(text, "- name: patella_ty_con"),
                   "coupling 'patella_ty_con': coordinate 'patella_angle' is already the dependent of coupling "
                   "'patella_angle_con'");
+}
+
+TEST_F(yaml_model, MarkerProblemsNameTheMarkerAndLine) {
+    const std::string unknown = edited(kLeg, "{name: R.Shank, segment: shank", "{name: R.Shank, segment: shin");
+    expectOnlyProblem(unknown, "{name: R.Shank", "marker 'R.Shank': unknown segment 'shin'");
+    const std::string duplicate = edited(kLeg, "{name: R.Shank,", "{name: R.Thigh,");
+    expectOnlyProblem(duplicate, "segment: shank, location: [0.01",
+                      "marker 'R.Thigh': duplicate name (first defined at line " +
+                          std::to_string(lineOf(duplicate, "{name: R.Thigh")) + ")");
+    const std::string nan = edited(kLeg, "location: [0.01, -0.15, 0.05]", "location: [0.01, .nan, 0.05]");
+    expectOnlyProblem(nan, "location: [0.01, .nan", "marker 'R.Shank': location[1]: must be a finite number, got .nan");
+    const std::string huge = edited(kLeg, "location: [0.01, -0.15, 0.05]", "location: [0.01, -0.15, 1e999]");
+    expectOnlyProblem(huge, "1e999", "marker 'R.Shank': location[2]: number out of the range of a double, got '1e999'");
+    const std::string noLocation = edited(kLeg, "{name: R.Shank, segment: shank, location: [0.01, -0.15, 0.05]}",
+                                          "{name: R.Shank, segment: shank}");
+    expectOnlyProblem(noLocation, "{name: R.Shank", "marker 'R.Shank': missing required key 'location'");
+    const std::string typo = edited(kLeg, "fixed: true}", "fixed: true, weight: 2}");
+    expectOnlyProblem(typo, "weight: 2", "marker 'R.Thigh': unknown key 'weight' (expected one of: name, segment, location, fixed)");
+    const std::string notFlag = edited(kLeg, "fixed: true}", "fixed: yes}");
+    expectOnlyProblem(notFlag, "fixed: yes", "marker 'R.Thigh': fixed: expected true or false, got 'yes'");
+    const std::string unnamed = edited(kLeg, "{name: R.Shank, segment", "{segment");
+    expectOnlyProblem(unnamed, "{segment: shank, location: [0.01", "marker #2: missing required key 'name'");
+}
+
+TEST_F(yaml_model, AnOverlayAddsMarkersToTheModel) {
+    // A skeleton from elsewhere (a URDF) gets its marker set from an overlay, as its muscles.
+    const ModelSpec base = readModelFile(write(kLeg));
+    const std::string overlay = write(
+        "sinew_model: 1\nmarkers:\n  - {name: R.Knee, segment: shank, location: [0.0, 0.01, 0.05], fixed: true}\n"
+        "  - {name: R.Shin, segment: shin, location: [0, 0, 0]}\n",
+        "overlay.yaml");
+    try {
+        readMuscleOverlay(overlay, base);
+        ADD_FAILURE() << "an unknown segment in an overlay was accepted";
+    } catch (const ModelError& e) {
+        EXPECT_NE(std::string(e.what()).find(overlay + ":4: marker 'R.Shin': unknown segment 'shin'"), std::string::npos)
+            << e.what();
+    }
+    write("sinew_model: 1\nmarkers:\n  - {name: R.Knee, segment: shank, location: [0.0, 0.01, 0.05], fixed: true}\n",
+          "overlay.yaml");
+    const ModelSpec spec = readMuscleOverlay(overlay, base);
+    ASSERT_EQ(spec.markers.size(), 3u);
+    EXPECT_EQ(spec.markers[2].name, "R.Knee");
+    EXPECT_TRUE(spec.markers[2].fixed);
+    EXPECT_EQ(spec.markers[2].where.file, overlay);
 }
 
 TEST_F(yaml_model, DuplicatePathPointNamesWithinAMuscle) {
@@ -764,6 +838,24 @@ TEST(yaml_validation, ChecksReferencesOfJointsAndCouplings) {
         EXPECT_NE(e.find(fragment), std::string::npos) << "missing \"" << fragment << "\" in:\n" << e;
 }
 
+TEST(yaml_validation, ChecksMarkers) {
+    ModelSpec s = codeModel();
+    s.markers.push_back({"m1", "a", {0, 0, 0}, false, {"code", 3}});
+    s.markers.push_back({"m1", "b", {0, 0, 0}, true, {"code", 4}});
+    s.markers.push_back({"m2", "nowhere", {0, 0, 0}, false, {"code", 5}});
+    s.markers.push_back({"m3", "b", {0, std::nan(""), INFINITY}, false, {"code", 6}});
+    s.markers.push_back({"", "ground", {0, 0, 0}, false, {"code", 7}});
+    const std::string e = validationError(s);
+    for (const char* fragment :
+         {"code:4: marker 'm1': duplicate name (first defined at line 3)", "code:5: marker 'm2': unknown segment 'nowhere'",
+          "code:6: marker 'm3': location must be finite, got [0, nan, inf]", "code:7: marker #5: name is empty"})
+        EXPECT_NE(e.find(fragment), std::string::npos) << "missing \"" << fragment << "\" in:\n" << e;
+    EXPECT_EQ(std::count(e.begin(), e.end(), '\n'), 3) << e;
+    s.markers.resize(1);
+    s.markers.push_back({"m2", "ground", {0, 0, 0}, true, {}});
+    EXPECT_NO_THROW(validateModelSpec(s));
+}
+
 // ---- writing ---------------------------------------------------------------------
 
 TEST_F(yaml_model, RoundTripIsExact) {
@@ -785,6 +877,22 @@ TEST_F(yaml_model, RoundTripIsExact) {
     EXPECT_NE(text.find("rigid_tendon: false\n"), std::string::npos) << text;
     EXPECT_NE(text.find("translation3: {axis: [0, 0, 1], function: {type: constant, value: 0}}"), std::string::npos)
         << text;
+    EXPECT_NE(text.find("  - {name: R.Thigh, segment: thigh, location: [0.02, -0.2, 0.06], fixed: true}\n"),
+              std::string::npos)
+        << text;
+    EXPECT_NE(text.find("  - {name: R.Shank, segment: shank, location: [0.01, -0.15, 0.05], fixed: false}\n"),
+              std::string::npos)
+        << text;
+}
+
+TEST_F(yaml_model, ModelsWithoutMarkersAreWrittenWithoutTheKey) {
+    const std::string none = edited(kLeg, "markers:\n", "");
+    const std::string text = edited(none, "  - {name: R.Thigh, segment: thigh, location: [0.02, -0.2, 0.06], fixed: true}\n"
+                                          "  - {name: R.Shank, segment: shank, location: [0.01, -0.15, 0.05]}\n", "");
+    const ModelSpec spec = readModelFile(write(text));
+    EXPECT_TRUE(spec.markers.empty());
+    writeModelFile(spec, path("out.yaml"));
+    EXPECT_EQ(slurp(path("out.yaml")).find("markers"), std::string::npos);
 }
 
 TEST_F(yaml_model, RoundTripKeepsAwkwardValues) {
