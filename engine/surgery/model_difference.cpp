@@ -348,6 +348,12 @@ std::vector<ModelChange> compareModels(const ModelSpec& before, const ModelSpec&
                                    e.text("segment", a.segment, b.segment);
                                    e.numbers("location", a.location, b.location, "m");
                                });
+    compareNamed<MarkerSpec>(out, "marker", before.markers, after.markers,
+                             [](Element& e, const MarkerSpec& a, const MarkerSpec& b) {
+                                 e.text("segment", a.segment, b.segment);
+                                 e.numbers("location", a.location, b.location, "m");
+                                 e.flag("fixed", a.fixed, b.fixed);
+                             });
     compareNamed<MuscleGroupSpec>(out, "group", before.groups, after.groups,
                                   [](Element& e, const MuscleGroupSpec& a, const MuscleGroupSpec& b) {
                                       e.names("muscles", a.muscles, b.muscles);

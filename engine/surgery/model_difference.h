@@ -16,7 +16,7 @@ struct ModelChange {
     enum class Kind { Changed, Added, Removed };
     Kind kind = Kind::Changed;
     /// What the element is: "muscle", "joint", "coordinate", "segment", "landmark",
-    /// "curve", "coupling", "wrap surface", "group", or "model" for the model's own values.
+    /// "marker", "curve", "coupling", "wrap surface", "group", or "model" for the model's own values.
     std::string elementKind;
     std::string element;    ///< its name ("soleus_r"; "" for the model's own values)
     /// What changed in it, in the model format's words: "tendon_slack_length",
@@ -39,7 +39,7 @@ struct ModelChange {
 /// The differences between `before` and `after`, element by element (matched by
 /// name), each number compared exactly. The order is fixed: the model's own
 /// values, segments, joints, coordinates, couplings, curves, wrap surfaces,
-/// muscles, landmarks, groups; within a kind, the elements of `after` in their
+/// muscles, landmarks, markers, groups; within a kind, the elements of `after` in their
 /// order, then those only in `before` (removed). An empty list: nothing changed.
 /// Source locations and import warnings are not compared.
 std::vector<ModelChange> compareModels(const ModelSpec& before, const ModelSpec& after);

@@ -175,6 +175,42 @@ TEST(CompareModels, APathPointAddedListsThePointsAndAJointFrameMoved) {
     EXPECT_EQ(changes[1].beforeText.find("h_via"), std::string::npos) << changes[1].beforeText;
 }
 
+TEST(CompareModels, MarkersMovedAddedRemovedAndFixedAreChanges) {
+    ModelSpec a = coupledKneeModel();
+    a.markers.push_back({"R.Knee.Lat", "femur", {0, -0.4, 0.05}, false, {}});
+    a.markers.push_back({"R.Heel", "foot", {-0.02, 0.02, 0}, false, {}});
+    ModelSpec b = a;
+    EXPECT_TRUE(compareModels(a, b).empty());
+    b.markers[0].location[2] = 0.052;  // marker placement moved it
+    b.markers[0].fixed = true;
+    b.markers[1].segment = "tibia";
+    b.markers.push_back({"R.Toe", "foot", {0.2, 0, 0}, false, {}});
+    auto changes = compareModels(a, b);
+    ASSERT_EQ(changes.size(), 4u);
+    for (const auto& c : changes) EXPECT_EQ(c.elementKind, "marker");
+    EXPECT_EQ(changes[0].element, "R.Knee.Lat");
+    EXPECT_EQ(changes[0].parameter, "location[2]");
+    EXPECT_EQ(changes[0].before, 0.05);
+    EXPECT_EQ(changes[0].after, 0.052);
+    EXPECT_EQ(changes[0].unit, "m");
+    EXPECT_EQ(changes[1].parameter, "fixed");
+    EXPECT_EQ(changes[1].afterText, "true");
+    EXPECT_EQ(changes[2].parameter, "segment");
+    EXPECT_EQ(changes[2].beforeText, "foot");
+    EXPECT_EQ(changes[2].afterText, "tibia");
+    EXPECT_EQ(changes[3].kind, ModelChange::Kind::Added);
+    EXPECT_EQ(changes[3].element, "R.Toe");
+    // Markers come after landmarks, before groups; a removed one last of its kind.
+    b = a;
+    b.markers.erase(b.markers.begin());
+    b.groups.push_back({"g", {"ham"}, {}});
+    changes = compareModels(a, b);
+    ASSERT_EQ(changes.size(), 2u);
+    EXPECT_EQ(changes[0].kind, ModelChange::Kind::Removed);
+    EXPECT_EQ(changes[0].element, "R.Knee.Lat");
+    EXPECT_EQ(changes[1].elementKind, "group");
+}
+
 TEST(CompareModels, ACurveSetOnAMuscleIsAChange) {
     const ModelSpec a = coupledKneeModel();
     ModelSpec b = a;
