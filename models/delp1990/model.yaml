@@ -9,6 +9,9 @@
 #   masses, mass centers and inertias (gait2392, Anderson and Pandy):
 #     opensim-org/opensim-models @ 20a888b9655e73fb84963d6e03eee3752cf6074b
 #     Models/Gait2392_Simbody/gait2392_thelen2003muscle.osim
+#   motion-capture markers (gait2354 marker set):
+#     opensim-org/opensim-models @ 20a888b9655e73fb84963d6e03eee3752cf6074b
+#     Pipelines/Gait2354_Simbody/gait2354_Scale_MarkerSet.xml
 #
 # Units: angles in degrees (converted from radians as rad*180/pi, not rounded),
 # lengths in meters, masses in kilograms, forces in newtons, time in seconds.
@@ -920,3 +923,26 @@ groups:
   - {name: dorsiflexors, muscles: [tib_ant_r, ext_dig_r, ext_hal_r, per_tert_r]}
   - {name: invertors, muscles: [tib_post_r, tib_ant_r]}
   - {name: evertors, muscles: [per_brev_r, per_long_r, per_tert_r]}
+
+# Motion-capture markers: the pelvis and right-leg markers of OpenSim's gait2354 marker set
+# (gait2354_Scale_MarkerSet.xml), in the same bone frames (see README.md).
+markers:
+  - {name: R.ASIS, segment: pelvis, location: [0.02, 0.03, 0.128], fixed: false}
+  - {name: L.ASIS, segment: pelvis, location: [0.02, 0.03, -0.128], fixed: false}
+  - {name: V.Sacral, segment: pelvis, location: [-0.16, 0.04, 0.0], fixed: false}
+  - {name: R.Thigh.Upper, segment: femur_r, location: [0.018, -0.2, 0.064], fixed: false}
+  - {name: R.Thigh.Front, segment: femur_r, location: [0.08, -0.25, 0.0047], fixed: false}
+  - {name: R.Thigh.Rear, segment: femur_r, location: [0.01, -0.3, 0.06], fixed: false}
+  - {name: R.Knee.Lat, segment: femur_r, location: [0.0, -0.404, 0.05], fixed: false}
+  - {name: R.Knee.Med, segment: femur_r, location: [0.0, -0.404, -0.05], fixed: false}
+  - {name: R.Shank.Upper, segment: tibia_r, location: [0.005, -0.065, 0.05], fixed: false}
+  - {name: R.Shank.Front, segment: tibia_r, location: [0.05, -0.08, 0.0], fixed: false}
+  - {name: R.Shank.Rear, segment: tibia_r, location: [0.02, -0.13, 0.05], fixed: false}
+  - {name: R.Ankle.Lat, segment: tibia_r, location: [-0.005, -0.41, 0.053], fixed: false}
+  - {name: R.Ankle.Med, segment: tibia_r, location: [0.006, -0.3888, -0.038], fixed: false}
+  - {name: R.Heel, segment: calcn_r, location: [-0.02, 0.02, 0.0], fixed: false}
+  - {name: R.Midfoot.Sup, segment: calcn_r, location: [0.13, 0.03, -0.03], fixed: false}
+  - {name: R.Midfoot.Lat, segment: calcn_r, location: [0.1, 0.02, 0.04], fixed: false}
+  - {name: R.Toe.Lat, segment: calcn_r, location: [0.19, 0.0, 0.065], fixed: false}
+  - {name: R.Toe.Med, segment: calcn_r, location: [0.19, 0.005, -0.04], fixed: false}
+  - {name: R.Toe.Tip, segment: calcn_r, location: [0.26, 0.005, 0.0], fixed: false}

@@ -537,6 +537,38 @@ TEST(Surgery, ParentFrameOsteotomyTurnsTheDistalSideAboutTheJointCentre) {
     for (int k = 0; k < 3; ++k) EXPECT_NEAR(p1[k], a.p[k] + shift[k] + turned[k], 1e-14);
 }
 
+TEST(Surgery, MarkersFollowTheirSegmentThroughAnOsteotomyAsLandmarksDo) {
+    // A marker, like a landmark, lives in its segment's frame: an osteotomy that
+    // changes a joint frame leaves its location alone and carries it with the bone.
+    // After a femoral derotation by -20 degrees about the femur's y, the lateral
+    // epicondyle marker is where the pre-operative one is turned by Ry(-20 deg)
+    // in femur axes about the femoral head; the pelvis markers do not move.
+    const ModelSpec post = applyText(plan(
+        "  - {op: osteotomy, joint: hip_r, frame: child, axis: [0, 1, 0], angle: -20 deg}\n"));
+    ASSERT_EQ(post.markers.size(), delp1990().markers.size());
+    for (size_t i = 0; i < post.markers.size(); ++i) {
+        EXPECT_EQ(post.markers[i].segment, delp1990().markers[i].segment);
+        EXPECT_EQ(post.markers[i].location, delp1990().markers[i].location);
+    }
+    const Model pre(delp1990()), after(post);
+    auto inGround = [](const SegmentPose& s, const Vec3d& v) {
+        const Vec3d r = rotate(s.R, v);
+        return Vec3d{r[0] + s.p[0], r[1] + s.p[1], r[2] + s.p[2]};
+    };
+    const Vec3d knee = post.findMarker("R.Knee.Lat")->location;
+    const SegmentPose fa = segmentPose(pre, "femur_r"), fb = segmentPose(after, "femur_r");
+    const double c = std::cos(-20 * kDeg), s = std::sin(-20 * kDeg);
+    const Vec3d expected = inGround(fa, {c * knee[0] + s * knee[2], knee[1], -s * knee[0] + c * knee[2]});
+    const Vec3d got = inGround(fb, knee), before = inGround(fa, knee);
+    for (int k = 0; k < 3; ++k) EXPECT_NEAR(got[k], expected[k], 1e-14);
+    // 5 cm off the femur's axis, turned by 20 degrees: moved 2 * 5 cm * sin(10 deg).
+    EXPECT_NEAR(std::hypot(got[0] - before[0], got[1] - before[1], got[2] - before[2]),
+                2 * std::hypot(knee[0], knee[2]) * std::sin(10 * kDeg), 1e-12);
+    const Vec3d asis = post.findMarker("R.ASIS")->location;
+    const Vec3d pa = inGround(segmentPose(pre, "pelvis"), asis), pb = inGround(segmentPose(after, "pelvis"), asis);
+    for (int k = 0; k < 3; ++k) EXPECT_EQ(pa[k], pb[k]);
+}
+
 TEST(Surgery, OsteotomyErrors) {
     expectPlanError(plan("  - {op: osteotomy, joint: hip, frame: child, axis: [0, 1, 0], angle: 20 deg}\n"), 4,
                     "operation 1 (osteotomy)", "unknown joint 'hip' (joints: ground_pelvis, hip_r,");

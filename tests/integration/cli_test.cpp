@@ -449,7 +449,8 @@ TEST(Cli, InfoListsTheModel) {
     const CommandResult r = sinew("info delp1990");
     ASSERT_EQ(r.code, 0) << r.output;
     for (const char* s : {"segments (7)", "muscles (43)", "knee_angle_r", "[ -120.000,     0.000] deg", "glut_med1_r",
-                          "knee_extensors", "yaml", "csv", "driven frame"})
+                          "knee_extensors", "yaml", "csv", "driven frame", "markers (19)",
+                          "  R.Heel                   on calcn_r    at (-0.0200, 0.0200, 0.0000) m\n"})
         EXPECT_NE(r.output.find(s), std::string::npos) << s << "\n" << r.output;
 }
 

@@ -3,8 +3,11 @@
 // that agree with the signs of their moment arms.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <map>
+#include <stdexcept>
 
 #include "math/simm_spline.h"
 #include "model/model.h"
@@ -129,6 +132,160 @@ TEST(Delp1990, GroupsAgreeWithTheSignsOfTheirMomentArms) {
         }
     }
     EXPECT_GE(checked, 35);
+}
+
+// ---- the marker set (models/delp1990/README.md, "Markers") -----------------------
+
+using Point = std::array<double, 3>;
+
+Point inGround(GeometryWorkspace& ws, const std::string& segment, const Vec3d& p_S) {
+    std::array<double, 9> R;
+    Point o;
+    ws.segmentPose(segment, R, o);
+    return {o[0] + R[0] * p_S[0] + R[1] * p_S[1] + R[2] * p_S[2], o[1] + R[3] * p_S[0] + R[4] * p_S[1] + R[5] * p_S[2],
+            o[2] + R[6] * p_S[0] + R[7] * p_S[1] + R[8] * p_S[2]};
+}
+Point originOf(GeometryWorkspace& ws, const std::string& segment) { return inGround(ws, segment, {0, 0, 0}); }
+double distance(const Point& a, const Point& b) { return std::hypot(a[0] - b[0], a[1] - b[1], a[2] - b[2]); }
+Point midpoint(const Point& a, const Point& b) { return {(a[0] + b[0]) / 2, (a[1] + b[1]) / 2, (a[2] + b[2]) / 2}; }
+
+struct Markers {
+    GeometryWorkspace ws;
+    explicit Markers(const Model& m, const std::vector<double>& pose) : ws(m), model(m) { ws.setPose(pose); }
+    Point operator[](const std::string& name) {
+        const MarkerSpec* k = model.spec().findMarker(name);
+        if (!k) throw std::runtime_error("delp1990 has no marker " + name);
+        return inGround(ws, k->segment, k->location);
+    }
+    const Model& model;
+};
+
+TEST(Delp1990, MarkersSitOnTheBonesTheyAreNamedFor) {
+    // Every marker of the set on the segment its name says (the gait2354 names),
+    // and only pelvis and right-leg markers: the model is a right leg.
+    const Model& m = delp1990();
+    const std::vector<std::pair<std::string, std::string>> bone = {
+        {"R.ASIS", "pelvis"},   {"L.ASIS", "pelvis"},     {"V.Sacral", "pelvis"},  {"R.Thigh.", "femur_r"},
+        {"R.Knee.", "femur_r"}, {"R.Shank.", "tibia_r"},  {"R.Ankle.", "tibia_r"}, {"R.Heel", "calcn_r"},
+        {"R.Midfoot.", "calcn_r"}, {"R.Toe.", "calcn_r"}};
+    std::map<std::string, int> perSegment;
+    for (const auto& k : m.spec().markers) {
+        const auto it = std::find_if(bone.begin(), bone.end(), [&](const auto& b) { return k.name.rfind(b.first, 0) == 0; });
+        ASSERT_NE(it, bone.end()) << k.name << " is not a pelvis or right-leg marker of the gait2354 set";
+        EXPECT_EQ(k.segment, it->second) << k.name;
+        EXPECT_FALSE(k.fixed) << k.name << ": gait2354 lets marker placement move every marker";
+        ++perSegment[k.segment];
+    }
+    // Scaling and IK need at least three markers on every segment they fit
+    // (the pelvis, femur, tibia and foot each have 3 or more; talus and toes none).
+    for (const char* segment : {"pelvis", "femur_r", "tibia_r", "calcn_r"}) EXPECT_GE(perSegment[segment], 3) << segment;
+    EXPECT_EQ(m.spec().markers.size(), 19u);
+}
+
+TEST(Delp1990, MarkersAreWhereAGaitLabPutsThemInTheDefaultPose) {
+    // Axes: x anterior, y up, z lateral (right). Joint centres are the segment
+    // origins: hip = femur_r, knee = tibia_r, ankle = talus_r, MTP = toes_r.
+    const Model& m = delp1990();
+    Markers k(m, m.defaultPose());
+    const Point hip = originOf(k.ws, "femur_r"), knee = originOf(k.ws, "tibia_r"), ankle = originOf(k.ws, "talus_r"),
+                mtp = originOf(k.ws, "toes_r");
+    const Point pelvis = originOf(k.ws, "pelvis");
+
+    // Pelvis: the two ASIS symmetric about the midplane (the pelvis's z = 0),
+    // anterior of and above the hip centre, the hip centre between them; the
+    // sacral marker posterior. Inter-ASIS breadth of an adult pelvis: 20-30 cm.
+    const Point rAsis = k["R.ASIS"], lAsis = k["L.ASIS"], sacral = k["V.Sacral"];
+    EXPECT_NEAR(rAsis[2] - pelvis[2], -(lAsis[2] - pelvis[2]), 1e-12);
+    EXPECT_GT(distance(rAsis, lAsis), 0.20);
+    EXPECT_LT(distance(rAsis, lAsis), 0.30);
+    EXPECT_GT(rAsis[0], hip[0] + 0.05);
+    EXPECT_GT(rAsis[1], hip[1] + 0.05);
+    EXPECT_GT(rAsis[2], hip[2]);
+    EXPECT_LT(lAsis[2], hip[2]);
+    EXPECT_LT(sacral[0], hip[0] - 0.05);
+    EXPECT_NEAR(sacral[2], pelvis[2], 1e-12);
+
+    // Knee: the epicondyle markers either side of the knee centre, about a knee
+    // width (8-12 cm) apart, along the flexion axis (z here), centred within 1.5 cm.
+    const Point lat = k["R.Knee.Lat"], med = k["R.Knee.Med"];
+    EXPECT_GT(lat[2], knee[2] + 0.03);
+    EXPECT_LT(med[2], knee[2] - 0.03);
+    EXPECT_GT(distance(lat, med), 0.08);
+    EXPECT_LT(distance(lat, med), 0.12);
+    EXPECT_LT(distance(midpoint(lat, med), knee), 0.015);
+    EXPECT_LT(std::hypot(lat[0] - med[0], lat[1] - med[1]), 0.1 * distance(lat, med));  // within 6 degrees of z
+
+    // Ankle: the malleoli either side of the ankle centre, 6-11 cm apart; their
+    // midpoint within 4 cm of the centre (the markers sit on the prominences,
+    // 2-3 cm above the tips the ankle axis passes through); the lateral malleolus
+    // lower and more posterior than the medial.
+    const Point latM = k["R.Ankle.Lat"], medM = k["R.Ankle.Med"];
+    EXPECT_GT(latM[2], ankle[2] + 0.03);
+    EXPECT_LT(medM[2], ankle[2] - 0.03);
+    EXPECT_GT(distance(latM, medM), 0.06);
+    EXPECT_LT(distance(latM, medM), 0.11);
+    EXPECT_LT(distance(midpoint(latM, medM), ankle), 0.04);
+    EXPECT_LT(latM[1], medM[1]);
+    EXPECT_LT(latM[0], medM[0]);
+
+    // Foot: the heel posterior of and below the ankle centre; the toe tip the most
+    // anterior marker, ahead of the MTP joint; the toe markers either side of the
+    // foot near the metatarsal heads; every foot marker below the ankle centre.
+    const Point heel = k["R.Heel"], tip = k["R.Toe.Tip"], toeLat = k["R.Toe.Lat"], toeMed = k["R.Toe.Med"];
+    EXPECT_LT(heel[0], ankle[0] - 0.03);
+    EXPECT_LT(heel[1], ankle[1]);
+    EXPECT_GT(tip[0], mtp[0] + 0.03);
+    EXPECT_LT(std::abs(toeLat[0] - mtp[0]), 0.03);
+    EXPECT_LT(std::abs(toeMed[0] - mtp[0]), 0.03);
+    EXPECT_GT(toeLat[2], tip[2]);
+    EXPECT_LT(toeMed[2], tip[2]);
+    for (const auto& spec : m.spec().markers) {
+        const Point p = k[spec.name];
+        if (spec.segment == "calcn_r") EXPECT_LT(p[1], ankle[1]) << spec.name;
+        if (spec.name != "R.Toe.Tip") EXPECT_LT(p[0], tip[0]) << spec.name;
+    }
+    // Foot length (heel to toe tip) of an adult: 22-30 cm.
+    EXPECT_GT(distance(heel, tip), 0.22);
+    EXPECT_LT(distance(heel, tip), 0.30);
+
+    // Thigh and shank clusters between the joints they lie between, on the lateral
+    // or anterior skin (never more than 1 mm medial of the bone's joint centres).
+    for (const char* name : {"R.Thigh.Upper", "R.Thigh.Front", "R.Thigh.Rear"}) {
+        const Point p = k[name];
+        EXPECT_LT(p[1], hip[1]) << name;
+        EXPECT_GT(p[1], knee[1]) << name;
+        EXPECT_GT(p[2], std::min(hip[2], knee[2]) - 1e-3) << name;
+    }
+    for (const char* name : {"R.Shank.Upper", "R.Shank.Front", "R.Shank.Rear"}) {
+        const Point p = k[name];
+        EXPECT_LT(p[1], knee[1]) << name;
+        EXPECT_GT(p[1], ankle[1]) << name;
+        EXPECT_GT(p[2], std::min(knee[2], ankle[2]) - 1e-3) << name;
+    }
+}
+
+TEST(Delp1990, MarkersMoveWithTheirSegments) {
+    // At 60 degrees of knee flexion and 20 of plantarflexion the shank and foot
+    // markers keep their distances to their joint centres (rigid bodies), and the
+    // thigh's do not move at all.
+    const Model& m = delp1990();
+    Markers straight(m, m.defaultPose());
+    std::vector<double> pose = m.defaultPose();
+    pose[m.coordinateIndex("knee_angle_r")] = -60 * M_PI / 180;
+    pose[m.coordinateIndex("ankle_angle_r")] = -20 * M_PI / 180;
+    Markers bent(m, pose);
+    for (const auto& spec : m.spec().markers) {
+        const Point a = straight[spec.name], b = bent[spec.name];
+        const Point ca = originOf(straight.ws, spec.segment), cb = originOf(bent.ws, spec.segment);
+        EXPECT_NEAR(distance(a, ca), distance(b, cb), 1e-12) << spec.name;
+        if (spec.segment == "pelvis" || spec.segment == "femur_r") {
+            EXPECT_LT(distance(a, b), 1e-12) << spec.name;
+        } else {
+            EXPECT_GT(distance(a, b), 0.05) << spec.name;
+        }
+    }
+    // With the knee flexed the heel swings behind the knee.
+    EXPECT_LT(bent["R.Heel"][0], straight["R.Heel"][0] - 0.2);
 }
 
 }  // namespace

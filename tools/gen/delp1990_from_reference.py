@@ -11,11 +11,17 @@ Inputs (defaults relative to the repository root, i.e. two levels above this fil
                DIR/bodies.json                                          (gait2392: masses)
   --geometry   the bone meshes (default ../shared/reference/geometry), used only to
                check the landmarks read off them (MESH_LANDMARKS); skipped if absent
+  --markers    OpenSim's gait2354 marker set (default ../shared/reference/opensim-pipelines/
+               gait2354/gait2354_Scale_MarkerSet.xml): the pelvis and right-leg markers
+               (MARKERS) are copied from it
+  --frames-model  gait2354_simbody.osim (default ../shared/reference/osim-models/), whose
+               body frames the marker set is given in; checked to be Delp 1990's (same joint
+               frames, knee functions and bone meshes), so the markers need no transform
 Output:
   --output     models/delp1990/model.yaml (Sinew model format, docs/model-format.md)
 
 The script only renames and converts units: every number is copied from the
-reference files, except two landmarks read off the reference bone meshes
+reference files (the markers from the gait2354 marker set), except two landmarks read off the reference bone meshes
 (MESH_LANDMARKS, checked against the meshes when they are present). Angles (radians there) become degrees with deg = rad*180/pi and
 are written with Python's repr (shortest round-trip form); nothing is rounded.
 Lengths, masses and forces are unchanged. Before writing, the generated model is
@@ -34,11 +40,16 @@ import os
 import re
 import sys
 import textwrap
+import xml.etree.ElementTree as ET
 
 REPO_ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 DEFAULT_REFERENCE = os.path.join(os.path.dirname(REPO_ROOT), "shared", "reference", "delp1990")
 DEFAULT_OUTPUT = os.path.join(REPO_ROOT, "models", "delp1990", "model.yaml")
 DEFAULT_GEOMETRY = os.path.join(os.path.dirname(REPO_ROOT), "shared", "reference", "geometry")
+DEFAULT_MARKERS = os.path.join(os.path.dirname(REPO_ROOT), "shared", "reference", "opensim-pipelines",
+                               "gait2354", "gait2354_Scale_MarkerSet.xml")
+DEFAULT_FRAMES_MODEL = os.path.join(os.path.dirname(REPO_ROOT), "shared", "reference", "osim-models",
+                                    "gait2354_simbody.osim")
 
 # Provenance, copied from the reference README ("Where the numbers come from").
 SOURCES = {
@@ -48,6 +59,9 @@ SOURCES = {
     "gait2392": ("opensim-org/opensim-models",
                  "Models/Gait2392_Simbody/gait2392_thelen2003muscle.osim",
                  "20a888b9655e73fb84963d6e03eee3752cf6074b"),
+    "gait2354_markers": ("opensim-org/opensim-models",
+                         "Pipelines/Gait2354_Simbody/gait2354_Scale_MarkerSet.xml",
+                         "20a888b9655e73fb84963d6e03eee3752cf6074b"),
 }
 
 # ---------------------------------------------------------------------------
@@ -226,6 +240,24 @@ MESH_LANDMARKS = [
     # proximal end (the base): (0.103282, 0.032093, 0.007235) in the mesh.
     ("third_metatarsal_base_dorsum_r", "calcn_r", [0.1033, 0.0321, 0.0072], "third_metatarsal_base"),
 ]
+
+# Motion-capture markers for scaling and inverse kinematics: the pelvis and
+# right-leg markers of OpenSim's gait2354 marker set (the set its Scale and IK
+# setups use), in its order. gait2354's bodies are Delp 1990's SIMM bones with
+# the same names and frames (check_marker_frames), so each marker keeps its
+# body and location. The left-leg and torso markers have no segment here.
+MARKERS = [
+    "R.ASIS", "L.ASIS", "V.Sacral",                             # pelvis
+    "R.Thigh.Upper", "R.Thigh.Front", "R.Thigh.Rear",           # femur_r
+    "R.Knee.Lat", "R.Knee.Med",                                 # femur_r, epicondyles
+    "R.Shank.Upper", "R.Shank.Front", "R.Shank.Rear",           # tibia_r
+    "R.Ankle.Lat", "R.Ankle.Med",                               # tibia_r, malleoli
+    "R.Heel", "R.Midfoot.Sup", "R.Midfoot.Lat",                 # calcn_r
+    "R.Toe.Lat", "R.Toe.Med", "R.Toe.Tip",                      # calcn_r (gait2354 puts them there)
+]
+
+# The joints whose frames place the marker bodies, by their (shared) names.
+MARKER_FRAME_JOINTS = ["hip_r", "knee_r", "ankle_r", "subtalar_r", "mtp_r"]
 
 # ---------------------------------------------------------------------------
 # Small helpers
@@ -466,6 +498,103 @@ def convert_landmarks(bl_muscles):
     return landmarks
 
 
+def xml_text(element, tag):
+    child = element.find(tag)
+    return child.text.strip() if child is not None and child.text else None
+
+
+def xml_numbers(element, tag, where):
+    text = xml_text(element, tag)
+    if text is None:
+        fail(f"{where}: no <{tag}>")
+    return [float(v) for v in text.split()]
+
+
+def convert_markers(marker_set_file):
+    """MARKERS from an OpenSim MarkerSet file (2.x/3.x <body> or 4.x <socket_parent_frame>)."""
+    found = {}
+    for m in ET.parse(marker_set_file).getroot().iter("Marker"):
+        name = m.get("name")
+        body = xml_text(m, "body") or (xml_text(m, "socket_parent_frame") or "").rsplit("/", 1)[-1]
+        location = xml_numbers(m, "location", f"marker {name}")
+        if len(location) != 3:
+            fail(f"marker {name}: location has {len(location)} numbers")
+        found[name] = {"name": name, "segment": body, "location": location,
+                       "fixed": (xml_text(m, "fixed") or "false").lower() == "true"}
+    markers = []
+    for name in MARKERS:
+        marker = found.get(name) or fail(f"marker {name} is not in {marker_set_file}")
+        if marker["segment"] not in SEGMENTS.values():
+            fail(f"marker {name}: body {marker['segment']!r} is not a Delp 1990 segment")
+        markers.append(marker)
+    return markers
+
+
+def osim_frames(osim_file):
+    """gait2354 (4.x layout): per joint, (parent body, child body, parent offset, child offset), and
+    per body its mesh files, and per joint its TransformAxis functions' knots."""
+    root = ET.parse(osim_file).getroot()
+    joints, meshes, functions = {}, {}, {}
+    for body in root.iter("Body"):
+        meshes[body.get("name")] = [g.text.strip() for g in body.iter("mesh_file")]
+    for joint in root.iter("CustomJoint"):
+        frames = {}
+        for f in joint.iter("PhysicalOffsetFrame"):
+            where = f"joint {joint.get('name')} frame {f.get('name')}"
+            frames[f.get("name")] = (xml_text(f, "socket_parent").rsplit("/", 1)[-1],
+                                     xml_numbers(f, "translation", where), xml_numbers(f, "orientation", where))
+        parent, child = (frames[xml_text(joint, k)] for k in ("socket_parent_frame", "socket_child_frame"))
+        joints[joint.get("name")] = (parent, child)
+        for t in joint.iter("TransformAxis"):
+            x, y = t.find(".//x"), t.find(".//y")
+            if x is not None:
+                functions[(joint.get("name"), t.get("name"))] = ([float(v) for v in x.text.split()],
+                                                                 [float(v) for v in y.text.split()])
+    return joints, meshes, functions
+
+
+def check_marker_frames(model, osim_file):
+    """The marker set is given in gait2354's body frames; they must be Delp 1990's for its
+    locations to be copied unchanged: every joint placing a marker body has the same parent
+    and child offsets (translation to 1e-12 m, orientation zero in both), the knee's translation
+    functions are the same knots, and each body's bone is the same mesh."""
+    joints, meshes, functions = osim_frames(osim_file)
+    for name in MARKER_FRAME_JOINTS:
+        j = next(j for j in model["joints"] if j["name"] == name)
+        if name not in joints:
+            fail(f"{osim_file}: no joint {name}")
+        (pb, pt, po), (cb, ct, co) = joints[name]
+        if (pb, cb) != (j["parent"], j["child"]):
+            fail(f"joint {name}: gait2354 joins {pb} and {cb}, Delp 1990 {j['parent']} and {j['child']}")
+        for what, mine, theirs in (("frame_in_parent", j["frame_in_parent"], (pt, po)),
+                                   ("frame_in_child", j["frame_in_child"], (ct, co))):
+            if any(abs(a - b) > 1e-12 for a, b in zip(mine["translation"], theirs[0])) \
+                    or any(mine["orientation"]) or any(theirs[1]):
+                fail(f"joint {name}: {what} differs from gait2354's; its markers would need a transform")
+        # The knee's tibial translations place the tibia, not its frame on the bone, so
+        # they need not agree for the markers; gait2354's splines have extra knots in
+        # hyperextension and differ near full extension. Say by how much; a different
+        # knee (over 2 mm) stops the script.
+        for axis, t in j["spatial_transform"].items():
+            theirs = functions.get((name, axis))
+            if "function" not in t or t["function"]["type"] != "spline":
+                continue
+            if theirs is None:
+                fail(f"joint {name} {axis}: gait2354 has no spline here")
+            ours = simm_spline([math.radians(v) for v in t["function"]["x"]], t["function"]["y"])
+            gait = simm_spline(*theirs)
+            lo, hi = (math.radians(v) for v in j["coordinates"][0]["range"])
+            worst = max((abs(ours(q) - gait(q)), q) for q in (lo + (hi - lo) * i / 240 for i in range(241)))
+            if worst[0] > 0.002:
+                fail(f"joint {name} {axis}: differs from gait2354's by {worst[0] * 1000:.2f} mm")
+            print(f"note: {name} {axis} differs from gait2354's by at most {worst[0] * 1000:.2f} mm "
+                  f"(at {math.degrees(worst[1]):.0f} degrees)")
+    for seg in model["segments"]:
+        if seg["name"] in meshes and seg["meshes"][:1] != [m for m in meshes[seg["name"]]
+                                                           if m == seg["meshes"][0]][:1]:
+            fail(f"segment {seg['name']}: bone mesh {seg['meshes'][0]} is not among gait2354's {meshes[seg['name']]}")
+
+
 # ---------------------------------------------------------------------------
 # Landmarks from the bone meshes (MESH_LANDMARKS): the constructions, repeated
 # ---------------------------------------------------------------------------
@@ -564,7 +693,7 @@ def check_mesh_landmarks(geometry):
             fail(f"landmark {name}: the meshes give {found}, the table says {location}")
 
 
-def build_model(reference):
+def build_model(reference, marker_set_file):
     bl = os.path.join(reference, "bothlegs")
     bl_bodies = by_name(load_json(os.path.join(bl, "bodies.json"))["bodies"], "body")
     bl_joints_file = load_json(os.path.join(bl, "joints.json"))
@@ -605,6 +734,8 @@ def build_model(reference):
         "muscles": muscles,
         "landmarks": convert_landmarks(bl_muscles),
         "groups": [{"name": g, "muscles": list(members)} for g, _, _, members in GROUPS],
+        # Last, so that the file up to its groups reads as before the markers came.
+        "markers": convert_markers(marker_set_file),
     }
     # Point counts per muscle must be BothLegs' own.
     for bl_name, name in MUSCLES:
@@ -685,6 +816,10 @@ def check_structure(model):
         if not set(g["muscles"]) <= muscle_names:
             fail(f"group {g['name']}: unknown muscles {set(g['muscles']) - muscle_names}")
     unique([l["name"] for l in model["landmarks"]], "landmark")
+    unique([m["name"] for m in model["markers"]], "marker")
+    for m in model["markers"]:
+        if m["segment"] not in segs:
+            fail(f"marker {m['name']}: unknown segment {m['segment']}")
     for j in model["joints"]:
         for t in j["spatial_transform"].values():
             if "function" in t:
@@ -973,6 +1108,8 @@ SECTION_COMMENTS = {
     "muscles": "The 43 muscles of Delp 1990, gait2392 names and order, BothLegs parameters and paths.",
     "landmarks": "Landmarks for surgery plans, at BothLegs path points or read off the bone meshes "
                  "(see README.md).",
+    "markers": "Motion-capture markers: the pelvis and right-leg markers of OpenSim's gait2354 marker set "
+               "(gait2354_Scale_MarkerSet.xml), in the same bone frames (see README.md).",
     "groups": "Muscle groups by primary action (see README.md).",
 }
 
@@ -991,6 +1128,9 @@ def header():
         "#   masses, mass centers and inertias (gait2392, Anderson and Pandy):",
         f"#     {g[0]} @ {g[2]}",
         f"#     {g[1]}",
+        "#   motion-capture markers (gait2354 marker set):",
+        f"#     {SOURCES['gait2354_markers'][0]} @ {SOURCES['gait2354_markers'][2]}",
+        f"#     {SOURCES['gait2354_markers'][1]}",
         "#",
         "# Units: angles in degrees (converted from radians as rad*180/pi, not rounded),",
         "# lengths in meters, masses in kilograms, forces in newtons, time in seconds.",
@@ -1034,12 +1174,17 @@ def main(argv=None):
     parser.add_argument("--output", default=DEFAULT_OUTPUT, help=f"output file (default {DEFAULT_OUTPUT})")
     parser.add_argument("--geometry", default=DEFAULT_GEOMETRY,
                         help=f"bone meshes, to check the mesh landmarks (default {DEFAULT_GEOMETRY})")
+    parser.add_argument("--markers", default=DEFAULT_MARKERS,
+                        help=f"OpenSim marker set the markers are copied from (default {DEFAULT_MARKERS})")
+    parser.add_argument("--frames-model", default=DEFAULT_FRAMES_MODEL,
+                        help=f"the model the marker set belongs to, to check its frames (default {DEFAULT_FRAMES_MODEL})")
     parser.add_argument("--moment-arms", action="store_true",
                         help="also print the group checks and a moment-arm table")
     args = parser.parse_args(argv)
     try:
-        model = build_model(args.reference)
+        model = build_model(args.reference, args.markers)
         check_structure(model)
+        check_marker_frames(model, args.frames_model)
         check_mesh_landmarks(args.geometry)
         if args.moment_arms:
             print("group checks (moment arm at each check pose):")
@@ -1051,7 +1196,7 @@ def main(argv=None):
     except KeyError as e:
         print(f"error: missing key {e} in the reference data", file=sys.stderr)
         return 1
-    except (GenerationError, OSError, ValueError) as e:
+    except (GenerationError, OSError, ValueError, ET.ParseError) as e:
         print(f"error: {e}", file=sys.stderr)
         return 1
     os.makedirs(os.path.dirname(os.path.abspath(args.output)), exist_ok=True)
@@ -1062,7 +1207,7 @@ def main(argv=None):
     points = sum(len(m["path"]) for m in model["muscles"])
     print(f"wrote {args.output}: {len(model['segments'])} segments, {len(model['joints'])} joints, "
           f"{len(model['couplings'])} couplings, {len(model['muscles'])} muscles, {points} path points, "
-          f"{len(model['landmarks'])} landmarks, {len(model['groups'])} groups")
+          f"{len(model['landmarks'])} landmarks, {len(model['markers'])} markers, {len(model['groups'])} groups")
     return 0
 
 

@@ -66,6 +66,12 @@ int runInfo(const InfoOptions& o) {
             std::printf("  %-24s on %-10s at (%.4f, %.4f, %.4f) m\n", l.name.c_str(), l.segment.c_str(),
                         l.location[0], l.location[1], l.location[2]);
     }
+    if (!s.markers.empty()) {
+        std::printf("\nmarkers (%zu)\n", s.markers.size());
+        for (const auto& k : s.markers)
+            std::printf("  %-24s on %-10s at (%.4f, %.4f, %.4f) m%s\n", k.name.c_str(), k.segment.c_str(),
+                        k.location[0], k.location[1], k.location[2], k.fixed ? "  fixed" : "");
+    }
     std::printf("\nplugins\n");
     for (const auto& e : PluginRegistry::instance().entries()) {
         std::string ext;
@@ -78,7 +84,7 @@ int runInfo(const InfoOptions& o) {
 
 void addInfoCommand(CLI::App& app, std::function<int()>& run) {
     auto opts = std::make_shared<InfoOptions>();
-    CLI::App* cmd = app.add_subcommand("info", "List a model's segments, joints, coordinates, muscles, groups and plugins");
+    CLI::App* cmd = app.add_subcommand("info", "List a model's segments, joints, coordinates, muscles, groups, landmarks, markers and plugins");
     cmd->footer("Example:\n  sinew info delp1990");
     cmd->add_option("MODEL", opts->model, "model file, folder with model.yaml, or shipped model name")->required();
     addImportOptions(cmd, opts->source);
