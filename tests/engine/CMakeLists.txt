@@ -16,6 +16,7 @@ sinew_add_test(coupled_joint_test unit coupled_joint_test.cpp test_models.cpp ..
                ../support/plugins.cpp)
 add_dependencies(coupled_joint_test sinew_plugin_zajac)
 sinew_add_test(motion_file_test unit motion_file_test.cpp ../support/command.cpp)
+sinew_add_test(marker_file_test unit marker_file_test.cpp ../support/command.cpp ../support/plugins.cpp)
 sinew_add_test(wrap_test unit wrap_test.cpp ../support/moment_arm_check.cpp ../support/plugins.cpp)
 add_dependencies(wrap_test sinew_plugin_thelen2003)
 sinew_add_test(natural_spline_test unit natural_spline_test.cpp)
