@@ -1,5 +1,6 @@
 // Every endpoint of docs/web-api.md against the engine called directly: the
 // server must answer what the engine computes, in display units.
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <fstream>
@@ -598,6 +599,100 @@ TEST(ServerMotion, ReadsASimulationStatesFileWithPathStyleLabels) {
     ASSERT_TRUE(r.body["coordinates"].contains("knee_angle_r")) << r.text;
     EXPECT_NEAR(r.body["coordinates"]["knee_angle_r"][1].get<double>(), -0.6 / kDeg, 1e-9);
     EXPECT_NEAR(r.body["time"][1].get<double>(), 0.01, 1e-15);
+}
+
+TEST(ServerModel, ListsTheModelsMarkersInItsSegmentFrames) {
+    TestServer& s = testServer();
+    const Reply r = s.get("/api/model", s.newSession());
+    ASSERT_EQ(r.status, 200) << r.text;
+    const ModelSpec& spec = delp1990Spec();
+    ASSERT_EQ(r.body["markers"].size(), spec.markers.size());
+    ASSERT_GE(spec.markers.size(), 19u);
+    for (size_t i = 0; i < spec.markers.size(); ++i) {
+        const Json& k = r.body["markers"][i];
+        EXPECT_EQ(k["name"], spec.markers[i].name);
+        EXPECT_EQ(k["segment"], spec.markers[i].segment);
+        EXPECT_EQ(k["fixed"], spec.markers[i].fixed);
+        for (int c = 0; c < 3; ++c) EXPECT_EQ(k["location"][c].get<double>(), spec.markers[i].location[c]);  // m
+    }
+    // .trc files given with --motion are marker files, not motions.
+    EXPECT_NE(std::find(r.body["marker_files"].begin(), r.body["marker_files"].end(), "standing.trc"),
+              r.body["marker_files"].end())
+        << r.body["marker_files"];
+    for (const auto& m : r.body["motions"]) EXPECT_EQ(m.get<std::string>().find(".trc"), std::string::npos) << m;
+}
+
+TEST(ServerMarkers, ReadsAListedTrcInMetresWithMissingMarkersAsNull) {
+    TestServer& s = testServer();
+    const std::string id = s.newSession();
+    const Reply r = s.get("/api/markers?file=standing.trc", id);
+    ASSERT_EQ(r.status, 200) << r.text;
+    EXPECT_EQ(r.body["names"], Json::array({"R.Heel", "Lab.Origin"}));
+    EXPECT_EQ(r.body["time"], Json::array({0.0, 0.01, 0.02}));
+    ASSERT_EQ(r.body["positions"].size(), 3u);
+    // mm in the file, m here.
+    EXPECT_NEAR(r.body["positions"][0][0][0].get<double>(), -0.1447, 1e-12);
+    EXPECT_NEAR(r.body["positions"][0][0][1].get<double>(), -0.9141, 1e-12);
+    EXPECT_NEAR(r.body["positions"][2][0][0].get<double>(), -0.1407, 1e-12);
+    EXPECT_TRUE(r.body["positions"][1][0].is_null()) << r.body["positions"][1];  // not seen in frame 2
+    EXPECT_EQ(r.body["positions"][1][1], Json::array({0.0, 0.0, 0.0}));
+    // R.Heel is a delp1990 marker; Lab.Origin is not.
+    EXPECT_EQ(r.body["in_model"], Json::array({"R.Heel"}));
+    EXPECT_EQ(r.body["not_in_model"], Json::array({"Lab.Origin"}));
+    EXPECT_EQ(r.body["file_units"], "mm");
+    EXPECT_EQ(r.body["units"]["positions"], "m");
+    EXPECT_EQ(r.body["data_rate"].get<double>(), 100.0);
+    EXPECT_EQ(s.get("/api/markers?file=absent.trc", id).status, 404);
+    EXPECT_EQ(s.get("/api/markers?file=../standing.trc", id).status, 400);
+    EXPECT_EQ(s.get("/api/markers", id).status, 400);
+}
+
+TEST(ServerMarkers, ReadsTheGait2354WalkingTrial) {
+    std::string pipelines;
+    if (!referenceDir("opensim-pipelines", pipelines)) GTEST_SKIP() << "no ../shared/reference/opensim-pipelines";
+    TestServer& s = testServer();
+    const Reply r = s.get("/api/markers?file=subject01_walk1.trc", s.newSession());
+    ASSERT_EQ(r.status, 200) << r.text.substr(0, 300);
+    // 41 markers, 60 Hz; the file's first frame has R.ASIS at (617.24762, 1055.27502, 170.78198) mm.
+    EXPECT_EQ(r.body["names"].size(), 41u);
+    EXPECT_EQ(r.body["data_rate"].get<double>(), 60.0);
+    EXPECT_GT(r.body["time"].size(), 100u);
+    EXPECT_EQ(r.body["names"][0], "R.ASIS");
+    EXPECT_NEAR(r.body["positions"][0][0][0].get<double>(), 0.61724762, 1e-12);
+    EXPECT_NEAR(r.body["positions"][0][0][1].get<double>(), 1.05527502, 1e-12);
+    // Every delp1990 marker is in the trial but the knee and ankle ones: those anatomical markers are
+    // the static trial's (for scaling), taken off for walking, as gait labs do.
+    std::set<std::string> expected;
+    for (const auto& k : delp1990Spec().markers)
+        if (k.name.rfind("R.Knee.", 0) != 0 && k.name.rfind("R.Ankle.", 0) != 0) expected.insert(k.name);
+    EXPECT_EQ(r.body["in_model"].get<std::set<std::string>>(), expected);
+    EXPECT_EQ(expected.size(), 15u);
+}
+
+TEST(ServerMarkers, ReadsAnUploadedTrcAndNamesItInErrors) {
+    TestServer& s = testServer();
+    const std::string id = s.newSession();
+    const std::string trc = "PathFileType\t4\t(X/Y/Z)\tx.trc\n"
+                            "DataRate\tCameraRate\tNumFrames\tNumMarkers\tUnits\tOrigDataRate\tOrigDataStartFrame\tOrigNumFrames\n"
+                            "50\t50\t2\t1\tm\t50\t1\t2\n"
+                            "Frame#\tTime\tR.Toe.Tip\t\t\n\t\tX1\tY1\tZ1\n\n"
+                            "1\t0\t0.1\t-0.9\t0.09\n2\t0.02\tNaN\tNaN\tNaN\n";
+    const Reply r = s.post("/api/markers", {{"text", trc}, {"name", "toe.trc"}}, id);
+    ASSERT_EQ(r.status, 200) << r.text;
+    EXPECT_EQ(r.body["file"], "toe.trc");
+    EXPECT_EQ(r.body["positions"][0][0], Json::array({0.1, -0.9, 0.09}));  // metres stay metres
+    EXPECT_TRUE(r.body["positions"][1][0].is_null());                      // NaN: missing
+    EXPECT_EQ(r.body["never_seen"], Json::array());
+    // A time that goes back: the reader's error, naming the client's file name, not the temporary path.
+    std::string backwards = trc;
+    backwards.replace(backwards.find("2\t0.02\t"), 7, "2\t-1.0\t");
+    const Reply bad = s.post("/api/markers", {{"text", backwards}, {"name", "back.trc"}}, id);
+    EXPECT_EQ(bad.status, 400);
+    EXPECT_NE(bad.body.value("error", "").find("back.trc:"), std::string::npos) << bad.text;
+    EXPECT_EQ(bad.body.value("error", "").find("/tmp"), std::string::npos) << bad.text;
+    EXPECT_EQ(s.post("/api/markers", {{"text", trc}, {"name", "toe.mot"}}, id).status, 400);
+    EXPECT_EQ(s.post("/api/markers", {{"text", trc}, {"name", "toe.trc"}, {"extra", 1}}, id).status, 400);
+    EXPECT_EQ(s.post("/api/markers", {{"text", 5}, {"name", "toe.trc"}}, id).status, 400);
 }
 
 TEST(ServerStatic, ServesTheWebRootAndNothingElse) {

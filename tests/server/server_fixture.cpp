@@ -48,6 +48,22 @@ TestServer::TestServer() {
     std::ofstream(meshes + "/binary.vtp") << head << "<Points><DataArray type=\"Float32\" NumberOfComponents=\"3\" format=\"binary\">"
                                              "AAAAAA==</DataArray></Points>" << polys;
     config.geometryDirs.push_back(meshes);
+    // A marker file given with --motion (ServerMarkers): 3 frames at 100 Hz in mm, R.Heel
+    // missing in the second frame (blank entries, as Vicon writes them).
+    std::ofstream(scratch_ + "/standing.trc")
+        << "PathFileType\t4\t(X/Y/Z)\tstanding.trc\n"
+           "DataRate\tCameraRate\tNumFrames\tNumMarkers\tUnits\tOrigDataRate\tOrigDataStartFrame\tOrigNumFrames\n"
+           "100\t100\t3\t2\tmm\t100\t1\t3\n"
+           "Frame#\tTime\tR.Heel\t\t\tLab.Origin\t\t\n"
+           "\t\tX1\tY1\tZ1\tX2\tY2\tZ2\n"
+           "\n"
+           "1\t0.00\t-144.7\t-914.1\t91.4\t0\t0\t0\n"
+           "2\t0.01\t\t\t\t0\t0\t0\n"
+           "3\t0.02\t-140.7\t-910.1\t91.4\t0\t0\t0\n";
+    config.motionFiles.push_back(scratch_ + "/standing.trc");
+    // And the walking trial of OpenSim's gait2354 pipeline, when the reference is there.
+    std::string pipelines;
+    if (referenceDir("opensim-pipelines", pipelines)) config.motionFiles.push_back(pipelines + "/gait2354/subject01_walk1.trc");
     server_ = std::make_unique<server::Server>(spec, config);
     port_ = server_->bindToAnyPort("127.0.0.1");
     if (port_ <= 0) throw std::runtime_error("cannot bind a loopback port");

@@ -35,6 +35,7 @@ add_library(sinew_server STATIC
   surgery_endpoints.cpp
   save_endpoints.cpp
   motion_endpoints.cpp
+  marker_endpoints.cpp
   vtp_reader.cpp
   mesh_geometry.cpp
   mesh_cache.cpp

@@ -158,9 +158,13 @@ Json modelJson(const Session& session, MeshCache& meshes, const ModelListing& li
     for (const auto& m : spec.muscles) muscles.push_back(muscleJson(spec, m, session.activationOf(m.name)));
     Json groups = Json::array();
     for (const auto& g : spec.groups) groups.push_back({{"name", g.name}, {"muscles", g.muscles}});
+    Json markers = Json::array();
+    for (const auto& k : spec.markers)
+        markers.push_back({{"name", k.name}, {"segment", k.segment}, {"location", vec(k.location)}, {"fixed", k.fixed}});
     return {{"name", spec.name},         {"segments", segments},   {"joints", joints},
             {"coordinates", coordinates}, {"muscles", muscles},    {"groups", groups},
-            {"surgeries", listing.surgeries}, {"motions", listing.motions},
+            {"markers", markers},
+            {"surgeries", listing.surgeries}, {"motions", listing.motions}, {"marker_files", listing.markerFiles},
             {"postop", session.postop != nullptr}};
 }
 

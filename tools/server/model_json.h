@@ -17,6 +17,7 @@ class MeshCache;
 struct ModelListing {
     std::vector<std::string> surgeries;  ///< plan files a client may apply by name
     std::vector<std::string> motions;    ///< motion files a client may load by name
+    std::vector<std::string> markerFiles;  ///< .trc files a client may load by name
 };
 
 /// The whole model of a session: segments, joints, coordinates, muscles, groups.

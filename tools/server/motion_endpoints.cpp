@@ -1,11 +1,10 @@
 // Motions for playback: a .mot/.sto file the server may read, or one a client
 // uploads, as coordinate values (display units) over time.
 #include <algorithm>
-#include <fstream>
 
-#include "model_file.h"
 #include "motion/motion_file.h"
 #include "server_state.h"
+#include "upload.h"
 
 namespace sinew::server {
 
@@ -74,23 +73,10 @@ void addMotionEndpoints(ServerState& state) {
         const size_t dot = name.find_last_of('.');
         const std::string ext = dot == std::string::npos ? "" : name.substr(dot);
         if (ext != ".mot" && ext != ".sto" && ext != ".csv") throw badRequest(what + ": name must end in .mot, .sto or .csv");
-        TemporaryFolder folder;
-        const std::string path = folder.path() + "/" + name;
-        {
-            std::ofstream out(path, std::ios::binary);
-            out << text;
-            if (!out) throw std::runtime_error("cannot write a temporary motion file");
-        }
-        MotionTable table;
         std::vector<Diagnostic> warnings;
-        try {
-            table = readMotionFile(path, DiagnosticPolicy::collecting(warnings));
-        } catch (const std::exception& e) {
-            // Messages name the temporary path: give the client's name instead.
-            std::string message = e.what();
-            for (size_t at; (at = message.find(path)) != std::string::npos;) message.replace(at, path.size(), name);
-            throw badRequest(message);
-        }
+        const MotionTable table = readUploadedFile(text, name, [&](const std::string& path) {
+            return readMotionFile(path, DiagnosticPolicy::collecting(warnings));
+        });
         auto s = requestSession(state, req);
         std::lock_guard<std::mutex> lock(s->mutex);
         sendJson(res, motionJson(*s->model, table, warnings, name));

@@ -178,6 +178,7 @@ Server::Server(ModelSpec model, ServerConfig config)
     addSurgeryEndpoints(*state_);
     addSaveEndpoints(*state_);
     addMotionEndpoints(*state_);
+    addMarkerEndpoints(*state_);
     addStaticFiles(*state_);  // last: it answers every other GET
 }
 

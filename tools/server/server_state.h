@@ -44,11 +44,13 @@ using Handler = std::function<void(const httplib::Request&, httplib::Response&)>
 httplib::Server::Handler guarded(Handler handler);
 
 /// Files a client may name: plan files in <model folder>/surgeries; motion
-/// files (.mot, .sto) in the model's folder and those given with --motion,
+/// files (.mot, .sto) in the model's folder and those given with --motion;
+/// marker files (.trc) in the model's folder and those given with --motion;
 /// as (name, path).
 std::string surgeryFolder(const ServerState& state);
 std::vector<std::string> surgeryPlans(const ServerState& state);
 std::vector<std::pair<std::string, std::string>> motionFiles(const ServerState& state);
+std::vector<std::pair<std::string, std::string>> markerFiles(const ServerState& state);
 
 /// A file name a client sent: non-empty, no folder parts, no "..", at most
 /// 200 characters; 400 naming `what` otherwise.
@@ -65,6 +67,7 @@ void addJointEndpoints(ServerState& state);
 void addSurgeryEndpoints(ServerState& state);
 void addSaveEndpoints(ServerState& state);
 void addMotionEndpoints(ServerState& state);
+void addMarkerEndpoints(ServerState& state);
 void addStaticFiles(ServerState& state);
 
 }  // namespace sinew::server

@@ -100,7 +100,7 @@ void addServeCommand(CLI::App& app, std::function<int()>& run) {
         ->type_name("DIR");
     cmd->add_option("--web-root", o->webRoot, "the built front end")->capture_default_str()->type_name("DIR");
     cmd->add_option("--save-dir", o->saveDir, "folder POST /api/save writes to")->capture_default_str()->type_name("DIR");
-    cmd->add_option("--motion", o->motions, "motion file(s) (.mot, .sto) clients may load")->type_name("FILE");
+    cmd->add_option("--motion", o->motions, "motion file(s) (.mot, .sto) and marker file(s) (.trc) clients may load")->type_name("FILE");
     cmd->callback([o, &run] { run = [o] { return runServe(*o); }; });
 }
 
