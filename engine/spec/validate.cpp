@@ -518,29 +518,23 @@ private:
             out_.add(where, element, "unknown segment '" + segment + "'");
     }
 
-    void checkLandmarks() {
-        UniqueNames names(out_);
-        for (size_t i = 0; i < spec_.landmarks.size(); ++i) {
-            const LandmarkSpec& l = spec_.landmarks[i];
-            const std::string element = label("landmark", l.name, i);
-            names.add(l.name, element, l.where);
-            checkSegmentRef(l.segment, element, l.where);
-            if (!allFinite(l.location))
-                out_.add(l.where, element, "location must be finite, got " + listText(l.location));
-        }
-    }
+    void checkLandmarks() { checkPlacedPoints(spec_.landmarks, "landmark"); }
 
     // Markers are their own name space (OpenSim's MarkerSet): a marker may share
     // a landmark's name, as ASIS the anatomical site and the marker stuck on it.
-    void checkMarkers() {
+    void checkMarkers() { checkPlacedPoints(spec_.markers, "marker"); }
+
+    // Landmarks and markers: named points at a location in a segment's frame.
+    template <class Point>
+    void checkPlacedPoints(const std::vector<Point>& points, const char* kind) {
         UniqueNames names(out_);
-        for (size_t i = 0; i < spec_.markers.size(); ++i) {
-            const MarkerSpec& m = spec_.markers[i];
-            const std::string element = label("marker", m.name, i);
-            names.add(m.name, element, m.where);
-            checkSegmentRef(m.segment, element, m.where);
-            if (!allFinite(m.location))
-                out_.add(m.where, element, "location must be finite, got " + listText(m.location));
+        for (size_t i = 0; i < points.size(); ++i) {
+            const Point& p = points[i];
+            const std::string element = label(kind, p.name, i);
+            names.add(p.name, element, p.where);
+            checkSegmentRef(p.segment, element, p.where);
+            if (!allFinite(p.location))
+                out_.add(p.where, element, "location must be finite, got " + listText(p.location));
         }
     }
 

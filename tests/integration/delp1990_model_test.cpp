@@ -160,6 +160,18 @@ struct Markers {
     const Model& model;
 };
 
+// A lateral and a medial marker either side of a joint centre (lateral: +z, more
+// than 3 cm out each), `width` apart within [minWidth, maxWidth], their midpoint
+// within `offset` of the centre.
+void expectAPair(const Point& lateral, const Point& medial, const Point& centre, double minWidth, double maxWidth,
+                 double offset, const char* joint) {
+    EXPECT_GT(lateral[2], centre[2] + 0.03) << joint;
+    EXPECT_LT(medial[2], centre[2] - 0.03) << joint;
+    EXPECT_GT(distance(lateral, medial), minWidth) << joint;
+    EXPECT_LT(distance(lateral, medial), maxWidth) << joint;
+    EXPECT_LT(distance(midpoint(lateral, medial), centre), offset) << joint;
+}
+
 TEST(Delp1990, MarkersSitOnTheBonesTheyAreNamedFor) {
     // Every marker of the set on the segment its name says (the gait2354 names),
     // and only pelvis and right-leg markers: the model is a right leg.
@@ -208,11 +220,7 @@ TEST(Delp1990, MarkersAreWhereAGaitLabPutsThemInTheDefaultPose) {
     // Knee: the epicondyle markers either side of the knee centre, about a knee
     // width (8-12 cm) apart, along the flexion axis (z here), centred within 1.5 cm.
     const Point lat = k["R.Knee.Lat"], med = k["R.Knee.Med"];
-    EXPECT_GT(lat[2], knee[2] + 0.03);
-    EXPECT_LT(med[2], knee[2] - 0.03);
-    EXPECT_GT(distance(lat, med), 0.08);
-    EXPECT_LT(distance(lat, med), 0.12);
-    EXPECT_LT(distance(midpoint(lat, med), knee), 0.015);
+    expectAPair(lat, med, knee, 0.08, 0.12, 0.015, "knee");
     EXPECT_LT(std::hypot(lat[0] - med[0], lat[1] - med[1]), 0.1 * distance(lat, med));  // within 6 degrees of z
 
     // Ankle: the malleoli either side of the ankle centre, 6-11 cm apart; their
@@ -220,11 +228,7 @@ TEST(Delp1990, MarkersAreWhereAGaitLabPutsThemInTheDefaultPose) {
     // 2-3 cm above the tips the ankle axis passes through); the lateral malleolus
     // lower and more posterior than the medial.
     const Point latM = k["R.Ankle.Lat"], medM = k["R.Ankle.Med"];
-    EXPECT_GT(latM[2], ankle[2] + 0.03);
-    EXPECT_LT(medM[2], ankle[2] - 0.03);
-    EXPECT_GT(distance(latM, medM), 0.06);
-    EXPECT_LT(distance(latM, medM), 0.11);
-    EXPECT_LT(distance(midpoint(latM, medM), ankle), 0.04);
+    expectAPair(latM, medM, ankle, 0.06, 0.11, 0.04, "ankle");
     EXPECT_LT(latM[1], medM[1]);
     EXPECT_LT(latM[0], medM[0]);
 
