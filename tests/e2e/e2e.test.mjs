@@ -22,6 +22,22 @@ const artifacts = process.env.SINEW_ARTIFACTS || path.join(root, 'build/test-art
 const MOTION = { time: [0, 0.5, 1, 1.5, 2], knee: [0, -45, -90, -60, -30] };
 const MOTION_FILE = 'e2e-knee-flexion.mot';
 
+// Experimental markers played beside it (a .trc, mm, the OpenSim/Vicon layout), at the motion's times:
+// R.Heel moves 200 mm forward over the first second, R.Toe.Tip stays, Ghost (no model marker of that
+// name) is missing at t = 1 s (blank entries).
+const TRC = { time: [0, 1, 2], heel: [[-150, -900, 90], [50, -900, 90], [50, -800, 90]], toe: [130, -930, 90],
+  ghost: [[0, -500, 0], null, [0, -500, 0]] };
+const TRC_FILE = 'e2e-markers.trc';
+function trcText() {
+  const rows = TRC.time.map((t, i) => [i + 1, t.toFixed(3), ...TRC.heel[i], ...TRC.toe,
+    ...(TRC.ghost[i] ?? ['', '', ''])].join('\t'));
+  return ['PathFileType\t4\t(X/Y/Z)\te2e-markers.trc',
+    'DataRate\tCameraRate\tNumFrames\tNumMarkers\tUnits\tOrigDataRate\tOrigDataStartFrame\tOrigNumFrames',
+    '1\t1\t3\t3\tmm\t1\t1\t3',
+    'Frame#\tTime\tR.Heel\t\t\tR.Toe.Tip\t\t\tGhost\t\t\t',
+    '\t\tX1\tY1\tZ1\tX2\tY2\tZ2\tX3\tY3\tZ3', '', ...rows, ''].join('\n');
+}
+
 // What is missing is named, with the command that installs it: a CI without chromium or the npm
 // packages fails here instead of passing by running nothing.
 function missingPrerequisites() {
@@ -124,10 +140,11 @@ function defineTests() {
     fs.mkdirSync(artifacts, { recursive: true });
     motionDir = fs.mkdtempSync(path.join(os.tmpdir(), 'sinew-e2e-motion-'));
     fs.writeFileSync(path.join(motionDir, MOTION_FILE), motionText());
+    fs.writeFileSync(path.join(motionDir, TRC_FILE), trcText());
     const port = await freePort();
     base = `http://127.0.0.1:${port}`;
     const args = ['serve', modelFile, '--port', String(port), '--web-root', webRoot,
-      '--motion', path.join(motionDir, MOTION_FILE)];
+      '--motion', path.join(motionDir, MOTION_FILE), '--motion', path.join(motionDir, TRC_FILE)];
     if (haveGeometry) args.push('--geometry', geometry);
     server = spawn(bin, args, { stdio: ['ignore', 'pipe', 'pipe'] });
     const keep = (d) => { serverLog += d.toString(); };
@@ -747,6 +764,99 @@ function defineTests() {
     const fromCsv = await sample();
     assert.ok(Math.abs(fromCsv.pose - (-180 / Math.PI)) < 0.5, `the csv's -1 rad shown as ${fromCsv.pose} deg`);
     await shot(page, 'e2e-08-playback');
+    assert.deepEqual(page.errors, []);
+    await page.close();
+  });
+
+  test('the view draws the model markers on their segments, and a .trc\'s markers at the motion\'s time', async () => {
+    const page = await openPage();
+    await page.evaluate(() => window.sinewDebug.idle());
+    const model = await serverModel(page);
+    assert.ok(model.markers.length >= 19, `the model has its markers (${model.markers.length})`);
+    // Each model marker drawn where the drawn pose's segment transform puts its location: p = R l + o.
+    const inGround = (t, l) => [0, 1, 2].map((r) => t.R[3 * r] * l[0] + t.R[3 * r + 1] * l[1] + t.R[3 * r + 2] * l[2] + t.p[r]);
+    const drawnAt = async () => page.evaluate(() => ({ m: window.sinewDebug.markers(), g: window.sinewDebug.app.geometry }));
+    let { m, g } = await drawnAt();
+    assert.equal(m.shown, true);
+    assert.equal(m.model.length, model.markers.length);
+    assert.equal(m.drawn.free + m.drawn.fixed, model.markers.length);
+    assert.equal(m.drawn.fixed, model.markers.filter((k) => k.fixed).length, 'fixed markers are drawn apart (cubes)');
+    for (const k of model.markers) {
+      const d = m.model.find((x) => x.name === k.name);
+      assert.equal(d.style, k.fixed ? 'fixed' : 'free');
+      const want = inGround(g.segments[k.segment], k.location);
+      assert.ok(Math.hypot(...d.position.map((v, i) => v - want[i])) < 1e-9, `${k.name} drawn at ${d.position}, pose says ${want}`);
+    }
+    // A fixed marker is drawn apart (an orange cube, not a pink sphere): delp1990 has none, so give the
+    // layer the model with R.ASIS fixed, then the model as it is again.
+    const fixedOne = await page.evaluate(() => {
+      const { app, view } = window.sinewDebug;
+      view.markers.setModel({ ...app.model, markers: app.model.markers.map((k) => ({ ...k, fixed: k.name === 'R.ASIS' })) });
+      const d = view.markers.summary();
+      view.markers.setModel(app.model);
+      return { drawn: d.drawn, style: d.model.find((k) => k.name === 'R.ASIS').style, colours: d.colours };
+    });
+    assert.deepEqual(fixedOne.drawn, { free: model.markers.length - 1, fixed: 1, experimental: 0 });
+    assert.equal(fixedOne.style, 'fixed');
+    assert.notEqual(fixedOne.colours.fixed, fixedOne.colours.free);
+    // Anatomy as drawn: the heel behind the ankle centre, the knee markers either side of the knee.
+    const at = (name) => m.model.find((x) => x.name === name).position;
+    assert.ok(at('R.Heel')[0] < g.segments.talus_r.p[0] - 0.03, 'the heel marker is behind the ankle');
+    assert.ok(at('R.Knee.Lat')[2] > g.segments.tibia_r.p[2] && at('R.Knee.Med')[2] < g.segments.tibia_r.p[2], 'knee markers either side');
+    const standingHeel = at('R.Heel');
+
+    // The toggle hides and shows them, each with a new frame.
+    let frames = await page.evaluate(() => window.sinewDebug.frames);
+    await page.uncheck('#show-markers');
+    await waitUntil(async () => (await page.evaluate(() => !window.sinewDebug.markers().shown && window.sinewDebug.frames)) > frames, 'markers hidden and redrawn');
+    frames = await page.evaluate(() => window.sinewDebug.frames);
+    await page.check('#show-markers');
+    await waitUntil(async () => (await page.evaluate(() => window.sinewDebug.markers().shown && window.sinewDebug.frames)) > frames, 'markers shown again');
+
+    // Hovering a marker names it.
+    await sleep(300);
+    const heelOnScreen = await page.evaluate(() => window.sinewDebug.markerScreenPosition('R.Heel'));
+    await page.mouse.move(heelOnScreen.x, heelOnScreen.y, { steps: 4 });
+    await waitUntil(async () => /R\.Heel · model marker on calcn_r/.test(await page.locator('.view-hover').textContent()), 'the hover naming R.Heel');
+
+    // The .trc beside the motion: listed, loaded, then drawn at the timeline's time.
+    const trcs = await page.locator('#trc-file option').evaluateAll((els) => els.map((o) => o.value));
+    assert.ok(trcs.includes(TRC_FILE), `the --motion .trc is offered as markers: ${trcs}`);
+    const motions = await page.locator('#motion-file option').evaluateAll((els) => els.map((o) => o.value));
+    assert.ok(!motions.includes(TRC_FILE), 'and not as a motion');
+    await page.locator('#playback').scrollIntoViewIfNeeded();
+    await page.selectOption('#motion-file', MOTION_FILE);
+    await page.waitForFunction(() => !document.querySelector('#motion-play').disabled);
+    await page.selectOption('#trc-file', TRC_FILE);
+    await page.waitForFunction(() => /3 markers \(2 of them the model's\), 3 frames/.test(document.querySelector('.trc-info').textContent));
+    const experimentalAt = async (t) => {
+      await page.locator('#motion-time').fill(String(t));
+      await page.evaluate(() => window.sinewDebug.idle());
+      const e = (await page.evaluate(() => window.sinewDebug.markers())).experimental;
+      assert.equal(e.file, TRC_FILE);
+      assert.ok(Math.abs(e.time - t) < 1e-9, `drawn at ${e.time} s, the timeline says ${t}`);
+      return Object.fromEntries(e.markers.map((k) => [k.name, k.position]));
+    };
+    // Linear between frames: at 0.5 s the heel is halfway (mm in the file, m drawn).
+    let e = await experimentalAt(0.5);
+    const heelWant = TRC.heel[0].map((v, i) => (v + 0.5 * (TRC.heel[1][i] - v)) / 1000);
+    assert.ok(Math.hypot(...e['R.Heel'].map((v, i) => v - heelWant[i])) < 1e-9, `heel at ${e['R.Heel']}, want ${heelWant}`);
+    assert.ok(Math.hypot(...e['R.Toe.Tip'].map((v, i) => v - TRC.toe[i] / 1000)) < 1e-9);
+    // Ghost is missing at 1 s: from the nearer frame before it, hidden when the nearer frame lacks it.
+    e = await experimentalAt(0.25);
+    assert.deepEqual(e.Ghost, TRC.ghost[0].map((v) => v / 1000));
+    e = await experimentalAt(0.75);
+    assert.equal(e.Ghost, null, 'a marker missing in the nearer frame is hidden');
+    assert.ok(e['R.Heel'] !== null);
+    // The knee flexes with the motion: the model's heel marker moves with its segment, the trial's with the file.
+    ({ m, g } = await drawnAt());
+    assert.ok(Math.abs(g.pose.knee_angle_r - motionKneeAt(0.75)) < 0.5, `posed at the motion's knee (${g.pose.knee_angle_r})`);
+    const heelNow = m.model.find((x) => x.name === 'R.Heel');
+    const want = inGround(g.segments.calcn_r, model.markers.find((k) => k.name === 'R.Heel').location);
+    assert.ok(Math.hypot(...heelNow.position.map((v, i) => v - want[i])) < 1e-9, 'the model heel follows the flexed knee');
+    assert.ok(Math.hypot(...heelNow.position.map((v, i) => v - standingHeel[i])) > 0.1, 'and has moved from standing');
+    assert.equal(m.drawn.experimental, 3);
+    await shot(page, 'e2e-09-markers');
     assert.deepEqual(page.errors, []);
     await page.close();
   });

@@ -137,6 +137,8 @@ async function main() {
   debug.poseStats = () => ({ ...view.stream.stats, times: undefined });
   debug.idle = () => view.stream.idle();
   debug.bones = () => view.skeleton.summary();
+  debug.markers = () => view.markers.summary();
+  debug.markerScreenPosition = (name, kind) => view.markers.screenPosition(name, kind);
   // '#rrggbb' of a muscle's tube as drawn now (by the colour scale of select#muscle-color; the
   // highlight for the selected muscle), or null when it is not drawn
   debug.muscleColour = (name) => view.muscles.drawnColor(name);

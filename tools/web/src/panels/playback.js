@@ -1,6 +1,10 @@
 // Motion playback: a .mot/.sto/.csv listed by the model (GET /api/motion) or uploaded (POST /api/motion),
 // played against the wall clock with a timeline. Poses between frames are interpolated linearly; the
 // view's pose stream drops the poses it cannot draw in time, so playback never lags behind the clock.
+// Beside the motion, a .trc of experimental markers (GET /api/markers, or POST an opened file): the view
+// draws them at the timeline's time (event 'trial-markers' with the file's data, 'motion-time' with t).
+
+import { frameBracket } from '../timeline.js';
 
 export function mountPlayback(el, app) {
   el.innerHTML = `
@@ -13,6 +17,12 @@ export function mountPlayback(el, app) {
       </label>
       <button type="button" id="motion-play" disabled aria-label="Play">▶ Play</button>
       <span class="motion-readout">t = – s</span>
+      <label class="field-inline" title="Experimental markers (.trc) drawn at the motion's time">Markers
+        <select id="trc-file" aria-label="Marker file"><option value="">— none —</option></select>
+      </label>
+      <label class="file-button" title="Open a .trc marker file (OpenSim/Vicon layout)">Open .trc…
+        <input type="file" id="trc-upload" accept=".trc" hidden>
+      </label>
       <label class="field-inline">Speed
         <select id="motion-speed"><option value="0.25">0.25×</option><option value="0.5">0.5×</option><option value="1" selected>1×</option><option value="2">2×</option></select>
       </label>
@@ -22,7 +32,8 @@ export function mountPlayback(el, app) {
       <input type="range" id="motion-time" min="0" max="1" step="0.001" value="0" disabled aria-label="Time (s)">
       <label class="field-inline"><input type="checkbox" id="motion-loop" checked> Loop</label>
     </div>
-    <div class="motion-info"></div>`;
+    <div class="motion-info"></div>
+    <div class="trc-info"></div>`;
 
   const fileSelect = el.querySelector('#motion-file');
   const upload = el.querySelector('#motion-upload');
@@ -32,6 +43,10 @@ export function mountPlayback(el, app) {
   const info = el.querySelector('.motion-info');
   const speed = el.querySelector('#motion-speed');
   const loop = el.querySelector('#motion-loop');
+  const trcSelect = el.querySelector('#trc-file');
+  const trcUpload = el.querySelector('#trc-upload');
+  const trcInfo = el.querySelector('.trc-info');
+  let trial = null; // {name, uploaded, ...GET /api/markers}
 
   let motion = null; // {name, time, coordinates}
   let playing = false;
@@ -54,7 +69,68 @@ export function mountPlayback(el, app) {
       fileSelect.appendChild(o);
     }
     if ([...fileSelect.options].some((o) => o.value === keep)) fileSelect.value = keep;
+    listTrials(model);
   }
+
+  function listTrials(model) {
+    const keep = trcSelect.value;
+    trcSelect.innerHTML = '<option value="">— none —</option>';
+    const names = [...(model.marker_files ?? [])];
+    for (const name of names) trcSelect.appendChild(new Option(name, name));
+    if (trial?.uploaded) trcSelect.appendChild(new Option(`${trial.name} (opened)`, `upload:${trial.name}`));
+    if ([...trcSelect.options].some((o) => o.value === keep)) trcSelect.value = keep;
+  }
+
+  function loadTrial(data, name, uploaded) {
+    if (!data.time?.length) throw new Error(`${name}: no frames`);
+    trial = { ...data, name, uploaded };
+    const t0 = data.time[0];
+    const t1 = data.time[data.time.length - 1];
+    trcInfo.textContent = `${name}: ${data.names.length} markers (${data.in_model.length} of them the model's), `
+      + `${data.time.length} frames, ${t0.toFixed(2)}–${t1.toFixed(2)} s`
+      + (data.never_seen?.length ? `. Never seen: ${data.never_seen.join(', ')}` : '')
+      + (motion ? '' : '. Choose a motion to play them with it');
+    trcInfo.title = data.not_in_model?.length ? `Not in the model: ${data.not_in_model.join(', ')}` : '';
+    trcInfo.classList.remove('error');
+    listTrials(app.model);
+    trcSelect.value = uploaded ? `upload:${name}` : name;
+    app.emit('trial-markers', trial);
+    // Drawn at the motion's time when one is loaded; else at the file's first frame.
+    app.emit('motion-time', motion ? t : t0);
+  }
+
+  function failTrial(err) {
+    trcInfo.textContent = err.message;
+    trcInfo.classList.add('error');
+  }
+
+  trcSelect.addEventListener('change', async () => {
+    const v = trcSelect.value;
+    if (v.startsWith('upload:')) return;
+    if (!v) {
+      trial = null;
+      trcInfo.textContent = '';
+      app.emit('trial-markers', null);
+      return;
+    }
+    try {
+      loadTrial(await app.api.get(`/api/markers?file=${encodeURIComponent(v)}`), v, false);
+    } catch (err) {
+      failTrial(err);
+    }
+  });
+
+  trcUpload.addEventListener('change', async () => {
+    const file = trcUpload.files?.[0];
+    if (!file) return;
+    try {
+      loadTrial(await app.api.post('/api/markers', { text: await file.text(), name: file.name }), file.name, true);
+    } catch (err) {
+      failTrial(err);
+    } finally {
+      trcUpload.value = '';
+    }
+  });
 
   function load(data, name, uploaded) {
     const names = Object.keys(data.coordinates ?? {}).filter((c) => app.coordinate(c));
@@ -108,22 +184,7 @@ export function mountPlayback(el, app) {
   });
 
   function poseAt(time) {
-    const ts = motion.time;
-    let i = 0;
-    let lo = 0;
-    let hi = ts.length - 1;
-    if (time <= ts[0]) hi = 0;
-    else if (time >= ts[hi]) lo = hi;
-    else {
-      while (hi - lo > 1) {
-        const mid = (lo + hi) >> 1;
-        if (ts[mid] <= time) lo = mid;
-        else hi = mid;
-      }
-    }
-    i = lo;
-    const j = hi;
-    const w = j > i ? (time - ts[i]) / (ts[j] - ts[i]) : 0;
+    const { lo: i, hi: j, w } = frameBracket(motion.time, time);
     const pose = {};
     for (const c of motion.names) {
       const v = motion.coordinates[c];
@@ -138,6 +199,7 @@ export function mountPlayback(el, app) {
     readout.textContent = `t = ${time.toFixed(3)} s / ${end.toFixed(3)} s`;
     if (document.activeElement !== slider || !playing) slider.value = time;
     app.setPoses(poseAt(time), { source: 'playback' });
+    app.emit('motion-time', time);
   }
 
   function tick(now) {

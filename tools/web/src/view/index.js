@@ -6,6 +6,7 @@ import { createSkeleton } from './bones.js';
 import { createMuscleLayer } from './muscles.js';
 import { createPoseStream } from './pose-stream.js';
 import { createPointHandles } from './point-drag.js';
+import { createMarkerLayer, MARKER_COLOURS } from './markers.js';
 import * as THREE from 'three';
 import { SCALES, cssGradient } from './colors.js';
 
@@ -19,6 +20,10 @@ export function mountView(el, app) {
       <button type="button" data-camera="medial" title="From the left side (−z)">Medial</button>
       <button type="button" data-camera="posterior" title="From behind (−x)">Posterior</button>
       <button type="button" data-camera="oblique" title="Anterolateral, fitted to the bones">Fit</button>
+      <label class="marker-toggle" title="The model's markers (pink; fixed ones orange cubes) and a .trc's experimental markers (blue)">
+        <input type="checkbox" id="show-markers" checked> Markers
+        <span class="marker-key" style="color:${MARKER_COLOURS.free}">●</span><span class="marker-key" style="color:${MARKER_COLOURS.fixed}">■</span><span class="marker-key" style="color:${MARKER_COLOURS.experimental}">●</span>
+      </label>
     </div>
     <div class="view-legend" id="muscle-legend">
       <label>Colour muscles by
@@ -50,9 +55,12 @@ export function mountView(el, app) {
   const skeleton = createSkeleton(stage, app);
   const muscles = createMuscleLayer(stage, app);
   const handles = createPointHandles(stage, app, muscles);
+  // After the handles: its hover listener runs after theirs and names a marker under the mouse.
+  const markers = createMarkerLayer(stage, app);
   const stream = createPoseStream(app, (geometry) => {
     skeleton.applyPose(geometry);
     muscles.applyPose(geometry);
+    markers.applyPose();
     handles.rebuild();
     stage.requestRender();
   });
@@ -73,6 +81,10 @@ export function mountView(el, app) {
       ticks.appendChild(s);
     }
   }
+  const markerToggle = el.querySelector('#show-markers');
+  markerToggle.addEventListener('change', () => markers.setShown(markerToggle.checked));
+  app.on('trial-markers', (data) => markers.setTrial(data));
+  app.on('motion-time', (t) => markers.setTime(t));
   legend.querySelector('#muscle-color').addEventListener('change', (e) => {
     muscles.setScale(e.target.value);
     drawLegend();
@@ -105,6 +117,7 @@ export function mountView(el, app) {
   app.on('pose', () => stream.request());
   app.on('model-changed', (model) => {
     skeleton.setModel(model);
+    markers.setModel(model);
     stream.request();
   });
   app.on('muscle-selected', () => {
@@ -117,6 +130,7 @@ export function mountView(el, app) {
   // The first picture: wait for the meshes and the first pose, then frame the bones.
   async function start() {
     await skeleton.setModel(app.model);
+    markers.setModel(app.model);
     stream.request();
     await stream.idle();
     await skeleton.settle();
@@ -130,6 +144,7 @@ export function mountView(el, app) {
     muscles,
     stream,
     handles,
+    markers,
     pathPoints: (name) => muscles.pathPoints(name),
   };
 }
