@@ -531,8 +531,9 @@ def convert_markers(marker_set_file):
 
 
 def osim_frames(osim_file):
-    """gait2354 (4.x layout): per joint, (parent body, child body, parent offset, child offset), and
-    per body its mesh files, and per joint its TransformAxis functions' knots."""
+    """A 4.x model's frames: per joint ((parent body, translation, orientation) of its parent
+    offset frame, the same of its child's); per body its mesh files; per (joint, TransformAxis)
+    the knots (x, y) of its function, where it has any."""
     root = ET.parse(osim_file).getroot()
     joints, meshes, functions = {}, {}, {}
     for body in root.iter("Body"):
@@ -589,9 +590,8 @@ def check_marker_frames(model, osim_file):
                 fail(f"joint {name} {axis}: differs from gait2354's by {worst[0] * 1000:.2f} mm")
             print(f"note: {name} {axis} differs from gait2354's by at most {worst[0] * 1000:.2f} mm "
                   f"(at {math.degrees(worst[1]):.0f} degrees)")
-    for seg in model["segments"]:
-        if seg["name"] in meshes and seg["meshes"][:1] != [m for m in meshes[seg["name"]]
-                                                           if m == seg["meshes"][0]][:1]:
+    for seg in model["segments"]:  # the patella has no gait2354 body
+        if seg["name"] in meshes and seg["meshes"][0] not in meshes[seg["name"]]:
             fail(f"segment {seg['name']}: bone mesh {seg['meshes'][0]} is not among gait2354's {meshes[seg['name']]}")
 
 
