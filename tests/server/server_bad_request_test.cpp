@@ -68,6 +68,8 @@ std::vector<BadRequest> corpus() {
         {"save name with a folder", "POST", "/api/save", "{\"name\": \"../evil\"}", 400, "letters"},
         {"mesh path traversal", "GET", "/api/mesh?file=..%2F..%2Fmodel.yaml", "", 400, "plain file name"},
         {"motion that is not one", "POST", "/api/motion", "{\"text\": \"garbage\", \"name\": \"x.mot\"}", 400, "x.mot"},
+        {"marker file that is not one", "POST", "/api/markers", "{\"text\": \"garbage\", \"name\": \"x.trc\"}", 400, "x.trc"},
+        {"marker file path traversal", "GET", "/api/markers?file=..%2Fmodel.yaml", "", 400, "plain file name"},
         {"snap of a point that does not exist", "POST", "/api/muscles/soleus_r/snap", "{\"point\": 99}", 400, "99"},
         {"static path traversal", "GET", "/..%2f..%2f..%2fetc%2fpasswd", "", 400, ".."},
         {"unknown endpoint", "GET", "/api/nothing", "", 404, "unknown endpoint"},
@@ -153,6 +155,9 @@ TEST(ServerBadRequests, MutatedRequestsNeverBreakTheServer) {
         {"POST", "/api/muscles/rect_fem_r/snap", {{"point", 1}}},
         {"POST", "/api/surgery", {{"plan", "hamstring-lengthening.yaml"}}},
         {"POST", "/api/motion", {{"text", "time\tknee_angle_r\n0\t0\n1\t-1\n"}, {"name", "m.mot"}}},
+        {"POST", "/api/markers", {{"text", "PathFileType\t4\t(X/Y/Z)\tm.trc\nDataRate\tCameraRate\tNumFrames\tNumMarkers\t"
+                                            "Units\n60\t60\t1\t1\tmm\nFrame#\tTime\tR.Heel\n\t\tX1\tY1\tZ1\n1\t0\t1\t2\t3\n"},
+                                   {"name", "m.trc"}}},
         {"POST", "/api/save", {{"name", "fuzzed"}}},
     };
     std::mt19937 rng(8);
@@ -180,7 +185,7 @@ TEST(ServerBadRequests, MutatedRequestsNeverBreakTheServer) {
         }
         EXPECT_EQ(s.get("/api/model", id).status, 200) << "after fuzzing " << e.path;
     }
-    EXPECT_EQ(answered, 320);
+    EXPECT_EQ(answered, 360);
 }
 
 }  // namespace
