@@ -1,4 +1,4 @@
-# OpenSim .osim importer (docs/osim.md). tinyxml2 is used here only.
+# OpenSim .osim importer and writer (docs/osim.md). tinyxml2 is used here only.
 find_package(tinyxml2 CONFIG REQUIRED)
 sinew_add_plugin(osim
   register.cpp
@@ -7,5 +7,7 @@ sinew_add_plugin(osim
   osim_functions.cpp
   osim_joints.cpp
   osim_muscles.cpp
+  osim_writer.cpp
+  osim_write_muscles.cpp
   xml_values.cpp)
 target_link_libraries(sinew_plugin_osim PRIVATE tinyxml2::tinyxml2)

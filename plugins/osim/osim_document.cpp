@@ -58,6 +58,32 @@ void readMarkers(Context& ctx, const XMLElement* model, Layout layout, const Fra
     }
 }
 
+// Landmarks: the PhysicalOffsetFrames a body (or ground) holds among its
+// <components> that carry no geometry, frames that only mark "another location
+// of interest on the Body" (OpenSim's description of PhysicalOffsetFrames in
+// 4.x files); the .osim writer writes Sinew's landmarks so. Frames with attached geometry (as a mesh's
+// offset) are not landmarks.
+void readLandmarks(Context& ctx, const XMLElement* model, const FrameResolver& frames, ModelSpec& spec) {
+    std::vector<std::pair<const XMLElement*, std::string>> holders;
+    if (const XMLElement* g = child(model, "Ground")) holders.push_back({g, "/ground"});
+    for (const XMLElement* b = child(child(child(model, "BodySet"), "objects"), "Body"); b;
+         b = b->NextSiblingElement("Body"))
+        holders.push_back({b, "/bodyset/" + nameOf(b)});
+    for (const auto& [holder, path] : holders)
+        for (const XMLElement* f = child(child(holder, "components"), "PhysicalOffsetFrame"); f;
+             f = f->NextSiblingElement("PhysicalOffsetFrame")) {
+            if (child(f, "attached_geometry") && child(child(f, "attached_geometry"), "Mesh")) continue;
+            Placement where;
+            if (!frames.resolve(path + "/" + nameOf(f), "/", f, describe(f), where)) continue;
+            LandmarkSpec l;
+            l.name = nameOf(f);
+            l.segment = where.segment;
+            l.location = where.frame.translation;
+            l.where = ctx.at(f);
+            spec.landmarks.push_back(std::move(l));
+        }
+}
+
 }  // namespace
 
 void readBodies(Context& ctx, const XMLElement* model, Layout layout, ModelSpec& spec) {
@@ -162,6 +188,7 @@ ModelSpec readModel(const std::string& path, const DiagnosticPolicy& diagnostics
     readConstraints(ctx, model, spec);
     readForces(ctx, model, layout, frames.get(), spec);
     readMarkers(ctx, model, layout, frames.get(), spec);
+    if (frames) readLandmarks(ctx, model, *frames, spec);
     for (const char* set : {"ControllerSet", "ContactGeometrySet", "ProbeSet", "ComponentSet"})
         listNotImported(ctx, model, set);
     ctx.throwIfErrors();

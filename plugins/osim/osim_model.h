@@ -1,6 +1,7 @@
 // The osim plugin's entry: an OpenSim model file read into a ModelSpec.
 #pragma once
 
+#include <ostream>
 #include <string>
 
 #include "spec/diagnostics.h"
@@ -15,5 +16,11 @@ namespace sinew::osim {
 /// written to stderr but by the policy.
 /// @throws ModelError with every problem found, each naming file, line and element.
 ModelSpec readModel(const std::string& path, const DiagnosticPolicy& diagnostics = {});
+
+/// Writes `spec` as an OpenSim 4.x model (docs/osim.md, "Writing .osim"): what
+/// readModel reads back as the same kinematics and paths.
+/// @throws ModelError naming every element OpenSim's vocabulary cannot hold
+///   (nothing is written then: call it inside writeFileAtomically).
+void writeModel(const ModelSpec& spec, std::ostream& out);
 
 }  // namespace sinew::osim

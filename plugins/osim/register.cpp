@@ -1,8 +1,9 @@
-// The osim plugin: OpenSim model files (docs/osim.md), read only.
+// The osim plugin: OpenSim model files (docs/osim.md), read and written.
 #include <memory>
 
 #include "osim_model.h"
 #include "plugin/registry.h"
+#include "util/atomic_file.h"
 
 namespace {
 
@@ -12,6 +13,10 @@ public:
     sinew::ModelSpec read(const std::string& path, const sinew::ImportOptions& options) const override {
         return sinew::osim::readModel(path, options.policy());
     }
+    bool canWrite() const override { return true; }
+    void write(const sinew::ModelSpec& spec, const std::string& path) const override {
+        sinew::writeFileAtomically(path, [&](std::ostream& out) { sinew::osim::writeModel(spec, out); });
+    }
 };
 
 }  // namespace
@@ -20,7 +25,7 @@ SINEW_PLUGIN_ENTRY {
     sinew::PluginEntry entry;
     entry.name = "osim";
     entry.kind = sinew::PluginKind::ModelImporter;
-    entry.description = "OpenSim models (.osim, document versions 2.x to 4.x), read only (docs/osim.md)";
+    entry.description = "OpenSim models (.osim, document versions 2.x to 4.x) read; written in the 4.x layout (docs/osim.md)";
     entry.extensions = {".osim"};
     entry.importer = std::make_shared<OsimModelImporter>();
     registry.add(std::move(entry));

@@ -59,3 +59,10 @@ if(TARGET sinew_plugin_urdf)
   sinew_add_test(reader_diagnostics_test unit reader_diagnostics_test.cpp ../support/plugins.cpp ../support/command.cpp)
   add_dependencies(reader_diagnostics_test sinew_plugin_osim sinew_plugin_urdf sinew_plugin_yaml)
 endif()
+# The .osim writer: write -> read back with the importer, element paths against OpenSim's 4.x files.
+sinew_add_test(osim_writer_test unit osim_writer_test.cpp ../support/plugins.cpp)
+add_dependencies(osim_writer_test sinew_plugin_osim sinew_plugin_yaml sinew_plugin_zajac sinew_plugin_millard2012
+                 sinew_plugin_thelen2003)
+if(TARGET sinew_plugin_urdf)
+  add_dependencies(osim_writer_test sinew_plugin_urdf)
+endif()

@@ -1,0 +1,434 @@
+// A ModelSpec written as an OpenSim 4.x model (document version 40000), in the
+// element names and nesting of OpenSim's own 4.x files (the opensim-models
+// gait2392 and Rajagopal2016 files): bodies, joints as CustomJoints (WeldJoints
+// for joints without coordinates), coordinate couplers, markers, landmarks as
+// offset frames, and the ForceSet (osim_write_muscles.cpp). What OpenSim's
+// vocabulary cannot say is an error naming the element, never a different file.
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <map>
+
+#include "math/scalar_function.h"
+#include "osim_model.h"
+#include "osim_writer.h"
+#include "spec/frame_math.h"
+
+namespace sinew::osim {
+
+// ---- XML text ----
+
+namespace {
+std::string escape(const std::string& s) {
+    std::string out;
+    for (char c : s) {
+        if (c == '&') out += "&amp;";
+        else if (c == '<') out += "&lt;";
+        else if (c == '>') out += "&gt;";
+        else if (c == '"') out += "&quot;";
+        else out += c;
+    }
+    return out;
+}
+}  // namespace
+
+void XmlOut::indent() { out_ << std::string(open_.size(), '\t'); }
+
+void XmlOut::open(const std::string& tag, const std::string& name) {
+    indent();
+    out_ << '<' << tag;
+    if (!name.empty()) out_ << " name=\"" << escape(name) << '"';
+    out_ << ">\n";
+    open_.push_back(tag);
+}
+
+void XmlOut::close() {
+    // The tag without the attributes open() may have been given with it.
+    const std::string tag = open_.back().substr(0, open_.back().find(' '));
+    open_.pop_back();
+    indent();
+    out_ << "</" << tag << ">\n";
+}
+
+void XmlOut::leaf(const std::string& tag, const std::string& text) {
+    indent();
+    out_ << '<' << tag << '>' << escape(text) << "</" << tag << ">\n";
+}
+
+void XmlOut::empty(const std::string& tag) {
+    indent();
+    out_ << '<' << tag << " />\n";
+}
+
+void XmlOut::openSet(const std::string& tag, const std::string& name) {
+    open(tag, name);
+    open("objects");
+}
+
+void XmlOut::closeSet(bool groups) {
+    close();
+    if (groups) empty("groups");
+    close();
+}
+
+std::string number(double v) {
+    // The shortest of 15, 16 or 17 significant digits that reads back exactly
+    // (17 always does), so that write -> read changes no bit.
+    char buf[40];
+    for (int digits = 15; digits <= 17; ++digits) {
+        std::snprintf(buf, sizeof buf, "%.*g", digits, v);
+        if (std::strtod(buf, nullptr) == v) break;
+    }
+    return buf;
+}
+
+std::string numbers(const std::vector<double>& v) {
+    std::string out;
+    for (size_t i = 0; i < v.size(); ++i) out += (i ? " " : "") + number(v[i]);
+    return out;
+}
+
+std::string vec3(const Vec3d& v) { return number(v[0]) + " " + number(v[1]) + " " + number(v[2]); }
+std::string flag(bool b) { return b ? "true" : "false"; }
+
+// ---- context ----
+
+std::string WriteContext::framePath(const std::string& segment) const {
+    return segment == "ground" ? "/ground" : "/bodyset/" + segment;
+}
+
+std::string WriteContext::coordinatePath(const std::string& coordinate) const {
+    for (const JointSpec& j : spec.joints)
+        for (const CoordinateSpec& c : j.coordinates)
+            if (c.name == coordinate) return "/jointset/" + j.name + "/" + c.name;
+    return "";
+}
+
+void WriteContext::error(const SourceLocation& where, const std::string& element, const std::string& message) {
+    problems.add(where.file.empty() ? SourceLocation{spec.sourceFile, 0} : where, element,
+                 "cannot be written as OpenSim .osim: " + message);
+}
+
+void WriteContext::checkName(const std::string& name, const SourceLocation& where, const std::string& element) {
+    if (name.find_first_of("\\*+ \t\n\r/") != std::string::npos)
+        error(where, element,
+              "OpenSim 4 component names may not contain '\\', '*', '+', '/' or white space (ComponentPath.cpp)");
+}
+
+// ---- functions ----
+
+void writeFunction(XmlOut& x, WriteContext& ctx, const FunctionSpec& f, const std::string& name,
+                   const std::string& element) {
+    switch (f.kind) {
+    case FunctionKind::Constant:
+        x.open("Constant", name);
+        x.leaf("value", number(f.value));
+        break;
+    case FunctionKind::Linear:
+        x.open("LinearFunction", name);
+        x.leaf("coefficients", number(f.slope) + " " + number(f.intercept));
+        break;
+    case FunctionKind::Spline:
+        // Sinew's Spline is OpenSim's SimmSpline (engine/math/simm_spline.h).
+        x.open("SimmSpline", name);
+        x.leaf("x", numbers(f.x));
+        x.leaf("y", numbers(f.y));
+        break;
+    case FunctionKind::PiecewiseLinear:
+        x.open("PiecewiseLinearFunction", name);
+        x.leaf("x", numbers(f.x));
+        x.leaf("y", numbers(f.y));
+        break;
+    case FunctionKind::Polynomial:
+        x.open("PolynomialFunction", name);
+        x.leaf("coefficients", numbers(f.coefficients));
+        break;
+    case FunctionKind::NaturalSpline:
+        // OpenSim's GCVSpline of half order (degree + 1) / 2 at error variance 0
+        // interpolates with the natural spline of that degree (GCVSpline.cpp:
+        // SplineFitter::fitFromErrorVariance), as the importer reads it.
+        x.open("GCVSpline", name);
+        x.leaf("half_order", std::to_string((f.degree + 1) / 2));
+        x.leaf("error_variance", "0");
+        x.leaf("x", numbers(f.x));
+        x.leaf("y", numbers(f.y));
+        break;
+    case FunctionKind::Multiplier:
+        if (f.inner.size() != 1) {
+            ctx.error(f.where, element, "a multiplier function needs exactly one inner function");
+            return;
+        }
+        x.open("MultiplierFunction", name);
+        x.open("function");
+        writeFunction(x, ctx, f.inner[0], "", element);
+        x.close();
+        x.leaf("scale", number(f.scale));
+        break;
+    default:
+        ctx.error(f.where, element, std::string("function kind ") + functionKindName(f.kind) + " has no OpenSim class");
+        return;
+    }
+    x.close();
+}
+
+namespace {
+
+const char* const kAxisNames[6] = {"rotation1", "rotation2", "rotation3", "translation1", "translation2", "translation3"};
+
+// ---- bodies ----
+
+void writeLandmarkFrames(XmlOut& x, WriteContext& ctx, const std::string& segment) {
+    // A landmark is an OpenSim PhysicalOffsetFrame on its body, named as the
+    // landmark: what OpenSim's own property text says such frames are for ("the
+    // fixed transformation from a Body's origin to another location of interest
+    // on the Body", the description of Joint's `frames` in 4.x files).
+    bool any = false;
+    for (const LandmarkSpec& l : ctx.spec.landmarks) {
+        if (l.segment != segment) continue;
+        if (!any) x.open("components");
+        any = true;
+        x.open("PhysicalOffsetFrame", l.name);
+        x.leaf("socket_parent", "..");
+        x.leaf("translation", vec3(l.location));
+        x.leaf("orientation", "0 0 0");
+        x.close();
+    }
+    if (any) x.close();
+}
+
+// A body's subcomponents (meshes, wrap objects, landmark frames) need names
+// unique among themselves in OpenSim 4 (Component::finalizeFromProperties).
+void checkBodyComponents(WriteContext& ctx, const SegmentSpec* s, const std::string& segment) {
+    std::map<std::string, std::string> names;  // name -> what
+    if (s)
+        for (size_t i = 0; i < s->meshes.size(); ++i) names[segment + "_geom_" + std::to_string(i + 1)] = "mesh";
+    auto add = [&](const std::string& name, const std::string& what, const SourceLocation& where) {
+        const auto r = names.emplace(name, what);
+        if (!r.second)
+            ctx.error(where, what + " '" + name + "'",
+                      "on '" + segment + "' its name is also that of a " + r.first->second +
+                          " there, and OpenSim needs the names of a body's components to differ");
+    };
+    for (const WrapSurfaceSpec& w : ctx.spec.wrapSurfaces)
+        if (w.segment == segment) add(w.name, "wrap surface", w.where);
+    for (const LandmarkSpec& l : ctx.spec.landmarks)
+        if (l.segment == segment) {
+            add(l.name, "landmark", l.where);
+            ctx.checkName(l.name, l.where, "landmark '" + l.name + "'");
+        }
+}
+
+void writeBody(XmlOut& x, WriteContext& ctx, const SegmentSpec& s) {
+    ctx.checkName(s.name, s.where, "segment '" + s.name + "'");
+    checkBodyComponents(ctx, &s, s.name);
+    x.open("Body", s.name);
+    if (!s.meshes.empty()) {
+        x.open("attached_geometry");
+        for (size_t i = 0; i < s.meshes.size(); ++i) {
+            x.open("Mesh", s.name + "_geom_" + std::to_string(i + 1));
+            x.leaf("socket_frame", "..");
+            x.leaf("scale_factors", "1 1 1");
+            x.leaf("mesh_file", s.meshes[i]);
+            x.close();
+        }
+        x.close();
+    }
+    writeWrapObjects(x, ctx, s.name);
+    x.leaf("mass", number(s.mass));
+    x.leaf("mass_center", vec3(s.massCenter));
+    x.leaf("inertia", numbers({s.inertia.begin(), s.inertia.end()}));
+    writeLandmarkFrames(x, ctx, s.name);
+    x.close();
+}
+
+// ---- joints ----
+
+// The coordinate's motion type as OpenSim (and Sinew's importer) will infer
+// it from the joint: the kind of the first TransformAxis that uses it.
+MotionType inferredMotion(const JointSpec& j, const std::string& coordinate) {
+    for (int k = 0; k < 6; ++k)
+        if (j.transform[k].coordinate == coordinate) return k < 3 ? MotionType::Rotational : MotionType::Translational;
+    return MotionType::Rotational;
+}
+
+void writeCoordinate(XmlOut& x, WriteContext& ctx, const JointSpec& j, const CoordinateSpec& c) {
+    ctx.checkName(c.name, c.where, "coordinate '" + c.name + "'");
+    if (inferredMotion(j, c.name) != c.motion)
+        ctx.error(c.where, "coordinate '" + c.name + "'",
+                  std::string("its motion is ") + (c.motion == MotionType::Rotational ? "rotational" : "translational") +
+                      " but OpenSim 4 takes a coordinate's motion type from the first TransformAxis of joint '" +
+                      j.name + "' that uses it, which says otherwise");
+    x.open("Coordinate", c.name);
+    x.leaf("default_value", number(c.defaultValue));
+    x.leaf("default_speed_value", "0");
+    x.leaf("range", number(c.rangeMin) + " " + number(c.rangeMax));
+    x.leaf("clamped", flag(c.clamped));
+    x.leaf("locked", flag(c.locked));
+    x.close();
+}
+
+void writeOffsetFrame(XmlOut& x, WriteContext& ctx, const std::string& name, const std::string& segment,
+                      const FrameSpec& f) {
+    x.open("PhysicalOffsetFrame", name);
+    x.leaf("socket_parent", ctx.framePath(segment));
+    x.leaf("translation", vec3(f.translation));
+    x.leaf("orientation", vec3(f.orientation));
+    x.close();
+}
+
+// The joint's motion X_FM when every function is constant (a joint without
+// coordinates): R1 R2 R3 about the rotation axes, then the translations along
+// the unit translation axes, in F (model_spec.h JointSpec).
+bool constantMotion(const JointSpec& j, FrameSpec& X_FM) {
+    double value[6];
+    bool identity = true;
+    for (int k = 0; k < 6; ++k) {
+        value[k] = makeFunction(j.transform[k].function)->value(0.0);
+        identity = identity && value[k] == 0.0;
+    }
+    if (identity) return false;
+    Mat3 R = frameRotation({0, 0, 0});
+    for (int k = 0; k < 3; ++k) R = multiply(R, axisRotation(j.transform[k].axis, value[k]));
+    Vec3d p{0, 0, 0};
+    for (int k = 3; k < 6; ++k) {
+        const Vec3d& a = j.transform[k].axis;
+        const double n = std::sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2]);
+        for (int i = 0; i < 3; ++i) p[i] += value[k] * a[i] / n;
+    }
+    X_FM.translation = p;
+    X_FM.orientation = frameOrientation(R);
+    return true;
+}
+
+FrameSpec composeFrames(const FrameSpec& X_AB, const FrameSpec& X_BC) {
+    FrameSpec out;
+    const Mat3 R_AB = frameRotation(X_AB.orientation);
+    const Vec3d r = times(R_AB, X_BC.translation);
+    for (int i = 0; i < 3; ++i) out.translation[i] = X_AB.translation[i] + r[i];
+    out.orientation = frameOrientation(multiply(R_AB, frameRotation(X_BC.orientation)));
+    return out;
+}
+
+void writeJoint(XmlOut& x, WriteContext& ctx, const JointSpec& j) {
+    ctx.checkName(j.name, j.where, "joint '" + j.name + "'");
+    const std::string parentFrame = j.parent + "_offset", childFrame = j.child + "_offset";
+    // OpenSim's CustomJoint needs a coordinate (its FunctionBased mobilizer has
+    // one mobility per coordinate); without any the joint is a weld, its
+    // constant motion folded into the parent-side frame.
+    const bool weld = j.coordinates.empty();
+    FrameSpec inParent = j.frameInParent;
+    if (weld) {
+        FrameSpec X_FM;
+        if (constantMotion(j, X_FM)) inParent = composeFrames(j.frameInParent, X_FM);
+    }
+    x.open(weld ? "WeldJoint" : "CustomJoint", j.name);
+    x.leaf("socket_parent_frame", parentFrame);
+    x.leaf("socket_child_frame", childFrame);
+    if (!weld) {
+        x.open("coordinates");
+        for (const CoordinateSpec& c : j.coordinates) writeCoordinate(x, ctx, j, c);
+        x.close();
+    }
+    x.open("frames");
+    writeOffsetFrame(x, ctx, parentFrame, j.parent, inParent);
+    writeOffsetFrame(x, ctx, childFrame, j.child, j.frameInChild);
+    x.close();
+    if (!weld) {
+        x.open("SpatialTransform");
+        for (int k = 0; k < 6; ++k) {
+            const TransformAxisSpec& a = j.transform[k];
+            const std::string element = "joint '" + j.name + "' " + kAxisNames[k];
+            x.open("TransformAxis", kAxisNames[k]);
+            x.leaf("coordinates", a.coordinate);
+            x.leaf("axis", vec3(a.axis));
+            // An axis without a coordinate is its function at 0 (model_spec.h); OpenSim
+            // would call a non-constant function with no argument, so write its value.
+            if (a.coordinate.empty() && a.function.kind != FunctionKind::Constant)
+                writeFunction(x, ctx, FunctionSpec::constant(makeFunction(a.function)->value(0.0)), "function",
+                              element);
+            else
+                writeFunction(x, ctx, a.function, "function", element);
+            x.close();
+        }
+        x.close();
+    }
+    x.close();
+}
+
+// ---- constraints and markers ----
+
+void writeCoupling(XmlOut& x, WriteContext& ctx, const CouplingSpec& c) {
+    ctx.checkName(c.name, c.where, "coupling '" + c.name + "'");
+    if (ctx.coordinatePath(c.dependent).empty() || ctx.coordinatePath(c.independent).empty())
+        ctx.error(c.where, "coupling '" + c.name + "'", "names a coordinate that no joint has");
+    x.open("CoordinateCouplerConstraint", c.name);
+    x.leaf("isEnforced", "true");
+    x.open("coupled_coordinates_function");
+    writeFunction(x, ctx, c.function, "", "coupling '" + c.name + "'");
+    x.close();
+    x.leaf("independent_coordinate_names", c.independent);
+    x.leaf("dependent_coordinate_name", c.dependent);
+    // The scale, if any, is the function's own (a MultiplierFunction).
+    x.leaf("scale_factor", "1");
+    x.close();
+}
+
+void writeMarker(XmlOut& x, WriteContext& ctx, const MarkerSpec& m) {
+    ctx.checkName(m.name, m.where, "marker '" + m.name + "'");
+    x.open("Marker", m.name);
+    x.leaf("socket_parent_frame", ctx.framePath(m.segment));
+    x.leaf("location", vec3(m.location));
+    x.leaf("fixed", flag(m.fixed));
+    x.close();
+}
+
+void emptySet(XmlOut& x, const std::string& tag, const std::string& name) {
+    x.open(tag, name);
+    x.empty("objects");
+    x.empty("groups");
+    x.close();
+}
+
+}  // namespace
+
+void writeModel(const ModelSpec& spec, std::ostream& out) {
+    WriteContext ctx{spec, {}};
+    for (const JointSpec& j : spec.joints)
+        if (j.child == "ground") ctx.error(j.where, "joint '" + j.name + "'", "moves ground");
+    XmlOut x(out);
+    out << "<?xml version=\"1.0\" encoding=\"UTF-8\" ?>\n";
+    x.open("OpenSimDocument Version=\"40000\"");
+    x.open("Model", spec.name.empty() ? "model" : spec.name);
+    checkBodyComponents(ctx, nullptr, "ground");
+    x.open("Ground", "ground");
+    writeWrapObjects(x, ctx, "ground");
+    writeLandmarkFrames(x, ctx, "ground");
+    x.close();
+    x.leaf("gravity", vec3(spec.gravity));
+    if (!spec.credits.empty()) x.leaf("credits", spec.credits);
+    x.leaf("length_units", "meters");
+    x.leaf("force_units", "N");
+
+    x.openSet("BodySet", "bodyset");
+    for (const SegmentSpec& s : spec.segments) writeBody(x, ctx, s);
+    x.closeSet();
+    x.openSet("JointSet", "jointset");
+    for (const JointSpec& j : spec.joints) writeJoint(x, ctx, j);
+    x.closeSet(false);
+    emptySet(x, "ControllerSet", "controllerset");
+    x.openSet("ConstraintSet", "constraintset");
+    for (const CouplingSpec& c : spec.couplings) writeCoupling(x, ctx, c);
+    x.closeSet();
+    writeForceSet(x, ctx);
+    x.openSet("MarkerSet", "markerset");
+    for (const MarkerSpec& m : spec.markers) writeMarker(x, ctx, m);
+    x.closeSet();
+    emptySet(x, "ContactGeometrySet", "contactgeometryset");
+    emptySet(x, "ProbeSet", "probeset");
+    emptySet(x, "ComponentSet", "componentset");
+    x.close();
+    x.close();
+    ctx.problems.throwIfAny();
+}
+
+}  // namespace sinew::osim
