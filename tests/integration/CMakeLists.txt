@@ -19,3 +19,6 @@ sinew_add_test(peak_cli_test integration peak_cli_test.cpp ../support/command.cp
 add_dependencies(peak_cli_test sinew)
 sinew_add_test(cli_diagnostics_test integration cli_diagnostics_test.cpp ../support/command.cpp)
 add_dependencies(cli_diagnostics_test sinew sinew_plugin_osim)
+# .osim output from convert and surgery (plugins/osim's writer).
+sinew_add_test(osim_cli_test integration osim_cli_test.cpp ../support/command.cpp)
+add_dependencies(osim_cli_test sinew)

@@ -25,6 +25,7 @@ struct SurgeryOptions {
     std::string muscles = "all";
     double activation = 1.0;
     bool rigidTendon = false;
+    bool osim = false;  // also DIR/model.osim (OpenSim 4.x)
     int threads = 0;
 };
 
@@ -162,8 +163,8 @@ int runSurgery(const SurgeryOptions& o) {
         throw ModelError(SourceLocation{o.out, 0}, "", "cannot create the output folder: " + parent +
                                                            " does not exist or is not writable");
     if (::stat(o.out.c_str(), &outStat) == 0)
-        checkOutputPaths({o.out + "/model.yaml", o.out + "/pre.csv", o.out + "/post.csv", o.out + "/comparison.csv",
-                          o.out + "/moments.png"},
+        checkOutputPaths({o.out + "/model.yaml", o.out + "/model.osim", o.out + "/pre.csv", o.out + "/post.csv",
+                          o.out + "/comparison.csv", o.out + "/moments.png"},
                          {modelFile, o.plan});
     ImportOptions import;
     import.diagnostics = commandDiagnostics();
@@ -194,6 +195,10 @@ int runSurgery(const SurgeryOptions& o) {
     }
     postSpec.sourceFile = o.out + "/model.yaml";
     outputs.write(o.out + "/model.yaml", [&](const std::string& path) { writeModelFile(postSpec, path); });
+    // For OpenSim users: the same model in OpenSim's 4.x layout (docs/osim.md, "Writing .osim");
+    // a model OpenSim cannot hold is an error before anything is written.
+    if (o.osim)
+        outputs.write(o.out + "/model.osim", [&](const std::string& path) { writeModelFile(postSpec, path); });
     outputs.write(o.out + "/pre.csv", [&](const std::string& path) { csv.write(before.muscles, path); });
     outputs.write(o.out + "/post.csv", [&](const std::string& path) { csv.write(after.muscles, path); });
     outputs.write(o.out + "/comparison.csv",
@@ -221,7 +226,7 @@ int runSurgery(const SurgeryOptions& o) {
     outputs.commit();
     std::printf("plan %s: %zu operation(s) on %s\n", plan.name.c_str(), plan.operations.size(), modelFile.c_str());
     for (const auto& op : plan.operations) std::printf("  %d. %s\n", op.index, op.description.c_str());
-    std::printf("wrote %s/model.yaml, pre.csv, post.csv, comparison.csv\n", o.out.c_str());
+    std::printf("wrote %s/model.yaml%s, pre.csv, post.csv, comparison.csv\n", o.out.c_str(), o.osim ? ", model.osim" : "");
     if (plotted) std::printf("wrote %s/moments.png\n", o.out.c_str());
     printSummary(pre, grid, before.totals, after.totals);
     return kExitOk;
@@ -232,7 +237,7 @@ void addSurgeryCommand(CLI::App& app, std::function<int()>& run) {
     auto o = std::make_shared<SurgeryOptions>();
     CLI::App* cmd = app.add_subcommand("surgery", "Apply a surgery plan and compare pre- and post-operative sweeps");
     cmd->footer(
-        "Writes DIR/model.yaml (the post-operative model), DIR/pre.csv and DIR/post.csv (as sinew sweep),\n"
+        "Writes DIR/model.yaml (the post-operative model; with --osim also DIR/model.osim for OpenSim), DIR/pre.csv and DIR/post.csv (as sinew sweep),\n"
         "DIR/comparison.csv (per pose: pre and post total, active and passive moments and their change in\n"
         "percent) and, for one varied coordinate, DIR/moments.png (Delp 1990, Figure 9). Plans: docs/surgery-plans.md.\n\n"
         "Example:\n"
@@ -246,6 +251,7 @@ void addSurgeryCommand(CLI::App& app, std::function<int()>& run) {
     cmd->add_option("--muscles", o->muscles, "comma-separated names, group:NAME, or all")->type_name("LIST");
     addNumberOption(cmd, "--activation", o->activation, "activation of every muscle, in [0, 1] (default 1)")->type_name("A");
     cmd->add_flag("--rigid-tendon", o->rigidTendon, "use every muscle's rigid-tendon variant");
+    cmd->add_flag("--osim", o->osim, "also write the post-operative model as DIR/model.osim (OpenSim 4.x, docs/osim.md)");
     cmd->add_option("--threads", o->threads, "worker threads (0: all cores)")->check(CLI::NonNegativeNumber);
     cmd->callback([o, &run] { run = [o] { return runSurgery(*o); }; });
 }
