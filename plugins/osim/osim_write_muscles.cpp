@@ -7,6 +7,7 @@
 #include <cmath>
 #include <functional>
 #include <map>
+#include <mutex>
 #include <set>
 
 #include "muscle/muscle_model.h"
@@ -229,11 +230,8 @@ public:
                 ctx_.error(m.where, element, "writing a zajac muscle needs the millard2012 muscle-model plugin");
                 return;
             }
-            const std::string key = curveKey(m);
-            auto fit = fits_.find(key);
-            if (fit == fits_.end())
-                fit = fits_.emplace(key, fitMillard(*entry->muscleModel, *millard->muscleModel, m)).first;
-            for (const auto& [k, v] : fit->second.parameters) parameters[k] = v;
+            for (const auto& [k, v] : millardFit(*entry->muscleModel, *millard->muscleModel, m).parameters)
+                parameters[k] = v;
             entry = millard;
         } else if (!m.curves.empty()) {
             ctx_.error(m.where, element, "curves of a " + m.model + " muscle have no OpenSim property");
@@ -251,7 +249,8 @@ public:
             return;
         }
         if (m.rigidTendon && cls->rigidTendonFlag.empty() && !cls->rigidTendon) {
-            ctx_.error(m.where, element, cls->type + " has no rigid-tendon variant (OpenSim ignores "
+            // ActivationFiberLengthMuscle.cpp throws "ignore_tendon_compliance flag is not currently implemented".
+            ctx_.error(m.where, element, cls->type + " has no rigid-tendon variant (OpenSim refuses "
                                                      "ignore_tendon_compliance for it); use the millard2012 model");
             return;
         }
@@ -285,9 +284,25 @@ public:
         x_.close();
     }
 
-    const std::map<std::string, MillardCurves>& fits() const { return fits_; }
-
 private:
+    // One fit per distinct set of curves, kept for the process (a browser
+    // session downloads the same model's curves again and again; the fit is
+    // deterministic, so a kept one is the one a new fit would give).
+    static MillardCurves millardFit(const MuscleModelFactory& zajac, const MuscleModelFactory& millard,
+                                    const MuscleSpec& m) {
+        static std::mutex mutex;
+        static std::map<std::string, MillardCurves> fits;
+        const std::string key = curveKey(m);
+        {
+            std::lock_guard<std::mutex> lock(mutex);
+            const auto it = fits.find(key);
+            if (it != fits.end()) return it->second;
+        }
+        MillardCurves fit = fitMillard(zajac, millard, m);
+        std::lock_guard<std::mutex> lock(mutex);
+        return fits.emplace(key, std::move(fit)).first->second;
+    }
+
     void coordinateSocket(const std::string& tag, const std::string& coordinate, const std::string& element) {
         const std::string path = ctx_.coordinatePath(coordinate);
         if (path.empty()) ctx_.error({}, element, "names coordinate '" + coordinate + "', which no joint has");
@@ -344,7 +359,6 @@ private:
 
     XmlOut& x_;
     WriteContext& ctx_;
-    std::map<std::string, MillardCurves> fits_;
 };
 
 }  // namespace

@@ -309,6 +309,49 @@ FrameSpec composeFrames(const FrameSpec& X_AB, const FrameSpec& X_BC) {
     return out;
 }
 
+Vec3d cross(const Vec3d& a, const Vec3d& b) {
+    return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
+}
+double norm(const Vec3d& a) { return std::sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2]); }
+
+// OpenSim refuses a CustomJoint whose three rotation (or translation) axes
+// include a collinear pair, used or not (CustomJoint.cpp
+// extendFinalizeFromProperties, |a x b| < 1e-5). An axis with no coordinate
+// and a zero function moves nothing, so it may point anywhere: such an axis is
+// turned perpendicular to the other two. Two moving collinear axes are an error.
+void independentAxes(WriteContext& ctx, const JointSpec& j, std::array<TransformAxisSpec, 6>& t) {
+    auto still = [&](int k) {
+        return t[k].coordinate.empty() && t[k].function.kind == FunctionKind::Constant && t[k].function.value == 0.0;
+    };
+    for (int start : {0, 3}) {
+        for (int a = start; a < start + 3; ++a)
+            for (int b = a + 1; b < start + 3; ++b) {
+                if (norm(cross(t[a].axis, t[b].axis)) >= 1e-5) continue;
+                const int k = still(b) ? b : still(a) ? a : -1;
+                if (k < 0) {
+                    ctx.error(j.where, "joint '" + j.name + "'",
+                              std::string(kAxisNames[a]) + " and " + kAxisNames[b] +
+                                  " have collinear axes, which OpenSim's CustomJoint refuses");
+                    continue;
+                }
+                // Perpendicular to the other two (or to the one that is not degenerate).
+                const int o1 = start + (k - start + 1) % 3, o2 = start + (k - start + 2) % 3;
+                Vec3d n = cross(t[o1].axis, t[o2].axis);
+                if (norm(n) < 1e-5) {
+                    const Vec3d& u = norm(t[o1].axis) > 0 ? t[o1].axis : t[o2].axis;
+                    const int least = std::fabs(u[0]) <= std::fabs(u[1]) && std::fabs(u[0]) <= std::fabs(u[2]) ? 0
+                                      : std::fabs(u[1]) <= std::fabs(u[2])                                 ? 1
+                                                                                                            : 2;
+                    Vec3d e{0, 0, 0};
+                    e[least] = 1;
+                    n = cross(u, e);
+                }
+                const double l = norm(n);
+                t[k].axis = {n[0] / l, n[1] / l, n[2] / l};
+            }
+    }
+}
+
 void writeJoint(XmlOut& x, WriteContext& ctx, const JointSpec& j) {
     ctx.checkName(j.name, j.where, "joint '" + j.name + "'");
     const std::string parentFrame = j.parent + "_offset", childFrame = j.child + "_offset";
@@ -334,9 +377,11 @@ void writeJoint(XmlOut& x, WriteContext& ctx, const JointSpec& j) {
     writeOffsetFrame(x, ctx, childFrame, j.child, j.frameInChild);
     x.close();
     if (!weld) {
+        std::array<TransformAxisSpec, 6> transform = j.transform;
+        independentAxes(ctx, j, transform);
         x.open("SpatialTransform");
         for (int k = 0; k < 6; ++k) {
-            const TransformAxisSpec& a = j.transform[k];
+            const TransformAxisSpec& a = transform[k];
             const std::string element = "joint '" + j.name + "' " + kAxisNames[k];
             x.open("TransformAxis", kAxisNames[k]);
             x.leaf("coordinates", a.coordinate);

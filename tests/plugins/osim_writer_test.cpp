@@ -94,7 +94,7 @@ struct RoundTrip {
     double maxLength = 0, maxMomentArm = 0;
     long values = 0;
     size_t bytes = 0;
-    double writeMs = 0;
+    double firstWriteMs = 0, writeMs = 0;
 };
 
 // Writes `spec`, reads it back, and compares lengths and moment arms of every
@@ -104,7 +104,10 @@ RoundTrip roundTrip(const ModelSpec& spec, const std::string& name, int poses) {
     RoundTrip r;
     const auto t0 = std::chrono::steady_clock::now();
     writeModelFile(spec, file);
-    r.writeMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    const auto t1 = std::chrono::steady_clock::now();
+    writeModelFile(spec, file);  // again: the Delp 1990 curve fit is kept from the first
+    r.firstWriteMs = std::chrono::duration<double, std::milli>(t1 - t0).count();
+    r.writeMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t1).count();
     r.bytes = readText(file).size();
     const ModelSpec back = quietRead(file);
     std::remove(file.c_str());
@@ -144,8 +147,9 @@ RoundTrip roundTrip(const ModelSpec& spec, const std::string& name, int poses) {
 
 void expectRoundTrip(const ModelSpec& spec, const std::string& name) {
     const RoundTrip r = roundTrip(spec, name, 200);
-    std::printf("%-34s %8zu bytes, written in %7.2f ms; %ld values, max |dL| %.3g m, max |dr| %.3g m\n",
-                name.c_str(), r.bytes, r.writeMs, r.values, r.maxLength, r.maxMomentArm);
+    std::printf("%-34s %8zu bytes, written in %7.2f ms (first time %7.2f ms); %ld values, max |dL| %.3g m, "
+                "max |dr| %.3g m\n",
+                name.c_str(), r.bytes, r.writeMs, r.firstWriteMs, r.values, r.maxLength, r.maxMomentArm);
     EXPECT_LE(r.maxLength, 1e-12) << name;
     EXPECT_LE(r.maxMomentArm, 1e-12) << name;
 }
@@ -153,6 +157,31 @@ void expectRoundTrip(const ModelSpec& spec, const std::string& name) {
 TEST(OsimWriter, Delp1990RoundTripsLengthsAndMomentArms) {
     test::loadBuildPlugins();
     expectRoundTrip(test::delp1990Spec(), "delp1990");
+}
+
+// OpenSim refuses collinear CustomJoint axes even where they move nothing: an
+// unused axis is turned aside, and the motion stays the same.
+TEST(OsimWriter, CollinearUnusedAxesAreMadeIndependent) {
+    test::loadBuildPlugins();
+    ModelSpec spec = test::delp1990Spec();
+    JointSpec* knee = nullptr;
+    for (JointSpec& j : spec.joints)
+        if (j.name == "knee_r") knee = &j;
+    ASSERT_NE(knee, nullptr);
+    ASSERT_TRUE(knee->transform[1].coordinate.empty());
+    knee->transform[1].axis = knee->transform[0].axis;  // rotation2 along rotation1's axis, angle 0
+    const std::string file = tempPath("collinear.osim");
+    writeModelFile(spec, file);
+    const ModelSpec back = quietRead(file);
+    std::remove(file.c_str());
+    const JointSpec* written = nullptr;
+    for (const JointSpec& j : back.joints)
+        if (j.name == "knee_r") written = &j;
+    ASSERT_NE(written, nullptr);
+    const Vec3d a = written->transform[0].axis, b = written->transform[1].axis;
+    const Vec3d c{a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
+    EXPECT_GT(std::sqrt(c[0] * c[0] + c[1] * c[1] + c[2] * c[2]), 0.5);
+    expectRoundTrip(spec, "delp1990 with a collinear unused axis");
 }
 
 // A URDF skeleton with a muscle overlay (fixed joints become WeldJoints).
@@ -313,6 +342,8 @@ TEST(OsimWriter, UnwritableModelIsAnErrorNamingTheElementAndWritesNothing) {
     spec.muscles[1].model = "thelen2003";
     spec.muscles[1].curves.clear();
     spec.muscles[1].rigidTendon = true;
+    for (JointSpec& j : spec.joints)
+        if (j.name == "hip_r") j.transform[1].axis = j.transform[0].axis;  // two turning axes in one line
     MarkerSpec badName;
     badName.name = "R ASIS";  // OpenSim 4 refuses white space in component names
     badName.segment = "pelvis";
@@ -329,6 +360,8 @@ TEST(OsimWriter, UnwritableModelIsAnErrorNamingTheElementAndWritesNothing) {
         EXPECT_NE(what.find("muscle '" + spec.muscles[1].name + "'"), std::string::npos) << what;
         EXPECT_NE(what.find("rigid-tendon"), std::string::npos) << what;
         EXPECT_NE(what.find("marker 'R ASIS'"), std::string::npos) << what;
+        EXPECT_NE(what.find("joint 'hip_r': cannot be written as OpenSim .osim: rotation1 and rotation2 have collinear"),
+                  std::string::npos) << what;
     }
     struct stat st;
     EXPECT_NE(::stat(file.c_str(), &st), 0) << "a refused model left " << file;
