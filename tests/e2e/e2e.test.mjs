@@ -432,6 +432,12 @@ function defineTests() {
     assert.ok(href && href.includes('session='), `download link names the session: ${href}`);
     const yaml = await page.evaluate(async (url) => (await fetch(url)).text(), href);
     assert.match(yaml, /tib_post_r-interosseous/, 'the post-operative model has the rerouted path');
+    // The same model for OpenSim (docs/osim.md, "Writing .osim").
+    const osimHref = await page.getAttribute('#surgery-download-osim', 'href');
+    assert.ok(osimHref && osimHref.includes('model.osim') && osimHref.includes('session='), `.osim link: ${osimHref}`);
+    const osim = await page.evaluate(async (url) => (await fetch(url)).text(), osimHref);
+    assert.match(osim, /<OpenSimDocument Version="40000">/, 'an OpenSim 4.x document');
+    assert.match(osim, /tib_post_r-interosseous/, 'the .osim has the rerouted path too');
     await shot(page, 'e2e-05-surgery', '#surgery');
 
     // A plan uploaded as a file: the rectus femoris transfer is judged at the knee.

@@ -468,6 +468,17 @@ TEST(ServerSurgery, ThePostoperativeCurveDiffersAndDownloads) {
     const ModelSpec post = readModelFile(copy);
     EXPECT_NEAR(post.findMuscle("soleus_r")->parameters.at("tendon_slack_length"),
                 delp1990Spec().findMuscle("soleus_r")->parameters.at("tendon_slack_length") + 0.01, 1e-12);
+    // And as an OpenSim 4.x file (docs/osim.md, "Writing .osim"), read back by the .osim importer.
+    const Reply osim = s.get("/api/surgery/model.osim?session=" + id);
+    ASSERT_EQ(osim.status, 200) << osim.text;
+    EXPECT_NE(osim.text.find("<OpenSimDocument Version=\"40000\">"), std::string::npos);
+    const std::string osimCopy = s.saveDir() + "/postop-download.osim";
+    std::ofstream(osimCopy) << osim.text;
+    ImportOptions quiet;
+    quiet.warning = [](const std::string&) {};
+    const ModelSpec postOsim = readModelFile(osimCopy, quiet);
+    EXPECT_EQ(postOsim.findMuscle("soleus_r")->parameters.at("tendon_slack_length"),
+              post.findMuscle("soleus_r")->parameters.at("tendon_slack_length"));
 
     // The same plan sent as text gives the same operations.
     const std::string text = readText(std::string(SINEW_MODELS_DIR) + "/delp1990/surgeries/achilles-lengthening-tp-transfer.yaml");

@@ -29,9 +29,11 @@ TemporaryFolder::~TemporaryFolder() {
     ::rmdir(path_.c_str());
 }
 
-std::string modelYamlText(const ModelSpec& spec) {
+std::string modelYamlText(const ModelSpec& spec) { return modelFileText(spec, ".yaml"); }
+
+std::string modelFileText(const ModelSpec& spec, const std::string& extension) {
     TemporaryFolder folder;
-    const std::string file = folder.path() + "/model.yaml";
+    const std::string file = folder.path() + "/model" + extension;
     writeModelFile(spec, file);
     std::ifstream in(file);
     std::ostringstream text;

@@ -51,13 +51,17 @@ void addSurgeryEndpoints(ServerState& state) {
                        {"muscles", changed}});
     }));
 
-    state.http.Get("/api/surgery/model.yaml", guarded([&state](const httplib::Request& req, httplib::Response& res) {
-        auto s = requestSession(state, req);
-        std::lock_guard<std::mutex> lock(s->mutex);
-        if (!s->postopSpec) throw badRequest("no post-operative model: apply a plan first (POST /api/surgery)");
-        res.set_content(modelYamlText(*s->postopSpec), "application/x-yaml");
-        res.set_header("Content-Disposition", "attachment; filename=\"" + s->postopSpec->name + "-postop.yaml\"");
-    }));
+    // The post-operative model as a download: native YAML, or OpenSim 4.x (.osim) to open in OpenSim.
+    for (const char* extension : {".yaml", ".osim"}) {
+        const std::string ext = extension;
+        state.http.Get("/api/surgery/model" + ext, guarded([&state, ext](const httplib::Request& req, httplib::Response& res) {
+            auto s = requestSession(state, req);
+            std::lock_guard<std::mutex> lock(s->mutex);
+            if (!s->postopSpec) throw badRequest("no post-operative model: apply a plan first (POST /api/surgery)");
+            res.set_content(modelFileText(*s->postopSpec, ext), ext == ".yaml" ? "application/x-yaml" : "application/xml");
+            res.set_header("Content-Disposition", "attachment; filename=\"" + s->postopSpec->name + "-postop" + ext + "\"");
+        }));
+    }
 }
 
 }  // namespace sinew::server

@@ -70,6 +70,9 @@ export function mountSurgery(el, app) {
   const apply = h('button', { type: 'button', id: 'surgery-apply', class: 'primary', text: 'Apply plan' });
   const download = h('a', { id: 'surgery-download', class: 'button disabled', text: 'Download post-operative model',
     'aria-disabled': 'true' });
+  // The same model as an OpenSim 4.x file (docs/osim.md, "Writing .osim").
+  const downloadOsim = h('a', { id: 'surgery-download-osim', class: 'button disabled', text: '… as .osim (OpenSim)',
+    'aria-disabled': 'true' });
   const summary = h('div', { class: 'surgery-summary', id: 'surgery-summary' });
   const operations = h('ol', { id: 'surgery-operations' });
   const quantity = h('select', { id: 'surgery-quantity' });
@@ -89,7 +92,8 @@ export function mountSurgery(el, app) {
     h('div', { class: 'plots-row' },
       h('div', { class: 'plots-grow' }, field('Plan', planSelect)),
       apply,
-      download),
+      download,
+      downloadOsim),
     h('div', { class: 'plots-row' }, field('or upload a plan (YAML)', fileInput)),
     h('div', { class: 'surgery-plan-box' }, summary, operations),
     h('div', { class: 'plots-row plots-row-3' },
@@ -141,11 +145,13 @@ export function mountSurgery(el, app) {
     summary.replaceChildren(h('strong', { text: result.name || 'plan' }),
       h('span', { class: 'plots-hint', text: ` changes ${(result.muscles || []).join(', ') || 'no muscle'}` }));
     operations.replaceChildren(...(result.operations || []).map((op) => h('li', { text: op })));
-    download.href = typeof app.api.url === 'function' ? app.api.url('/api/surgery/model.yaml')
-      : `/api/surgery/model.yaml?session=${encodeURIComponent(sessionId(app))}`;
-    download.setAttribute('download', `${fileStem(result.name || 'plan')}-postop.yaml`);
-    download.classList.remove('disabled');
-    download.removeAttribute('aria-disabled');
+    for (const [link, ext] of [[download, 'yaml'], [downloadOsim, 'osim']]) {
+      link.href = typeof app.api.url === 'function' ? app.api.url(`/api/surgery/model.${ext}`)
+        : `/api/surgery/model.${ext}?session=${encodeURIComponent(sessionId(app))}`;
+      link.setAttribute('download', `${fileStem(result.name || 'plan')}-postop.${ext}`);
+      link.classList.remove('disabled');
+      link.removeAttribute('aria-disabled');
+    }
   }
 
   async function applyPlan({ keepChoices = false } = {}) {
