@@ -117,7 +117,6 @@ struct UnitMuscle {
 
 struct MillardCurves {
     std::map<std::string, double> parameters;  // MuscleSpec keys of the millard2012 model
-    double activeError = 0, passiveError = 0;  // max |difference| / F0 over the fitted ranges
 };
 
 const char* const kActiveKeys[] = {"active_min_norm_fiber_length", "active_transition_norm_fiber_length",
@@ -128,12 +127,12 @@ const char* const kPassiveKeys[] = {"passive_strain_at_zero_force", "passive_str
                                     "passive_curviness"};
 
 // Least squares over fiber lengths 0.3..1.9 l0 (active) and 0.5..1.6 l0
-// (passive: the Delp curve ends at 1.6, flat beyond), within the bounds OpenSim's curve factory checks
+// (passive: the Delp curve ends at 1.6, flat beyond), curve by curve and then
+// together on fl + fp and fp, within the bounds OpenSim's curve factory checks
 // (SmoothSegmentedFunctionFactory.cpp: createFiberActiveForceLengthCurve,
 // createFiberForceLengthCurve), so that OpenSim accepts the file.
 MillardCurves fitMillard(const MuscleModelFactory& zajac, const MuscleModelFactory& millard, const MuscleSpec& m) {
-    MuscleSpec source = m;
-    const UnitMuscle target(zajac, source);
+    const UnitMuscle target(zajac, m);
     std::vector<double> xa, fa, xp, fp;
     for (double x = 0.3; x <= 1.9 + 1e-9; x += 0.02) xa.push_back(x), fa.push_back(target.active(x));
     for (double x = 0.5; x <= 1.6 + 1e-9; x += 0.02) xp.push_back(x), fp.push_back(target.passive(x));
@@ -166,30 +165,52 @@ MillardCurves fitMillard(const MuscleModelFactory& zajac, const MuscleModelFacto
     };
     std::vector<double> active = {0.4441, 0.73, 1.8123, 0.8616, 0.0};
     std::vector<double> passive = {0.01, 0.6, 0.2, 2.0 / 0.6, 0.75};
+    // One curve's parameters by least squares against its samples, the other curve's held.
+    using Params = std::vector<double>;
+    auto fit = [&](const Params& start, const Params& step, const std::function<bool(const Params&)>& valid,
+                   const std::function<std::unique_ptr<UnitMuscle>(const Params&)>& make,
+                   double (UnitMuscle::*curve)(double) const, const std::vector<double>& x,
+                   const std::vector<double>& target) {
+        return nelderMead(
+            [&](const Params& q) {
+                if (!valid(q)) return kBad;
+                const auto c = make(q);
+                if (!c) return kBad;
+                double s = 0;
+                for (size_t i = 0; i < x.size(); ++i) s += std::pow(((*c).*curve)(x[i]) - target[i], 2);
+                return s;
+            },
+            start, step, 400);
+    };
     // Active first (the passive part cancels: both are taken from the same muscle), then passive.
-    active = nelderMead(
-        [&](const std::vector<double>& a) {
-            if (!activeValid(a)) return kBad;
-            const auto c = curvesFor(a, passive);
-            if (!c) return kBad;
-            double s = 0;
-            for (size_t i = 0; i < xa.size(); ++i) s += std::pow(c->active(xa[i]) - fa[i], 2);
-            return s;
-        },
-        active, {0.05, 0.05, 0.1, 0.2, 0.02}, 400);
-    passive = nelderMead(
-        [&](const std::vector<double>& p) {
-            if (!passiveValid(p)) return kBad;
-            const auto c = curvesFor(active, p);
-            if (!c) return kBad;
-            double s = 0;
-            for (size_t i = 0; i < xp.size(); ++i) s += std::pow(c->passive(xp[i]) - fp[i], 2);
-            return s;
-        },
-        passive, {0.05, 0.1, 0.1, 0.5, 0.1}, 400);
-    const auto best = curvesFor(active, passive);
-    for (size_t i = 0; i < xa.size(); ++i) out.activeError = std::max(out.activeError, std::fabs(best->active(xa[i]) - fa[i]));
-    for (size_t i = 0; i < xp.size(); ++i) out.passiveError = std::max(out.passiveError, std::fabs(best->passive(xp[i]) - fp[i]));
+    active = fit(active, {0.05, 0.05, 0.1, 0.2, 0.02}, activeValid, [&](const Params& a) { return curvesFor(a, passive); },
+                 &UnitMuscle::active, xa, fa);
+    passive = fit(passive, {0.05, 0.1, 0.1, 0.5, 0.1}, passiveValid,
+                  [&](const Params& p) { return curvesFor(active, p); }, &UnitMuscle::passive, xp, fp);
+    // Then both together on what the muscle's force is made of: fl + fp at full
+    // activation and fp alone, so that an error of one curve may offset the other's.
+    {
+        Params both(active);
+        both.insert(both.end(), passive.begin(), passive.end());
+        both = nelderMead(
+            [&](const Params& q) {
+                const Params a(q.begin(), q.begin() + 5), p(q.begin() + 5, q.end());
+                if (!activeValid(a) || !passiveValid(p)) return kBad;
+                const auto c = curvesFor(a, p);
+                if (!c) return kBad;
+                double s = 0;
+                for (size_t i = 0; i < xa.size(); ++i) {
+                    const double fpz = xa[i] >= 0.5 ? target.passive(xa[i]) : 0.0;
+                    const double fpm = c->passive(xa[i]);
+                    if (xa[i] <= 1.6 + 1e-9) s += std::pow(c->active(xa[i]) + fpm - fa[i] - fpz, 2) + std::pow(fpm - fpz, 2);
+                    else s += std::pow(c->active(xa[i]) - fa[i], 2);
+                }
+                return s;
+            },
+            both, {0.02, 0.02, 0.05, 0.1, 0.01, 0.02, 0.05, 0.05, 0.2, 0.05}, 800);
+        active.assign(both.begin(), both.begin() + 5);
+        passive.assign(both.begin() + 5, both.end());
+    }
     for (int k = 0; k < 5; ++k) out.parameters[kActiveKeys[k]] = active[k];
     for (int k = 0; k < 5; ++k) out.parameters[kPassiveKeys[k]] = passive[k];
     return out;

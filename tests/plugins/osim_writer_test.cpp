@@ -260,7 +260,7 @@ TEST(OsimWriter, Delp1990KeepsMarkersLandmarksGroupsAndCoordinates) {
 // The fitted Millard curves give nearly the Delp 1990 muscle's isometric force:
 // at the same musculotendon lengths (the fiber from 0.5 to 1.5 l0 at full
 // activation, and passive stretch), OpenSim's Millard muscle as Sinew's
-// millard2012 model computes it is within 0.08 F0 up to 1.3 l0, 0.13 F0 to 1.5 l0.
+// millard2012 model computes it is within 0.08 F0 from 0.5 to 1.5 l0.
 TEST(OsimWriter, Delp1990MusclesAsMillardKeepTheirIsometricForce) {
     test::loadBuildPlugins();
     const ModelSpec& spec = test::delp1990Spec();
@@ -269,7 +269,7 @@ TEST(OsimWriter, Delp1990MusclesAsMillardKeepTheirIsometricForce) {
     const ModelSpec back = quietRead(file);
     std::remove(file.c_str());
     const auto& registry = PluginRegistry::instance();
-    double worst = 0, worstMid = 0;  // over all lengths; over 0.5..1.3 l0
+    double worst = 0;
     std::string where;
     for (size_t i = 0; i < spec.muscles.size(); ++i) {
         const MuscleSpec& m = spec.muscles[i];
@@ -283,19 +283,16 @@ TEST(OsimWriter, Delp1990MusclesAsMillardKeepTheirIsometricForce) {
                 // A musculotendon length that puts the Delp fiber near x l0.
                 const double lmt = lts * 1.02 + x * l0 * std::cos(alpha);
                 const double d = std::fabs(zajac->equilibrium(lmt, a).tendonForce - millard->equilibrium(lmt, a).tendonForce) / f0;
-                if (x <= 1.3 + 1e-9) worstMid = std::max(worstMid, d);
                 if (d > worst) {
                     worst = d;
                     where = m.name + " at l/l0 " + std::to_string(x) + " a " + std::to_string(a);
                 }
             }
     }
-    std::printf("Delp 1990 muscles as Millard2012EquilibriumMuscle: max |F_millard - F_delp| / F0 = %.4f (%s), "
-                "%.4f up to 1.3 l0\n",
-                worst, where.c_str(), worstMid);
-    // Measured: 0.116 at 1.5 l0 (passive force there is 1.2 F0), 0.076 up to 1.3 l0 (docs/osim.md).
-    EXPECT_LT(worst, 0.13) << where;
-    EXPECT_LT(worstMid, 0.08);
+    std::printf("Delp 1990 muscles as Millard2012EquilibriumMuscle: max |F_millard - F_delp| / F0 = %.4f (%s)\n",
+                worst, where.c_str());
+    // Measured: 0.0748 (flex_dig_r at 1.3 l0), docs/osim.md.
+    EXPECT_LT(worst, 0.08) << where;
 }
 
 TEST(OsimWriter, WrittenFilesUseOnlyElementPathsOfOpenSim4Files) {
