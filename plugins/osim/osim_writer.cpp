@@ -128,14 +128,9 @@ void writeFunction(XmlOut& x, WriteContext& ctx, const FunctionSpec& f, const st
         x.open("LinearFunction", name);
         x.leaf("coefficients", number(f.slope) + " " + number(f.intercept));
         break;
-    case FunctionKind::Spline:
-        // Sinew's Spline is OpenSim's SimmSpline (engine/math/simm_spline.h).
-        x.open("SimmSpline", name);
-        x.leaf("x", numbers(f.x));
-        x.leaf("y", numbers(f.y));
-        break;
+    case FunctionKind::Spline:  // Sinew's Spline is OpenSim's SimmSpline (engine/math/simm_spline.h)
     case FunctionKind::PiecewiseLinear:
-        x.open("PiecewiseLinearFunction", name);
+        x.open(f.kind == FunctionKind::Spline ? "SimmSpline" : "PiecewiseLinearFunction", name);
         x.leaf("x", numbers(f.x));
         x.leaf("y", numbers(f.y));
         break;
