@@ -184,6 +184,32 @@ TEST(OsimWriter, CollinearUnusedAxesAreMadeIndependent) {
     expectRoundTrip(spec, "delp1990 with a collinear unused axis");
 }
 
+// Every function kind Sinew holds has its OpenSim class: the patella couplers'
+// splines as a natural (GCV) spline, a piecewise-linear function and a scaled
+// polynomial, round trip to the same lengths and moment arms.
+TEST(OsimWriter, EveryFunctionKindRoundTrips) {
+    test::loadBuildPlugins();
+    ModelSpec spec = test::delp1990Spec();
+    ASSERT_GE(spec.couplings.size(), 3u);
+    const FunctionSpec& a = spec.couplings[0].function;
+    ASSERT_EQ(a.kind, FunctionKind::Spline);
+    spec.couplings[0].function = FunctionSpec::naturalSpline(3, a.x, a.y);
+    const FunctionSpec b = spec.couplings[1].function;
+    spec.couplings[1].function = FunctionSpec::piecewiseLinear(b.x, b.y);
+    // The third: its value at the knee's ends kept by a line through them, scaled by 1 (a MultiplierFunction).
+    const FunctionSpec c = spec.couplings[2].function;
+    const double slope = (c.y.back() - c.y.front()) / (c.x.back() - c.x.front());
+    spec.couplings[2].function =
+        FunctionSpec::multiplier(1.0, FunctionSpec::polynomial({slope, c.y.front() - slope * c.x.front()}));
+    const std::string file = tempPath("functions.osim");
+    writeModelFile(spec, file);
+    const std::string xml = readText(file);
+    std::remove(file.c_str());
+    for (const char* tag : {"<GCVSpline>", "<PiecewiseLinearFunction>", "<MultiplierFunction>", "<PolynomialFunction>"})
+        EXPECT_NE(xml.find(tag), std::string::npos) << tag;
+    expectRoundTrip(spec, "delp1990 with every function kind");
+}
+
 // A URDF skeleton with a muscle overlay (fixed joints become WeldJoints).
 TEST(OsimWriter, UrdfLegRoundTripsLengthsAndMomentArms) {
     test::loadBuildPlugins();
