@@ -431,7 +431,8 @@ void writeForceSet(XmlOut& x, WriteContext& ctx) {
     } else {
         x.open("groups");
         for (const MuscleGroupSpec& g : ctx.spec.groups) {
-            ctx.checkName(g.name, g.where, "muscle group '" + g.name + "'");
+            // An ObjectGroup is an Object, not a Component: any name will do (BothLegs'
+            // "knee flexors"); its members are muscles, whose names are checked.
             x.open("ObjectGroup", g.name);
             std::string members;
             for (const std::string& name : g.muscles) members += (members.empty() ? "" : " ") + name;

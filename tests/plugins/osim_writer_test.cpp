@@ -71,6 +71,22 @@ std::set<std::string> elementPaths(const std::string& xml) {
     return out;
 }
 
+// A muscle's GeometryPath is its base class's (OpenSim's PathActuator), the
+// same whatever the muscle's class: "ForceSet/objects/Thelen2003Muscle/
+// GeometryPath/..." and the Millard one compare as "ForceSet/objects/*/GeometryPath/...".
+std::set<std::string> anyMuscleClass(const std::set<std::string>& paths) {
+    std::set<std::string> out;
+    const std::string set = "OpenSimDocument/Model/ForceSet/objects/";
+    for (const std::string& p : paths) {
+        const size_t path = p.find("/GeometryPath");
+        if (p.compare(0, set.size(), set) == 0 && path != std::string::npos && p.find('/', set.size()) == path)
+            out.insert(set + "*" + p.substr(path));
+        else
+            out.insert(p);
+    }
+    return out;
+}
+
 std::vector<std::string> referenceModels(const std::string& dir) {
     std::vector<std::string> out;
     if (DIR* d = ::opendir(dir.c_str())) {
@@ -234,6 +250,33 @@ TEST(OsimWriter, ReferenceModelsRoundTripLengthsAndMomentArms) {
     }
 }
 
+// The reference folder's other OpenSim files (none if it is absent).
+std::vector<std::string> otherReferenceModels() {
+    std::vector<std::string> files;
+    std::string outputs, pipeline;
+    if (test::referenceDir("opensim-outputs", outputs))
+        for (const char* sub : {"bothlegs_plotter", "gait1018_lengths"})
+            for (const std::string& f : referenceModels(outputs + "/" + sub)) files.push_back(f);
+    if (test::referenceDir("opensim-pipelines/gait2354", pipeline))
+        for (const char* sub : {"", "/OutputReference", "/OpenSim46"})
+            for (const std::string& f : referenceModels(pipeline + sub)) files.push_back(f);
+    return files;
+}
+
+// The other OpenSim files of the reference folder: BothLegs (document 20303)
+// and gait1018 (30000), read in the old layout and written in the new; the
+// gait2354 pipeline's generic, scaled and marker-placed models (4.0 and 4.6,
+// with markers).
+TEST(OsimWriter, OlderLayoutsAndScaledModelsRoundTrip) {
+    test::loadBuildPlugins();
+    const std::vector<std::string> files = otherReferenceModels();
+    if (files.empty()) GTEST_SKIP() << "no reference folders opensim-outputs and opensim-pipelines/gait2354";
+    for (const std::string& f : files) {
+        SCOPED_TRACE(f);
+        expectRoundTrip(quietRead(f), f.substr(f.find_last_of('/') + 1));
+    }
+}
+
 // What the written file says round-trips too: markers, landmarks, groups,
 // coordinates' flags and the muscles' parameters.
 TEST(OsimWriter, Delp1990KeepsMarkersLandmarksGroupsAndCoordinates) {
@@ -325,11 +368,16 @@ TEST(OsimWriter, WrittenFilesUseOnlyElementPathsOfOpenSim4Files) {
     test::loadBuildPlugins();
     std::string dir;
     if (!test::referenceDir("osim-models", dir)) GTEST_SKIP() << "no reference folder " << dir;
+    // Every 4.x document of the reference folder: the opensim-models files and
+    // those OpenSim 4.6 itself wrote (the gait2354 pipeline's scaled models, whose
+    // MovingPathPoints hold MultiplierFunctions as a scaled model's do).
     std::set<std::string> known;
-    for (const std::string& f : referenceModels(dir)) {
+    std::vector<std::string> references = referenceModels(dir);
+    for (const std::string& f : otherReferenceModels()) references.push_back(f);
+    for (const std::string& f : references) {
         const std::string text = readText(f);
         if (text.find("Version=\"4") == std::string::npos) continue;  // 4.x documents only (40000 and on)
-        const auto paths = elementPaths(text);
+        const auto paths = anyMuscleClass(elementPaths(text));
         known.insert(paths.begin(), paths.end());
     }
     ASSERT_GT(known.size(), 100u);
@@ -342,6 +390,7 @@ TEST(OsimWriter, WrittenFilesUseOnlyElementPathsOfOpenSim4Files) {
         known.insert(muscle + p);
     std::vector<std::pair<std::string, ModelSpec>> models = {{"delp1990", test::delp1990Spec()}};
     for (const std::string& f : referenceModels(dir)) models.push_back({f, quietRead(f)});
+    for (const std::string& f : otherReferenceModels()) models.push_back({f, quietRead(f)});
     for (const auto& [name, spec] : models) {
         const std::string file = tempPath("paths.osim");
         writeModelFile(spec, file);
@@ -349,7 +398,7 @@ TEST(OsimWriter, WrittenFilesUseOnlyElementPathsOfOpenSim4Files) {
         std::remove(file.c_str());
         EXPECT_NE(text.find("<OpenSimDocument Version=\"40000\">"), std::string::npos) << name;
         int unknown = 0;
-        for (const std::string& p : elementPaths(text))
+        for (const std::string& p : anyMuscleClass(elementPaths(text)))
             if (!known.count(p)) {
                 ADD_FAILURE() << name << ": element path not in any OpenSim 4.x reference file: " << p;
                 if (++unknown > 10) break;
