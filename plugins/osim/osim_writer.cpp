@@ -238,21 +238,49 @@ void writeBody(XmlOut& x, WriteContext& ctx, const SegmentSpec& s) {
 
 // ---- joints ----
 
-// The coordinate's motion type as OpenSim (and Sinew's importer) will infer
-// it from the joint: the kind of the first TransformAxis that uses it.
+// The coordinate's motion type as Sinew's importer infers it from a 4.x
+// joint: the kind of the first TransformAxis that uses it.
 MotionType inferredMotion(const JointSpec& j, const std::string& coordinate) {
     for (int k = 0; k < 6; ++k)
         if (j.transform[k].coordinate == coordinate) return k < 3 ? MotionType::Rotational : MotionType::Translational;
     return MotionType::Rotational;
 }
 
+// As OpenSim infers it (CustomJoint.cpp constructCoordinates): the kind of the
+// last axis that moves by the coordinate itself (a LinearFunction of slope +-1);
+// false when none does (OpenSim's "Coupled").
+bool openSimMotion(const JointSpec& j, const std::string& coordinate, MotionType& out) {
+    bool pure = false;
+    for (int k = 0; k < 6; ++k) {
+        const FunctionSpec& f = j.transform[k].function;
+        if (j.transform[k].coordinate == coordinate && f.kind == FunctionKind::Linear &&
+            (f.slope == 1.0 || f.slope == -1.0)) {
+            out = k < 3 ? MotionType::Rotational : MotionType::Translational;
+            pure = true;
+        }
+    }
+    return pure;
+}
+
 void writeCoordinate(XmlOut& x, WriteContext& ctx, const JointSpec& j, const CoordinateSpec& c) {
     ctx.checkName(c.name, c.where, "coordinate '" + c.name + "'");
-    if (inferredMotion(j, c.name) != c.motion)
+    // OpenSim's CustomJoint has a mobility per coordinate its SpatialTransform
+    // names (CustomJoint.cpp constructCoordinates); one it does not name would
+    // leave the joint's coordinates and mobilities unequal.
+    bool used = false;
+    for (const TransformAxisSpec& a : j.transform) used = used || a.coordinate == c.name;
+    if (!used)
+        ctx.error(c.where, "coordinate '" + c.name + "'",
+                  "no TransformAxis of joint '" + j.name + "' uses it, and OpenSim's CustomJoint needs each of its "
+                  "coordinates to move an axis");
+    MotionType openSim = c.motion;
+    const bool pure = used && openSimMotion(j, c.name, openSim);
+    if (used && (inferredMotion(j, c.name) != c.motion || (pure && openSim != c.motion)))
         ctx.error(c.where, "coordinate '" + c.name + "'",
                   std::string("its motion is ") + (c.motion == MotionType::Rotational ? "rotational" : "translational") +
-                      " but OpenSim 4 takes a coordinate's motion type from the first TransformAxis of joint '" +
-                      j.name + "' that uses it, which says otherwise");
+                      " but a 4.x file does not say so: OpenSim takes it from the axes of joint '" + j.name +
+                      "' that move by the coordinate (CustomJoint.cpp), Sinew from the first axis that uses it, "
+                      "and these say otherwise");
     x.open("Coordinate", c.name);
     x.leaf("default_value", number(c.defaultValue));
     x.leaf("default_speed_value", "0");

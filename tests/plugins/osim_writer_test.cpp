@@ -414,8 +414,15 @@ TEST(OsimWriter, UnwritableModelIsAnErrorNamingTheElementAndWritesNothing) {
     spec.muscles[1].model = "thelen2003";
     spec.muscles[1].curves.clear();
     spec.muscles[1].rigidTendon = true;
-    for (JointSpec& j : spec.joints)
+    for (JointSpec& j : spec.joints) {
         if (j.name == "hip_r") j.transform[1].axis = j.transform[0].axis;  // two turning axes in one line
+        if (j.name == "knee_r") j.coordinates[0].motion = MotionType::Translational;  // its axis turns
+        if (j.name == "ankle_r") {
+            CoordinateSpec spare;  // moves nothing
+            spare.name = "spare_r";
+            j.coordinates.push_back(spare);
+        }
+    }
     MarkerSpec badName;
     badName.name = "R ASIS";  // OpenSim 4 refuses white space in component names
     badName.segment = "pelvis";
@@ -432,6 +439,10 @@ TEST(OsimWriter, UnwritableModelIsAnErrorNamingTheElementAndWritesNothing) {
         EXPECT_NE(what.find("muscle '" + spec.muscles[1].name + "'"), std::string::npos) << what;
         EXPECT_NE(what.find("rigid-tendon"), std::string::npos) << what;
         EXPECT_NE(what.find("marker 'R ASIS'"), std::string::npos) << what;
+        EXPECT_NE(what.find("coordinate 'knee_angle_r': cannot be written as OpenSim .osim: its motion is translational"),
+                  std::string::npos) << what;
+        EXPECT_NE(what.find("coordinate 'spare_r': cannot be written as OpenSim .osim: no TransformAxis of joint 'ankle_r'"),
+                  std::string::npos) << what;
         EXPECT_NE(what.find("joint 'hip_r': cannot be written as OpenSim .osim: rotation1 and rotation2 have collinear"),
                   std::string::npos) << what;
     }
