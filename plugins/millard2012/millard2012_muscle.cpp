@@ -104,6 +104,8 @@ std::vector<OpenSimMuscleClass> Millard2012Factory::openSimClasses() const {
              "ignore_tendon_compliance",
              {{"", "activation_time_constant", "activation_time_constant"},
               {"", "deactivation_time_constant", "deactivation_time_constant"},
+              // Read (and written back by the .osim writer), not used: zero at zero fiber velocity.
+              {"", "fiber_damping", "fiber_damping"},
               {A, "min_norm_active_fiber_length", "active_min_norm_fiber_length"},
               {A, "transition_norm_fiber_length", "active_transition_norm_fiber_length"},
               {A, "max_norm_active_fiber_length", "active_max_norm_fiber_length"},

@@ -275,12 +275,10 @@ public:
                                                      "ignore_tendon_compliance for it); use the millard2012 model");
             return;
         }
-        // Where each parameter goes: the Muscle's own properties, the class's,
-        // and Millard's fiber damping (a Millard2012EquilibriumMuscle property).
+        // Where each parameter goes: the Muscle's own properties, then the class's.
         std::map<std::string, std::pair<std::string, std::string>> where;  // key -> (holder, property)
         for (const auto& [key, property] : kMuscleProperties) where[key] = {"", property};
         for (const auto& p : cls->parameters) where[p.key] = {p.holder, p.property};
-        if (cls->type == kMillard) where["fiber_damping"] = {"", "fiber_damping"};
         std::map<std::string, std::vector<std::pair<std::string, double>>> held;  // holder -> properties
         for (const auto& [key, value] : parameters) {
             const auto w = where.find(key);

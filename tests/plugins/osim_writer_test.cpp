@@ -140,6 +140,15 @@ RoundTrip roundTrip(const ModelSpec& spec, const std::string& name, int poses) {
         if (inB[c] < 0) return r;
     }
     for (int m = 0; m < a.numMuscles(); ++m) EXPECT_EQ(a.muscleName(m), b.muscleName(m)) << name;
+    // Muscles of the OpenSim classes Sinew reproduces come back with every parameter
+    // (zajac muscles come back as millard2012, with their own parameters and fitted curves).
+    for (size_t m = 0; m < spec.muscles.size() && m < back.muscles.size(); ++m) {
+        const MuscleSpec &x = spec.muscles[m], &y = back.muscles[m];
+        EXPECT_EQ(x.rigidTendon, y.rigidTendon) << name << " " << x.name;
+        if (x.model == "zajac") continue;
+        EXPECT_EQ(x.model, y.model) << name << " " << x.name;
+        EXPECT_EQ(x.parameters, y.parameters) << name << " " << x.name;
+    }
     GeometryWorkspace wa(a), wb(b);
     std::mt19937 rng(15);
     std::vector<double> qa(nc), qb(nc), ra(nc), rb(nc);
