@@ -93,6 +93,11 @@ struct PlotRequest {
     std::string seriesColumn;      ///< text column, or "" for a single curve
     std::string xLabel, yLabel;    ///< with units, e.g. "ankle_angle_r (deg)"
     bool total = false;            ///< also draw the sum over series at each x
+    /// 0: each series its own colour (dashes once the colours run out). n > 0:
+    /// series i takes colour i % n and the dash of round i / n, so that series
+    /// given in rounds of the same n things (pre-operative curves of n muscles,
+    /// then their post-operative ones) match in colour and differ in dash.
+    size_t coloursPerRound = 0;
     std::string totalLabel = "total";
 
     /// Bar charts instead of curves, for tables of one row per item (muscle):

@@ -363,10 +363,11 @@ void GnuplotPlotWriter::plot(const Table& t, const PlotRequest& req, const std::
     }
     g << "plot ";
     for (size_t i = 0; i < series.size(); ++i) {
-        const char* dash = kDashes[(i / kNumColours) % (sizeof kDashes / sizeof kDashes[0])];
+        const size_t round = req.coloursPerRound > 0 ? req.coloursPerRound : kNumColours;
+        const char* dash = kDashes[(i / round) % (sizeof kDashes / sizeof kDashes[0])];
         g << (i ? ", \\\n     " : "") << "$s" << i << " using 1:2 with "
           << (series[i].points.size() < 2 ? "linespoints pointtype 7 pointsize 0.8" : "lines") << " linewidth 2"
-          << " linecolor rgb \"" << kColours[i % kNumColours] << "\" dashtype " << dash << " title "
+          << " linecolor rgb \"" << kColours[(i % round) % kNumColours] << "\" dashtype " << dash << " title "
           << quoted(series[i].label);
     }
     if (req.total)

@@ -89,6 +89,7 @@ TEST(CliOptions, CompoundValuesRefuseNonFiniteNumbers) {
                                                     "knee_angle_r=-90:0:NaN", "knee_angle_r=1,2,inf"}},
         {"surgery", "--set", "hip_flexion_r=10", {"hip_flexion_r=-inf"}},
         {"surgery", "--vary", "knee_angle_r=-90:0:5", {"knee_angle_r=-90:0:nan"}},
+        {"surgery", "--cycle", "0.6:1.8", {"nan:1.8", "0.6:inf"}},
         {"sensitivity", "--change", "5%", {"nan%", "inf%", "nan", "-infinity"}},
         {"sensitivity", "--set", "knee_angle_r=-20", {"knee_angle_r=nan"}},
         {"sensitivity", "--range", "-30:20", {"nan:20", "-30:inf"}},

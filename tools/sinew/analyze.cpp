@@ -8,6 +8,7 @@
 
 #include "analysis/motion_analysis.h"
 #include "common.h"
+#include "motion_poses.h"
 #include "model/model.h"
 #include "motion/motion_file.h"
 #include "plugin/registry.h"
@@ -35,65 +36,6 @@ std::string stem(const std::string& path) {
     std::string name = slash == std::string::npos ? path : path.substr(slash + 1);
     const size_t dot = name.find_last_of('.');
     return dot == std::string::npos || dot == 0 ? name : name.substr(0, dot);
-}
-
-std::string numberText(double v) {
-    char buf[32];
-    std::snprintf(buf, sizeof buf, "%.6g", v);
-    return buf;
-}
-
-// The motion's frames as poses of the model (rad or m). Columns that name no
-// independent coordinate (speeds, coupled coordinates, other models') are listed
-// once; coordinates the motion lacks keep their defaults.
-std::vector<std::vector<double>> posesOf(const Model& model, const MotionTable& motion) {
-    std::vector<std::pair<size_t, int>> columns;
-    std::vector<std::string> ignored;
-    std::set<int> given;
-    for (size_t j = 0; j < motion.labels.size(); ++j) {
-        const int c = model.findCoordinate(coordinateOfLabel(motion.labels[j]));
-        if (c < 0 || !given.insert(c).second) ignored.push_back(motion.labels[j]);
-        else columns.push_back({j, c});
-    }
-    if (columns.empty())
-        throw ModelError(SourceLocation{motion.file, 0}, "", "no column names a coordinate of the model");
-    auto list = [](const std::vector<std::string>& names) {
-        std::string s;
-        for (size_t i = 0; i < names.size() && i < 8; ++i) s += (i ? ", " : "") + names[i];
-        return names.size() > 8 ? s + ", ... (" + std::to_string(names.size()) + " in all)" : s;
-    };
-    if (!ignored.empty())
-        commandDiagnostics().warning(SourceLocation{motion.file, motion.labelLine}, "",
-                                     "columns that are not coordinates of the model are ignored: " + list(ignored));
-    std::vector<std::string> missing;
-    for (size_t c = 0; c < model.coordinates().size(); ++c)
-        if (!given.count(static_cast<int>(c))) missing.push_back(model.coordinates()[c].name);
-    if (!missing.empty())
-        commandDiagnostics().warning(SourceLocation{motion.file, 0}, "",
-                                     "not in the motion, held at their defaults: " + list(missing));
-
-    std::vector<std::vector<double>> poses;
-    for (size_t i = 0; i < motion.rows.size(); ++i) {
-        std::vector<double> q = model.defaultPose();
-        for (const auto& [j, c] : columns) {
-            const bool rotational = model.coordinates()[c].motion == MotionType::Rotational;
-            q[c] = motion.rows[i][j] * (rotational && motion.inDegrees ? M_PI / 180.0 : 1.0);
-        }
-        try {
-            model.checkPose(q);
-        } catch (const ModelError& e) {
-            // Say where in the file: the row's line, its time and the column of the coordinate.
-            const Diagnostic& d = e.diagnostics().front();
-            std::string column;
-            for (const auto& [j, c] : columns)
-                if (d.element == "coordinate '" + model.coordinates()[c].name + "'") column = motion.labels[j];
-            throw ModelError(SourceLocation{motion.file, motion.lines[i]},
-                             column.empty() ? d.element : "column '" + column + "'",
-                             "frame at time " + numberText(motion.time[i]) + " s: " + d.message);
-        }
-        poses.push_back(std::move(q));
-    }
-    return poses;
 }
 
 // MuscleAnalysis layout: one table per quantity, time then one column per muscle.
@@ -143,7 +85,7 @@ int runAnalyze(const AnalyzeOptions& o) {
     const MotionTable motion = readMotion(o.motion);
     const auto model = loadModel(modelPath, ModelOptions{!o.geometryOnly, o.rigidTendon});
     const std::vector<int> muscles = model->selectMuscles(o.muscles);
-    const std::vector<std::vector<double>> poses = posesOf(*model, motion);
+    const std::vector<std::vector<double>> poses = motionPoses(*model, motion);
     MotionAnalysisOptions options;
     options.activation = o.activation;
     options.forces = !o.geometryOnly;
@@ -160,9 +102,7 @@ int runAnalyze(const AnalyzeOptions& o) {
     }
     // Moment arms and moments only about coordinates some selected muscle spans
     // (from the path topology), as OpenSim's MuscleAnalysis is told to.
-    std::set<int> spanned;
-    for (int m : muscles)
-        for (int c : model->spannedCoordinates(m)) spanned.insert(c);
+    const std::set<int> spanned = spannedByAny(*model, muscles);
     std::vector<std::string> columns = {"mt_length"};
     if (!o.geometryOnly)
         for (const char* c : {"fiber_length", "normalized_fiber_length", "pennation_angle", "tendon_length",
