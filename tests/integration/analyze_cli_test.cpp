@@ -94,6 +94,86 @@ TEST(AnalyzeCli, BothLegsFiberLengthsAsOpenSimInCsv) {
     EXPECT_LT(maxError, 1e-4);
 }
 
+// OpenSim's scaled subject01 (gait2354) over OpenSim's IK of its walk. No
+// MuscleAnalysis output of OpenSim exists for it (../shared/reference READMEs),
+// so the check is physics: the model has no wrap surfaces, so every moment arm
+// is -dL/dq, here against central differences of the lengths `sinew analyze`
+// writes for the walk with one coordinate moved by +-h at every frame. And the
+// signs gait analysis expects: the hamstrings extend the hip and flex the knee
+// (negative moment arms in OpenSim's signs), the psoas flexes the hip.
+TEST(AnalyzeCli, Subject01WalkMomentArmsAreLengthDerivatives) {
+    std::string dir;
+    if (!referenceDir("opensim-pipelines/gait2354", dir)) GTEST_SKIP() << "no reference data at " << dir;
+    const std::string model = dir + "/subject01_simbody.osim", ik = dir + "/OutputReference/subject01_walk1_ik.mot";
+    const MotionTable walk = readMotionFile(ik);
+    ASSERT_TRUE(walk.inDegrees);
+    const std::string out = tempDir();
+    auto analyze = [&](const std::string& motion, const std::string& folder) {
+        ASSERT_EQ(::mkdir(folder.c_str(), 0755), 0);
+        const CommandResult r = sinew("analyze " + model + " --motion " + motion + " --geometry-only --out " + folder);
+        ASSERT_EQ(r.code, 0) << r.output;
+    };
+    analyze(ik, out + "/walk");
+    const std::string prefix = out + "/walk/subject01_walk1_ik_MuscleAnalysis_";
+    const MotionTable length = readMotionFile(prefix + "Length.sto");
+    ASSERT_EQ(length.rows.size(), walk.rows.size());
+    ASSERT_EQ(length.labels.size(), 54u);
+    for (size_t i = 0; i < walk.rows.size(); ++i) EXPECT_NEAR(length.time[i], walk.time[i], 1e-8);
+
+    const double h = 0.05;  // degrees
+    for (const std::string coordinate : {"hip_flexion_r", "knee_angle_r", "ankle_angle_r", "hip_adduction_l"}) {
+        SCOPED_TRACE(coordinate);
+        const size_t column = std::find(walk.labels.begin(), walk.labels.end(), coordinate) - walk.labels.begin();
+        ASSERT_LT(column, walk.labels.size());
+        std::vector<MotionTable> moved;
+        for (const double sign : {1.0, -1.0}) {
+            const std::string name = coordinate + (sign > 0 ? "_plus" : "_minus");
+            std::ostringstream m;
+            m << name << "\nversion=1\nnRows=" << walk.rows.size() << "\nnColumns=" << walk.labels.size() + 1
+              << "\ninDegrees=yes\nendheader\ntime";
+            for (const auto& l : walk.labels) m << '\t' << l;
+            m << '\n';
+            m.precision(17);
+            for (size_t i = 0; i < walk.rows.size(); ++i) {
+                m << walk.time[i];
+                for (size_t j = 0; j < walk.labels.size(); ++j)
+                    m << '\t' << walk.rows[i][j] + (j == column ? sign * h : 0.0);
+                m << '\n';
+            }
+            const std::string file = out + "/" + name + ".mot";
+            std::FILE* f = std::fopen(file.c_str(), "w");
+            std::fputs(m.str().c_str(), f);
+            std::fclose(f);
+            analyze(file, out + "/" + name);
+            moved.push_back(readMotionFile(out + "/" + name + "/" + name + "_MuscleAnalysis_Length.sto"));
+        }
+        const MotionTable arm = readMotionFile(prefix + "MomentArm_" + coordinate + ".sto");
+        ASSERT_EQ(arm.labels, length.labels);
+        double worst = 0, largest = 0;
+        for (size_t i = 0; i < arm.rows.size(); ++i)
+            for (size_t k = 0; k < arm.labels.size(); ++k) {
+                const double fd = -(moved[0].rows[i][k] - moved[1].rows[i][k]) / (2 * h * M_PI / 180);
+                worst = std::max(worst, std::fabs(arm.rows[i][k] - fd));
+                largest = std::max(largest, std::fabs(arm.rows[i][k]));
+            }
+        std::printf("subject01 walk, moment arms about %s: max |r - (-dL/dq)| = %.2g m (largest |r| %.3f m)\n",
+                    coordinate.c_str(), worst, largest);
+        EXPECT_LT(worst, 1e-6);
+        EXPECT_GT(largest, 0.01);
+    }
+    const MotionTable hip = readMotionFile(prefix + "MomentArm_hip_flexion_r.sto");
+    const MotionTable knee = readMotionFile(prefix + "MomentArm_knee_angle_r.sto");
+    auto at = [&](const MotionTable& t, const std::string& muscle) {
+        return static_cast<size_t>(std::find(t.labels.begin(), t.labels.end(), muscle) - t.labels.begin());
+    };
+    for (size_t i = 0; i < hip.rows.size(); ++i) {
+        EXPECT_LT(hip.rows[i][at(hip, "bifemlh_r")], 0.0);
+        EXPECT_LT(knee.rows[i][at(knee, "bifemlh_r")], 0.0);
+        EXPECT_GT(hip.rows[i][at(hip, "psoas_r")], 0.0);
+        EXPECT_EQ(knee.rows[i][at(knee, "psoas_r")], 0.0);  // it does not cross the knee
+    }
+}
+
 TEST(AnalyzeCli, BadInputExitsOneAndWritesNothing) {
     const std::string dir = tempDir();
     const std::string motion = dir + "/bad.mot";
