@@ -415,8 +415,7 @@ int runSurgeryMotion(const SurgeryOptions& o) {
     for (const auto& y : plotY) {
         const std::string file = o.out + "/motion_" + fileWord(y) + ".png";
         PlotRequest r;
-        r.title = plan.name + ": " + y + " over " + motion.file.substr(motion.file.find_last_of('/') + 1) +
-                  ", before and after";
+        r.title = plan.name + ": " + y + ", before (solid) and after (dashed)";
         r.xColumn = x;
         r.yColumn = y;
         r.seriesColumn = "curve";
@@ -459,8 +458,8 @@ void addSurgeryCommand(CLI::App& app, std::function<int()>& run) {
         "Example:\n"
         "  sinew surgery delp1990 models/delp1990/surgeries/achilles-lengthening-tp-transfer.yaml \\\n"
         "        --vary ankle_angle_r=-30:20:1 --muscles group:plantarflexors,group:dorsiflexors,tib_post_r --out post-op\n"
-        "  sinew surgery subject01.osim docs/examples/gait-lab/hamstring-lengthening.yaml --motion walk_ik.mot \\\n"
-        "        --cycle 0.6:1.7 --muscles bifemlh_r,grac_r --y mt_length,fiber_length --out walk-post-op");
+        "  sinew surgery subject01.osim docs/examples/gait-lab/hamstring-lengthening-gait2354.yaml --motion walk_ik.mot \\\n"
+        "        --cycle 0.6183:1.8533 --muscles bifemlh_r,psoas_r --y mt_length,fiber_length --out walk-post-op");
     cmd->add_option("MODEL", o->model, "model file, folder with model.yaml, or shipped model name")->required();
     cmd->add_option("PLAN", o->plan, "surgery plan (.yaml)")->required();
     cmd->add_option("--out", o->out, "output folder")->required()->type_name("DIR");
