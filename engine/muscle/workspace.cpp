@@ -66,6 +66,20 @@ void Workspace::stationJacobian(const std::string& segment, const std::array<dou
     geometry_.stationJacobian(segment, p_S, p_G, J.data(), J.size());
 }
 
+int Workspace::findMarker(const std::string& name) const { return geometry_.findMarker(name); }
+
+void Workspace::markerPositions(const std::vector<int>& markers, std::vector<double>& p_G) {
+    p_G.resize(3 * markers.size());
+    geometry_.markerPositions(markers.data(), markers.size(), p_G.data());
+}
+
+void Workspace::markerJacobians(const std::vector<int>& markers, std::vector<double>& p_G,
+                                std::vector<double>& J) {
+    p_G.resize(3 * markers.size());
+    J.resize(3 * markers.size() * model_.coordinates().size());
+    geometry_.markerJacobians(markers.data(), markers.size(), p_G.data(), J.data());
+}
+
 GeometryWorkspace& Workspace::geometry() { return geometry_; }
 SimTK::State& Workspace::updState() { return geometry_.updState(); }
 const SimTK::State& Workspace::getState() const { return geometry_.getState(); }

@@ -79,6 +79,13 @@ public:
     void stationJacobian(const std::string& segment, const std::array<double, 3>& p_S, std::array<double, 3>& p_G,
                          std::vector<double>& jacobian);
 
+    /// Motion-capture markers (ModelSpec::markers) by index, for inverse
+    /// kinematics: see GeometryWorkspace::markerJacobians. `p_G` is resized to
+    /// 3 markers.size(), `jacobian` to 3 markers.size() x n (row-major).
+    int findMarker(const std::string& name) const;
+    void markerPositions(const std::vector<int>& markers, std::vector<double>& p_G);
+    void markerJacobians(const std::vector<int>& markers, std::vector<double>& p_G, std::vector<double>& jacobian);
+
     /// The path part (what analyses and the server use).
     GeometryWorkspace& geometry();
     /// The workspace's Simbody state (realized to Position at pose()).

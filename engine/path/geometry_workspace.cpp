@@ -45,6 +45,14 @@ struct GeometryWorkspace::Impl {
     // (the order of the sums, hence every bit of the moment arms, as before).
     std::vector<unsigned char> movedBy;
     std::vector<std::vector<int>> followersMoving;
+    // Per marker (ModelSpec::markers): where it is fixed and what moves it,
+    // resolved once so that markerJacobians does no lookups.
+    struct MarkerPlacement {
+        SimTK::MobilizedBodyIndex body;
+        int drivenFrame = -1;
+        Vec3 p_S;  // in the segment's frame
+    };
+    std::vector<MarkerPlacement> markers;
     size_t numMuscles;  // for the index checks, without a division per call
     uint64_t parameterVersion = 0;  // the model's, when the pose was last realized
 
@@ -75,7 +83,53 @@ struct GeometryWorkspace::Impl {
             for (int c : m.dependsOn[b]) movedBy[b * nc + c] = 1;
             for (int f : m.followersMoving[b]) followersMoving[b].push_back(f);
         }
+        for (const MarkerSpec& mk : m.spec.markers) {
+            MarkerPlacement mp;
+            if (mk.segment == "ground") {
+                mp.body = SimTK::GroundIndex;
+            } else {
+                const auto it = m.segments.find(mk.segment);
+                if (it == m.segments.end())
+                    throw std::invalid_argument("marker '" + mk.name + "': no segment '" + mk.segment + "' in the model");
+                mp.body = it->second.body;
+                mp.drivenFrame = it->second.drivenFrame;
+            }
+            mp.p_S = Vec3(mk.location[0], mk.location[1], mk.location[2]);
+            markers.push_back(mp);
+        }
         update();
+    }
+
+    // Position in ground of a marker at the realized pose, and (with J) its
+    // Jacobian rows: dp/dq_c = v_c + w_c x p for each screw that moves the
+    // body, plus a driven frame's own motion along its coordinate (as
+    // stationJacobian). J points at the marker's 3 rows of nc values, zeroed.
+    Vec3 markerPoint(int marker, double* J) const {
+        const MarkerPlacement& mp = markers[marker];
+        Mat33 R = R_GB[mp.body];
+        Vec3 p_GS = p_GB[mp.body];
+        const DrivenPose* dp = nullptr;
+        if (mp.drivenFrame >= 0) {
+            dp = &driven[mp.drivenFrame];
+            p_GS = p_GS + R * dp->b;
+            R = R * dp->A;
+        }
+        const Vec3 p = p_GS + R * mp.p_S;
+        if (!J) return p;
+        const size_t nc = m.coordinates.size();
+        const auto addScrew = [&](const double* S, int c) {
+            J[c] += S[3] + S[1] * p[2] - S[2] * p[1];
+            J[nc + c] += S[4] + S[2] * p[0] - S[0] * p[2];
+            J[2 * nc + c] += S[5] + S[0] * p[1] - S[1] * p[0];
+        };
+        for (int c : bodyCoordinates[mp.body]) addScrew(&screw[c * 6], c);
+        for (int f : bodyFollowers[mp.body]) addScrew(&followerScrew[f * 6], m.followers[f].coordinate);
+        if (dp) {
+            const Vec3 d = R_GB[mp.body] * (dp->dA * mp.p_S + dp->db);
+            const int c = m.drivenFrames[mp.drivenFrame].coordinate;
+            for (int i = 0; i < 3; ++i) J[i * nc + c] += d[i];
+        }
+        return p;
     }
 
     // A parameter changed in place since the pose was realized (joint_function_parameters.h).
@@ -283,6 +337,49 @@ void GeometryWorkspace::landmarkJacobian(const std::string& name, std::array<dou
     if (i < 0) throw std::invalid_argument("no landmark '" + name + "' in the model");
     const LandmarkSpec& l = impl_->m.spec.landmarks[i];
     stationJacobian(l.segment, {l.location[0], l.location[1], l.location[2]}, p_G, J, size);
+}
+
+size_t GeometryWorkspace::numMarkers() const { return impl_->markers.size(); }
+
+int GeometryWorkspace::findMarker(const std::string& name) const {
+    const auto& markers = impl_->m.spec.markers;
+    for (size_t i = 0; i < markers.size(); ++i)
+        if (markers[i].name == name) return static_cast<int>(i);
+    return -1;
+}
+
+void GeometryWorkspace::markerPositions(const int* markers, size_t count, double* p_G) {
+    Impl& w = *impl_;
+    w.refresh();
+    for (size_t k = 0; k < count; ++k) {
+        checkArgumentIndex("marker", markers[k], w.markers.size());
+        const Vec3 p = w.markerPoint(markers[k], nullptr);
+        for (int i = 0; i < 3; ++i) p_G[3 * k + i] = p[i];
+    }
+}
+
+void GeometryWorkspace::markerJacobians(const int* markers, size_t count, double* p_G, double* J) {
+    Impl& w = *impl_;
+    w.refresh();
+    const size_t nc = w.m.coordinates.size();
+    std::fill(J, J + 3 * count * nc, 0.0);
+    for (size_t k = 0; k < count; ++k) {
+        checkArgumentIndex("marker", markers[k], w.markers.size());
+        const Vec3 p = w.markerPoint(markers[k], J + 3 * k * nc);
+        for (int i = 0; i < 3; ++i) p_G[3 * k + i] = p[i];
+    }
+}
+
+std::vector<int> GeometryWorkspace::markerCoordinates(int marker) const {
+    const Impl& w = *impl_;
+    checkArgumentIndex("marker", marker, w.markers.size());
+    const Impl::MarkerPlacement& mp = w.markers[marker];
+    std::vector<int> out = w.bodyCoordinates[mp.body];
+    for (int f : w.bodyFollowers[mp.body]) out.push_back(w.m.followers[f].coordinate);
+    if (mp.drivenFrame >= 0) out.push_back(w.m.drivenFrames[mp.drivenFrame].coordinate);
+    std::sort(out.begin(), out.end());
+    out.erase(std::unique(out.begin(), out.end()), out.end());
+    return out;
 }
 
 }  // namespace sinew

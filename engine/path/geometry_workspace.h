@@ -80,6 +80,28 @@ public:
     /// Index of a landmark in ModelSpec::landmarks, or -1.
     int findLandmark(const std::string& name) const;
 
+    /// Motion-capture markers (ModelSpec::markers) by index: what inverse
+    /// kinematics evaluates in its inner loop, so no names are looked up and
+    /// nothing is allocated. Each marker's body, its location on the body and
+    /// the screws that move it are resolved at construction.
+    size_t numMarkers() const;
+    /// Index of a marker in ModelSpec::markers, or -1.
+    int findMarker(const std::string& name) const;
+    /// Positions in ground (m) of markers[0 .. count): p_G[3k + i] is
+    /// coordinate i of markers[k]. Throws std::invalid_argument for an index
+    /// out of range.
+    void markerPositions(const int* markers, size_t count, double* p_G);
+    /// The same and their Jacobians d p_G / d q over the n independent
+    /// coordinates: jacobian is row-major 3 count x n, row 3k + i for
+    /// coordinate i of markers[k] (m per rad, or dimensionless), couplings
+    /// included as in stationJacobian (the same numbers). `jacobian` holds
+    /// 3 count n values.
+    void markerJacobians(const int* markers, size_t count, double* p_G, double* jacobian);
+    /// The independent coordinates that can move a marker (its body's own
+    /// and its ancestors' mobilizers, followers, a driven frame's coordinate),
+    /// increasing: the only columns of its Jacobian that can be non-zero.
+    std::vector<int> markerCoordinates(int marker) const;
+
     /// The state, realized to Position at pose(). A caller that changes its q
     /// (simulate() does) calls setPose() again before asking for geometry.
     SimTK::State& updState();

@@ -6,7 +6,10 @@
 // - a point on a driven frame (the coupled knee's patella, moved by its coupler
 //   splines of the knee angle);
 // - points below a follower (a mimic joint with mass: the finger, and the tip
-//   on the wrist below it), which moves with its coordinate through the chain rule.
+//   on the wrist below it), which moves with its coordinate through the chain rule;
+// - motion-capture markers by index (GeometryWorkspace::markerJacobians, the
+//   inverse-kinematics loop): the same numbers as stationJacobian, on delp1990
+//   (patella driven by the knee), the mimic arm and gait2354's spline knee.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -15,6 +18,7 @@
 
 #include "model/model.h"
 #include "muscle/workspace.h"
+#include "plugin/registry.h"
 #include "support/plugins.h"
 #include "test_models.h"
 
@@ -142,6 +146,87 @@ TEST(MarkerJacobian, FollowerChainMatchesCentralDifferences) {
     }
     EXPECT_LT(worst, 1e-8) << "largest entry " << largest;
     EXPECT_GT(largest, 0.01);
+}
+
+// Every marker of `model` at `trials` random poses: markerJacobians against
+// stationJacobian (the same to rounding: the cross product is expanded in
+// another order) and central differences of markerPositions.
+double markerJacobianError(const Model& model, int trials, unsigned seed) {
+    Workspace ws(model);
+    const size_t nc = model.coordinates().size();
+    const auto& markers = model.spec().markers;
+    std::vector<int> all(markers.size());
+    for (size_t i = 0; i < all.size(); ++i) all[i] = static_cast<int>(i);
+    std::mt19937 rng(seed);
+    double worst = 0.0;
+    for (int trial = 0; trial < trials; ++trial) {
+        const std::vector<double> q = randomPose(model, rng);
+        ws.setPose(q);
+        std::vector<double> p, J;
+        ws.markerJacobians(all, p, J);
+        for (size_t k = 0; k < markers.size(); ++k) {
+            std::array<double, 3> ps{};
+            std::vector<double> Js;
+            ws.stationJacobian(markers[k].segment, markers[k].location, ps, Js);
+            for (int i = 0; i < 3; ++i) {
+                EXPECT_NEAR(p[3 * k + i], ps[i], 1e-15) << markers[k].name;
+                for (size_t c = 0; c < nc; ++c) EXPECT_NEAR(J[(3 * k + i) * nc + c], Js[i * nc + c], 1e-15) << markers[k].name;
+            }
+            // Columns outside markerCoordinates are exactly zero.
+            const std::vector<int> moving = ws.geometry().markerCoordinates(static_cast<int>(k));
+            for (size_t c = 0; c < nc; ++c)
+                if (!std::binary_search(moving.begin(), moving.end(), static_cast<int>(c))) {
+                    for (int i = 0; i < 3; ++i) EXPECT_EQ(J[(3 * k + i) * nc + c], 0.0);
+                }
+        }
+        std::vector<double> plus, minus;
+        for (size_t c = 0; c < nc; ++c) {
+            std::vector<double> qp = q, qm = q;
+            qp[c] += kStep;
+            qm[c] -= kStep;
+            ws.setPose(qp);
+            ws.markerPositions(all, plus);
+            ws.setPose(qm);
+            ws.markerPositions(all, minus);
+            for (size_t r = 0; r < 3 * markers.size(); ++r)
+                worst = std::max(worst, std::fabs(J[r * nc + c] - (plus[r] - minus[r]) / (2 * kStep)));
+        }
+    }
+    return worst;
+}
+
+TEST(MarkerJacobian, Delp1990MarkersByIndexIncludingThePatella) {
+    ModelSpec spec = delp1990Spec();
+    spec.markers.clear();
+    for (const SegmentSpec& s : spec.segments)
+        spec.markers.push_back({"m_" + s.name, s.name, {0.03, -0.05, 0.02}, false, {}});
+    spec.markers.push_back({"lab", "ground", {1, 0, 0}, false, {}});
+    const Model model(spec);
+    ASSERT_GE(model.spec().markers.size(), 7u);
+    EXPECT_LT(markerJacobianError(model, 5, 17), 1e-8);
+    Workspace ws(model);
+    EXPECT_GE(ws.findMarker("m_patella_r"), 0);
+    EXPECT_EQ(ws.findMarker("none"), -1);
+    std::vector<double> p;
+    EXPECT_THROW(ws.markerPositions({static_cast<int>(spec.markers.size())}, p), std::invalid_argument);
+}
+
+TEST(MarkerJacobian, FollowerMarkersByIndex) {
+    loadBuildPlugins();
+    ModelSpec spec = mimicArmModel();
+    for (const std::string segment : {"finger", "tip", "arm"})
+        spec.markers.push_back({"m_" + segment, segment, {0.05, 0.02, -0.01}, false, {}});
+    const Model model(spec);
+    EXPECT_LT(markerJacobianError(model, 10, 5), 1e-8);
+}
+
+TEST(MarkerJacobian, Gait2354SplineKneeMarkers) {
+    std::string dir;
+    if (!referenceDir("opensim-pipelines/gait2354", dir)) GTEST_SKIP() << "no ../shared/reference/opensim-pipelines";
+    loadBuildPlugins();
+    const Model model(readModelFile(dir + "/subject01_simbody.osim"));
+    ASSERT_GT(model.spec().markers.size(), 30u);
+    EXPECT_LT(markerJacobianError(model, 5, 23), 1e-8);
 }
 
 TEST(MarkerJacobian, GroundPointsDoNotMove) {
