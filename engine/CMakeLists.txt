@@ -19,7 +19,8 @@ set(SINEW_FLOOR_TABLE
   "7 assembly plugin"
   "8 analysis assembly table"
   "8 simulation assembly table"
-  "9 surgery plugin")
+  "9 surgery plugin"
+  "9 inverse analysis motion")
 
 set(floors_dir ${CMAKE_CURRENT_BINARY_DIR}/floors)
 set(table_file "")
