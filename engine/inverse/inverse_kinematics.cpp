@@ -435,11 +435,15 @@ InverseKinematicsResult solveInverseKinematics(const Model& model, const MarkerT
     r.worstMarker.assign(count, -1);
     r.iterations.assign(count, 0);
 
-    // The first frame alone first: its fit says which coordinates nothing determines.
+    // The first frame alone first: its fit says which coordinates nothing
+    // determines; the first block then starts from it (the same numbers it
+    // would compute, from the same start).
     {
         FrameSolver solver(model, pb);
         std::vector<double> q = pb.initialPose;
-        solver.solve(trial, first, q, options.tolerance, options.maxIterations);
+        r.iterations[0] = solver.solve(trial, first, q, options.tolerance, options.maxIterations);
+        r.poses[0] = q;
+        solver.errors(r.totalSquaredError[0], r.rmsError[0], r.maxError[0], r.worstMarker[0]);
         for (int j : solver.undeterminedVariables()) {
             const int c = pb.freeCoordinate[j];
             const ModelCoordinate& mc = model.coordinates()[c];
@@ -458,6 +462,11 @@ InverseKinematicsResult solveInverseKinematics(const Model& model, const MarkerT
         [&](size_t begin, size_t endBlock, std::atomic<size_t>& done) {
             FrameSolver solver(model, pb);
             std::vector<double> q = pb.initialPose;
+            if (begin == 0) {
+                q = r.poses[0];
+                ++begin;
+                ++done;
+            }
             for (size_t i = begin; i < endBlock; ++i) {
                 r.iterations[i] = solver.solve(trial, first + i, q, options.tolerance, options.maxIterations);
                 r.poses[i] = q;

@@ -9,3 +9,8 @@ sinew_add_plugin(osim
   osim_muscles.cpp
   xml_values.cpp)
 target_link_libraries(sinew_plugin_osim PRIVATE tinyxml2::tinyxml2)
+
+# readInverseKinematicsSetup, declared in engine/inverse/inverse_kinematics_setup.h,
+# for the CLI and tests (the engine does not link tinyxml2).
+add_library(sinew_osim_ik_setup STATIC ik_setup_reader.cpp xml_values.cpp)
+target_link_libraries(sinew_osim_ik_setup PUBLIC sinew_engine PRIVATE tinyxml2::tinyxml2)

@@ -11,6 +11,7 @@ void addCommands(CLI::App& app, std::function<int()>& run) {
     addConvertCommand(app, run);
     addSimulateCommand(app, run);
     addAnalyzeCommand(app, run);
+    addIkCommand(app, run);
     addServeCommand(app, run);
 }
 

@@ -85,6 +85,7 @@ void addSurgeryCommand(CLI::App& app, std::function<int()>& run);
 void addConvertCommand(CLI::App& app, std::function<int()>& run);
 void addSimulateCommand(CLI::App& app, std::function<int()>& run);
 void addAnalyzeCommand(CLI::App& app, std::function<int()>& run);
+void addIkCommand(CLI::App& app, std::function<int()>& run);
 void addServeCommand(CLI::App& app, std::function<int()>& run);
 
 }  // namespace sinew
