@@ -51,6 +51,10 @@ public:
         target_.resize(3 * nm);
         p_.resize(3 * nm);
         J_.resize(3 * nm * nc_);
+        pTrial_.resize(3 * nm);
+        JTrial_.resize(3 * nm * nc_);
+        S_.assign(n_ * n_, 0.0);
+        for (auto* v : {&gOld_, &s_, &y_, &ySharp_, &Ss_, &v_}) v->assign(n_, 0.0);
         H_.resize(n_ * n_);
         A_.resize(n_ * n_);
         g_.resize(n_);
@@ -66,16 +70,18 @@ public:
     int solve(const MarkerTrajectories& trial, size_t frame, std::vector<double>& q, double tolerance,
               int maxIterations) {
         setFrame(trial, frame);
-        double f = evaluate(q, true);
+        double f = evaluate(q, p_, J_);
+        assembleNormalEquations(q);
         double mu = 1e-8;
         int iterations = 0;
         std::vector<double>& trialQ = trialQ_;
         trialQ.resize(nc_);
-        bool needStep = true;
-        bool atQ = true;  // the scratch holds the positions at q (not at a rejected trial point)
         while (iterations < maxIterations) {
-            if (needStep) assembleNormalEquations(q);
-            solveStep(mu);
+            if (!solveStep(mu, true)) {
+                // The secant term made the model indefinite: forget it (Gauss-Newton).
+                std::fill(S_.begin(), S_.end(), 0.0);
+                solveStep(mu, false);
+            }
             trialQ = q;
             double largest = 0;
             for (size_t j = 0; j < n_; ++j) {
@@ -86,26 +92,29 @@ public:
             }
             if (largest == 0) break;  // at a bounded minimum
             ++iterations;
-            const double fTrial = evaluate(trialQ, true);
-            atQ = false;
+            const double fTrial = evaluate(trialQ, pTrial_, JTrial_);
             if (fTrial <= f) {
+                for (size_t j = 0; j < n_; ++j)
+                    s_[j] = trialQ[problem_.freeCoordinate[j]] - q[problem_.freeCoordinate[j]];
+                secantResidualChange();  // needs J at both points, before the swap
                 q.swap(trialQ);
+                p_.swap(pTrial_);
+                J_.swap(JTrial_);
                 f = fTrial;
-                atQ = true;
+                gOld_ = g_;
+                assembleNormalEquations(q);
+                updateSecant();
                 mu = std::max(mu * 0.1, 1e-12);
-                needStep = true;
                 if (largest < tolerance) break;
             } else {
                 // Levenberg-Marquardt: a shorter, more gradient-like step from
-                // the same normal equations. Below the tolerance a rejected step
-                // is rounding: the frame is solved.
+                // the same model. Below the tolerance a rejected step is
+                // rounding: the frame is solved.
                 if (largest < tolerance) break;
                 mu *= 10;
-                needStep = false;
                 if (mu > 1e12) break;
             }
         }
-        if (!atQ) evaluate(q, true);
         return iterations;
     }
 
@@ -179,19 +188,17 @@ private:
         }
     }
 
-    // f(q); realizes q and leaves the marker positions (and with `jacobian`
-    // their Jacobians) in the scratch for assembleNormalEquations.
-    double evaluate(const std::vector<double>& q, bool jacobian) {
+    // f(q); realizes q and writes the marker positions and Jacobians to `p`, `J`.
+    double evaluate(const std::vector<double>& q, std::vector<double>& p, std::vector<double>& J) {
         ws_.setPose(q);
         const size_t m = active_.size();
-        if (jacobian) ws_.markerJacobians(activeModel_.data(), m, p_.data(), J_.data());
-        else ws_.markerPositions(activeModel_.data(), m, p_.data());
+        ws_.markerJacobians(activeModel_.data(), m, p.data(), J.data());
         double f = 0;
         if (weightTotal_ > 0)
             for (size_t a = 0; a < m; ++a) {
                 double e2 = 0;
                 for (int i = 0; i < 3; ++i) {
-                    const double e = p_[3 * a + i] - target_[3 * a + i];
+                    const double e = p[3 * a + i] - target_[3 * a + i];
                     e2 += e * e;
                 }
                 f += problem_.weight[active_[a]] * e2;
@@ -249,20 +256,24 @@ private:
         }
     }
 
-    // (H + mu diag(H) + eps I) step = -g on the variables not fixed, by Cholesky.
-    void solveStep(double mu) {
+    // (H + S + mu diag(H) + eps I) step = -g on the variables not fixed, by
+    // Cholesky (S only `withSecant`). False when the matrix is not positive
+    // definite (only possible with S).
+    bool solveStep(double mu, bool withSecant) {
         double largest = 0;
         for (size_t j = 0; j < n_; ++j) largest = std::max(largest, H_[j * n_ + j]);
         const double eps = 1e-12 * std::max(largest, 1e-12);
         for (size_t i = 0; i < n_; ++i)
             for (size_t j = 0; j <= i; ++j) {
-                double v = (fixed_[i] || fixed_[j]) ? (i == j ? 1.0 : 0.0) : H_[i * n_ + j];
+                double v = (fixed_[i] || fixed_[j]) ? (i == j ? 1.0 : 0.0)
+                                                    : H_[i * n_ + j] + (withSecant ? S_[i * n_ + j] : 0.0);
                 if (i == j && !fixed_[i]) v += mu * H_[i * n_ + i] + eps;
                 A_[i * n_ + j] = v;
             }
         for (size_t j = 0; j < n_; ++j) {
             double d = A_[j * n_ + j];
             for (size_t k = 0; k < j; ++k) d -= A_[j * n_ + k] * A_[j * n_ + k];
+            if (withSecant && !(d > eps)) return false;
             const double l = std::sqrt(std::max(d, eps));
             A_[j * n_ + j] = l;
             for (size_t i = j + 1; i < n_; ++i) {
@@ -283,6 +294,61 @@ private:
         }
         for (size_t j = 0; j < n_; ++j)
             if (fixed_[j]) step_[j] = 0;
+        return true;
+    }
+
+    // The markers are far from their model positions (RMS 2 cm in a walk), so
+    // Gauss-Newton alone converges only linearly: the Hessian's second-order
+    // term S = sum_i r_i d2r_i/dq2 is not small. It is estimated by the
+    // structured secant update of Dennis, Gay & Welsch (ACM TOMS 7:348, 1981;
+    // NL2SOL) from y# = (J_new - J_old)^T r_new, which S s should equal, and
+    // kept from frame to frame (it changes slowly along a trial).
+    void secantResidualChange() {
+        std::fill(ySharp_.begin(), ySharp_.end(), 0.0);
+        for (size_t a = 0; a < active_.size(); ++a) {
+            const int k = active_[a];
+            const double w = weightTotal_ > 0 ? problem_.weight[k] / weightTotal_ : 0;
+            const std::vector<int>& vars = problem_.markerVariables[k];
+            for (int i = 0; i < 3; ++i) {
+                const double* rowNew = &JTrial_[(3 * a + i) * nc_];
+                const double* rowOld = &J_[(3 * a + i) * nc_];
+                const double e = w * (pTrial_[3 * a + i] - target_[3 * a + i]);
+                for (int j : vars) {
+                    const int c = problem_.freeCoordinate[j];
+                    ySharp_[j] += (rowNew[c] - rowOld[c]) * e;
+                }
+            }
+        }
+    }
+
+    void updateSecant() {
+        double sy = 0, ss = 0, yy = 0;
+        for (size_t j = 0; j < n_; ++j) {
+            y_[j] = g_[j] - gOld_[j];
+            sy += s_[j] * y_[j];
+            ss += s_[j] * s_[j];
+            yy += y_[j] * y_[j];
+        }
+        if (!(sy > 1e-12 * std::sqrt(ss * yy))) return;
+        double sSs = 0, sYs = 0;
+        for (size_t i = 0; i < n_; ++i) {
+            double v = 0;
+            for (size_t j = 0; j < n_; ++j) v += S_[i * n_ + j] * s_[j];
+            Ss_[i] = v;
+            sSs += s_[i] * v;
+            sYs += s_[i] * ySharp_[i];
+        }
+        // NL2SOL's sizing: shrink S when it overestimates the curvature along s.
+        const double tau = sSs > 0 ? std::min(1.0, std::fabs(sYs) / sSs) : 1.0;
+        double vs = 0;
+        for (size_t i = 0; i < n_; ++i) {
+            Ss_[i] *= tau;
+            v_[i] = ySharp_[i] - Ss_[i];
+            vs += v_[i] * s_[i];
+        }
+        for (size_t i = 0; i < n_; ++i)
+            for (size_t j = 0; j < n_; ++j)
+                S_[i * n_ + j] = tau * S_[i * n_ + j] + (v_[i] * y_[j] + y_[i] * v_[j]) / sy - vs * y_[i] * y_[j] / (sy * sy);
     }
 
     const Problem& problem_;
@@ -291,6 +357,8 @@ private:
     std::vector<int> active_, activeModel_;
     double weightTotal_ = 0;
     std::vector<double> target_, p_, J_, H_, A_, g_, step_, taskValue_, trialQ_;
+    std::vector<double> pTrial_, JTrial_;             // at the trial point
+    std::vector<double> S_, gOld_, s_, y_, ySharp_, Ss_, v_;  // the secant term and its update
     std::vector<char> fixed_;
 };
 

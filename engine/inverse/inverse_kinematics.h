@@ -12,8 +12,9 @@
 // their ranges (the Assembler's restrictQ); locked ones are held at their
 // default values. Each frame starts from the previous frame's solution.
 //
-// The solver is a bounded Levenberg-Marquardt (Gauss-Newton with damping and
-// an active set for the ranges) on Simbody's kinematics: marker positions and
+// The solver is a bounded Levenberg-Marquardt (Gauss-Newton with damping, an
+// active set for the ranges and NL2SOL's secant estimate of the second-order
+// term, for residuals of centimetres) on Simbody's kinematics: marker positions and
 // Jacobians from the GeometryWorkspace (system hinge columns), so couplings
 // (followers, driven frames such as delp1990's patella, gait2354's spline knee
 // translations) are exact. Why not the Assembler: see docs/ik.md (it is an
