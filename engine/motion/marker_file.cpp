@@ -1,15 +1,14 @@
 #include "motion/marker_file.h"
 
 #include <algorithm>
-#include <cerrno>
 #include <cmath>
-#include <cstdlib>
 #include <fstream>
 #include <limits>
 #include <map>
 #include <sstream>
 #include <stdexcept>
 
+#include "motion/number_text.h"
 #include "spec/model_error.h"
 
 namespace sinew {
@@ -48,14 +47,6 @@ std::vector<std::string> fields(std::string line) {
 std::vector<std::string> nonEmpty(std::vector<std::string> v) {
     v.erase(std::remove(v.begin(), v.end(), std::string()), v.end());
     return v;
-}
-
-bool parseDouble(const std::string& s, double& v) {
-    if (s.empty()) return false;
-    errno = 0;
-    char* end = nullptr;
-    v = std::strtod(s.c_str(), &end);
-    return end == s.c_str() + s.size() && errno != ERANGE;
 }
 
 std::string formatTime(double t) {
@@ -125,7 +116,7 @@ MarkerTrajectories readMarkerFile(const std::string& path, const DiagnosticPolic
             return fallback;
         }
         double v;
-        if (!parseDouble(it->second, v) || !std::isfinite(v))
+        if (!parseNumberText(it->second, v) || !std::isfinite(v))
             fail(std::string(key) + ": expected a number, got '" + printable(it->second) + "'");
         return v;
     };
@@ -182,9 +173,9 @@ MarkerTrajectories readMarkerFile(const std::string& path, const DiagnosticPolic
             fail("a row of " + std::to_string(row.size()) + " fields, but the header's " + std::to_string(numMarkers) +
                  " markers need " + std::to_string(width) + " (Frame#, Time, X/Y/Z per marker)");
         double frame, t;
-        if (!parseDouble(row[0], frame) || frame != std::floor(frame))
+        if (!parseNumberText(row[0], frame) || frame != std::floor(frame))
             fail("Frame#: expected a whole number, got '" + printable(row[0]) + "'");
-        if (!parseDouble(row[1], t) || !std::isfinite(t))
+        if (!parseNumberText(row[1], t) || !std::isfinite(t))
             fail("Time: expected a finite number, got '" + printable(row[1]) + "'");
         if (!m.time.empty() && !(t > m.time.back()))
             fail("time must increase from frame to frame: " + row[1] + " s after " +
@@ -198,7 +189,7 @@ MarkerTrajectories readMarkerFile(const std::string& path, const DiagnosticPolic
                     missing = true;
                     continue;
                 }
-                if (!parseDouble(s, p[k]) || !std::isfinite(p[k]))
+                if (!parseNumberText(s, p[k]) || !std::isfinite(p[k]))
                     fail("marker '" + m.names[i] + "' " + "XYZ"[k] + ": expected a number, got '" + printable(s) + "'");
                 p[k] *= toMetres;
             }

@@ -1,11 +1,10 @@
 #include "motion/motion_file.h"
 
-#include <cerrno>
 #include <cmath>
-#include <cstdlib>
 #include <fstream>
 #include <set>
 
+#include "motion/number_text.h"
 #include "spec/diagnostics.h"
 #include "spec/model_error.h"
 
@@ -42,14 +41,6 @@ std::vector<std::string> fields(const std::string& line, char separator) {
         if (i > start) out.push_back(line.substr(start, i - start));
     }
     return out;
-}
-
-bool parseDouble(const std::string& s, double& v) {
-    if (s.empty()) return false;
-    errno = 0;
-    char* end = nullptr;
-    v = std::strtod(s.c_str(), &end);
-    return end == s.c_str() + s.size() && errno != ERANGE;
 }
 
 }  // namespace
@@ -128,7 +119,7 @@ MotionTable readMotionFile(const std::string& path, const DiagnosticPolicy& diag
         row.reserve(labels.size() - 1);
         for (size_t j = 0; j < values.size(); ++j) {
             double v;
-            if (!parseDouble(values[j], v) || !std::isfinite(v))
+            if (!parseNumberText(values[j], v) || !std::isfinite(v))
                 fail("column '" + labels[j] + "': expected a finite number, got '" + values[j] + "'");
             if (j == timeColumn) {
                 if (!m.time.empty() && v < m.time.back())
