@@ -93,6 +93,9 @@ public:
             if (largest == 0) break;  // at a bounded minimum
             ++iterations;
             const double fTrial = evaluate(trialQ, pTrial_, JTrial_);
+            // Rounding: f is known to about 1e-16 f, so changes below 1e-13 f
+            // say nothing about the step; the frame is solved.
+            const bool resolved = std::fabs(f - fTrial) <= 1e-13 * f;
             if (fTrial <= f) {
                 for (size_t j = 0; j < n_; ++j)
                     s_[j] = trialQ[problem_.freeCoordinate[j]] - q[problem_.freeCoordinate[j]];
@@ -105,12 +108,12 @@ public:
                 assembleNormalEquations(q);
                 updateSecant();
                 mu = std::max(mu * 0.1, 1e-12);
-                if (largest < tolerance) break;
+                if (largest < tolerance || resolved) break;
             } else {
                 // Levenberg-Marquardt: a shorter, more gradient-like step from
                 // the same model. Below the tolerance a rejected step is
                 // rounding: the frame is solved.
-                if (largest < tolerance) break;
+                if (largest < tolerance || resolved) break;
                 mu *= 10;
                 if (mu > 1e12) break;
             }
@@ -530,12 +533,20 @@ InverseKinematicsResult solveInverseKinematics(const Model& model, const MarkerT
         [&](size_t begin, size_t endBlock, std::atomic<size_t>& done) {
             FrameSolver solver(model, pb);
             std::vector<double> q = pb.initialPose;
+            const size_t blockStart = begin;
             if (begin == 0) {
                 q = r.poses[0];
                 ++begin;
                 ++done;
             }
             for (size_t i = begin; i < endBlock; ++i) {
+                // The start: the previous frame's pose carried on at its
+                // velocity (the two frames before), inside the ranges.
+                if (i >= blockStart + 2 && options.extrapolate)
+                    for (size_t j = 0; j < pb.freeCoordinate.size(); ++j) {
+                        const int c = pb.freeCoordinate[j];
+                        q[c] = std::clamp(2 * r.poses[i - 1][c] - r.poses[i - 2][c], pb.lower[j], pb.upper[j]);
+                    }
                 r.iterations[i] = solver.solve(trial, first + i, q, options.tolerance, options.maxIterations);
                 r.poses[i] = q;
                 solver.errors(r.totalSquaredError[i], r.rmsError[i], r.maxError[i], r.worstMarker[i]);

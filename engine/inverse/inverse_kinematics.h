@@ -10,7 +10,8 @@
 // observations), and the second sum holds the coordinate tasks (OpenSim's
 // IKCoordinateTask as Simbody's QValue goal). Clamped coordinates stay in
 // their ranges (the Assembler's restrictQ); locked ones are held at their
-// default values. Each frame starts from the previous frame's solution.
+// default values. Each frame starts from the previous frame's solution
+// (carried on at the velocity of the two before: extrapolate).
 //
 // The solver is a bounded Levenberg-Marquardt (Gauss-Newton with damping, an
 // active set for the ranges and NL2SOL's secant estimate of the second-order
@@ -23,7 +24,8 @@
 // Frames are solved in contiguous blocks on `threads` threads; each block's
 // first frame starts from the model's default pose (as OpenSim's first frame
 // does), the rest from the frame before. Blocks converge to the same minimum
-// to the solver's tolerance (1e-9 rad or m per coordinate), not bit for bit.
+// to what the objective resolves (1e-8 rad on a real walk, where f is flat to
+// rounding over that distance along its least determined direction), not bit for bit.
 #pragma once
 
 #include <functional>
@@ -78,6 +80,9 @@ struct InverseKinematicsOptions {
     /// its objective) is looser; the default here is a tight exact minimum.
     double tolerance = 1e-9;
     int maxIterations = 200;
+    /// Start each frame from the previous one carried on at its velocity
+    /// (2 q[i-1] - q[i-2]); false: from the previous frame, as OpenSim.
+    bool extrapolate = true;
     /// Threads for the blocks of frames (<= 0: all cores).
     int threads = 1;
     /// Called about ten times a second with frames done and total.
