@@ -1,6 +1,7 @@
 // Inverse kinematics of OpenSim's gait2354 walking trial (subject01_walk1.trc
 // with subject01_Setup_IK.xml on subject01_simbody.osim, 73 frames), reported
-// as frames per second (`frames_per_s`):
+// as frames per second (`frames_per_s`; per CPU second on one thread, per wall
+// second on all cores):
 // - IK/walk1/threads:N: solveInverseKinematics, Sinew's bounded
 //   Levenberg-Marquardt on Simbody's kinematics, on N threads (0: all cores);
 // - IK/walk1_assembler: the same fit with Simbody's Assembler and its Markers
@@ -71,7 +72,17 @@ void BM_IK(benchmark::State& state) {
     state.counters["frames_per_s"] =
         benchmark::Counter(static_cast<double>(frames), benchmark::Counter::kIsIterationInvariantRate);
 }
-BENCHMARK(BM_IK)->Name("IK/walk1")->ArgName("threads")->Arg(1)->Arg(0)->Unit(benchmark::kMillisecond)->UseRealTime();
+// One thread: the rate per CPU second of the process (this machine is shared,
+// so wall time drifts with the load); all cores: per wall second, which is
+// what they buy.
+BENCHMARK(BM_IK)->Name("IK/walk1")->ArgName("threads")->Arg(1)->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime();
+BENCHMARK(BM_IK)
+    ->Name("IK/walk1")
+    ->ArgName("threads")
+    ->Arg(0)
+    ->Unit(benchmark::kMillisecond)
+    ->MeasureProcessCPUTime()
+    ->UseRealTime();
 
 void BM_IKAssembler(benchmark::State& state) {
     const Trial* t = trial();
@@ -136,6 +147,6 @@ void BM_IKAssembler(benchmark::State& state) {
     state.counters["frames_per_s"] =
         benchmark::Counter(static_cast<double>(frames), benchmark::Counter::kIsIterationInvariantRate);
 }
-BENCHMARK(BM_IKAssembler)->Name("IK/walk1_assembler")->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_IKAssembler)->Name("IK/walk1_assembler")->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime();
 
 }  // namespace
