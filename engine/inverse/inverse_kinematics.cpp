@@ -365,6 +365,12 @@ private:
     std::vector<char> fixed_;
 };
 
+std::string number(double v) {
+    std::ostringstream o;
+    o << v;
+    return o.str();
+}
+
 std::string segmentOfCoordinate(const Model& model, int c) {
     const ModelCoordinate& mc = model.coordinates()[c];
     for (const JointSpec& j : model.spec().joints)
@@ -406,8 +412,7 @@ Problem setUp(const Model& model, const MarkerTrajectories& trial, const Inverse
         for (const IKMarkerWeight& mw : options.markerWeights) {
             const std::string element = "marker task '" + mw.marker + "'";
             if (!(mw.weight >= 0) || !std::isfinite(mw.weight))
-                throw ModelError(mw.where, element, "the weight must be a finite number >= 0, got " +
-                                                        std::to_string(mw.weight));
+                throw ModelError(mw.where, element, "the weight must be a finite number >= 0, got " + number(mw.weight));
             const int m = modelMarkerIndex(mw.marker);
             if (m < 0) {
                 diagnostics.warning(mw.where, element, "the model has no marker of this name; the task is ignored");
@@ -523,7 +528,7 @@ InverseKinematicsResult solveInverseKinematics(const Model& model, const MarkerT
                                 "the tracked markers and coordinate tasks do not determine it (too few markers on "
                                 "segment '" + segment + "' and the segments it carries); it keeps its value from the "
                                 "frame before (the default, " +
-                                    std::to_string(toDisplayUnits(mc.motion, mc.defaultValue)) + " " +
+                                    number(toDisplayUnits(mc.motion, mc.defaultValue)) + " " +
                                     displayUnit(mc.motion) + ", in the first frame)");
         }
     }
