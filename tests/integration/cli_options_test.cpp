@@ -95,6 +95,7 @@ TEST(CliOptions, CompoundValuesRefuseNonFiniteNumbers) {
         {"simulate", "--excite", "all=0.3", {"all=nan", "soleus_r=inf"}},
         {"simulate", "--set", "knee_angle_r=-20", {"knee_angle_r=nan"}},
         {"simulate", "--speed", "knee_angle_r=1", {"knee_angle_r=1e999"}},
+        {"ik", "--weight", "R.Heel=5", {"R.Heel=nan", "R.Heel=inf"}},
     };
     for (const Case& c : cases) {
         std::string message;
