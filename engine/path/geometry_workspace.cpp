@@ -51,6 +51,7 @@ struct GeometryWorkspace::Impl {
         SimTK::MobilizedBodyIndex body;
         int drivenFrame = -1;
         Vec3 p_S;  // in the segment's frame
+        bool known = true;  // its segment is in the model
     };
     std::vector<MarkerPlacement> markers;
     size_t numMuscles;  // for the index checks, without a division per call
@@ -88,11 +89,15 @@ struct GeometryWorkspace::Impl {
             if (mk.segment == "ground") {
                 mp.body = SimTK::GroundIndex;
             } else {
+                // A marker on an unknown segment (validation's to refuse) is
+                // refused when asked for, not here: the rest of the workspace works.
                 const auto it = m.segments.find(mk.segment);
-                if (it == m.segments.end())
-                    throw std::invalid_argument("marker '" + mk.name + "': no segment '" + mk.segment + "' in the model");
-                mp.body = it->second.body;
-                mp.drivenFrame = it->second.drivenFrame;
+                if (it == m.segments.end()) {
+                    mp.known = false;
+                } else {
+                    mp.body = it->second.body;
+                    mp.drivenFrame = it->second.drivenFrame;
+                }
             }
             mp.p_S = Vec3(mk.location[0], mk.location[1], mk.location[2]);
             markers.push_back(mp);
@@ -106,6 +111,9 @@ struct GeometryWorkspace::Impl {
     // stationJacobian). J points at the marker's 3 rows of nc values, zeroed.
     Vec3 markerPoint(int marker, double* J) const {
         const MarkerPlacement& mp = markers[marker];
+        if (!mp.known)
+            throw std::invalid_argument("marker '" + m.spec.markers[marker].name + "': no segment '" +
+                                        m.spec.markers[marker].segment + "' in the model");
         Mat33 R = R_GB[mp.body];
         Vec3 p_GS = p_GB[mp.body];
         const DrivenPose* dp = nullptr;
