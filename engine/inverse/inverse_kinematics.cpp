@@ -562,21 +562,6 @@ InverseKinematicsResult solveInverseKinematics(const Model& model, const MarkerT
     return r;
 }
 
-Table coordinatesTable(const Model& model, const std::vector<double>& time,
-                       const std::vector<std::vector<double>>& poses) {
-    Table t;
-    t.addNumberColumn("time", "s");
-    for (const ModelCoordinate& c : model.coordinates())
-        t.addNumberColumn(c.name, c.motion == MotionType::Rotational ? "rad" : "m");
-    const size_t nc = model.coordinates().size();
-    for (size_t i = 0; i < time.size(); ++i) {
-        const size_t row = t.appendRows();
-        t.set(row, 0, time[i]);
-        for (size_t c = 0; c < nc && c < poses[i].size(); ++c) t.set(row, c + 1, poses[i][c]);
-    }
-    return t;
-}
-
 Table markerErrorTable(const InverseKinematicsResult& result) {
     Table t;
     t.addNumberColumn("time", "s");
@@ -597,7 +582,13 @@ Table markerErrorTable(const InverseKinematicsResult& result) {
 
 void writeMotionFile(const Model& model, const std::vector<double>& time,
                      const std::vector<std::vector<double>>& poses, const std::string& path) {
-    writeStorageFile(coordinatesTable(model, time, poses), path, "Coordinates");
+    std::vector<std::string> names;
+    std::vector<bool> rotational;
+    for (const ModelCoordinate& c : model.coordinates()) {
+        names.push_back(c.name);
+        rotational.push_back(c.motion == MotionType::Rotational);
+    }
+    writeMotionFile(path, names, rotational, time, poses);
 }
 
 }  // namespace sinew

@@ -112,19 +112,14 @@ InverseKinematicsResult solveInverseKinematics(const Model& model, const MarkerT
                                                const InverseKinematicsOptions& options = {},
                                                const DiagnosticPolicy& diagnostics = {});
 
-/// The poses as OpenSim's coordinates table: `time` (s), then one column per
-/// independent coordinate with its unit (rad or m), for writeStorageFile
-/// (table/storage_file.h), which writes a .mot in degrees.
-Table coordinatesTable(const Model& model, const std::vector<double>& time,
-                       const std::vector<std::vector<double>>& poses);
-
 /// The marker errors as OpenSim's `_ik_marker_errors.sto`: time,
 /// total_squared_error, marker_error_RMS, marker_error_max, then a text column
 /// worst_marker.
 Table markerErrorTable(const InverseKinematicsResult& result);
 
 /// Writes a motion of the model (OpenSim .mot, degrees for rotations, metres)
-/// atomically: coordinatesTable then writeStorageFile with the name "Coordinates".
+/// atomically: its independent coordinates, with table/storage_file.h's
+/// writeMotionFile (which takes names and values without a Model).
 void writeMotionFile(const Model& model, const std::vector<double>& time,
                      const std::vector<std::vector<double>>& poses, const std::string& path);
 

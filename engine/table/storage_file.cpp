@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <ostream>
+#include <stdexcept>
 #include <vector>
 
 #include "util/atomic_file.h"
@@ -36,6 +37,26 @@ void writeStorageFile(const Table& table, const std::string& path, const std::st
             out << '\n';
         }
     });
+}
+
+void writeMotionFile(const std::string& path, const std::vector<std::string>& coordinates,
+                     const std::vector<bool>& rotational, const std::vector<double>& time,
+                     const std::vector<std::vector<double>>& values) {
+    if (rotational.size() != coordinates.size() || values.size() != time.size())
+        throw std::invalid_argument("writeMotionFile: one rotational flag per coordinate and one row per time");
+    Table t;
+    t.addNumberColumn("time", "s");
+    for (size_t j = 0; j < coordinates.size(); ++j) t.addNumberColumn(coordinates[j], rotational[j] ? "rad" : "m");
+    for (size_t i = 0; i < time.size(); ++i) {
+        if (values[i].size() != coordinates.size())
+            throw std::invalid_argument("writeMotionFile: row " + std::to_string(i) + " has " +
+                                        std::to_string(values[i].size()) + " values for " +
+                                        std::to_string(coordinates.size()) + " coordinates");
+        const size_t row = t.appendRows();
+        t.set(row, 0, time[i]);
+        for (size_t j = 0; j < coordinates.size(); ++j) t.set(row, j + 1, values[i][j]);
+    }
+    writeStorageFile(t, path, "Coordinates");
 }
 
 }  // namespace sinew

@@ -5,6 +5,7 @@
 
 #include <functional>
 #include <string>
+#include <vector>
 
 #include "table/table.h"
 
@@ -15,5 +16,14 @@ namespace sinew {
 /// from radians to degrees; the header then says inDegrees=yes.
 void writeStorageFile(const Table& table, const std::string& path, const std::string& name,
                       const std::function<bool(size_t column)>& isAngle = {});
+
+/// Writes a motion atomically as OpenSim's coordinates file (.mot, named
+/// "Coordinates", as its IK and Scale tools write them): `time` (s), then one
+/// column per coordinate, values[i][j] of coordinates[j] at time[i] (rad or m);
+/// the `rotational` columns are written in degrees (inDegrees=yes).
+/// @throws std::invalid_argument unless every row has one value per coordinate.
+void writeMotionFile(const std::string& path, const std::vector<std::string>& coordinates,
+                     const std::vector<bool>& rotational, const std::vector<double>& time,
+                     const std::vector<std::vector<double>>& values);
 
 }  // namespace sinew

@@ -11,9 +11,12 @@
 #include "inverse/inverse_kinematics.h"
 #include "model/model.h"
 #include "motion/marker_file.h"
+#include "motion/motion_file.h"
 #include "muscle/workspace.h"
 #include "plugin/registry.h"
 #include "spec/model_error.h"
+#include "table/storage_file.h"
+#include "support/command.h"
 #include "support/plugins.h"
 
 namespace sinew::test {
@@ -122,6 +125,24 @@ TEST(InverseKinematics, Gait2354KnownPosesRecoveredOnAnyThreadCount) {
     options.threads = 3;
     EXPECT_LT(largestDifference(one.poses, solveInverseKinematics(model, trial, options, DiagnosticPolicy::quiet()).poses),
               1e-9);
+}
+
+TEST(InverseKinematics, MotionFileInDegreesReadsBack) {
+    const Model model(withMarkers(delp1990Spec()));
+    const auto poses = walk(model, 4, 2);
+    const std::vector<double> time = {0, 0.01, 0.02, 0.03};
+    const std::string path = tempDir() + "/ik.mot";
+    writeMotionFile(model, time, poses, path);
+    const MotionTable m = readMotionFile(path);
+    ASSERT_TRUE(m.inDegrees);
+    ASSERT_EQ(m.labels.size(), model.coordinates().size());
+    for (size_t j = 0; j < m.labels.size(); ++j) {
+        const int c = model.findCoordinate(m.labels[j]);
+        ASSERT_EQ(c, static_cast<int>(j));
+        const double k = model.coordinates()[c].motion == MotionType::Rotational ? M_PI / 180 : 1;
+        for (size_t i = 0; i < time.size(); ++i) EXPECT_NEAR(m.rows[i][j] * k, poses[i][c], 1e-15);
+    }
+    EXPECT_THROW(writeMotionFile(path, {"a"}, {true}, {0}, {{1, 2}}), std::invalid_argument);
 }
 
 TEST(InverseKinematics, MissingMarkersAreSkipped) {

@@ -161,6 +161,25 @@ TEST(opensim_ik, SetupErrorsAndWarningsNamed) {
     EXPECT_EQ(s.coordinateTasks[0].valueType, IKCoordinateTask::ValueType::ManualValue);
     EXPECT_EQ(s.coordinateTasks[0].value, 0.5);
 
+    // The 2.x IKTool kept the trial in an IKTrialSet, and said from_file as a flag.
+    const std::string old = write("old.xml",
+                                  "<OpenSimDocument Version=\"20302\">\n<InverseKinematicsTool name=\"o\">\n"
+                                  "<IKTaskSet><objects>\n"
+                                  "<IKCoordinateTask name=\"q\"><apply>true</apply><weight>3</weight>"
+                                  "<from_file>true</from_file></IKCoordinateTask>\n</objects></IKTaskSet>\n"
+                                  "<IKTrialSet><objects><IKTrial name=\"walk\">\n"
+                                  "<marker_file>walk.trc</marker_file><coordinate_file>q.mot</coordinate_file>\n"
+                                  "<time_range>0.5 1.5</time_range><output_motion_file>out.mot</output_motion_file>\n"
+                                  "</IKTrial></objects></IKTrialSet>\n</InverseKinematicsTool>\n</OpenSimDocument>\n");
+    const InverseKinematicsSetup o = readInverseKinematicsSetup(old);
+    EXPECT_EQ(o.markerFile, dir + "/walk.trc");
+    EXPECT_EQ(o.coordinateFile, dir + "/q.mot");
+    EXPECT_EQ(o.outputMotionFile, dir + "/out.mot");
+    EXPECT_EQ(o.endTime, 1.5);
+    EXPECT_FALSE(o.hasMarkerTasks);
+    ASSERT_EQ(o.coordinateTasks.size(), 1u);
+    EXPECT_EQ(o.coordinateTasks[0].valueType, IKCoordinateTask::ValueType::FromFile);
+
     const std::string bad = write("bad.xml",
                                   "<OpenSimDocument Version=\"30000\">\n<InverseKinematicsTool>\n"
                                   "<time_range>2 1</time_range>\n<IKTaskSet><objects>\n"
