@@ -11,14 +11,15 @@ set(SINEW_FLOOR_TABLE
   "1 util spec"
   "1 math spec"
   "2 table util"
-  "2 motion spec"
-  "3 model math"
+  "2 motion math"
+  "3 model math motion"
   "4 path model"
   "5 muscle path"
   "6 plugin muscle"
   "7 assembly plugin"
   "8 analysis assembly table"
   "8 simulation assembly table"
+  "8 inverse assembly table"
   "9 surgery plugin")
 
 set(floors_dir ${CMAKE_CURRENT_BINARY_DIR}/floors)

@@ -1,5 +1,7 @@
 #include "model/dynamics_elements.h"
 
+#include "model/applied_loads.h"
+
 #include <cmath>
 
 #include "model/function_adapter.h"
@@ -98,6 +100,7 @@ void addDynamicsElements(Skeleton& m, const ModelOptions& options) {
     refuseMasslessMovingSubtrees(spec);
     SimTK::Force::Gravity(m.forces, m.matter, SimTK::Vec3(spec.gravity[0], spec.gravity[1], spec.gravity[2]));
     SimTK::Force::Custom(m.forces, new PassiveJointForce(m));
+    if (options.externalLoads) addExternalLoadsForce(m, options.externalLoads);
 
     // Prescribed coordinates, and locked ones (held at their default value
     // unless prescribed): a Motion where a mobilizer is driven whole (exact:

@@ -32,6 +32,7 @@ struct ModelCoordinate {
     std::string joint;
 };
 
+class ExternalLoads;
 class MuscleModel;
 class MuscleModelFactory;
 
@@ -63,6 +64,9 @@ struct ModelOptions {
     /// Independent coordinates driven as q(t) (rad or m), by name, with dynamics
     /// (locked coordinates are held at their defaults in any case).
     std::map<std::string, std::shared_ptr<const ScalarFunction>> prescribed;
+    /// With dynamics: external loads applied over time (motion/external_loads.h,
+    /// model/applied_loads.h). Null: none. A body the model lacks is a ModelError.
+    std::shared_ptr<const ExternalLoads> externalLoads;
     /// Where muscle models come from, with muscleForces. Empty: the plugin
     /// registry's muscle models (PluginRegistry::muscleModel; the plugins must be
     /// loaded), chosen by the Model constructor, never by the builder steps.

@@ -466,6 +466,7 @@ ModelOptions simulationModelOptions(const SimulationOptions& o) {
     mo.rigidTendon = o.rigidTendon;
     mo.rigidTendonBelowRatio = o.rigidTendonBelowRatio;
     mo.prescribed = o.prescribed;
+    mo.externalLoads = o.externalLoads;
     return mo;
 }
 

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "math/scalar_function.h"
+#include "motion/external_loads.h"
 #include "model/model.h"
 #include "spec/model_spec.h"
 #include "table/table.h"
@@ -58,6 +59,10 @@ struct SimulationOptions {
     /// others at their defaults and at rest. Locked coordinates stay at their
     /// default value and take neither (ModelError).
     std::map<std::string, double> initialValues, initialSpeeds;
+    /// External loads applied over time at the simulated time (OpenSim's
+    /// ExternalLoads: motion/external_loads.h); null: none. Build-time, as
+    /// the prescriptions (simulationModelOptions).
+    std::shared_ptr<const ExternalLoads> externalLoads;
     /// s; the run stops (as a failure) beyond it. Checked after every chunk of
     /// integrator steps, chunks sized to take about 1/100 of it (at most 200
     /// steps), and the rows are recorded inside the limit: a run overruns it

@@ -9,3 +9,14 @@ sinew_add_plugin(osim
   osim_muscles.cpp
   xml_values.cpp)
 target_link_libraries(sinew_plugin_osim PRIVATE tinyxml2::tinyxml2)
+
+# The readers of OpenSim setup files the command line calls directly
+# (readExternalLoads in engine/motion/external_loads.h, readInverseDynamicsSetup
+# in engine/inverse/inverse_dynamics.h).
+add_library(sinew_osim_setup STATIC
+  setup/setup_xml.cpp
+  setup/external_loads_reader.cpp
+  setup/inverse_dynamics_setup_reader.cpp
+  xml_values.cpp)
+target_include_directories(sinew_osim_setup PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(sinew_osim_setup PUBLIC sinew_engine PRIVATE tinyxml2::tinyxml2)

@@ -11,6 +11,7 @@ void addCommands(CLI::App& app, std::function<int()>& run) {
     addConvertCommand(app, run);
     addSimulateCommand(app, run);
     addAnalyzeCommand(app, run);
+    addIdCommand(app, run);
     addServeCommand(app, run);
 }
 

@@ -12,6 +12,7 @@
 #include <stdexcept>
 
 #include "common.h"
+#include "motion/external_loads.h"
 #include "motion/motion_file.h"
 #include "simulation/excitation.h"
 #include "simulation/simulation.h"
@@ -23,7 +24,7 @@ namespace sinew {
 
 namespace {
 struct SimulateOptions {
-    std::string model, out, excitationFile, prescribe, integrator = "rk-merson";
+    std::string model, out, excitationFile, prescribe, externalLoads, integrator = "rk-merson";
     double duration = 0.0, accuracy = 1e-4, reportInterval = 0.01, maxWallTime = 600.0, rigidBelow = 1.0;
     std::vector<std::string> excite, set, speed;
     bool rigidTendon = false;
@@ -222,6 +223,9 @@ int runSimulate(const SimulateOptions& o) {
     addExcitations(kinematics, o.excite, options);
     std::vector<std::string> ignored;
     if (!o.prescribe.empty()) ignored = readPrescription(kinematics, o.prescribe, o.duration, options);
+    if (!o.externalLoads.empty())
+        options.externalLoads =
+            std::make_shared<const ExternalLoads>(readExternalLoads(o.externalLoads, commandDiagnostics()));
     options.initialValues = coordinateValues(kinematics, o.set, "--set");
     options.initialSpeeds = coordinateValues(kinematics, o.speed, "--speed");
     for (const auto& [name, v] : options.initialValues)
@@ -237,7 +241,7 @@ int runSimulate(const SimulateOptions& o) {
     const bool folderExists = ::stat(o.out.c_str(), &st) == 0;
     if (folderExists && !S_ISDIR(st.st_mode))
         throw ModelError(kCommandLine, "--out", "'" + o.out + "' exists and is not a folder");
-    const std::vector<std::string> inputs = {resolveModelPath(o.model), o.excitationFile, o.prescribe};
+    const std::vector<std::string> inputs = {resolveModelPath(o.model), o.excitationFile, o.prescribe, o.externalLoads};
     checkOutputPaths(folderExists ? files : std::vector<std::string>{o.out}, inputs);
     if (!ignored.empty()) {
         std::string list;
@@ -311,6 +315,9 @@ void addSimulateCommand(CLI::App& app, std::function<int()>& run) {
                                                          "and one column per muscle (linear interpolation)")
         ->type_name("FILE");
     cmd->add_option("--prescribe", o->prescribe, "motion file whose coordinates are prescribed")->type_name("FILE");
+    cmd->add_option("--external-loads", o->externalLoads,
+                    "OpenSim ExternalLoads .xml: forces and torques on bodies over time (its datafile beside it)")
+        ->type_name("FILE");
     cmd->add_option("--set", o->set, "COORD=VALUE initial value")->check(finiteNumbersIn())->type_name("COORD=VALUE");
     cmd->add_option("--speed", o->speed, "COORD=VALUE initial speed")->check(finiteNumbersIn())->type_name("COORD=VALUE");
     cmd->add_option("--integrator", o->integrator, std::string("one of ") + integratorNames())->type_name("NAME");
