@@ -134,7 +134,11 @@ NaturalSpline::NaturalSpline(int degree, std::vector<double> x, std::vector<doub
         addPiece(unknown(n - 1, r - m + 1), n - 2, w1, 1.0);
         // Inner knots: s^(r) H^r from the left piece equals that from the right.
         for (int i = 1; i + 1 < n; ++i) {
-            const double left = std::pow(H / h_[i - 1], r), right = std::pow(H / h_[i], r);
+            double left = 1.0, right = 1.0;
+            for (int p = 0; p < r; ++p) {
+                left *= H / h_[i - 1];
+                right *= H / h_[i];
+            }
             addPiece(unknown(i, r - m + 1), i - 1, w1, left);
             addPiece(unknown(i, r - m + 1), i, w0, -right);
         }
@@ -144,10 +148,10 @@ NaturalSpline::NaturalSpline(int degree, std::vector<double> x, std::vector<doub
     // The pieces' coefficients, and the derivatives at the ends for the
     // polynomial continuation outside.
     const auto scaled = [&](int knot, int l) { return l == 0 ? y[knot] : rhs[unknown(knot, l)]; };
+    std::vector<double> dL(m), dR(m);
     for (int i = 0; i + 1 < n; ++i) {
         const double rho = h_[i] / H;
         double* b = &coef_[static_cast<size_t>(i * order)];
-        std::vector<double> dL(m), dR(m);
         double rhoL = 1.0;
         for (int l = 0; l < m; ++l, rhoL *= rho) {
             dL[l] = scaled(i, l) * rhoL;
@@ -185,8 +189,14 @@ double NaturalSpline::derivative(double x, int order) const {
     const double h = h_[i], t = (x - x_[i]) / h;
     const double* b = &coef_[static_cast<size_t>(i * 2 * m)];
     double v = 0.0;
+    if (order == 0) {
+        for (int k = degree; k >= 0; --k) v = v * t + b[k];
+        return v;
+    }
+    double hn = 1.0;
+    for (int k = 0; k < order; ++k) hn *= h;
     for (int k = degree; k >= order; --k) v = v * t + b[k] * falling(k, order);
-    return v / std::pow(h, order);
+    return v / hn;
 }
 
 }  // namespace sinew

@@ -81,6 +81,19 @@ TEST(opensim_inverse_dynamics, Subject01WalkMatchesOpenSim) {
     }
     std::printf("subject01 walk, %zu frames: worst %.3g%% of range (%s)\n", want.rows.size(), worstPercent,
                 worstName.c_str());
+
+    // OpenSim 4.6 run on the same files here (OpenSim46/): the same numbers, to the 8 decimals it prints.
+    const MotionTable os46 = readMotionFile(dir + "/OpenSim46/inverse_dynamics_from_OutputReference_ik.sto");
+    ASSERT_EQ(os46.rows.size(), got.numRows());
+    double worst46 = 0;
+    for (size_t j = 0; j < os46.labels.size(); ++j) {
+        const int c = got.findColumn(os46.labels[j]);
+        ASSERT_GE(c, 0) << os46.labels[j];
+        for (size_t i = 0; i < os46.rows.size(); ++i)
+            worst46 = std::max(worst46, std::abs(got.number(i, c) - os46.rows[i][j]));
+    }
+    std::printf("against OpenSim 4.6 on the same motion: worst %.3g (N m or N)\n", worst46);
+    EXPECT_LT(worst46, 1e-6);
 }
 
 }  // namespace
