@@ -21,6 +21,7 @@
 #include "motion/external_loads.h"
 #include "simulation/simulation.h"
 #include "support/plugins.h"
+#include "support/sine_function.h"
 
 namespace sinew::test {
 namespace {
@@ -30,20 +31,6 @@ double cell(const Table& t, size_t row, const std::string& column) {
     if (c < 0) throw std::runtime_error("no column '" + column + "'");
     return t.number(row, c);
 }
-
-// q(t) = mean + amplitude sin(2 pi hz t + phase), with its derivatives.
-class Sine final : public ScalarFunction {
-public:
-    Sine(double mean, double amplitude, double hz, double phase)
-        : mean_(mean), amplitude_(amplitude), w_(2 * M_PI * hz), phase_(phase) {}
-    double value(double t) const override { return mean_ + amplitude_ * std::sin(w_ * t + phase_); }
-    double derivative(double t, int order) const override {
-        return amplitude_ * std::pow(w_, order) * std::sin(w_ * t + phase_ + order * M_PI / 2);
-    }
-
-private:
-    double mean_, amplitude_, w_, phase_;
-};
 
 TEST(InverseDynamicsSignals, QuinticSplineGivesASinesSpeedAndAcceleration) {
     // 60 Hz samples of a 1 Hz sine over 2 s (a gait trial's rate and content).

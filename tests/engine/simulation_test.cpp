@@ -33,6 +33,7 @@
 #include "simulation/excitation.h"
 #include "simulation/simulation.h"
 #include "support/plugins.h"
+#include "support/sine_function.h"
 
 namespace sinew::test {
 namespace {
@@ -53,20 +54,6 @@ std::vector<double> poseOfRow(const Model& model, const Table& states, size_t ro
     for (const auto& c : model.coordinates()) q.push_back(cell(states, row, c.name));
     return q;
 }
-
-// q(t) = mean + amplitude sin(2 pi hz t + phase), with its derivatives.
-class Sine final : public ScalarFunction {
-public:
-    Sine(double mean, double amplitude, double hz, double phase)
-        : mean_(mean), amplitude_(amplitude), w_(2 * M_PI * hz), phase_(phase) {}
-    double value(double t) const override { return mean_ + amplitude_ * std::sin(w_ * t + phase_); }
-    double derivative(double t, int order) const override {
-        return amplitude_ * std::pow(w_, order) * std::sin(w_ * t + phase_ + order * M_PI / 2);
-    }
-
-private:
-    double mean_, amplitude_, w_, phase_;
-};
 
 // ---------------------------------------------------------------------------
 // 1. Passive leg: delp1990 without muscles, every coordinate but the hip

@@ -26,30 +26,41 @@ bool present(const std::string& path) {
     return ::stat(path.c_str(), &st) == 0;
 }
 
-InverseDynamicsOptions optionsOf(const InverseDynamicsSetup& setup) {
-    InverseDynamicsOptions o;
-    o.lowpassCutoff = setup.lowpassCutoff;
-    o.startTime = setup.startTime;
-    o.endTime = setup.endTime;
-    return o;
+const std::string kSetup = kPipeline + "/subject01_Setup_InverseDynamics.xml";
+const std::string kMotion = kPipeline + "/OutputReference/subject01_walk1_ik.mot";
+
+// Everything an inverse dynamics reads, read and built.
+struct Inputs {
+    InverseDynamicsSetup setup = readInverseDynamicsSetup(kSetup);
+    Model model{withoutMuscles(readModelFile(setup.modelFile))};
+    MotionTable motion = readMotionFile(kMotion);
+    InverseDynamicsOptions options = optionsOf(setup);
+
+    static InverseDynamicsOptions optionsOf(const InverseDynamicsSetup& setup) {
+        InverseDynamicsOptions o;
+        o.lowpassCutoff = setup.lowpassCutoff;
+        o.startTime = setup.startTime;
+        o.endTime = setup.endTime;
+        o.externalLoads = std::make_shared<const ExternalLoads>(readExternalLoads(setup.externalLoadsFile));
+        return o;
+    }
+};
+
+bool ready(benchmark::State& state) {
+    if (!present(kSetup) || !present(kMotion)) {
+        state.SkipWithError("reference data absent");
+        return false;
+    }
+    PluginRegistry::instance().loadFrom({SINEW_PLUGIN_DIR});
+    return true;
 }
 
 void BM_InverseDynamicsWhole(benchmark::State& state) {
-    const std::string setupFile = kPipeline + "/subject01_Setup_InverseDynamics.xml";
-    const std::string motionFile = kPipeline + "/OutputReference/subject01_walk1_ik.mot";
-    if (!present(setupFile) || !present(motionFile)) {
-        state.SkipWithError("reference data absent");
-        return;
-    }
-    PluginRegistry::instance().loadFrom({SINEW_PLUGIN_DIR});
+    if (!ready(state)) return;
     size_t frames = 0;
     for (auto _ : state) {
-        const InverseDynamicsSetup setup = readInverseDynamicsSetup(setupFile);
-        const Model model(withoutMuscles(readModelFile(setup.modelFile)));
-        const MotionTable motion = readMotionFile(motionFile);
-        InverseDynamicsOptions o = optionsOf(setup);
-        o.externalLoads = std::make_shared<const ExternalLoads>(readExternalLoads(setup.externalLoadsFile));
-        const Table t = inverseDynamics(model, motion, o);
+        const Inputs in;
+        const Table t = inverseDynamics(in.model, in.motion, in.options);
         frames = t.numRows();
         benchmark::DoNotOptimize(t.number(0, 1));
     }
@@ -58,19 +69,9 @@ void BM_InverseDynamicsWhole(benchmark::State& state) {
 BENCHMARK(BM_InverseDynamicsWhole)->Name("InverseDynamics/subject01_walk_with_startup")->Unit(benchmark::kMillisecond);
 
 void BM_InverseDynamicsOnly(benchmark::State& state) {
-    const std::string setupFile = kPipeline + "/subject01_Setup_InverseDynamics.xml";
-    const std::string motionFile = kPipeline + "/OutputReference/subject01_walk1_ik.mot";
-    if (!present(setupFile) || !present(motionFile)) {
-        state.SkipWithError("reference data absent");
-        return;
-    }
-    PluginRegistry::instance().loadFrom({SINEW_PLUGIN_DIR});
-    const InverseDynamicsSetup setup = readInverseDynamicsSetup(setupFile);
-    const Model model(withoutMuscles(readModelFile(setup.modelFile)));
-    const MotionTable motion = readMotionFile(motionFile);
-    InverseDynamicsOptions o = optionsOf(setup);
-    o.externalLoads = std::make_shared<const ExternalLoads>(readExternalLoads(setup.externalLoadsFile));
-    for (auto _ : state) benchmark::DoNotOptimize(inverseDynamics(model, motion, o).number(0, 1));
+    if (!ready(state)) return;
+    const Inputs in;
+    for (auto _ : state) benchmark::DoNotOptimize(inverseDynamics(in.model, in.motion, in.options).number(0, 1));
 }
 BENCHMARK(BM_InverseDynamicsOnly)->Name("InverseDynamics/subject01_walk_no_startup")->Unit(benchmark::kMillisecond);
 
