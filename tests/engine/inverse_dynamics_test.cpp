@@ -8,7 +8,9 @@
 //   (sliding) body gives a = F/m - g, and m g holds it still;
 // - the inverse dynamics of a motion made by forward simulation (delp1990's
 //   leg, every coordinate prescribed, a load on the foot) returns the
-//   generalized forces the simulation applied.
+//   generalized forces the simulation applied;
+// - a follower (a coupled joint with mass) adds its generalized force to the
+//   coordinate it follows, as the simulation's prescription must apply it.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -18,9 +20,11 @@
 #include "math/natural_spline.h"
 #include "math/signal_filter.h"
 #include "model/model.h"
+#include "model/model_impl.h"
 #include "motion/external_loads.h"
 #include "simulation/simulation.h"
 #include "support/plugins.h"
+#include "test_models.h"
 #include "support/sine_function.h"
 
 namespace sinew::test {
@@ -308,6 +312,53 @@ TEST(InverseDynamics, MotionOfAForwardSimulationGivesBackItsGeneralizedForces) {
     EXPECT_LT(worstExact, 1e-7 * largest);
     EXPECT_LT(worstSplined, 1e-4 * largest);
     EXPECT_GT(largest, 50.0);
+}
+
+// A coupled joint with mass (a follower mobilizer, as a URDF mimic joint or a
+// patella body): the independent coordinate's generalized force includes the
+// follower's (virtual work with q_follower = q_independent), which is what a
+// forward simulation prescribing that coordinate has to apply.
+TEST(InverseDynamics, FollowerAddsItsForceToTheCoordinateItFollows) {
+    ModelSpec spec = mimicArmModel();
+    spec.muscles.clear();
+    spec.groups.clear();
+    spec.dynamics.jointLimitStiffness = 0.0;
+    const Model kinematics(spec);
+    ASSERT_FALSE(kinematics.impl().followers.empty());
+    SimulationOptions o;
+    o.duration = 0.2;
+    o.reportInterval = 0.01;
+    o.accuracy = 1e-10;
+    std::vector<std::shared_ptr<const Sine>> sines;
+    for (size_t c = 0; c < kinematics.coordinates().size(); ++c) {
+        sines.push_back(std::make_shared<Sine>(0.1, 0.4, 1.5 + c, 0.3 * c));
+        o.prescribed[kinematics.coordinates()[c].name] = sines.back();
+    }
+    const SimulationResult r = simulate(spec, o);
+    ASSERT_TRUE(r.completed) << r.failure;
+    InverseDynamicsSolver solver(kinematics);
+    const size_t nc = kinematics.coordinates().size();
+    std::vector<double> q(nc), u(nc), a(nc), tau;
+    double worst = 0, largest = 0;
+    for (size_t row = 0; row < r.prescribedForces.numRows(); ++row) {
+        const double t = cell(r.prescribedForces, row, "time");
+        for (size_t c = 0; c < nc; ++c) {
+            q[c] = sines[c]->value(t);
+            u[c] = sines[c]->derivative(t, 1);
+            a[c] = sines[c]->derivative(t, 2);
+        }
+        solver.solve(t, q, u, a, tau);
+        for (size_t c = 0; c < nc; ++c) {
+            const ModelCoordinate& mc = kinematics.coordinates()[c];
+            const double want =
+                cell(r.prescribedForces, row, mc.name + (mc.motion == MotionType::Rotational ? "_moment" : "_force"));
+            worst = std::max(worst, std::abs(tau[c] - want));
+            largest = std::max(largest, std::abs(want));
+        }
+    }
+    std::printf("follower model: |tau - applied| <= %.3g (largest %.4g)\n", worst, largest);
+    EXPECT_LT(worst, 1e-6 * largest);
+    EXPECT_GT(largest, 0.5);
 }
 
 }  // namespace
