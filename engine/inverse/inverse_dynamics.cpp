@@ -14,6 +14,22 @@
 
 namespace sinew {
 
+namespace {
+
+std::string numberText(double v) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.6g", v);
+    return buf;
+}
+
+// Storage::findIndex: the last sample at or before t (0 if none).
+size_t lastAtOrBefore(const std::vector<double>& times, double t) {
+    const size_t i = static_cast<size_t>(std::upper_bound(times.begin(), times.end(), t) - times.begin());
+    return i == 0 ? 0 : i - 1;
+}
+
+}  // namespace
+
 struct InverseDynamicsSolver::Impl {
     Impl(const Model& model, std::shared_ptr<const ExternalLoads> externalLoads)
         : m(model.impl()), s(m.defaultState) {
@@ -68,21 +84,6 @@ void InverseDynamicsSolver::solve(double t, const std::vector<double>& q, const 
     for (const FollowerMobility& f : m.followers) tau[f.coordinate] += w.residual[f.u];
 }
 
-namespace {
-
-std::string numberText(double v) {
-    char buf[32];
-    std::snprintf(buf, sizeof buf, "%.6g", v);
-    return buf;
-}
-
-// Storage::findIndex: the last sample at or before t (0 if none).
-size_t lastAtOrBefore(const std::vector<double>& times, double t) {
-    const size_t i = static_cast<size_t>(std::upper_bound(times.begin(), times.end(), t) - times.begin());
-    return i == 0 ? 0 : i - 1;
-}
-
-}  // namespace
 
 Table inverseDynamics(const Model& model, const MotionTable& motion, const InverseDynamicsOptions& options) {
     const SourceLocation file{motion.file, 0};
@@ -94,7 +95,8 @@ Table inverseDynamics(const Model& model, const MotionTable& motion, const Inver
                                        " frames (a quintic spline through them), the motion has " + std::to_string(n));
     const double cutoff = options.lowpassCutoff;
     if (!std::isfinite(cutoff) || cutoff == 0.0)
-        throw ModelError(file, "", "the low-pass cutoff must be a finite number of Hz > 0 (negative: no filtering)");
+        throw ModelError(SourceLocation{}, "low-pass cutoff",
+                         "must be a finite number of Hz > 0 (negative: no filtering), got " + numberText(cutoff));
 
     // Each coordinate's samples in SI; those the motion lacks stay at their default.
     std::vector<int> column(nc, -1);
@@ -159,10 +161,10 @@ Table inverseDynamics(const Model& model, const MotionTable& motion, const Inver
     const size_t first = lastAtOrBefore(times, start), last = lastAtOrBefore(times, end);
     if (options.externalLoads && options.externalLoads->rowsWithin(times[first], times[last]) == 0) {
         const ExternalLoads& l = *options.externalLoads;
-        throw ModelError(SourceLocation{l.dataFile(), 0}, "",
+        throw ModelError(l.dataFileElement(), "datafile",
                          "no external-load data between " + numberText(times[first]) + " and " + numberText(times[last]) +
-                             " s, the motion's frames (the data runs from " + numberText(l.firstTime()) + " to " +
-                             numberText(l.lastTime()) + " s)");
+                             " s, the motion's frames (" + l.dataFile() + " runs from " + numberText(l.firstTime()) +
+                             " to " + numberText(l.lastTime()) + " s)");
     }
 
     std::vector<std::unique_ptr<NaturalSpline>> splines(nc);

@@ -25,8 +25,10 @@ std::vector<size_t> columnsOf(const MotionTable& data, const std::string& prefix
 
 }  // namespace
 
-ExternalLoads::ExternalLoads(std::string file, std::vector<ExternalForceSpec> forces, MotionTable data)
-    : file_(std::move(file)), forces_(std::move(forces)), data_(std::move(data)) {
+ExternalLoads::ExternalLoads(std::string file, std::vector<ExternalForceSpec> forces, MotionTable data,
+                             SourceLocation dataFileElement)
+    : file_(std::move(file)), forces_(std::move(forces)), data_(std::move(data)),
+      dataFileElement_(dataFileElement.file.empty() ? SourceLocation{data_.file, 0} : std::move(dataFileElement)) {
     const size_t nt = data_.time.size();
     if (nt == 0) throw ModelError(SourceLocation{data_.file, data_.labelLine}, "", "the external-load data file has no rows");
     // Repeated times (a duplicated last sample) would make the splines singular: keep the first.

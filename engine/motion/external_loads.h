@@ -47,13 +47,17 @@ public:
     /// @throws ModelError naming the force's element (file and line): a data
     /// file without rows, an identifier that names other than three columns, a
     /// force that applies neither force nor torque, a point without a force.
-    ExternalLoads(std::string file, std::vector<ExternalForceSpec> forces, MotionTable data);
+    /// `dataFileElement`: where the data file was named (the XML's <datafile>), for messages.
+    ExternalLoads(std::string file, std::vector<ExternalForceSpec> forces, MotionTable data,
+                  SourceLocation dataFileElement = {});
     ~ExternalLoads();
     ExternalLoads(ExternalLoads&&) noexcept;
     ExternalLoads& operator=(ExternalLoads&&) noexcept;
 
     const std::string& file() const { return file_; }       ///< the XML (or what described the loads)
     const std::string& dataFile() const { return data_.file; }
+    /// Where the data file was named (file and line of <datafile>), else the data file itself.
+    const SourceLocation& dataFileElement() const { return dataFileElement_; }
     const std::vector<ExternalForceSpec>& forces() const { return forces_; }
     /// First and last time of the data (s).
     double firstTime() const { return data_.time.front(); }
@@ -69,6 +73,7 @@ private:
     std::string file_;
     std::vector<ExternalForceSpec> forces_;
     MotionTable data_;
+    SourceLocation dataFileElement_;
     std::vector<std::unique_ptr<Columns>> columns_;  // per force
 };
 

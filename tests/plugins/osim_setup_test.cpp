@@ -160,6 +160,7 @@ TEST(osim_setup, IdCommandWritesOpenSimsColumnsAndNothingOnError) {
                                     "/OutputReference/subject01_walk1_ik.mot --external-loads " + dir +
                                     "/late.xml --out " + dir + "/late.sto");
     EXPECT_EQ(bad.code, 1) << bad.output;
+    EXPECT_NE(bad.output.find("late.xml:15: datafile"), std::string::npos) << bad.output;
     EXPECT_NE(bad.output.find("late.mot"), std::string::npos) << bad.output;
     EXPECT_NE(bad.output.find("no external-load data"), std::string::npos) << bad.output;
     EXPECT_FALSE(exists(dir + "/late.sto"));

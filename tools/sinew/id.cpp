@@ -3,6 +3,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <sys/stat.h>
 
 #include "common.h"
 #include "inverse/inverse_dynamics.h"
@@ -33,8 +34,11 @@ int runId(const IdOptions& o) {
     const std::string motionFile = !o.motion.empty() ? o.motion : setup.coordinatesFile;
     const std::string loadsFile = !o.externalLoads.empty() ? o.externalLoads : setup.externalLoadsFile;
     std::string out = o.out;
-    if (out.empty() && !setup.outputGenForceFile.empty())
+    if (out.empty() && !setup.outputGenForceFile.empty()) {
+        // The setup's results folder is made if missing, as OpenSim does (one level).
+        ::mkdir(setup.resultsDirectory.c_str(), 0755);
         out = setup.resultsDirectory + "/" + setup.outputGenForceFile;
+    }
     if (modelArg.empty()) throw ModelError(kCommandLine, "MODEL", "give a model (or a --setup with a model_file)");
     if (motionFile.empty()) throw ModelError(kCommandLine, "--motion", "give a motion (or a --setup with a coordinates_file)");
     if (out.empty()) throw ModelError(kCommandLine, "--out", "give an output file (or a --setup with output_gen_force_file)");
@@ -71,12 +75,11 @@ int runId(const IdOptions& o) {
     const Table forces = inverseDynamics(model, motion, options);
     writeStorageFile(forces, out, "Inverse Dynamics Generalized Forces");
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    char filter[48] = "unfiltered";
+    if (options.lowpassCutoff > 0) std::snprintf(filter, sizeof filter, "low-pass %.4g Hz", options.lowpassCutoff);
     std::printf("inverse dynamics of %zu frames (%.4g to %.4g s, %s) in %.3g s; wrote %s\n", forces.numRows(),
                 forces.numRows() ? forces.number(0, 0) : 0.0,
-                forces.numRows() ? forces.number(forces.numRows() - 1, 0) : 0.0,
-                options.lowpassCutoff > 0 ? ("low-pass " + std::to_string(options.lowpassCutoff).substr(0, 5) + " Hz").c_str()
-                                          : "unfiltered",
-                seconds, out.c_str());
+                forces.numRows() ? forces.number(forces.numRows() - 1, 0) : 0.0, filter, seconds, out.c_str());
     return kExitOk;
 }
 

@@ -60,7 +60,7 @@ ExternalLoads readExternalLoads(const std::string& xmlPath, const DiagnosticPoli
     if (forces.empty())
         throw ModelError({xmlPath, loads->GetLineNum()}, describe(loads), "holds no (enabled) ExternalForce");
     MotionTable data = readMotionFile(dataFile, diagnostics);
-    return ExternalLoads(xmlPath, std::move(forces), std::move(data));
+    return ExternalLoads(xmlPath, std::move(forces), std::move(data), {xmlPath, dataElement->GetLineNum()});
 }
 
 }  // namespace sinew
