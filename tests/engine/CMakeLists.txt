@@ -48,3 +48,5 @@ sinew_add_test(marker_jacobian_test unit marker_jacobian_test.cpp test_models.cp
 add_dependencies(marker_jacobian_test sinew_plugin_yaml sinew_plugin_zajac sinew_plugin_osim)
 sinew_add_test(inverse_kinematics_test unit inverse_kinematics_test.cpp ../support/plugins.cpp ../support/command.cpp)
 add_dependencies(inverse_kinematics_test sinew_plugin_yaml sinew_plugin_zajac sinew_plugin_osim)
+sinew_add_test(inverse_dynamics_test unit inverse_dynamics_test.cpp test_models.cpp ../support/plugins.cpp)
+add_dependencies(inverse_dynamics_test sinew_plugin_yaml)

@@ -87,5 +87,6 @@ void addSimulateCommand(CLI::App& app, std::function<int()>& run);
 void addAnalyzeCommand(CLI::App& app, std::function<int()>& run);
 void addIkCommand(CLI::App& app, std::function<int()>& run);
 void addServeCommand(CLI::App& app, std::function<int()>& run);
+void addIdCommand(CLI::App& app, std::function<int()>& run);
 
 }  // namespace sinew
