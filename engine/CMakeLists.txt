@@ -19,6 +19,7 @@ set(SINEW_FLOOR_TABLE
   "7 assembly plugin"
   "8 analysis assembly table"
   "8 simulation assembly table"
+  "8 scaling assembly motion"
   "9 surgery plugin")
 
 set(floors_dir ${CMAKE_CURRENT_BINARY_DIR}/floors)

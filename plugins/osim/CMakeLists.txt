@@ -9,3 +9,12 @@ sinew_add_plugin(osim
   osim_muscles.cpp
   xml_values.cpp)
 target_link_libraries(sinew_plugin_osim PRIVATE tinyxml2::tinyxml2)
+
+# OpenSim setup and marker-set files (readScaleSetup, readMarkerSetFile,
+# writeScaleSet, declared in engine/scaling/scale_setup.h), for the tools.
+add_library(sinew_osim_setup STATIC
+  setup/setup_document.cpp
+  setup/marker_set_reader.cpp
+  setup/scale_setup_reader.cpp
+  xml_values.cpp)
+target_link_libraries(sinew_osim_setup PUBLIC sinew_engine PRIVATE tinyxml2::tinyxml2)

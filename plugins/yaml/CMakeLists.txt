@@ -13,3 +13,7 @@ target_link_libraries(sinew_plugin_yaml PRIVATE sinew_yaml_support)
 # readSurgeryPlan and readSurgeryPlanText, declared in engine/surgery/surgery.h.
 add_library(sinew_surgery_plan_reader STATIC surgery_plan_reader.cpp)
 target_link_libraries(sinew_surgery_plan_reader PUBLIC sinew_engine PRIVATE sinew_yaml_support)
+
+# readScalePlan, declared in engine/scaling/scale_setup.h (docs/scale.md).
+add_library(sinew_scale_plan_reader STATIC scale_plan_reader.cpp)
+target_link_libraries(sinew_scale_plan_reader PUBLIC sinew_engine PRIVATE sinew_yaml_support)

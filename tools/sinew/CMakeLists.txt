@@ -7,8 +7,9 @@ target_include_directories(sinew_pose_grid_args PUBLIC ${CMAKE_CURRENT_SOURCE_DI
 # The subcommands as a library, so that tests can build the command line in
 # process (tests/integration/cli_options_test.cpp walks every option).
 add_library(sinew_commands STATIC common.cpp commands.cpp info.cpp sweep.cpp sensitivity.cpp surgery.cpp
-  convert.cpp simulate.cpp analyze.cpp serve.cpp)
-target_link_libraries(sinew_commands PUBLIC sinew_engine sinew_server sinew_pose_grid_args CLI11::CLI11)
+  convert.cpp simulate.cpp analyze.cpp serve.cpp scale.cpp)
+target_link_libraries(sinew_commands PUBLIC sinew_engine sinew_server sinew_pose_grid_args CLI11::CLI11
+  sinew_osim_setup sinew_scale_plan_reader)
 target_include_directories(sinew_commands PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(sinew_commands PRIVATE SINEW_WEB_ROOT="${PROJECT_SOURCE_DIR}/tools/web/dist")
 add_executable(sinew main.cpp)

@@ -12,6 +12,7 @@ void addCommands(CLI::App& app, std::function<int()>& run) {
     addSimulateCommand(app, run);
     addAnalyzeCommand(app, run);
     addServeCommand(app, run);
+    addScaleCommand(app, run);
 }
 
 }  // namespace sinew

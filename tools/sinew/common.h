@@ -86,5 +86,6 @@ void addConvertCommand(CLI::App& app, std::function<int()>& run);
 void addSimulateCommand(CLI::App& app, std::function<int()>& run);
 void addAnalyzeCommand(CLI::App& app, std::function<int()>& run);
 void addServeCommand(CLI::App& app, std::function<int()>& run);
+void addScaleCommand(CLI::App& app, std::function<int()>& run);
 
 }  // namespace sinew
