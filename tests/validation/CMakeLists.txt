@@ -10,3 +10,6 @@ sinew_add_test(osim_bothlegs_test validation osim_bothlegs_test.cpp ../support/p
 add_dependencies(osim_bothlegs_test sinew_plugin_osim sinew_plugin_yaml sinew_plugin_zajac)
 sinew_add_test(opensim_rajagopal_wrap_test validation opensim_rajagopal_wrap_test.cpp ../support/plugins.cpp)
 add_dependencies(opensim_rajagopal_wrap_test sinew_plugin_osim sinew_plugin_millard2012)
+sinew_add_test(opensim_scale_test validation opensim_scale_test.cpp ../support/plugins.cpp)
+target_link_libraries(opensim_scale_test PRIVATE sinew_osim_setup)
+add_dependencies(opensim_scale_test sinew_plugin_osim)
