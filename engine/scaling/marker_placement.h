@@ -15,23 +15,7 @@
 
 namespace sinew {
 
-class Model;
-
-/// One marker's target in a single-frame fit.
-struct MarkerTarget {
-    std::string marker;   ///< a ModelSpec::markers name
-    Vec3d position{0, 0, 0};  ///< m, in ground
-    double weight = 1.0;
-};
-
-/// One coordinate held near a value in the fit (an IKCoordinateTask).
-struct CoordinateTarget {
-    int coordinate = -1;  ///< index into Model::coordinates()
-    double value = 0.0;   ///< rad or m
-    double weight = 1.0;
-};
-
-/// The pose found and how well it fits.
+/// The static pose found and how well it fits.
 struct StaticPoseFit {
     std::vector<double> pose;      ///< rad or m, Model::coordinates() order
     double rmsError = 0.0;         ///< m, over the markers fitted (unweighted, as OpenSim reports)
@@ -39,16 +23,6 @@ struct StaticPoseFit {
     std::string worstMarker;
     int iterations = 0;
 };
-
-/// The pose minimizing sum_i w_i |p_i(q) - x_i|^2 / sum_i w_i + sum_c w_c (q_c - v_c)^2
-/// (OpenSim's InverseKinematicsSolver objective: Simbody's Markers goal, a
-/// weighted mean, beside the coordinate goals; coupled coordinates followed
-/// exactly), from `initialPose`, within the ranges of clamped coordinates and
-/// with locked coordinates at their defaults. Levenberg-Marquardt on the exact
-/// marker Jacobians (GeometryWorkspace::stationJacobian).
-/// @throws ModelError if no marker has a positive weight.
-StaticPoseFit fitStaticPose(const Model& model, const std::vector<MarkerTarget>& markers,
-                            const std::vector<CoordinateTarget>& coordinates, const std::vector<double>& initialPose);
 
 /// What placeMarkers() did.
 struct MarkerPlacement {
@@ -64,7 +38,8 @@ struct MarkerPlacement {
 /// (Model::deleteUnusedMarkers), the static pose fitted with the applied
 /// marker tasks' weights (only markers with a task are fitted, as
 /// MarkersReference with a weight set) and the coordinate tasks (default_value:
-/// the coordinate's default; manual_value: <value>), then each non-fixed marker
+/// the coordinate's default; manual_value: <value>) by inverse kinematics of
+/// that one frame (solveInverseKinematics, engine/inverse), then each non-fixed marker
 /// that has a position in the averaged frame moved onto it in its segment's
 /// frame. Returns the model with the markers placed.
 /// @throws ModelError naming the setup's file, line and element: a marker task

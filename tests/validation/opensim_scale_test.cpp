@@ -232,7 +232,12 @@ TEST(opensim_scale, MarkerPlacementMatchesOpenSim46) {
     const double markers = markerDifference(placed, ref, worstMarker);
 
     // The objective OpenSim's Assembler minimizes, at both poses.
-    std::vector<MarkerTarget> targets;
+    struct Target {
+        std::string marker;
+        Vec3d position;
+        double weight;
+    };
+    std::vector<Target> targets;
     for (const MarkerTask& t : p.setup.placer.markerTasks) {
         const int m = p.trial.findMarker(t.marker);
         Vec3d x{0, 0, 0};
@@ -248,7 +253,7 @@ TEST(opensim_scale, MarkerPlacementMatchesOpenSim46) {
         GeometryWorkspace w(model);
         w.setPose(q);
         double sum = 0.0, weights = 0.0;
-        for (const MarkerTarget& t : targets) {
+        for (const Target& t : targets) {
             const MarkerSpec* m = p.scaled.findMarker(t.marker);
             std::array<double, 9> R;
             std::array<double, 3> o;

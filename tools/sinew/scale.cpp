@@ -12,7 +12,7 @@
 #include "scaling/marker_placement.h"
 #include "scaling/scaling.h"
 #include "spec/model_error.h"
-#include "table/storage_file.h"
+#include "inverse/inverse_kinematics.h"
 #include "util/atomic_file.h"
 #include "util/model_path.h"
 
@@ -35,19 +35,6 @@ std::string baseName(const std::string& path, const std::string& fallback) {
     return slash == std::string::npos ? path : path.substr(slash + 1);
 }
 
-// The static pose as OpenSim's .mot: time, then each independent coordinate
-// (degrees for rotations).
-Table staticPoseTable(const Model& model, double time, const std::vector<double>& pose) {
-    Table t;
-    t.addNumberColumn("time", "s");
-    for (const ModelCoordinate& c : model.coordinates())
-        t.addNumberColumn(c.name, c.motion == MotionType::Rotational ? "rad" : "m");
-    t.appendRows(1);
-    t.set(0, 0, time);
-    for (size_t c = 0; c < pose.size(); ++c) t.set(0, 1 + c, pose[c]);
-    return t;
-}
-
 int runScale(const ScaleOptions& o) {
     const DiagnosticPolicy& diagnostics = commandDiagnostics();
     const ScaleSetup setup = endsWith(o.setup, ".yaml") || endsWith(o.setup, ".yml")
@@ -65,12 +52,13 @@ int runScale(const ScaleOptions& o) {
     if (::stat(o.out.c_str(), &st) == 0 && !S_ISDIR(st.st_mode))
         throw ModelError(SourceLocation{o.out, 0}, "", "--out must be a folder, and this is a file");
     const std::string modelOut = o.out + "/model.yaml";
+    const std::string osimOut = o.out + "/model.osim";
     const std::string scaleOut = o.out + "/" + baseName(setup.scaler.outputScaleFile, "scale_set.xml");
     const std::string poseOut = o.out + "/" + baseName(setup.placer.outputMotionFile, "static_pose.mot");
     const bool place = setup.placer.apply && !o.noPlacement;
     std::vector<std::string> inputs = {modelPath, o.setup, setup.markerSetFile, setup.scaler.markerFile,
                                        setup.placer.markerFile};
-    if (::stat(o.out.c_str(), &st) == 0) checkOutputPaths({modelOut, scaleOut, place ? poseOut : ""}, inputs);
+    if (::stat(o.out.c_str(), &st) == 0) checkOutputPaths({modelOut, osimOut, scaleOut, place ? poseOut : ""}, inputs);
 
     ModelSpec generic = readModelFile(modelPath, ImportOptions{});
     if (!setup.markerSetFile.empty()) readMarkerSetFile(setup.markerSetFile, generic, diagnostics);
@@ -116,6 +104,8 @@ int runScale(const ScaleOptions& o) {
     if (::stat(o.out.c_str(), &st) != 0) outputs.createFolder(o.out);
     final.sourceFile = modelOut;
     outputs.write(modelOut, [&](const std::string& path) { writeModelFile(final, path); });
+    // For OpenSim users: the same model as .osim (the osim plugin's writer).
+    outputs.write(osimOut, [&](const std::string& path) { writeModelFile(final, path); });
     outputs.write(scaleOut, [&](const std::string& path) {
         writeFileAtomically(path, [&](std::ostream& out) { writeScaleSet(factors.segments, out); });
     });
@@ -124,10 +114,10 @@ int runScale(const ScaleOptions& o) {
             const double time = std::max(setup.placer.timeRange[0], placement.averaged.time.empty()
                                                                          ? setup.placer.timeRange[0]
                                                                          : placement.averaged.time.front());
-            writeStorageFile(staticPoseTable(built, time, placement.fit.pose), path, "static pose");
+            writeMotionFile(built, {time}, {placement.fit.pose}, path);
         });
     outputs.commit();
-    std::printf("wrote %s, %s%s%s\n", modelOut.c_str(), scaleOut.c_str(), place ? ", " : "",
+    std::printf("wrote %s, %s, %s%s%s\n", modelOut.c_str(), osimOut.c_str(), scaleOut.c_str(), place ? ", " : "",
                 place ? poseOut.c_str() : "");
     if (setup.mass > 0)
         std::printf("mass %.6g kg (generic %.6g kg)\n", report.totalMassAfter, report.totalMassBefore);
@@ -140,7 +130,8 @@ void addScaleCommand(CLI::App& app, std::function<int()>& run) {
     auto o = std::make_shared<ScaleOptions>();
     CLI::App* cmd = app.add_subcommand("scale", "Scale a generic model to a subject (OpenSim's ScaleTool setup or a "
                                                 "YAML scale plan) and place its markers");
-    cmd->footer("Writes DIR/model.yaml (the scaled model, markers placed), the scale factors as OpenSim writes them\n"
+    cmd->footer("Writes DIR/model.yaml and DIR/model.osim (the scaled model, markers placed), the scale factors as\n"
+                "OpenSim writes them "
                 "(the setup's output_scale_file name, else scale_set.xml) and the static pose (.mot). Example:\n"
                 "  sinew scale gait2354_simbody.osim --setup subject01_Setup_Scale.xml --out subject01");
     cmd->add_option("GENERIC", o->model, "the generic model (default: the setup's <model_file>)");
