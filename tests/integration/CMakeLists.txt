@@ -22,3 +22,6 @@ add_dependencies(cli_diagnostics_test sinew sinew_plugin_osim)
 # .osim output from convert and surgery (plugins/osim's writer).
 sinew_add_test(osim_cli_test integration osim_cli_test.cpp ../support/command.cpp)
 add_dependencies(osim_cli_test sinew)
+sinew_add_test(scale_cli_test integration scale_cli_test.cpp ../support/command.cpp ../support/plugins.cpp)
+target_link_libraries(scale_cli_test PRIVATE sinew_osim_setup)
+add_dependencies(scale_cli_test sinew sinew_plugin_osim sinew_plugin_yaml)
