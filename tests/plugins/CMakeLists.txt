@@ -66,3 +66,5 @@ add_dependencies(osim_writer_test sinew_plugin_osim sinew_plugin_yaml sinew_plug
 if(TARGET sinew_plugin_urdf)
   add_dependencies(osim_writer_test sinew_plugin_urdf)
 endif()
+sinew_add_test(osim_setup_test unit osim_setup_test.cpp ../support/command.cpp)
+target_link_libraries(osim_setup_test PRIVATE sinew_osim_setup)
