@@ -291,6 +291,7 @@ ModelSpec scaleModel(const ModelSpec& generic, const std::vector<SegmentScale>& 
     for (SegmentSpec& s : out.segments)
         if (const Vec3d* f = of(s.name)) {
             s.massCenter = times(s.massCenter, *f);
+            s.meshScale = times(s.meshScale, *f);  // Frame::scaleAttachedGeometry
             scaleInertia(s, *f, !preserveMassDistribution);
         }
     std::map<std::string, const JointSpec*> jointOfCoordinate;

@@ -103,6 +103,9 @@ struct SegmentSpec {
     Vec3d massCenter{0, 0, 0};          ///< m, body frame
     std::array<double, 6> inertia{0, 0, 0, 0, 0, 0};
     std::vector<std::string> meshes;    ///< file names, searched in the model's geometry/ folder
+    /// Scale factors of the segment's meshes along its axes (OpenSim's Mesh
+    /// <scale_factors>): 1 1 1 for a generic model, the segment's factors once scaled.
+    Vec3d meshScale{1, 1, 1};
     SourceLocation where;
 };
 

@@ -11,16 +11,43 @@
 namespace sinew::osim {
 namespace {
 
-void readMeshes(const XMLElement* body, SegmentSpec& s) {
+void readMeshes(Context& ctx, const XMLElement* body, SegmentSpec& s) {
+    const std::string element = describe(body);
+    // Sinew keeps one mesh scale per segment (what scaling gives every mesh
+    // of a body); a body whose meshes are scaled differently keeps the first's.
+    bool scaled = false;
+    auto scaleOf = [&](const XMLElement* holder) {
+        if (!child(holder, "scale_factors")) return;
+        const Vec3d f = childVec3(ctx, holder, "scale_factors", element, {1, 1, 1});
+        if (!scaled) {
+            s.meshScale = f;
+            scaled = true;
+        } else if (f != s.meshScale) {
+            ctx.warn(holder->GetLineNum(), element,
+                     "meshes scaled differently (" + std::to_string(f[0]) + " " + std::to_string(f[1]) + " " +
+                         std::to_string(f[2]) + "): every mesh of the segment gets the first one's scale");
+        }
+    };
     // 4.x: attached_geometry/Mesh/mesh_file.
     for (const XMLElement* m = child(child(body, "attached_geometry"), "Mesh"); m; m = m->NextSiblingElement("Mesh"))
-        if (!childText(m, "mesh_file").empty()) s.meshes.push_back(childText(m, "mesh_file"));
+        if (!childText(m, "mesh_file").empty()) {
+            s.meshes.push_back(childText(m, "mesh_file"));
+            scaleOf(m);
+        }
     // 3.x: VisibleObject/GeometrySet/objects/DisplayGeometry/geometry_file; 2.x: VisibleObject/geometry_files.
     const XMLElement* visible = child(body, "VisibleObject");
     for (const XMLElement* d = child(child(child(visible, "GeometrySet"), "objects"), "DisplayGeometry"); d;
          d = d->NextSiblingElement("DisplayGeometry"))
-        if (!childText(d, "geometry_file").empty()) s.meshes.push_back(childText(d, "geometry_file"));
+        if (!childText(d, "geometry_file").empty()) {
+            s.meshes.push_back(childText(d, "geometry_file"));
+            scaleOf(d);
+        }
     for (const std::string& f : words(childText(visible, "geometry_files"))) s.meshes.push_back(f);
+    // 2.x/3.x: the VisibleObject's own factors scale all its geometry.
+    if (visible && child(visible, "scale_factors") && !s.meshes.empty()) {
+        const Vec3d f = childVec3(ctx, visible, "scale_factors", element, {1, 1, 1});
+        for (int k = 0; k < 3; ++k) s.meshScale[k] *= f[k];
+    }
 }
 
 // A list's entries that Sinew does not carry over, named in the warning.
@@ -133,7 +160,7 @@ void readBodies(Context& ctx, const XMLElement* model, Layout layout, ModelSpec&
                          "; kinematic and static analyses use a point mass here, forward dynamics of this model is "
                          "refused");
         }
-        readMeshes(b, s);
+        readMeshes(ctx, b, s);
         spec.segments.push_back(std::move(s));
     }
 }

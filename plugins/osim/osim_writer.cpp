@@ -227,7 +227,7 @@ void writeBody(XmlOut& x, WriteContext& ctx, const SegmentSpec& s) {
         for (size_t i = 0; i < s.meshes.size(); ++i) {
             x.open("Mesh", s.name + "_geom_" + std::to_string(i + 1));
             x.leaf("socket_frame", "..");
-            x.leaf("scale_factors", "1 1 1");
+            x.leaf("scale_factors", vec3(s.meshScale));
             x.leaf("mesh_file", s.meshes[i]);
             x.close();
         }

@@ -320,13 +320,14 @@ SegmentSpec ModelReader::readSegment(const Value& v, size_t index) {
     SegmentSpec s;
     s.where = problems_.loc(v.mark);
     const Fields f =
-        elementFields(problems_, v, "segment", index, {"name", "mass", "mass_center", "inertia", "meshes"});
+        elementFields(problems_, v, "segment", index, {"name", "mass", "mass_center", "inertia", "meshes", "mesh_scale"});
     if (!f.ok()) return s;
     f.required("name", s.name);
     f.optional("mass", s.mass);
     f.optional("mass_center", s.massCenter);
     f.optional("inertia", s.inertia);
     f.optional("meshes", s.meshes);
+    f.optional("mesh_scale", s.meshScale);
     return s;
 }
 

@@ -137,6 +137,8 @@ Out segment(const SegmentSpec& s) {
         .add("mass_center", numbers(s.massCenter))
         .add("inertia", numbers(s.inertia))
         .add("meshes", names(s.meshes));
+    // Only when the meshes are scaled, so that other files write as before.
+    if (s.meshScale != Vec3d{1, 1, 1}) m.add("mesh_scale", numbers(s.meshScale));
     return m;
 }
 

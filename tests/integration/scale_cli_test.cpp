@@ -85,6 +85,9 @@ TEST(ScaleCli, Gait2354WritesEveryOutputThatReadsBack) {
         fibers = std::max(fibers, std::abs(m.parameter("optimal_fiber_length", 0) -
                                            ref.findMuscle(m.name)->parameter("optimal_fiber_length", 0)));
     EXPECT_LT(markers, 1e-12);  // the two formats carry the same placed markers
+    // The meshes scale with their segment, in both formats.
+    EXPECT_NEAR(yaml.findSegment("pelvis")->meshScale[1], 1.0245770378, 1e-9);
+    EXPECT_EQ(yaml.findSegment("pelvis")->meshScale, osim.findSegment("pelvis")->meshScale);
     EXPECT_LT(fibers, 1e-6);
     const MotionTable pose = readMotionFile(out + "/subject01_static_output.mot");
     ASSERT_EQ(pose.rows.size(), 1u);

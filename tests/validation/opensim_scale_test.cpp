@@ -145,13 +145,14 @@ TEST(opensim_scale, ScaledModelMatchesOpenSim) {
     // 0.1028 * 72.6 / 75.16); today's Body::scaleInertialProperties also scales
     // by the factor squared, as Sinew does.
     const ModelSpec ref46 = readModelFile(p.dir + "/OpenSim46/subject01_scaledOnly.osim", ImportOptions{});
-    double mass = 0.0, centers = 0.0, inertia = 0.0, inertiaOld = 0.0, markers = 0.0;
+    double mass = 0.0, centers = 0.0, inertia = 0.0, inertiaOld = 0.0, markers = 0.0, meshScale = 0.0;
     for (size_t s = 0; s < ref.segments.size(); ++s) {
         const SegmentSpec& a = got.segments[s];
         const SegmentSpec& b = ref.segments[s];
         ASSERT_EQ(a.name, b.name);
         ASSERT_EQ(ref46.segments[s].name, b.name);
         mass = std::max(mass, std::abs(a.mass - b.mass));
+        meshScale = std::max(meshScale, maxAbs(a.meshScale, b.meshScale));
         centers = std::max(centers, maxAbs(a.massCenter, b.massCenter));
         for (int k = 0; k < 6; ++k) {
             const double i46 = ref46.segments[s].inertia[k];
@@ -169,8 +170,8 @@ TEST(opensim_scale, ScaledModelMatchesOpenSim) {
     std::printf("scaled model vs OpenSim: joint frames %.3g m, joint translation functions %.3g m, path points %.3g m,\n"
                 "  masses %.3g kg, mass centers %.3g m, inertias %.3g relative to OpenSim 4.6's (%.3g to the stored one's),\n"
                 "  optimal fiber lengths %.3g m,"
-                "  tendon slack lengths %.3g m, markers %.3g m\n",
-                joints, functions, points, mass, centers, inertia, inertiaOld, fiber, slack, markers);
+                "  tendon slack lengths %.3g m, markers %.3g m, mesh scale factors %.3g\n",
+                joints, functions, points, mass, centers, inertia, inertiaOld, fiber, slack, markers, meshScale);
     EXPECT_LT(joints, 1e-6);
     EXPECT_LT(functions, 1e-6);
     EXPECT_LT(points, 1e-6);
@@ -180,6 +181,7 @@ TEST(opensim_scale, ScaledModelMatchesOpenSim) {
     EXPECT_LT(fiber, 1e-6);
     EXPECT_LT(slack, 1e-6);
     EXPECT_LT(markers, 1e-6);
+    EXPECT_LT(meshScale, 1e-5);  // OpenSim writes them with 6 digits
     double total = 0.0;
     for (const SegmentSpec& s : got.segments) total += s.mass;
     EXPECT_NEAR(total, 72.6, 1e-9);

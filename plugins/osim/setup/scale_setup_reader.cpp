@@ -131,21 +131,22 @@ void readPlacer(Context& ctx, const XMLElement* e, MarkerPlacerSetup& p) {
     for (const XMLElement* t : setItems(e, "IKTaskSet", nullptr)) {
         const std::string what = describe(t);
         const std::string type = t->Name();
-        if (type == "IKMarkerTask") {
-            MarkerTask task;
-            task.marker = nameOf(t);
+        // What both kinds of IKTask have: OpenSim's IKTask (name, apply, weight).
+        auto common = [&](auto& task) {
             task.where = ctx.at(t);
             task.apply = childFlag(ctx, t, "apply", what, true);
             task.weight = childNumber(ctx, t, "weight", what, 1.0);
             if (task.weight < 0) ctx.error(child(t, "weight"), what, "<weight> must be >= 0");
+        };
+        if (type == "IKMarkerTask") {
+            MarkerTask task;
+            task.marker = nameOf(t);
+            common(task);
             p.markerTasks.push_back(std::move(task));
         } else if (type == "IKCoordinateTask") {
             CoordinateTask task;
             task.coordinate = nameOf(t);
-            task.where = ctx.at(t);
-            task.apply = childFlag(ctx, t, "apply", what, true);
-            task.weight = childNumber(ctx, t, "weight", what, 1.0);
-            if (task.weight < 0) ctx.error(child(t, "weight"), what, "<weight> must be >= 0");
+            common(task);
             const std::string valueType = childText(t, "value_type");
             if (valueType.empty() || valueType == "default_value") task.valueType = CoordinateTask::Value::Default;
             else if (valueType == "manual_value") task.valueType = CoordinateTask::Value::Manual;
