@@ -185,8 +185,8 @@ TEST(OsimWriter, Delp1990KeepsMarkersLandmarksGroupsAndCoordinates) {
     test::loadBuildPlugins();
     ModelSpec spec = test::delp1990Spec();
     // Markers on two segments, one fixed (whatever the shipped model has besides).
-    spec.markers.push_back({"R.ASIS", "pelvis", {0.0128, -0.0007, 0.1237}, false, {}});
-    spec.markers.push_back({"R.Knee.Lat", "femur_r", {0.0, -0.404, 0.05}, true, {}});
+    spec.markers.push_back({"Test.Pelvis", "pelvis", {0.0128, -0.0007, 0.1237}, false, {}});
+    spec.markers.push_back({"Test.Knee", "femur_r", {0.0, -0.404, 0.05}, true, {}});
     const std::string file = tempPath("delp_items.osim");
     writeModelFile(spec, file);
     const ModelSpec back = quietRead(file);
