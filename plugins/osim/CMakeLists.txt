@@ -20,3 +20,8 @@ add_library(sinew_osim_setup STATIC
   setup/scale_setup_reader.cpp
   xml_values.cpp)
 target_link_libraries(sinew_osim_setup PUBLIC sinew_engine PRIVATE tinyxml2::tinyxml2)
+
+# readInverseKinematicsSetup, declared in engine/inverse/inverse_kinematics_setup.h,
+# for the CLI and tests (the engine does not link tinyxml2).
+add_library(sinew_osim_ik_setup STATIC ik_setup_reader.cpp xml_values.cpp)
+target_link_libraries(sinew_osim_ik_setup PUBLIC sinew_engine PRIVATE tinyxml2::tinyxml2)

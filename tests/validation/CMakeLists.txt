@@ -13,3 +13,6 @@ add_dependencies(opensim_rajagopal_wrap_test sinew_plugin_osim sinew_plugin_mill
 sinew_add_test(opensim_scale_test validation opensim_scale_test.cpp ../support/plugins.cpp)
 target_link_libraries(opensim_scale_test PRIVATE sinew_osim_setup)
 add_dependencies(opensim_scale_test sinew_plugin_osim)
+sinew_add_test(opensim_ik_test validation opensim_ik_test.cpp ../support/plugins.cpp ../support/command.cpp)
+target_link_libraries(opensim_ik_test PRIVATE sinew_osim_ik_setup)
+add_dependencies(opensim_ik_test sinew_plugin_osim sinew sinew_plugin_yaml sinew_plugin_zajac)
