@@ -128,14 +128,9 @@ void writeFunction(XmlOut& x, WriteContext& ctx, const FunctionSpec& f, const st
         x.open("LinearFunction", name);
         x.leaf("coefficients", number(f.slope) + " " + number(f.intercept));
         break;
-    case FunctionKind::Spline:
-        // Sinew's Spline is OpenSim's SimmSpline (engine/math/simm_spline.h).
-        x.open("SimmSpline", name);
-        x.leaf("x", numbers(f.x));
-        x.leaf("y", numbers(f.y));
-        break;
+    case FunctionKind::Spline:  // Sinew's Spline is OpenSim's SimmSpline (engine/math/simm_spline.h)
     case FunctionKind::PiecewiseLinear:
-        x.open("PiecewiseLinearFunction", name);
+        x.open(f.kind == FunctionKind::Spline ? "SimmSpline" : "PiecewiseLinearFunction", name);
         x.leaf("x", numbers(f.x));
         x.leaf("y", numbers(f.y));
         break;
@@ -243,21 +238,49 @@ void writeBody(XmlOut& x, WriteContext& ctx, const SegmentSpec& s) {
 
 // ---- joints ----
 
-// The coordinate's motion type as OpenSim (and Sinew's importer) will infer
-// it from the joint: the kind of the first TransformAxis that uses it.
+// The coordinate's motion type as Sinew's importer infers it from a 4.x
+// joint: the kind of the first TransformAxis that uses it.
 MotionType inferredMotion(const JointSpec& j, const std::string& coordinate) {
     for (int k = 0; k < 6; ++k)
         if (j.transform[k].coordinate == coordinate) return k < 3 ? MotionType::Rotational : MotionType::Translational;
     return MotionType::Rotational;
 }
 
+// As OpenSim infers it (CustomJoint.cpp constructCoordinates): the kind of the
+// last axis that moves by the coordinate itself (a LinearFunction of slope +-1);
+// false when none does (OpenSim's "Coupled").
+bool openSimMotion(const JointSpec& j, const std::string& coordinate, MotionType& out) {
+    bool pure = false;
+    for (int k = 0; k < 6; ++k) {
+        const FunctionSpec& f = j.transform[k].function;
+        if (j.transform[k].coordinate == coordinate && f.kind == FunctionKind::Linear &&
+            (f.slope == 1.0 || f.slope == -1.0)) {
+            out = k < 3 ? MotionType::Rotational : MotionType::Translational;
+            pure = true;
+        }
+    }
+    return pure;
+}
+
 void writeCoordinate(XmlOut& x, WriteContext& ctx, const JointSpec& j, const CoordinateSpec& c) {
     ctx.checkName(c.name, c.where, "coordinate '" + c.name + "'");
-    if (inferredMotion(j, c.name) != c.motion)
+    // OpenSim's CustomJoint has a mobility per coordinate its SpatialTransform
+    // names (CustomJoint.cpp constructCoordinates); one it does not name would
+    // leave the joint's coordinates and mobilities unequal.
+    bool used = false;
+    for (const TransformAxisSpec& a : j.transform) used = used || a.coordinate == c.name;
+    if (!used)
+        ctx.error(c.where, "coordinate '" + c.name + "'",
+                  "no TransformAxis of joint '" + j.name + "' uses it, and OpenSim's CustomJoint needs each of its "
+                  "coordinates to move an axis");
+    MotionType openSim = c.motion;
+    const bool pure = used && openSimMotion(j, c.name, openSim);
+    if (used && (inferredMotion(j, c.name) != c.motion || (pure && openSim != c.motion)))
         ctx.error(c.where, "coordinate '" + c.name + "'",
                   std::string("its motion is ") + (c.motion == MotionType::Rotational ? "rotational" : "translational") +
-                      " but OpenSim 4 takes a coordinate's motion type from the first TransformAxis of joint '" +
-                      j.name + "' that uses it, which says otherwise");
+                      " but a 4.x file does not say so: OpenSim takes it from the axes of joint '" + j.name +
+                      "' that move by the coordinate (CustomJoint.cpp), Sinew from the first axis that uses it, "
+                      "and these say otherwise");
     x.open("Coordinate", c.name);
     x.leaf("default_value", number(c.defaultValue));
     x.leaf("default_speed_value", "0");
@@ -309,6 +332,49 @@ FrameSpec composeFrames(const FrameSpec& X_AB, const FrameSpec& X_BC) {
     return out;
 }
 
+Vec3d cross(const Vec3d& a, const Vec3d& b) {
+    return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
+}
+double norm(const Vec3d& a) { return std::sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2]); }
+
+// OpenSim refuses a CustomJoint whose three rotation (or translation) axes
+// include a collinear pair, used or not (CustomJoint.cpp
+// extendFinalizeFromProperties, |a x b| < 1e-5). An axis with no coordinate
+// and a zero function moves nothing, so it may point anywhere: such an axis is
+// turned perpendicular to the other two. Two moving collinear axes are an error.
+void independentAxes(WriteContext& ctx, const JointSpec& j, std::array<TransformAxisSpec, 6>& t) {
+    auto still = [&](int k) {
+        return t[k].coordinate.empty() && t[k].function.kind == FunctionKind::Constant && t[k].function.value == 0.0;
+    };
+    for (int start : {0, 3}) {
+        for (int a = start; a < start + 3; ++a)
+            for (int b = a + 1; b < start + 3; ++b) {
+                if (norm(cross(t[a].axis, t[b].axis)) >= 1e-5) continue;
+                const int k = still(b) ? b : still(a) ? a : -1;
+                if (k < 0) {
+                    ctx.error(j.where, "joint '" + j.name + "'",
+                              std::string(kAxisNames[a]) + " and " + kAxisNames[b] +
+                                  " have collinear axes, which OpenSim's CustomJoint refuses");
+                    continue;
+                }
+                // Perpendicular to the other two (or to the one that is not degenerate).
+                const int o1 = start + (k - start + 1) % 3, o2 = start + (k - start + 2) % 3;
+                Vec3d n = cross(t[o1].axis, t[o2].axis);
+                if (norm(n) < 1e-5) {
+                    const Vec3d& u = norm(t[o1].axis) > 0 ? t[o1].axis : t[o2].axis;
+                    const int least = std::fabs(u[0]) <= std::fabs(u[1]) && std::fabs(u[0]) <= std::fabs(u[2]) ? 0
+                                      : std::fabs(u[1]) <= std::fabs(u[2])                                 ? 1
+                                                                                                            : 2;
+                    Vec3d e{0, 0, 0};
+                    e[least] = 1;
+                    n = cross(u, e);
+                }
+                const double l = norm(n);
+                t[k].axis = {n[0] / l, n[1] / l, n[2] / l};
+            }
+    }
+}
+
 void writeJoint(XmlOut& x, WriteContext& ctx, const JointSpec& j) {
     ctx.checkName(j.name, j.where, "joint '" + j.name + "'");
     const std::string parentFrame = j.parent + "_offset", childFrame = j.child + "_offset";
@@ -334,9 +400,11 @@ void writeJoint(XmlOut& x, WriteContext& ctx, const JointSpec& j) {
     writeOffsetFrame(x, ctx, childFrame, j.child, j.frameInChild);
     x.close();
     if (!weld) {
+        std::array<TransformAxisSpec, 6> transform = j.transform;
+        independentAxes(ctx, j, transform);
         x.open("SpatialTransform");
         for (int k = 0; k < 6; ++k) {
-            const TransformAxisSpec& a = j.transform[k];
+            const TransformAxisSpec& a = transform[k];
             const std::string element = "joint '" + j.name + "' " + kAxisNames[k];
             x.open("TransformAxis", kAxisNames[k]);
             x.leaf("coordinates", a.coordinate);
