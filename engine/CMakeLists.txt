@@ -20,7 +20,8 @@ set(SINEW_FLOOR_TABLE
   "8 analysis assembly table"
   "8 simulation assembly table"
   "9 surgery plugin"
-  "9 inverse analysis motion")
+  "9 inverse analysis motion"
+  "10 scaling inverse")
 
 set(floors_dir ${CMAKE_CURRENT_BINARY_DIR}/floors)
 set(table_file "")

@@ -14,6 +14,7 @@ void addCommands(CLI::App& app, std::function<int()>& run) {
     addIkCommand(app, run);
     addIdCommand(app, run);
     addServeCommand(app, run);
+    addScaleCommand(app, run);
 }
 
 }  // namespace sinew

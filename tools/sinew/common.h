@@ -88,5 +88,6 @@ void addAnalyzeCommand(CLI::App& app, std::function<int()>& run);
 void addIkCommand(CLI::App& app, std::function<int()>& run);
 void addServeCommand(CLI::App& app, std::function<int()>& run);
 void addIdCommand(CLI::App& app, std::function<int()>& run);
+void addScaleCommand(CLI::App& app, std::function<int()>& run);
 
 }  // namespace sinew
