@@ -8,6 +8,7 @@
 #include "analysis/parallel.h"
 #include "math/scalar_function.h"
 #include "model/model.h"
+#include "model/model_impl.h"
 #include "motion/marker_file.h"
 #include "path/geometry_workspace.h"
 #include "spec/model_error.h"
@@ -560,6 +561,63 @@ InverseKinematicsResult solveInverseKinematics(const Model& model, const MarkerT
         },
         options.progress);
     return r;
+}
+
+std::vector<double> assembleFrameAsOpenSim(const Model& model, const MarkerTrajectories& trial, size_t frame,
+                                           const InverseKinematicsOptions& options, double accuracy,
+                                           const DiagnosticPolicy& diagnostics) {
+    if (frame >= trial.numFrames())
+        throw std::invalid_argument("assembleFrameAsOpenSim: frame " + std::to_string(frame) + " of " +
+                                    std::to_string(trial.numFrames()));
+    const Problem pb = setUp(model, trial, options, diagnostics);
+    const Model::Impl& m = model.impl();
+    const ModelSpec& spec = model.spec();
+    if (!m.followers.empty()) return {};
+    for (int mk : pb.modelMarker)
+        if (m.segments.at(spec.markers[mk].segment).drivenFrame >= 0) return {};
+
+    SimTK::State s = m.defaultState;
+    s.updTime() = trial.time[frame];
+    SimTK::Assembler assembler(m.system);
+    assembler.setAccuracy(accuracy);
+    // AssemblySolver::setupGoals: locked coordinates are locked, clamped ones
+    // restricted to their range.
+    const auto& coordinates = model.coordinates();
+    for (size_t c = 0; c < coordinates.size(); ++c) {
+        const SimTK::MobilizerQIndex qx(m.coordinateMobility[c]);
+        if (coordinates[c].locked) assembler.lockQ(m.coordinateBody[c], qx);
+        else if (coordinates[c].clamped)
+            assembler.restrictQ(m.coordinateBody[c], qx, coordinates[c].rangeMin, coordinates[c].rangeMax);
+    }
+    auto* markers = new SimTK::Markers();
+    SimTK::Array_<SimTK::String> order;
+    SimTK::Array_<SimTK::Vec3> observations;
+    for (size_t k = 0; k < pb.modelMarker.size(); ++k) {
+        const MarkerSpec& mk = spec.markers[pb.modelMarker[k]];
+        markers->addMarker(mk.name, m.segments.at(mk.segment).body,
+                           SimTK::Vec3(mk.location[0], mk.location[1], mk.location[2]), pb.weight[k]);
+        order.push_back(mk.name);
+        // A missing marker is NaN, which Simbody's Markers goal leaves out.
+        const auto& x = trial.position(frame, pb.trialMarker[k]);
+        observations.push_back(SimTK::Vec3(x[0], x[1], x[2]));
+    }
+    assembler.adoptAssemblyGoal(markers);
+    markers->defineObservationOrder(order);
+    markers->moveAllObservations(observations);
+    for (const Problem::Task& task : pb.tasks) {
+        const int c = pb.freeCoordinate[task.variable];
+        const double value = task.type == IKCoordinateTask::ValueType::FromFile ? task.trajectory->value(trial.time[frame])
+                                                                               : task.value;
+        assembler.adoptAssemblyGoal(
+            new SimTK::QValue(m.coordinateBody[c], SimTK::MobilizerQIndex(m.coordinateMobility[c]), value),
+            task.weight);
+    }
+    assembler.initialize(s);
+    assembler.assemble();
+    assembler.updateFromInternalState(s);
+    std::vector<double> pose(coordinates.size());
+    for (size_t c = 0; c < coordinates.size(); ++c) pose[c] = s.getQ()[m.qIndex[c]];
+    return pose;
 }
 
 Table markerErrorTable(const InverseKinematicsResult& result) {

@@ -112,6 +112,22 @@ InverseKinematicsResult solveInverseKinematics(const Model& model, const MarkerT
                                                const InverseKinematicsOptions& options = {},
                                                const DiagnosticPolicy& diagnostics = {});
 
+/// One frame solved as OpenSim's AssemblySolver solves it (OpenSim's
+/// MarkerPlacer: InverseKinematicsSolver::assemble on the static pose):
+/// Simbody's Assembler with its Markers goal at the tasks' weights, a QValue
+/// goal per coordinate task, clamped ranges as restrictQ and locked
+/// coordinates locked, started from the model's default pose and stopped when
+/// Simbody's optimizer meets `accuracy` (AssemblySolver's default 1e-4). It
+/// does not go on to the exact minimum that solveInverseKinematics finds: it
+/// is the pose OpenSim reports, for results that must match OpenSim's (the
+/// markers `sinew scale` places). Returns a pose in Model coordinate order,
+/// or an empty vector for a model this mapping does not cover (coupled
+/// coordinates, or a tracked marker on a driven frame): the caller then uses
+/// solveInverseKinematics. Checks and warnings as solveInverseKinematics.
+std::vector<double> assembleFrameAsOpenSim(const Model& model, const MarkerTrajectories& trial, size_t frame,
+                                           const InverseKinematicsOptions& options, double accuracy,
+                                           const DiagnosticPolicy& diagnostics = {});
+
 /// The marker errors as OpenSim's `_ik_marker_errors.sto`: time,
 /// total_squared_error, marker_error_RMS, marker_error_max, then a text column
 /// worst_marker.

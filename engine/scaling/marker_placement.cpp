@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cmath>
 
 #include "inverse/inverse_kinematics.h"
 #include "model/model.h"
@@ -126,6 +127,40 @@ ModelSpec placeMarkers(const ModelSpec& scaled, const MarkerPlacerSetup& setup, 
     result.fit.maxError = ik.maxError[0];
     result.fit.worstMarker = ik.worstMarker[0] >= 0 ? ik.markers[ik.worstMarker[0]] : "";
     result.fit.iterations = ik.iterations[0];
+    // OpenSim's MarkerPlacer stops its Assembler at AssemblySolver's default
+    // accuracy, 1e-4, short of the minimum found above (on gait2354 subject01
+    // 0.59 degrees of lumbar bending away, which moves the torso markers 9 mm).
+    // The markers are placed at OpenSim's pose, so that a subject scaled here
+    // carries the markers OpenSim's would; the exact fit stays in result.exactFit.
+    result.exactFit = result.fit;
+    const std::vector<double> asOpenSim = assembleFrameAsOpenSim(model, target, 0, options, 1e-4, DiagnosticPolicy{});
+    if (!asOpenSim.empty()) {
+        GeometryWorkspace fitted(model);
+        fitted.setPose(asOpenSim);
+        double sum = 0, worst = -1;
+        std::string worstName;
+        size_t n = 0;
+        for (const IKMarkerWeight& w : options.markerWeights) {
+            const int mi = fitted.findMarker(w.marker), ti = target.findMarker(w.marker);
+            if (mi < 0 || ti < 0 || w.weight <= 0) continue;
+            double p[3];
+            fitted.markerPositions(&mi, 1, p);
+            const auto& x = target.position(0, ti);
+            const double e2 = (p[0] - x[0]) * (p[0] - x[0]) + (p[1] - x[1]) * (p[1] - x[1]) + (p[2] - x[2]) * (p[2] - x[2]);
+            sum += e2;
+            ++n;
+            if (e2 > worst) {
+                worst = e2;
+                worstName = w.marker;
+            }
+        }
+        result.fit.pose = asOpenSim;
+        result.fit.rmsError = n ? std::sqrt(sum / n) : 0.0;
+        result.fit.maxError = worst > 0 ? std::sqrt(worst) : 0.0;
+        result.fit.worstMarker = worstName;
+        result.fit.iterations = 0;
+        result.asOpenSim = true;
+    }
 
     // MarkerPlacer::moveModelMarkersToPose: onto MarkerData::averageFrames' mean.
     result.averaged = averageFrames(trial, t0, t1, setup.maxMarkerMovement, diagnostics);

@@ -26,7 +26,13 @@ struct StaticPoseFit {
 
 /// What placeMarkers() did.
 struct MarkerPlacement {
+    /// The static pose the markers are placed at: OpenSim's, where
+    /// assembleFrameAsOpenSim covers the model (asOpenSim), else exactFit.
     StaticPoseFit fit;
+    /// The exact least-squares minimum (solveInverseKinematics), which OpenSim's
+    /// Assembler, stopped at accuracy 1e-4, does not reach.
+    StaticPoseFit exactFit;
+    bool asOpenSim = false;
     MarkerTrajectories averaged;            ///< the one averaged frame
     std::vector<std::string> moved;         ///< markers moved onto the trial's
     std::vector<std::string> removed;       ///< model markers not in the trial (OpenSim deletes them)
@@ -39,7 +45,9 @@ struct MarkerPlacement {
 /// marker tasks' weights (only markers with a task are fitted, as
 /// MarkersReference with a weight set) and the coordinate tasks (default_value:
 /// the coordinate's default; manual_value: <value>) by inverse kinematics of
-/// that one frame (solveInverseKinematics, engine/inverse), then each non-fixed marker
+/// that one frame (solveInverseKinematics, engine/inverse; then, as OpenSim
+/// stops there, Simbody's Assembler at accuracy 1e-4 from the default pose:
+/// assembleFrameAsOpenSim), then each non-fixed marker
 /// that has a position in the averaged frame moved onto it in its segment's
 /// frame. Returns the model with the markers placed.
 /// @throws ModelError naming the setup's file, line and element: a marker task

@@ -10,12 +10,14 @@
 //   fiber and tendon slack lengths within 1e-6 (m, kg).
 // - OpenSim46/subject01_static_output.mot and subject01_simbody_placed.osim
 //   (OpenSim 4.6 on the same files): the static pose and the placed markers.
-//   OpenSim's Assembler stops at accuracy 1e-4 (AssemblySolver's default);
-//   Sinew's fit goes to the minimum, whose objective is lower than at
-//   OpenSim's pose (checked), and differs from it along the flat directions
-//   the torso's three weight-1 markers barely hold (lumbar bending and
-//   rotation). The marker placement rule itself is checked exactly by placing
-//   at OpenSim's pose.
+//   OpenSim's Assembler stops at accuracy 1e-4 (AssemblySolver's default):
+//   Sinew's exact fit has a lower objective than OpenSim's pose (checked) and
+//   differs from it along the flat directions the torso's three weight-1
+//   markers barely hold (lumbar bending and rotation, 0.59 degrees), so the
+//   markers are placed at the pose of the same Assembler goals stopped at the
+//   same accuracy (assembleFrameAsOpenSim): pose within 0.5 degrees and 1 mm,
+//   markers within 1 mm of OpenSim 4.6 (the issue's figures). The placement
+//   rule itself is checked exactly by placing at OpenSim's pose.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -273,7 +275,7 @@ TEST(opensim_scale, MarkerPlacementMatchesOpenSim46) {
         }
         return cost;
     };
-    const double ours = objective(placement.fit.pose), theirs = objective(openSim);
+    const double ours = objective(placement.exactFit.pose), theirs = objective(openSim);
 
     // The placement rule alone: markers moved at OpenSim's pose.
     ModelSpec atTheirPose = p.scaled;
@@ -300,10 +302,13 @@ TEST(opensim_scale, MarkerPlacementMatchesOpenSim46) {
                 rotation, worstCoordinate.c_str(), translation, ours, theirs, markers, worstMarker.c_str(), rule,
                 worstAtTheirs.c_str(), placement.fit.rmsError, placement.fit.maxError, placement.fit.worstMarker.c_str(),
                 placement.fit.iterations);
-    EXPECT_LE(ours, theirs);          // at least as good a fit as OpenSim's
+    EXPECT_LE(ours, theirs);          // the exact fit is at least as good as OpenSim's
     EXPECT_LT(rule, 1e-6);            // the placement rule is OpenSim's exactly
-    EXPECT_LT(rotation, 0.6);         // the issue asks 0.5: OpenSim stops short (see the header)
+    // The markers are placed at the pose OpenSim's Assembler stops at (accuracy 1e-4).
+    EXPECT_TRUE(placement.asOpenSim);
+    EXPECT_LT(rotation, 0.5);
     EXPECT_LT(translation, 1e-3);
+    EXPECT_LT(markers, 1e-3);
     EXPECT_EQ(placement.moved.size(), 39u);
 }
 
