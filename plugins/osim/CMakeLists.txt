@@ -19,7 +19,6 @@ target_link_libraries(sinew_plugin_osim PRIVATE tinyxml2::tinyxml2)
 # (engine/inverse/inverse_kinematics_setup.h), readScaleSetup, readMarkerSetFile,
 # writeScaleSet (engine/scaling/scale_setup.h); the engine does not link tinyxml2.
 add_library(sinew_osim_setup STATIC
-  setup/setup_xml.cpp
   setup/setup_document.cpp
   setup/external_loads_reader.cpp
   setup/inverse_dynamics_setup_reader.cpp

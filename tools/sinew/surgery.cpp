@@ -175,6 +175,22 @@ void checkOutputFolder(const std::string& out, const std::vector<std::string>& f
     if (::stat(out.c_str(), &outStat) == 0) checkOutputPaths(files, inputs);
 }
 
+// The output folder made and the post-operative model written into it, first
+// of both modes' files: DIR/model.yaml and, with --osim, DIR/model.osim
+// (OpenSim's 4.x layout, docs/osim.md "Writing .osim"; a model OpenSim cannot
+// hold is an error before anything is written).
+void writePostOperativeModel(OutputSet& outputs, const SurgeryOptions& o, ModelSpec& postSpec) {
+    try {
+        outputs.createFolder(o.out);
+    } catch (const std::exception& e) {
+        throw ModelError(SourceLocation{o.out, 0}, "", std::string("cannot create the output folder: ") + e.what());
+    }
+    postSpec.sourceFile = o.out + "/model.yaml";
+    outputs.write(o.out + "/model.yaml", [&](const std::string& path) { writeModelFile(postSpec, path); });
+    if (o.osim)
+        outputs.write(o.out + "/model.osim", [&](const std::string& path) { writeModelFile(postSpec, path); });
+}
+
 int runSurgery(const SurgeryOptions& o) {
     const std::string modelFile = resolveModelPath(o.model);
     checkOutputFolder(o.out, {o.out + "/model.yaml", o.out + "/model.osim", o.out + "/pre.csv", o.out + "/post.csv",
@@ -202,17 +218,7 @@ int runSurgery(const SurgeryOptions& o) {
     // Everything is computed before anything is written, and the files
     // appear together or not at all (a folder made for them goes again).
     OutputSet outputs;
-    try {
-        outputs.createFolder(o.out);
-    } catch (const std::exception& e) {
-        throw ModelError(SourceLocation{o.out, 0}, "", std::string("cannot create the output folder: ") + e.what());
-    }
-    postSpec.sourceFile = o.out + "/model.yaml";
-    outputs.write(o.out + "/model.yaml", [&](const std::string& path) { writeModelFile(postSpec, path); });
-    // For OpenSim users: the same model in OpenSim's 4.x layout (docs/osim.md, "Writing .osim");
-    // a model OpenSim cannot hold is an error before anything is written.
-    if (o.osim)
-        outputs.write(o.out + "/model.osim", [&](const std::string& path) { writeModelFile(postSpec, path); });
+    writePostOperativeModel(outputs, o, postSpec);
     outputs.write(o.out + "/pre.csv", [&](const std::string& path) { csv.write(before.muscles, path); });
     outputs.write(o.out + "/post.csv", [&](const std::string& path) { csv.write(after.muscles, path); });
     outputs.write(o.out + "/comparison.csv",
@@ -405,15 +411,7 @@ int runSurgeryMotion(const SurgeryOptions& o) {
     auto& registry = PluginRegistry::instance();
     const TableWriter& csv = registry.writerFor("x.csv");
     OutputSet outputs;  // all files or none (a folder made for them goes again)
-    try {
-        outputs.createFolder(o.out);
-    } catch (const std::exception& e) {
-        throw ModelError(SourceLocation{o.out, 0}, "", std::string("cannot create the output folder: ") + e.what());
-    }
-    postSpec.sourceFile = o.out + "/model.yaml";
-    outputs.write(o.out + "/model.yaml", [&](const std::string& path) { writeModelFile(postSpec, path); });
-    if (o.osim)
-        outputs.write(o.out + "/model.osim", [&](const std::string& path) { writeModelFile(postSpec, path); });
+    writePostOperativeModel(outputs, o, postSpec);
     outputs.write(o.out + "/pre.csv", [&](const std::string& path) { csv.write(before, path); });
     outputs.write(o.out + "/post.csv", [&](const std::string& path) { csv.write(after, path); });
     outputs.write(o.out + "/motion_comparison.csv", [&](const std::string& path) { csv.write(comparison, path); });

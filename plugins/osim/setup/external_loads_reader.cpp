@@ -3,15 +3,16 @@
 // ExternalLoads.cpp, ExternalForce.cpp).
 #include "motion/external_loads.h"
 
-#include "setup/setup_xml.h"
+#include "setup/setup_document.h"
 #include "xml_values.h"
 
 namespace sinew {
 
 ExternalLoads readExternalLoads(const std::string& xmlPath, const DiagnosticPolicy& diagnostics) {
     using namespace osim;
-    const SetupDocument d = openSetupDocument(xmlPath, "ExternalLoads", "ExternalLoads file");
-    const XMLElement* loads = d.element;
+    SetupDocument d;
+    openSetupDocument(xmlPath, "ExternalLoads file", "ExternalLoads", d);
+    const XMLElement* loads = d.top;
     const XMLElement* dataElement = child(loads, "datafile");
     const std::string dataFile = setupPath(xmlPath, childText(loads, "datafile"));
     if (dataFile.empty())

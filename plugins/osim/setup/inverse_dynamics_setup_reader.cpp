@@ -4,15 +4,16 @@
 
 #include <cmath>
 
-#include "setup/setup_xml.h"
+#include "setup/setup_document.h"
 #include "xml_values.h"
 
 namespace sinew {
 
 InverseDynamicsSetup readInverseDynamicsSetup(const std::string& path, const DiagnosticPolicy& diagnostics) {
     using namespace osim;
-    const SetupDocument d = openSetupDocument(path, "InverseDynamicsTool", "InverseDynamicsTool setup");
-    const XMLElement* tool = d.element;
+    SetupDocument d;
+    openSetupDocument(path, "InverseDynamicsTool setup", "InverseDynamicsTool", d);
+    const XMLElement* tool = d.top;
     InverseDynamicsSetup s;
     s.file = path;
     s.line = tool->GetLineNum();

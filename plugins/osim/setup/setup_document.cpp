@@ -2,6 +2,7 @@
 
 #include <cstring>
 
+#include "scaling/scale_setup.h"
 #include "util/xml_text.h"
 
 namespace sinew::osim {
@@ -31,6 +32,10 @@ std::vector<const XMLElement*> setItems(const XMLElement* parent, const char* se
          e = e->NextSiblingElement(itemTag))
         out.push_back(e);
     return out;
+}
+
+std::string setupPath(const std::string& setupFile, const std::string& value) {
+    return isUnassignedFile(value) ? "" : resolveRelativeTo(setupFile, value);
 }
 
 void reportWarnings(const Context& ctx, const DiagnosticPolicy& diagnostics) {

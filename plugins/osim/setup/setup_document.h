@@ -1,5 +1,6 @@
 // Opening an OpenSim XML document that is not a model (setup files, marker
-// sets): its bytes checked, parsed by tinyxml2, errors located.
+// sets, ExternalLoads): its bytes checked, parsed by tinyxml2, errors located;
+// the paths it names resolved. Shared by every reader in plugins/osim/setup.
 #pragma once
 
 #include <memory>
@@ -28,6 +29,10 @@ void openSetupDocument(const std::string& path, const std::string& kind, const c
 /// The items of a set property: parent/<setTag>/objects/<itemTag>... (itemTag
 /// nullptr: every element).
 std::vector<const XMLElement*> setItems(const XMLElement* parent, const char* setTag, const char* itemTag);
+
+/// A file name from a setup, relative to the setup's folder unless absolute
+/// (resolveRelativeTo); "" for an empty or "Unassigned" value.
+std::string setupPath(const std::string& setupFile, const std::string& value);
 
 /// Hands the context's warnings to `diagnostics`.
 void reportWarnings(const Context& ctx, const DiagnosticPolicy& diagnostics);
