@@ -69,7 +69,9 @@ ReadCoordinate readCoordinate(Context& ctx, const XMLElement* c) {
     s.defaultValue = childNumber(ctx, c, "default_value", element, 0.0);
     if (const XMLElement* r = child(c, "range")) {
         std::vector<double> v;
-        if (readNumbers(ctx, r, element, v)) {
+        if (emptyProperty(ctx, r, element)) {
+            s.rangeMin = -10, s.rangeMax = 10;  // OpenSim's Coordinate default range
+        } else if (readNumbers(ctx, r, element, v)) {
             if (v.size() == 2) s.rangeMin = v[0], s.rangeMax = v[1];
             else ctx.error(r, element, "<range>: expected 2 numbers, got " + std::to_string(v.size()));
         }

@@ -81,7 +81,10 @@ public:
                 point.kind = PathPointKind::Conditional;
                 point.coordinate = coordinateRef(p, "socket_coordinate", "coordinate");
                 std::vector<double> r;
-                if (readNumbers(ctx_, child(p, "range"), pointElement, r) && r.size() != 2)
+                if (emptyProperty(ctx_, child(p, "range"), pointElement)) {
+                    // OpenSim's default range for a ConditionalPathPoint: 0 0.
+                    point.rangeMin = point.rangeMax = 0.0;
+                } else if (readNumbers(ctx_, child(p, "range"), pointElement, r) && r.size() != 2)
                     ctx_.error(p, pointElement, "<range>: expected 2 numbers, got " + std::to_string(r.size()));
                 else if (r.size() == 2)
                     point.rangeMin = r[0], point.rangeMax = r[1];
@@ -152,7 +155,8 @@ const std::pair<const char*, const char*> kMuscleProperties[] = {
 
 void parameter(Context& ctx, const XMLElement* e, const char* tag, const char* key, MuscleSpec& m) {
     const XMLElement* p = e ? child(e, tag) : nullptr;
-    if (!p) return;
+    // Empty: not given, so the muscle model's default applies (OpenSim's rule).
+    if (!p || emptyProperty(ctx, p, "muscle '" + m.name + "'")) return;
     m.parameters[key] = childNumber(ctx, e, tag, "muscle '" + m.name + "'", 0.0);
     m.parameterWhere[key] = ctx.at(p);
 }
@@ -288,12 +292,22 @@ void readForces(Context& ctx, const XMLElement* model, Layout layout, const Fram
     // Muscle groups (ObjectGroups of the ForceSet), keeping the muscles only.
     std::set<std::string> muscles;
     for (const auto& m : spec.muscles) muscles.insert(m.name);
+    // A name given twice: OpenSim keeps both ObjectGroups in the Set, but every
+    // look-up by name (Set::getGroup, ArrayPtrs::getIndex in OpenSim/Common) finds the
+    // first, so the first is the group; the later one is dropped with a warning.
+    std::map<std::string, int> firstLine;
     const XMLElement* groups = child(forceSet, "groups");
     for (const XMLElement* g = groups ? groups->FirstChildElement("ObjectGroup") : nullptr; g;
          g = g->NextSiblingElement("ObjectGroup")) {
         MuscleGroupSpec group;
         group.name = nameOf(g);
         group.where = ctx.at(g);
+        if (const auto [it, first] = firstLine.emplace(group.name, g->GetLineNum()); !first) {
+            ctx.warn(g->GetLineNum(), "group '" + group.name + "'",
+                     "duplicate name (first defined at line " + std::to_string(it->second) +
+                         "); OpenSim finds the first group of a name, so this one is ignored");
+            continue;
+        }
         for (const std::string& member : words(childText(g, "members")))
             if (muscles.count(member)) group.muscles.push_back(member);
         if (!group.muscles.empty()) spec.groups.push_back(std::move(group));

@@ -78,12 +78,20 @@ bool readNumbers(Context& ctx, const XMLElement* e, const std::string& element, 
     return true;
 }
 
+bool emptyProperty(Context& ctx, const XMLElement* e, const std::string& element) {
+    if (!e || !textOf(e).empty() || e->FirstChildElement()) return false;
+    ctx.warn(e->GetLineNum(), element, std::string("<") + e->Name() + "> is empty; its default is used, as OpenSim does");
+    return true;
+}
+
 namespace {
 // The child's numbers, exactly `count` of them; false (an error if malformed) otherwise.
+// An empty child is as if absent (OpenSim's Property::readFromXMLElement keeps the
+// default when a property holds fewer values than it needs), with a warning.
 bool childNumbers(Context& ctx, const XMLElement* parent, const char* tag, const std::string& element, size_t count,
                   std::vector<double>& v) {
     const XMLElement* e = child(parent, tag);
-    if (!e || !readNumbers(ctx, e, element, v)) return false;
+    if (!e || emptyProperty(ctx, e, element) || !readNumbers(ctx, e, element, v)) return false;
     if (v.size() == count) return true;
     ctx.error(e, element, std::string("<") + tag + ">: expected " + (count == 1 ? std::string("one number") : std::to_string(count) + " numbers") +
                               ", got " + std::to_string(v.size()));

@@ -66,10 +66,14 @@ std::vector<std::string> words(const std::string& text);
 
 /// Numbers of `e`'s text; an error (and false) for a token that is not a finite number.
 bool readNumbers(Context& ctx, const XMLElement* e, const std::string& element, std::vector<double>& out);
-/// A child holding one number; `fallback` when absent. An error if malformed.
+/// True (with a warning naming the line) when `e` is present but empty, as
+/// `<curviness></curviness>`: OpenSim then keeps the property's default, so the
+/// caller treats it as absent.
+bool emptyProperty(Context& ctx, const XMLElement* e, const std::string& element);
+/// A child holding one number; `fallback` when absent or empty (a warning). An error if malformed.
 double childNumber(Context& ctx, const XMLElement* parent, const char* tag, const std::string& element,
                    double fallback);
-/// A child holding exactly three numbers; `fallback` when absent.
+/// A child holding exactly three numbers; `fallback` when absent or empty (a warning).
 Vec3d childVec3(Context& ctx, const XMLElement* parent, const char* tag, const std::string& element,
                 const Vec3d& fallback = {0, 0, 0});
 /// A child holding true or false; `fallback` when absent.
