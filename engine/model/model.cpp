@@ -62,6 +62,81 @@ bool hasPrincipalMomentsOfABody(const SegmentSpec& s) {
 }
 
 namespace {
+// Eigen-decomposition of a symmetric 3x3 matrix by cyclic Jacobi rotations
+// (Golub & Van Loan, Matrix Computations, 4th ed., 8.5.2): A = V diag(w) V^T,
+// the columns of V the eigenvectors. Converges quadratically; 50 sweeps is far
+// more than a 3x3 needs at double precision.
+void symmetricEigen(double A[3][3], double w[3], double V[3][3]) {
+    for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 3; ++j) V[i][j] = i == j ? 1 : 0;
+    for (int sweep = 0; sweep < 50; ++sweep) {
+        const double off = A[0][1] * A[0][1] + A[0][2] * A[0][2] + A[1][2] * A[1][2];
+        if (off == 0) break;
+        for (int p = 0; p < 2; ++p)
+            for (int q = p + 1; q < 3; ++q) {
+                if (A[p][q] == 0) continue;
+                const double theta = (A[q][q] - A[p][p]) / (2 * A[p][q]);
+                const double t = (theta >= 0 ? 1.0 : -1.0) / (std::abs(theta) + std::sqrt(theta * theta + 1));
+                const double c = 1 / std::sqrt(t * t + 1), s = t * c;
+                for (int k = 0; k < 3; ++k) {  // A <- A J
+                    const double akp = A[k][p], akq = A[k][q];
+                    A[k][p] = c * akp - s * akq;
+                    A[k][q] = s * akp + c * akq;
+                }
+                for (int k = 0; k < 3; ++k) {  // A <- J^T A
+                    const double apk = A[p][k], aqk = A[q][k];
+                    A[p][k] = c * apk - s * aqk;
+                    A[q][k] = s * apk + c * aqk;
+                }
+                for (int k = 0; k < 3; ++k) {  // V <- V J
+                    const double vkp = V[k][p], vkq = V[k][q];
+                    V[k][p] = c * vkp - s * vkq;
+                    V[k][q] = s * vkp + c * vkq;
+                }
+            }
+    }
+    for (int i = 0; i < 3; ++i) w[i] = A[i][i];
+}
+
+void toMatrix(const std::array<double, 6>& I, double A[3][3]) {
+    A[0][0] = I[0], A[1][1] = I[1], A[2][2] = I[2];
+    A[0][1] = A[1][0] = I[3];
+    A[0][2] = A[2][0] = I[4];
+    A[1][2] = A[2][1] = I[5];
+}
+}  // namespace
+
+std::array<double, 3> principalMoments(const std::array<double, 6>& inertia) {
+    double A[3][3], V[3][3];
+    std::array<double, 3> w;
+    toMatrix(inertia, A);
+    symmetricEigen(A, w.data(), V);
+    std::sort(w.begin(), w.end());
+    return w;
+}
+
+bool raiseToTriangleInequality(const std::array<double, 6>& inertia, std::array<double, 6>& out) {
+    for (double v : inertia)
+        if (!std::isfinite(v)) return false;
+    double A[3][3], V[3][3], w[3];
+    toMatrix(inertia, A);
+    symmetricEigen(A, w, V);
+    int order[3] = {0, 1, 2};
+    std::sort(order, order + 3, [&](int a, int b) { return w[a] < w[b]; });
+    const double trace = w[0] + w[1] + w[2];
+    // The same rounding allowance as hasPrincipalMomentsOfABody.
+    if (w[order[0]] < -(1e-9 * std::abs(trace) + 1e-14)) return false;
+    const double excess = w[order[2]] - w[order[0]] - w[order[1]];
+    double m[3] = {w[0], w[1], w[2]};
+    m[order[0]] = std::max(m[order[0]], 0.0);
+    if (excess > 0) m[order[0]] += excess / 2, m[order[1]] += excess / 2;
+    // I = V diag(m) V^T.
+    auto at = [&](int i, int j) { return V[i][0] * m[0] * V[j][0] + V[i][1] * m[1] * V[j][1] + V[i][2] * m[2] * V[j][2]; };
+    out = {at(0, 0), at(1, 1), at(2, 2), at(0, 1), at(0, 2), at(1, 2)};
+    return true;
+}
+
+namespace {
 std::string quoted(const char* kind, const std::string& name) { return std::string(kind) + " '" + name + "'"; }
 }  // namespace
 

@@ -9,6 +9,7 @@
 // paths and muscles of the floors above to that skeleton.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <functional>
 #include <map>
@@ -158,5 +159,19 @@ std::string inertiaProblem(const SegmentSpec& segment);
 
 /// The principal-moment test alone (the triangle inequality, in any frame).
 bool hasPrincipalMomentsOfABody(const SegmentSpec& segment);
+
+/// The principal moments of the segment's inertia, smallest first (Ixx Iyy Izz
+/// Ixy Ixz Iyz in, any frame).
+std::array<double, 3> principalMoments(const std::array<double, 6>& inertia);
+
+/// For an inertia that breaks only the triangle inequality (principal moments
+/// a <= b <= c, all >= 0, c > a + b): the inertia with the same principal axes
+/// and the same largest moment c whose two smaller moments are each raised by
+/// (c - a - b) / 2, so that c = a + b. Rotation about the largest axis (the toes'
+/// pin of the gait2354 family, whose toes give 0 0 Izz) then has exactly the
+/// file's inertia. `false` when a principal moment is negative (no nearby
+/// physical inertia: the kinetic energy of a spin about that axis would be
+/// negative) or a value is not finite; `out` is then unchanged.
+bool raiseToTriangleInequality(const std::array<double, 6>& inertia, std::array<double, 6>& out);
 
 }  // namespace sinew

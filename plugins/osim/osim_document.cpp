@@ -113,6 +113,60 @@ void readLandmarks(Context& ctx, const XMLElement* model, const FrameResolver& f
 
 }  // namespace
 
+namespace {
+std::string inertiaText(const std::array<double, 6>& I) {
+    std::ostringstream values;
+    for (size_t k = 0; k < I.size(); ++k) values << (k ? " " : "") << I[k];
+    return values.str();
+}
+
+// An inertia no rigid body can have, as OpenSim 4 treats it (Body::getInertia,
+// OpenSim/Simulation/SimbodyEngine/Body.cpp):
+// - on a massless body, OpenSim warns and resets it to zero: so does Sinew;
+// - otherwise OpenSim hands it to SimTK::Inertia, whose triangle-inequality test
+//   (Inertia_::errChk) runs only in builds without NDEBUG: OpenSim's released
+//   builds simulate with the inertia as written, its debug builds catch the throw
+//   and put a sphere of diagonal |diag|/sqrt(3) in its place ("we have models we
+//   have released with bad inertias", the toes of the gait2354 family: 0 0 Izz).
+//   Sinew's Simbody checks (Debian builds it without NDEBUG), so Sinew keeps the
+//   largest principal moment and its axis and raises the two smaller ones just
+//   enough (raiseToTriangleInequality): a spin about the largest axis has the
+//   file's inertia, as in OpenSim's released builds, and about the others
+//   (c-a-b)/2 more (docs/osim.md gives the toes' figures).
+// - a negative principal moment has no nearby physical inertia (the kinetic
+//   energy of a spin about that axis is negative): kept, warned about, and
+//   refused for forward dynamics (engine/model/skeleton.cpp makeBody).
+void adoptInertiaAsOpenSim(Context& ctx, const std::string& element, SegmentSpec& s) {
+    if (hasPhysicalInertia(s)) return;
+    const std::string given = inertiaText(s.inertia);
+    if (s.mass == 0) {
+        s.inertia = {0, 0, 0, 0, 0, 0};
+        ctx.warn(s.where.line, element,
+                 "massless body with a nonzero inertia (Ixx Iyy Izz Ixy Ixz Iyz: " + given +
+                     "): the inertia is reset to zero, as OpenSim does (Body::getInertia)");
+        return;
+    }
+    std::array<double, 6> raised;
+    if (raiseToTriangleInequality(s.inertia, raised)) {
+        const std::array<double, 3> before = principalMoments(s.inertia), after = principalMoments(raised);
+        s.inertia = raised;
+        std::ostringstream m;
+        m << "inertia breaks the triangle inequality (Ixx Iyy Izz Ixy Ixz Iyz: " << given << "; principal moments "
+          << before[0] << " " << before[1] << " " << before[2] << "): the two smaller principal moments are raised to "
+          << after[0] << " " << after[1] << " so that the largest, kept with its axis, is their sum (now " << inertiaText(raised)
+          << "); OpenSim's released builds pass the inertia to Simbody as written, unchecked, which this Simbody "
+             "refuses: about the largest principal axis the two agree, about the others Sinew's is larger by "
+          << (after[0] - std::max(before[0], 0.0)) << " kg m^2";
+        ctx.warn(s.where.line, element, m.str());
+        return;
+    }
+    ctx.warn(s.where.line, element,
+             "inertia is not physical (Ixx Iyy Izz Ixy Ixz Iyz: " + given + "): " + inertiaProblem(s) +
+                 ", with a negative principal moment (a spin about that axis would have negative kinetic energy); "
+                 "kinematic and static analyses use a point mass here, forward dynamics of this model is refused");
+}
+}  // namespace
+
 void readBodies(Context& ctx, const XMLElement* model, Layout layout, ModelSpec& spec) {
     const XMLElement* objects = child(child(model, "BodySet"), "objects");
     for (const XMLElement* b = objects ? objects->FirstChildElement() : nullptr; b; b = b->NextSiblingElement()) {
@@ -139,7 +193,9 @@ void readBodies(Context& ctx, const XMLElement* model, Layout layout, ModelSpec&
         if (const XMLElement* inertia = child(b, "inertia")) {
             // 4.x: Ixx Iyy Izz Ixy Ixz Iyz about the mass center, as Sinew's.
             std::vector<double> v;
-            if (readNumbers(ctx, inertia, element, v)) {
+            if (emptyProperty(ctx, inertia, element)) {
+                // OpenSim's default: no inertia.
+            } else if (readNumbers(ctx, inertia, element, v)) {
                 if (v.size() == 6) std::copy(v.begin(), v.end(), s.inertia.begin());
                 else ctx.error(inertia, element, "<inertia>: expected 6 numbers, got " + std::to_string(v.size()));
             }
@@ -147,19 +203,7 @@ void readBodies(Context& ctx, const XMLElement* model, Layout layout, ModelSpec&
             const char* tags[6] = {"inertia_xx", "inertia_yy", "inertia_zz", "inertia_xy", "inertia_xz", "inertia_yz"};
             for (int k = 0; k < 6; ++k) s.inertia[k] = childNumber(ctx, b, tags[k], element, 0.0);
         }
-        // An inertia no rigid body can have: OpenSim warns and puts a sphere's
-        // in its place (Body::getInertia: "we have models we have released with
-        // bad inertias", the toes of early gait23 models). Sinew warns and
-        // refuses it only where it matters, for forward dynamics
-        // (hasPhysicalInertia in engine/model/model.h).
-        if (!hasPhysicalInertia(s)) {
-            std::ostringstream values;
-            for (size_t k = 0; k < s.inertia.size(); ++k) values << (k ? " " : "") << s.inertia[k];
-            ctx.warn(s.where.line, element,
-                     "inertia is not physical (Ixx Iyy Izz Ixy Ixz Iyz: " + values.str() + "): " + inertiaProblem(s) +
-                         "; kinematic and static analyses use a point mass here, forward dynamics of this model is "
-                         "refused");
-        }
+        adoptInertiaAsOpenSim(ctx, element, s);
         readMeshes(ctx, b, s);
         spec.segments.push_back(std::move(s));
     }

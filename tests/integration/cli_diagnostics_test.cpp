@@ -15,7 +15,7 @@ const char* const kOsim = R"(<?xml version="1.0" encoding="UTF-8" ?>
 <Model name="m">
 <Ground name="ground"/>
 <BodySet name="bodyset"><objects>
-<Body name="b"><mass>1</mass><mass_center>0 0 0</mass_center><inertia>0.1 0.1 0.3 0 0 0</inertia></Body>
+<Body name="b"><mass>1</mass><mass_center>0 0 0</mass_center><inertia>-0.1 0.1 0.3 0 0 0</inertia></Body>
 </objects></BodySet>
 <JointSet name="jointset"><objects>
 <PinJoint name="j">

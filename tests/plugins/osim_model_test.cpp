@@ -558,10 +558,11 @@ TEST_F(osim_model, NonFiniteNumbersAreRefusedWithTheirLine) {
 }
 
 TEST_F(osim_model, AnUnphysicalInertiaIsAWarningAndRefusedOnlyForDynamics) {
-    // Izz 0.3 > Ixx + Iyy = 0.2: no mass distribution has it (OpenSim warns
-    // and puts a sphere's inertia in its place).
+    // A negative principal moment: no mass distribution has it, and no nearby
+    // one does (an inertia that only breaks the triangle inequality is raised
+    // with a warning instead: osim_accepted_test.cpp).
     std::string text = model4("PinJoint", "q0");
-    text.replace(text.find("<inertia>0.1 0.1 0.1 0 0 0</inertia>"), 36, "<inertia>0.1 0.1 0.3 0 0 0</inertia>");
+    text.replace(text.find("<inertia>0.1 0.1 0.1 0 0 0</inertia>"), 36, "<inertia>-0.05 0.1 0.1 0 0 0</inertia>");
     const ModelSpec spec = readModelFile(write(text));
     ASSERT_FALSE(spec.importWarnings.empty());
     EXPECT_NE(spec.importWarnings.back().find("line 6: Body 'b': inertia is not physical"), std::string::npos)

@@ -38,14 +38,14 @@ protected:
     std::vector<Diagnostic> warnings_;
 };
 
-// Body 'b' on line 6 has Izz 0.3 > Ixx + Iyy: no rigid body has that inertia (a
+// Body 'b' on line 6 has a negative Ixx: no rigid body has that inertia (a
 // warning; only forward dynamics refuses it), and a CoordinateActuator is not imported.
 const char* const kOsim = R"(<?xml version="1.0" encoding="UTF-8" ?>
 <OpenSimDocument Version="40000">
 <Model name="m">
 <Ground name="ground"/>
 <BodySet name="bodyset"><objects>
-<Body name="b"><mass>1</mass><mass_center>0 0 0</mass_center><inertia>0.1 0.1 0.3 0 0 0</inertia></Body>
+<Body name="b"><mass>1</mass><mass_center>0 0 0</mass_center><inertia>-0.1 0.1 0.3 0 0 0</inertia></Body>
 </objects></BodySet>
 <JointSet name="jointset"><objects>
 <PinJoint name="j">
