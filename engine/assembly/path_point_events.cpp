@@ -23,7 +23,9 @@ public:
     SimTK::Real getValue(const SimTK::State& s) const override {
         const CompiledPathPoint& cp = m_.paths[muscle_].points[point_];
         if (cp.activeCoordinate < 0) return 1.0;
-        return s.getQ()[m_.qIndex[cp.activeCoordinate]] - (upper_ ? cp.activeMax : cp.activeMin);
+        // A point on a dependent coordinate switches where that coordinate's
+        // value g(q) crosses the range end, which is a smooth function of q.
+        return cp.activeValue(s.getQ()[m_.qIndex[cp.activeCoordinate]]) - (upper_ ? cp.activeMax : cp.activeMin);
     }
     void handleEvent(SimTK::State&, SimTK::Real, bool& shouldTerminate) const override { shouldTerminate = false; }
 

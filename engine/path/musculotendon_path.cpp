@@ -10,15 +10,52 @@ namespace {
 // OpenSim's ConditionalPathPoint::isActive widens the range by this much.
 constexpr double kConditionalTolerance = 1e-5;
 
-int independentCoordinate(const Model::Impl& m, const std::string& name, const SourceLocation& where,
-                          const std::string& element) {
-    auto it = m.coordinateByName.find(name);
-    if (it == m.coordinateByName.end())
-        throw ModelError(where, element,
-                         "coordinate '" + name + "' is dependent (coupled); conditional and moving points must "
-                         "name an independent coordinate");
-    return it->second;
+// The coordinate a conditional or moving point names, as the independent
+// coordinate it is a function of: itself, or for a dependent (coupled) one d =
+// g(c), c with g. OpenSim allows either (WristModel's EDM-P5 follows the coupled
+// auxprfem-auxprrud_coord); a coupling of a coupled coordinate is followed to its end.
+struct PointCoordinate {
+    int index = -1;
+    std::shared_ptr<const ScalarFunction> coupling;  ///< g, null for an independent coordinate
+    double rangeMin = 0, rangeMax = 0;               ///< the named coordinate's own range
+};
+
+PointCoordinate pointCoordinate(const Model::Impl& m, const std::string& name, const SourceLocation& where,
+                                const std::string& element) {
+    PointCoordinate out;
+    for (const JointSpec& j : m.spec.joints)
+        for (const CoordinateSpec& c : j.coordinates)
+            if (c.name == name) out.rangeMin = c.rangeMin, out.rangeMax = c.rangeMax;
+    std::string current = name;
+    std::vector<std::shared_ptr<const ScalarFunction>> chain;  // innermost last
+    for (size_t depth = 0; depth <= m.spec.couplings.size(); ++depth) {
+        if (const auto it = m.coordinateByName.find(current); it != m.coordinateByName.end()) {
+            out.index = it->second;
+            // g = g_1(g_2(...(g_n(c)))) with g_1 the named coordinate's own coupling.
+            if (chain.empty()) {
+                out.rangeMin = m.coordinates[out.index].rangeMin, out.rangeMax = m.coordinates[out.index].rangeMax;
+                return out;
+            }
+            std::shared_ptr<const ScalarFunction> g = chain.back();
+            for (size_t k = chain.size() - 1; k-- > 0;) g = compose(chain[k], g);
+            out.coupling = g;
+            return out;
+        }
+        const CouplingSpec* coupling = nullptr;
+        for (const CouplingSpec& c : m.spec.couplings)
+            if (c.dependent == current) coupling = &c;
+        if (!coupling) break;
+        // The shared function, so that an in-place refit of the coupling reaches the point too.
+        const auto shared = m.couplingFunctions.find(coupling->name);
+        chain.push_back(shared != m.couplingFunctions.end()
+                            ? std::shared_ptr<const ScalarFunction>(shared->second)
+                            : std::shared_ptr<const ScalarFunction>(makeFunction(coupling->function)));
+        current = coupling->independent;
+    }
+    throw ModelError(where, element,
+                     "coordinate '" + name + "' is neither an independent coordinate nor coupled to one");
 }
+
 // The muscle's wraps over its active surfaces.
 void compileWraps(const Model::Impl& m, const MuscleSpec& ms, MusculotendonPath& path) {
     const int last = static_cast<int>(ms.path.size()) - 1;
@@ -74,7 +111,9 @@ void compileMusculotendonPaths(Model::Impl& m) {
                 p.locationCoordinate = m.drivenFrames[place.drivenFrame].coordinate;
             }
             if (ps.kind == PathPointKind::Conditional) {
-                p.activeCoordinate = independentCoordinate(m, ps.coordinate, ps.where, element);
+                const PointCoordinate pc = pointCoordinate(m, ps.coordinate, ps.where, element);
+                p.activeCoordinate = pc.index;
+                p.activeCoupling = pc.coupling;
                 p.activeMin = ps.rangeMin - kConditionalTolerance;
                 p.activeMax = ps.rangeMax + kConditionalTolerance;
             } else if (ps.kind == PathPointKind::Moving) {
@@ -82,10 +121,11 @@ void compileMusculotendonPaths(Model::Impl& m) {
                     throw ModelError(ps.where, element,
                                      "a moving point on a driven segment ('" + ps.segment + "') is not supported");
                 p.kind = CompiledPathPoint::Kind::Moving;
-                p.locationCoordinate = independentCoordinate(m, ps.coordinate, ps.where, element);
-                const ModelCoordinate& c = m.coordinates[p.locationCoordinate];
-                p.clampMin = c.rangeMin;
-                p.clampMax = c.rangeMax;
+                const PointCoordinate pc = pointCoordinate(m, ps.coordinate, ps.where, element);
+                p.locationCoordinate = pc.index;
+                p.locationCoupling = pc.coupling;
+                p.clampMin = pc.rangeMin;
+                p.clampMax = pc.rangeMax;
                 for (int k = 0; k < 3; ++k) p.moving[k] = makeFunction(ps.moving[k]);
             }
             path.points.push_back(std::move(p));

@@ -27,6 +27,15 @@ struct CompiledPathPoint {
     // activeMin <= q[activeCoordinate] <= activeMax (range widened by 1e-5, OpenSim).
     int activeCoordinate = -1;
     double activeMin = 0, activeMax = 0;
+    // A point that names a dependent (coupled) coordinate d = g(c) follows d's
+    // value (OpenSim reads the coordinate itself, whatever drives it): the
+    // coordinate above is then the independent c and this is g, null otherwise.
+    // Moving: the location is x(clamp(g(c))), its derivative along c x'(g) g'(c).
+    std::shared_ptr<const ScalarFunction> activeCoupling;
+    std::shared_ptr<const ScalarFunction> locationCoupling;
+
+    /// The value of the coordinate the point's activity follows at independent value q.
+    double activeValue(double q) const { return activeCoupling ? activeCoupling->value(q) : q; }
 };
 
 /// A wrap surface a path may bend over (OpenSim's PathWrap of a WrapCylinder,

@@ -177,18 +177,21 @@ void collectActivePoints(const MusculotendonPath& path, const PoseView& v, std::
     for (const CompiledPathPoint& cp : path.points) {
         ++index;
         if (cp.activeCoordinate >= 0) {
-            const double q = v.q[cp.activeCoordinate];
+            const double q = cp.activeValue(v.q[cp.activeCoordinate]);
             if (q < cp.activeMin || q > cp.activeMax) continue;
         }
         SimTK::Vec3 s = cp.station, ds(0);
         if (cp.kind == CompiledPathPoint::Kind::Moving) {
             // OpenSim's MovingPathPoint clamps the coordinate to its range first.
-            const double q = v.q[cp.locationCoordinate];
+            // On a dependent coordinate d = g(c): x(clamp(g(c))), dx/dc = x'(d) g'(c).
+            const double qi = v.q[cp.locationCoordinate];
+            const double q = cp.locationCoupling ? cp.locationCoupling->value(qi) : qi;
+            const double chain = cp.locationCoupling ? cp.locationCoupling->derivative(qi, 1) : 1.0;
             const double qc = std::min(std::max(q, cp.clampMin), cp.clampMax);
             const bool inside = q >= cp.clampMin && q <= cp.clampMax;
             for (int k = 0; k < 3; ++k) {
                 s[k] = cp.moving[k]->value(qc);
-                ds[k] = inside ? cp.moving[k]->derivative(qc, 1) : 0.0;
+                ds[k] = inside ? cp.moving[k]->derivative(qc, 1) * chain : 0.0;
             }
         } else if (cp.kind == CompiledPathPoint::Kind::Driven) {
             const DrivenPose& dp = v.driven[cp.drivenFrame];
