@@ -73,11 +73,18 @@ OutputSet::~OutputSet() {
 }
 
 void OutputSet::createFolder(const std::string& folder) {
+    // Its missing parents first (mkdir -p), outermost first, so that discard()
+    // removes them innermost first.
+    const size_t slash = folder.find_last_of('/', folder.find_last_not_of('/'));
+    struct stat st;
+    if (slash != std::string::npos && slash > 0) {
+        const std::string parent = folder.substr(0, slash);
+        if (::stat(parent.c_str(), &st) != 0) createFolder(parent);
+    }
     if (::mkdir(folder.c_str(), 0777) == 0) {
         createdFolders_.push_back(folder);
         return;
     }
-    struct stat st;
     if (errno == EEXIST && ::stat(folder.c_str(), &st) == 0 && S_ISDIR(st.st_mode)) return;
     throw std::runtime_error("cannot create folder '" + folder + "': " + std::strerror(errno));
 }

@@ -28,8 +28,9 @@ public:
     OutputSet(const OutputSet&) = delete;
     OutputSet& operator=(const OutputSet&) = delete;
 
-    /// Makes `folder` if it does not exist (not its parents), to be removed
-    /// again on failure. Throws std::runtime_error naming it.
+    /// Makes `folder` and its missing parents, as mkdir -p; each folder made is
+    /// removed again on failure. Throws std::runtime_error naming the one that
+    /// could not be made.
     void createFolder(const std::string& folder);
     /// Where to write the file that is to end up at `path`: the same name in
     /// the set's temporary folder for path's folder. Files written beside it

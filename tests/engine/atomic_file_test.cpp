@@ -100,6 +100,34 @@ TEST(OutputSet, AFolderItMadeGoesAgainWhenTheCommitFails) {
     EXPECT_EQ(namesIn(dir), (std::vector<std::string>{"y.csv"}));
 }
 
+// --out a/b/c with a and b missing: made as mkdir -p, and all three go again
+// when the set is not committed.
+TEST(OutputSet, AFolderIsMadeWithItsMissingParentsAndTheyGoAgainOnFailure) {
+    const std::string dir = tempDir();
+    {
+        OutputSet set;
+        set.createFolder(dir + "/a/b/c");
+        write(set.stage(dir + "/a/b/c/x.csv"), "x");
+        set.commit();
+    }
+    EXPECT_EQ(slurp(dir + "/a/b/c/x.csv"), "x");
+    {
+        OutputSet set;
+        set.createFolder(dir + "/a/d/e/");  // a exists; d and e are made
+        write(set.stage(dir + "/a/d/e/y.csv"), "y");
+    }  // not committed
+    EXPECT_EQ(namesIn(dir + "/a"), (std::vector<std::string>{"b"}));
+    // A file in the way of a parent: named.
+    write(dir + "/f", "a file");
+    OutputSet set;
+    try {
+        set.createFolder(dir + "/f/g");
+        ADD_FAILURE() << "made a folder under a file";
+    } catch (const std::runtime_error& e) {
+        EXPECT_NE(std::string(e.what()).find(dir + "/f/g"), std::string::npos) << e.what();
+    }
+}
+
 // A writer's error names the file the user asked for, not the staging folder.
 TEST(OutputSet, AWritersErrorNamesTheDestination) {
     const std::string dir = tempDir();

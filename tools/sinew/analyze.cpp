@@ -78,9 +78,10 @@ int runAnalyze(const AnalyzeOptions& o) {
         checkOutputPaths({o.out}, {modelPath, o.motion});
     } else {
         struct stat st;
-        if (::stat(o.out.c_str(), &st) != 0 || !S_ISDIR(st.st_mode))
+        if (::stat(o.out.c_str(), &st) == 0 && !S_ISDIR(st.st_mode))
             throw ModelError(SourceLocation{o.out, 0}, "", "--out: not a folder (give a folder, or a file ending in .csv)");
-        checkOutputPaths({prefix + "Length.sto"}, {modelPath, o.motion});
+        if (::stat(o.out.c_str(), &st) == 0) checkOutputPaths({prefix + "Length.sto"}, {modelPath, o.motion});
+        else checkOutputFolderCanBeMade(o.out);
     }
     const MotionTable motion = readMotion(o.motion);
     const auto model = loadModel(modelPath, ModelOptions{!o.geometryOnly, o.rigidTendon});
@@ -100,6 +101,7 @@ int runAnalyze(const AnalyzeOptions& o) {
                     o.out.c_str());
         return kExitOk;
     }
+    outputs.createFolder(o.out);  // with its parents; removed again if writing fails
     // Moment arms and moments only about coordinates some selected muscle spans
     // (from the path topology), as OpenSim's MuscleAnalysis is told to.
     const std::set<int> spanned = spannedByAny(*model, muscles);
@@ -145,7 +147,7 @@ void addAnalyzeCommand(CLI::App& app, std::function<int()>& run) {
     cmd->add_option("MODEL", o->model, "model file (.yaml, .osim), folder with model.yaml, or shipped model name")
         ->required();
     cmd->add_option("--motion", o->motion, "motion file (.mot, .sto, .csv)")->required()->type_name("FILE");
-    cmd->add_option("--out", o->out, "output folder for .sto files, or a .csv file")->required()->type_name("DIR|FILE");
+    cmd->add_option("--out", o->out, "output folder for .sto files (created if missing), or a .csv file")->required()->type_name("DIR|FILE");
     cmd->add_option("--muscles", o->muscles, "comma-separated names, group:NAME, or all")->type_name("LIST");
     addNumberOption(cmd, "--activation", o->activation, "activation of every muscle, in [0, 1] (default 1)")
         ->type_name("A");

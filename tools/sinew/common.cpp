@@ -147,6 +147,24 @@ void checkOutputPaths(const std::vector<std::string>& outputs, const std::vector
     }
 }
 
+void checkOutputFolderCanBeMade(const std::string& folder) {
+    struct stat st;
+    if (::stat(folder.c_str(), &st) == 0) return;
+    std::string ancestor = folder;
+    while (true) {
+        const size_t end = ancestor.find_last_not_of('/');
+        const size_t slash = end == std::string::npos ? std::string::npos : ancestor.find_last_of('/', end);
+        ancestor = slash == std::string::npos ? "." : slash == 0 ? "/" : ancestor.substr(0, slash);
+        if (::stat(ancestor.c_str(), &st) == 0) break;
+        if (ancestor == "." || ancestor == "/") break;
+    }
+    if (!S_ISDIR(st.st_mode))
+        throw ModelError(SourceLocation{folder, 0}, "", "cannot create the output folder: '" + ancestor + "' is not a folder");
+    if (::access(ancestor.c_str(), W_OK) != 0)
+        throw ModelError(SourceLocation{folder, 0}, "",
+                         "cannot create the output folder: '" + ancestor + "' is not writable");
+}
+
 ProgressCallback progressBar(const char* unit) {
     if (!::isatty(2)) return {};
     const auto start = std::chrono::steady_clock::now();

@@ -70,6 +70,12 @@ MotionTable readMotion(const std::string& path);
 /// are skipped. Throws ModelError naming the path.
 void checkOutputPaths(const std::vector<std::string>& outputs, const std::vector<std::string>& inputs = {});
 
+/// Refuses, before any work is done, an output folder (--out DIR) that does not
+/// exist and cannot be made with its missing parents (OutputSet::createFolder):
+/// its nearest existing ancestor is not a folder or not writable. Nothing when
+/// `folder` exists. Throws ModelError naming the path.
+void checkOutputFolderCanBeMade(const std::string& folder);
+
 /// A progress bar on stderr, only on a terminal and once the work has taken
 /// more than a second; `unit` names what is counted ("poses").
 ProgressCallback progressBar(const char* unit);

@@ -59,6 +59,7 @@ int runScale(const ScaleOptions& o) {
     std::vector<std::string> inputs = {modelPath, o.setup, setup.markerSetFile, setup.scaler.markerFile,
                                        setup.placer.markerFile};
     if (::stat(o.out.c_str(), &st) == 0) checkOutputPaths({modelOut, osimOut, scaleOut, place ? poseOut : ""}, inputs);
+    else checkOutputFolderCanBeMade(o.out);
 
     ModelSpec generic = readModelFile(modelPath, ImportOptions{});
     if (!setup.markerSetFile.empty()) readMarkerSetFile(setup.markerSetFile, generic, diagnostics);
@@ -136,7 +137,7 @@ void addScaleCommand(CLI::App& app, std::function<int()>& run) {
                 "  sinew scale gait2354_simbody.osim --setup subject01_Setup_Scale.xml --out subject01");
     cmd->add_option("GENERIC", o->model, "the generic model (default: the setup's <model_file>)");
     cmd->add_option("--setup", o->setup, "ScaleTool setup (.xml) or scale plan (.yaml)")->required()->type_name("FILE");
-    cmd->add_option("--out", o->out, "output folder")->required()->type_name("DIR");
+    cmd->add_option("--out", o->out, "output folder (created if missing)")->required()->type_name("DIR");
     cmd->add_flag("--no-placement", o->noPlacement, "scale only: do not place the markers");
     cmd->callback([o, &run] { run = [o] { return runScale(*o); }; });
 }

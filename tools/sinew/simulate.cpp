@@ -242,7 +242,8 @@ int runSimulate(const SimulateOptions& o) {
     if (folderExists && !S_ISDIR(st.st_mode))
         throw ModelError(kCommandLine, "--out", "'" + o.out + "' exists and is not a folder");
     const std::vector<std::string> inputs = {resolveModelPath(o.model), o.excitationFile, o.prescribe, o.externalLoads};
-    checkOutputPaths(folderExists ? files : std::vector<std::string>{o.out}, inputs);
+    if (folderExists) checkOutputPaths(files, inputs);
+    else checkOutputFolderCanBeMade(o.out);  // made with its parents when the first row comes
     if (!ignored.empty()) {
         std::string list;
         for (const auto& l : ignored) list += (list.empty() ? "" : ", ") + l;

@@ -167,12 +167,8 @@ void checkOutputFolder(const std::string& out, const std::vector<std::string>& f
     struct stat outStat;
     if (::stat(out.c_str(), &outStat) == 0 && !S_ISDIR(outStat.st_mode))
         throw ModelError(SourceLocation{out, 0}, "", "--out must be a folder, and this is a file");
-    const size_t slash = out.find_last_of('/');
-    const std::string parent = slash == std::string::npos ? "." : slash == 0 ? "/" : out.substr(0, slash);
-    if (::access(parent.c_str(), W_OK) != 0)
-        throw ModelError(SourceLocation{out, 0}, "", "cannot create the output folder: " + parent +
-                                                         " does not exist or is not writable");
     if (::stat(out.c_str(), &outStat) == 0) checkOutputPaths(files, inputs);
+    else checkOutputFolderCanBeMade(out);
 }
 
 // The output folder made and the post-operative model written into it, first
@@ -468,7 +464,7 @@ void addSurgeryCommand(CLI::App& app, std::function<int()>& run) {
         "        --cycle 0.6183:1.8533 --muscles bifemlh_r,psoas_r --y mt_length,fiber_length --out walk-post-op");
     cmd->add_option("MODEL", o->model, "model file, folder with model.yaml, or shipped model name")->required();
     cmd->add_option("PLAN", o->plan, "surgery plan (.yaml)")->required();
-    cmd->add_option("--out", o->out, "output folder")->required()->type_name("DIR");
+    cmd->add_option("--out", o->out, "output folder (created if missing)")->required()->type_name("DIR");
     CLI::Option* vary = cmd->add_option("--vary", o->vary, "COORD=FROM:TO:STEP (or COORD=V1,V2,...)")
                             ->check(finiteNumbersIn())
                             ->type_name("COORD=FROM:TO:STEP");
