@@ -28,3 +28,10 @@ add_dependencies(osim_cli_test sinew)
 sinew_add_test(scale_cli_test integration scale_cli_test.cpp ../support/command.cpp ../support/plugins.cpp)
 target_link_libraries(scale_cli_test PRIVATE sinew_osim_setup)
 add_dependencies(scale_cli_test sinew sinew_plugin_osim sinew_plugin_yaml)
+# OpenSim's public model collection, from the folder in $SINEW_OPENSIM_MODELS (skips without it):
+#   SINEW_OPENSIM_MODELS=/path/to/Models ctest -R opensim_models
+sinew_add_test(opensim_models_test integration opensim_models_test.cpp ../support/command.cpp ../support/plugins.cpp)
+add_dependencies(opensim_models_test sinew sinew_plugin_osim sinew_plugin_zajac sinew_plugin_thelen2003
+                 sinew_plugin_millard2012 sinew_plugin_sto)
+sinew_add_test(out_folder_cli_test integration out_folder_cli_test.cpp ../support/command.cpp)
+add_dependencies(out_folder_cli_test sinew)
