@@ -24,6 +24,9 @@ files=("$DIR"/*.osim)
 
 printf '%-56s %-8s %8s %8s %9s %-10s %s\n' model 'imports?' warnings muscles actuators 'simulates?' real-time
 imported=0 simulated=0 tried=0
+reasons=()
+# The first line of a log that says what went wrong.
+why() { grep -m1 -E '^(error: |/)' "$1" | cut -c1-220; }
 for f in "${files[@]}"; do
     name=$(basename "$f" .osim)
     info=$OUT/$name.info.txt
@@ -37,6 +40,7 @@ for f in "${files[@]}"; do
         muscles=${muscles:-0}
     else
         imports=no; warnings=-; muscles=-
+        reasons+=("$name: does not import: $(why "$info")")
     fi
     simulates=- rtf=-
     if [ "$imports" = yes ] && { [ "$muscles" != 0 ] || [ "$actuators" != 0 ]; }; then
@@ -46,9 +50,14 @@ for f in "${files[@]}"; do
             rtf=$(sed -n 's/.*(\([0-9.eE+-]*\) x real time.*/\1/p' "$sim" | head -1)
         else
             simulates=no
+            reasons+=("$name: does not simulate: $(why "$sim")")
         fi
     fi
     printf '%-56s %-8s %8s %8s %9s %-10s %s\n' "$name" "$imports" "$warnings" "$muscles" "$actuators" "$simulates" "$rtf"
 done
+if [ ${#reasons[@]} -gt 0 ]; then
+    echo
+    printf '%s\n' "${reasons[@]}"
+fi
 echo
 echo "$imported of ${#files[@]} import; $simulated of $tried with muscles or actuators simulate (logs in $OUT)"
