@@ -186,7 +186,8 @@ TEST(AnalyzeCli, BadInputExitsOneAndWritesNothing) {
     EXPECT_EQ(bad.code, 1);
     EXPECT_NE(bad.output.find("bad.mot:4: column 'knee_angle_r': expected a finite number, got 'x'"), std::string::npos)
         << bad.output;
-    const CommandResult noFolder = sinew("analyze delp1990 --motion " + motion + " --out " + dir + "/missing");
+    // A missing --out folder is made (with its parents), but not under a file.
+    const CommandResult noFolder = sinew("analyze delp1990 --motion " + motion + " --out " + motion + "/missing");
     EXPECT_EQ(noFolder.code, 1);
     EXPECT_NE(noFolder.output.find("not a folder"), std::string::npos) << noFolder.output;
     EXPECT_EQ(filesIn(dir), 1);  // only the motion

@@ -343,9 +343,15 @@ TEST(Cli, NoOutputIsWrittenWhenAnotherOutputCannotBe) {
     EXPECT_EQ(r.code, 1);
     EXPECT_NE(r.output.find("it is one of the inputs"), std::string::npos) << r.output;
     const std::string plan = std::string(SINEW_MODELS_DIR) + "/delp1990/surgeries/hamstring-lengthening.yaml";
-    r = sinew("surgery delp1990 " + plan + " --out " + dir + "/missing/postop");
+    // --out DIR is made with its missing parents, but not under a file.
+    std::ofstream(dir + "/file") << "x";
+    r = sinew("surgery delp1990 " + plan + " --out " + dir + "/file/missing/postop");
     EXPECT_EQ(r.code, 1);
-    EXPECT_FALSE(exists(dir + "/missing"));
+    EXPECT_NE(r.output.find("cannot create the output folder: '" + dir + "/file' is not a folder"), std::string::npos)
+        << r.output;
+    r = sinew("surgery delp1990 " + plan + " --vary knee_angle_r=-60:0:30 --out " + dir + "/missing/postop");
+    EXPECT_EQ(r.code, 0) << r.output;
+    EXPECT_TRUE(exists(dir + "/missing/postop/model.yaml")) << r.output;
 }
 
 TEST(Cli, SurgerySummaryOfOnePoseListsItOnce) {

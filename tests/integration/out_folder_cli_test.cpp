@@ -27,5 +27,13 @@ TEST(OutFolderCli, SimulateMakesTheOutputFolderWithItsMissingParents) {
         << r.output;
 }
 
+TEST(OutFolderCli, AnalyzeMakesTheOutputFolderWithItsMissingParents) {
+    const std::string dir = tempDir();
+    std::ofstream(dir + "/walk.mot") << "inDegrees=yes\nendheader\ntime\tknee_angle_r\n0\t-10\n0.1\t-20\n";
+    const CommandResult r = sinew("analyze delp1990 --motion " + dir + "/walk.mot --muscles soleus_r --out " + dir + "/a/b");
+    ASSERT_EQ(r.code, 0) << r.output;
+    EXPECT_TRUE(exists(dir + "/a/b/walk_MuscleAnalysis_Length.sto")) << r.output;
+}
+
 }  // namespace
 }  // namespace sinew::test
