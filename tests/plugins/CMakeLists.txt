@@ -73,4 +73,4 @@ sinew_add_test(osim_scale_setup_test unit osim_scale_setup_test.cpp ../support/c
 target_link_libraries(osim_scale_setup_test PRIVATE sinew_osim_setup)
 # What OpenSim accepts, accepted with a warning (docs/osim.md): fixtures written in the test.
 sinew_add_test(osim_accepted_test unit osim_accepted_test.cpp ../support/plugins.cpp ../support/command.cpp)
-add_dependencies(osim_accepted_test sinew_plugin_osim sinew_plugin_thelen2003 sinew_plugin_millard2012)
+add_dependencies(osim_accepted_test sinew_plugin_osim sinew_plugin_thelen2003 sinew_plugin_millard2012 sinew_plugin_zajac)

@@ -10,7 +10,9 @@
 #include <fstream>
 
 #include "model/model.h"
+#include "math/scalar_function.h"
 #include "path/geometry_workspace.h"
+#include "simulation/simulation.h"
 #include "plugin/registry.h"
 #include "spec/model_error.h"
 #include "support/command.h"
@@ -359,6 +361,35 @@ TEST_F(osim_accepted, PointsOnACoupledCoordinateFollowItsValueWithExactMomentArm
         std::printf("coupled points (%s): %d poses, largest |r - r_fd| %.2e m\n", linear ? "linear" : "spline", compared,
                     worst);
     }
+}
+
+// Forward dynamics with the conditional point on the coupled coordinate: the
+// event at qd = 0 (q0 = -0.2) stops the integrator at the switch; the muscle
+// pulls the body through it and the run completes with finite tendon forces.
+TEST_F(osim_accepted, ACoupledConditionalPointSwitchesInForwardDynamics) {
+    std::string forces = coupledPointsMuscle();
+    for (const char* tag : {"<Thelen2003Muscle ", "</Thelen2003Muscle>"}) {
+        const std::string t = tag;
+        forces.replace(forces.find(t), t.size(), t[1] == '/' ? "</Schutte1993Muscle_Deprecated>" : "<Schutte1993Muscle_Deprecated ");
+    }
+    const ModelSpec spec = read(coupledModel(kLinearCoupling, forces));
+    SimulationOptions options;
+    options.duration = 0.6;
+    options.initialValues["q0"] = -0.6;  // qd = -0.2: the point is off the path; the muscle pulls q0 up through -0.2
+    options.reportInterval = 0.01;
+    options.excitations["m1"] = std::shared_ptr<const ScalarFunction>(makeConstant(1.0));
+    const SimulationResult r = simulate(spec, options);
+    ASSERT_TRUE(r.completed) << r.failure;
+    const int q0 = r.states.findColumn("q0"), force = r.muscles.findColumn("m1.tendon_force");
+    ASSERT_GE(q0, 0);
+    ASSERT_GE(force, 0);
+    bool above = false, below = false;
+    for (size_t i = 0; i < r.states.numRows(); ++i) {
+        (r.states.number(i, q0) > -0.2 ? above : below) = true;
+        EXPECT_TRUE(std::isfinite(r.muscles.number(i, force))) << "row " << i;
+    }
+    EXPECT_TRUE(above && below) << "the swing did not cross qd = 0 (q0 = -0.2): q0 from "
+                                << r.states.number(0, q0) << " to " << r.states.number(r.states.numRows() - 1, q0);
 }
 
 }  // namespace
