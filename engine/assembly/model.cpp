@@ -4,6 +4,7 @@
 // the loaded plugins' muscle models; the steps themselves get the lookup.
 #include <algorithm>
 
+#include "actuator/actuator_forces.h"
 #include "assembly/path_point_events.h"
 #include "model/dynamics_elements.h"
 #include "model/model_impl.h"
@@ -90,6 +91,7 @@ Model::Model(ModelSpec spec, ModelOptions options) : impl_(std::make_unique<Impl
         attachMuscles(m, options, options.muscleModelFactory ? options.muscleModelFactory : MuscleModelLookup(registeredMuscleModel));
     if (options.dynamics) {
         addDynamicsElements(m, options);
+        m.actuatorForces = addActuatorForces(m);
         addPathPointEvents(m);
     }
     closeTopology(m);

@@ -18,6 +18,7 @@
 
 namespace sinew {
 
+class ActuatorForceSet;
 class MuscleModel;
 class MusculotendonForce;
 struct MusculotendonPath;
@@ -32,6 +33,9 @@ struct Model::Impl : Skeleton {
     std::vector<std::unique_ptr<MuscleModel>> muscleModels;  ///< per muscle
     std::vector<const MusculotendonForce*> muscleForces;     ///< owned by the force subsystem (or its MusculotendonForceSet)
     std::vector<SimTK::ForceIndex> muscleForceIndex;
+
+    // Non-muscle actuators (engine/actuator), with ModelOptions::dynamics; null without any.
+    const ActuatorForceSet* actuatorForces = nullptr;  ///< owned by the force subsystem
 
     /// What the model was built with (an in-place parameter change keeps each
     /// muscle's tendon variant and refuses one that would change it).

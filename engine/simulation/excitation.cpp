@@ -73,14 +73,24 @@ std::vector<double> numbers(const std::string& text, const std::string& whole, c
     return out;
 }
 
-void checkRange(double lo, double hi, const std::string& whole) {
-    if (lo < 0 || hi > 1)
-        throw ModelError(SourceLocation{}, "", "excitation '" + whole + "' leaves [0, 1]");
+std::string boundText(double v) {
+    std::ostringstream s;
+    s.precision(6);
+    s << v;
+    return s.str();
+}
+
+void checkRange(double lo, double hi, const std::string& whole, double min, double max) {
+    if (lo < min || hi > max)
+        throw ModelError(SourceLocation{}, "",
+                         "excitation '" + whole + "' leaves [" + boundText(min) + ", " + boundText(max) + "]");
 }
 
 }  // namespace
 
-std::shared_ptr<const ScalarFunction> parseExcitation(const std::string& text) {
+std::shared_ptr<const ScalarFunction> parseExcitation(const std::string& text) { return parseControl(text, 0.0, 1.0); }
+
+std::shared_ptr<const ScalarFunction> parseControl(const std::string& text, double min, double max) {
     const auto fail = [&](const std::string& why) {
         return ModelError(SourceLocation{}, "",
                           "excitation '" + text + "': " + why + " (expected U, step:U0:U1@T or sin:MEAN:AMPLITUDE:HZ)");
@@ -92,19 +102,19 @@ std::shared_ptr<const ScalarFunction> parseExcitation(const std::string& text) {
         const std::vector<double> u = numbers(rest.substr(0, at), text, ':');
         const std::vector<double> t = numbers(rest.substr(at + 1), text, ':');
         if (u.size() != 2 || t.size() != 1) throw fail("a step needs two values and one time");
-        checkRange(std::min(u[0], u[1]), std::max(u[0], u[1]), text);
+        checkRange(std::min(u[0], u[1]), std::max(u[0], u[1]), text, min, max);
         return std::make_shared<StepExcitation>(u[0], u[1], t[0]);
     }
     if (text.rfind("sin:", 0) == 0) {
         const std::vector<double> p = numbers(text.substr(4), text, ':');
         if (p.size() != 3) throw fail("a sinusoid needs mean, amplitude and frequency");
-        checkRange(p[0] - std::fabs(p[1]), p[0] + std::fabs(p[1]), text);
+        checkRange(p[0] - std::fabs(p[1]), p[0] + std::fabs(p[1]), text, min, max);
         if (!(p[2] >= 0)) throw fail("the frequency must be >= 0 Hz");
         return std::make_shared<SineExcitation>(p[0], p[1], p[2]);
     }
     const std::vector<double> u = numbers(text, text, '\0');
     if (u.size() != 1) throw fail("not a number");
-    checkRange(u[0], u[0], text);
+    checkRange(u[0], u[0], text, min, max);
     return makeConstant(u[0]);
 }
 

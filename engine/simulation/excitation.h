@@ -14,6 +14,10 @@ namespace sinew {
 /// ModelError (bad input) naming the text.
 std::shared_ptr<const ScalarFunction> parseExcitation(const std::string& text);
 
+/// The same for an actuator's control, refused outside [lo, hi] (its
+/// min_control and max_control, which may be infinite).
+std::shared_ptr<const ScalarFunction> parseControl(const std::string& text, double lo, double hi);
+
 /// u(t) by linear interpolation of samples (t strictly increasing), held
 /// constant outside them: excitations read from a file, which must not
 /// overshoot [0, 1] as a spline would.

@@ -11,6 +11,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include "actuator/actuator_forces.h"
 #include "model/dynamics_elements.h"
 #include "model/model_impl.h"
 #include "muscle/muscle_model.h"
@@ -100,6 +101,10 @@ public:
         r.moments.addNumberColumn("time");
         for (const auto& c : m_.coordinates) r.moments.addNumberColumn("moment:" + c.name);
         for (const auto& c : m_.coordinates) r.moments.addNumberColumn("passive_moment:" + c.name);
+        r.actuators.addNumberColumn("time");
+        for (int i = 0; i < numActuators(); ++i)
+            for (const char* q : {".control", ".actuation"})
+                r.actuators.addNumberColumn(m_.actuatorForces->spec(i).name + q);
         r.prescribedForces.addNumberColumn("time");
         for (const auto& p : m_.prescribed) {
             const ModelCoordinate& c = m_.coordinates[p.coordinate];
@@ -144,6 +149,12 @@ public:
         double* pf = rowOf(r_.prescribedForces);
         *pf++ = s.getTime();
         for (double v : prescribedForces(m_, s)) *pf++ = v;
+        double* ac = rowOf(r_.actuators);
+        *ac++ = s.getTime();
+        for (int i = 0; i < numActuators(); ++i) {
+            *ac++ = m_.actuatorForces->getControl(s, i);
+            *ac++ = m_.actuatorForces->getActuation(s, i);
+        }
         return row;
     }
 
@@ -187,6 +198,9 @@ public:
             for (int i = 0; i < model_.numMuscles(); ++i)
                 if (!std::isfinite(m_.muscleForces[i]->getExcitation(s)))
                     return at + "excitation of " + model_.muscleName(i);
+            for (int i = 0; i < numActuators(); ++i)
+                if (!std::isfinite(m_.actuatorForces->getControl(s, i)))
+                    return at + "control of actuator " + m_.actuatorForces->spec(i).name;
             try {
                 m_.system.realize(s, SimTK::Stage::Acceleration);
             } catch (const std::exception&) {
@@ -206,6 +220,8 @@ public:
     }
 
 private:
+    int numActuators() const { return m_.actuatorForces ? m_.actuatorForces->size() : 0; }
+
     const Model& model_;
     const Model::Impl& m_;
     SimulationResult& r_;
@@ -412,16 +428,59 @@ void checkOptions(const SimulationOptions& o) {
     if (!(o.maxWallTime > 0)) throw ModelError(SourceLocation{}, "", "the wall-time limit must be > 0 s");
 }
 
-// Each excitation's muscle index, or ModelError for a name the model lacks.
-std::vector<std::shared_ptr<const ScalarFunction>> excitationsByMuscle(const ModelSpec& spec,
-                                                                       const SimulationOptions& o) {
+// A prescribed control clamped to [lo, hi] (a muscle's excitation to [0, 1]:
+// an OpenSim control function may overshoot it).
+class ClampedControl final : public ScalarFunction {
+public:
+    ClampedControl(std::shared_ptr<const ScalarFunction> f, double lo, double hi) : f_(std::move(f)), lo_(lo), hi_(hi) {}
+    double value(double t) const override {
+        const double u = f_->value(t);
+        return std::isnan(u) ? u : std::min(std::max(u, lo_), hi_);
+    }
+    double derivative(double t, int order) const override {
+        const double u = f_->value(t);
+        return u < lo_ || u > hi_ ? 0.0 : f_->derivative(t, order);
+    }
+
+private:
+    std::shared_ptr<const ScalarFunction> f_;
+    double lo_, hi_;
+};
+
+// Each run's inputs: u(t) per muscle (spec order) and per actuator.
+struct Excitations {
+    std::vector<std::shared_ptr<const ScalarFunction>> muscles, actuators;
+};
+
+// The options' excitations by muscle and actuator index, the model's
+// prescribed controls (ModelSpec::controls) for those the options leave out;
+// ModelError for a name that is neither.
+Excitations excitationsOf(const ModelSpec& spec, const SimulationOptions& o) {
     const SourceLocation file{spec.sourceFile, 0};
-    std::vector<std::shared_ptr<const ScalarFunction>> u(spec.muscles.size());
+    Excitations u;
+    u.muscles.resize(spec.muscles.size());
+    u.actuators.resize(spec.actuators.size());
+    const auto slot = [&](const std::string& name) -> std::shared_ptr<const ScalarFunction>* {
+        for (size_t i = 0; i < spec.muscles.size(); ++i)
+            if (spec.muscles[i].name == name) return &u.muscles[i];
+        for (size_t i = 0; i < spec.actuators.size(); ++i)
+            if (spec.actuators[i].name == name) return &u.actuators[i];
+        return nullptr;
+    };
+    for (const ControlSpec& c : spec.controls) {
+        auto* f = slot(c.target);
+        if (!f) continue;  // validation refuses it; a spec changed since is not run with it
+        std::shared_ptr<const ScalarFunction> g = makeFunction(c.function);
+        if (f >= u.muscles.data() && f < u.muscles.data() + u.muscles.size())
+            g = std::make_shared<ClampedControl>(std::move(g), 0.0, 1.0);
+        *f = std::move(g);
+    }
     for (const auto& [name, f] : o.excitations) {
-        size_t i = 0;
-        while (i < spec.muscles.size() && spec.muscles[i].name != name) ++i;
-        if (i == spec.muscles.size()) throw ModelError(file, "muscle '" + name + "'", "no such muscle to excite");
-        u[i] = f;
+        auto* s = slot(name);
+        if (!s)
+            throw ModelError(file, "excitation of '" + name + "'",
+                             "no muscle or actuator of the model has this name");
+        *s = f;
     }
     return u;
 }
@@ -472,7 +531,7 @@ ModelOptions simulationModelOptions(const SimulationOptions& o) {
 
 SimulationResult simulate(const ModelSpec& spec, const SimulationOptions& o) {
     checkOptions(o);
-    excitationsByMuscle(spec, o);  // bad names before the (longer) build, as always
+    excitationsOf(spec, o);  // bad names before the (longer) build, as always
     const Model model(spec, simulationModelOptions(o));
     Workspace workspace(model);
     return simulate(model, workspace, o);
@@ -484,7 +543,7 @@ SimulationResult simulate(const Model& model, Workspace& workspace, const Simula
     const ModelSpec& spec = model.spec();
     const SourceLocation file{spec.sourceFile, 0};
     const Model::Impl& m = model.impl();
-    const std::vector<std::shared_ptr<const ScalarFunction>> excitations = excitationsByMuscle(spec, o);
+    Excitations excitations = excitationsOf(spec, o);
     checkBuiltFor(model, o);
 
     // Initial state: pose and speeds, prescribed coordinates at their t = 0
@@ -494,7 +553,8 @@ SimulationResult simulate(const Model& model, Workspace& workspace, const Simula
     SimTK::State& s = workspace.updState();
     s = m.defaultState;
     s.setTime(0.0);
-    for (int i = 0; i < model.numMuscles(); ++i) m.muscleForces[i]->setExcitation(s, excitations[i]);
+    for (int i = 0; i < model.numMuscles(); ++i) m.muscleForces[i]->setExcitation(s, excitations.muscles[i]);
+    if (m.actuatorForces) m.actuatorForces->setControls(s, std::move(excitations.actuators));
     std::vector<double> pose = model.defaultPose();
     const auto unlocked = [&](const std::string& name, const char* what) {
         const int c = model.coordinateIndex(name);

@@ -49,7 +49,11 @@ struct SimulationOptions {
     /// Muscles with tendon slack length < this x optimal fiber length use the
     /// rigid tendon (ModelOptions::rigidTendonBelowRatio); 0: all compliant.
     double rigidTendonBelowRatio = 1.0;
-    /// Excitation u(t) per muscle name; muscles not named are at 0.
+    /// Excitation u(t) per muscle name, or control u(t) per actuator name
+    /// (spec/actuator_spec.h: clamped to its [min_control, max_control]); those
+    /// not named follow the model's prescribed control (ModelSpec::controls,
+    /// muscles' clamped to [0, 1]) or are at 0. A name that is neither muscle
+    /// nor actuator is a ModelError before the run.
     std::map<std::string, std::shared_ptr<const ScalarFunction>> excitations;
     /// q(t) (rad or m) per independent coordinate name. A prescribed
     /// coordinate may leave its range (even at t = 0); a locked one that is
@@ -92,6 +96,9 @@ struct SimulationResult {
     /// Per prescribed coordinate: <coord>_moment (rotational) or <coord>_force:
     /// the generalized force the prescription applied (inverse dynamics).
     Table prescribedForces;
+    /// Per non-muscle actuator: <name>.control (clamped) and <name>.actuation
+    /// (optimal_force x control: N m or N). Only "time" without actuators.
+    Table actuators;
     bool completed = false;
     /// Why it stopped early: time and the first non-finite quantity, or the
     /// integrator's reason (with CPODES, its last own message, which it

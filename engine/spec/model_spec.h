@@ -236,6 +236,13 @@ struct DynamicsSpec {
     SourceLocation where;
 };
 
+}  // namespace sinew
+
+// Non-muscle actuators and prescribed controls (they use the types above).
+#include "spec/actuator_spec.h"  // NOLINT(build/include_order)
+
+namespace sinew {
+
 struct ModelSpec {
     std::string name;
     std::string credits;
@@ -251,6 +258,8 @@ struct ModelSpec {
     std::vector<MuscleGroupSpec> groups;
     DynamicsSpec dynamics;
     std::vector<WrapSurfaceSpec> wrapSurfaces;
+    std::vector<ActuatorSpec> actuators;   ///< non-muscle actuators (spec/actuator_spec.h)
+    std::vector<ControlSpec> controls;     ///< prescribed default controls of muscles and actuators
     /// What an importer read but could not carry over, one line each (for
     /// example wrap surfaces an .osim file gives its muscles); not saved.
     std::vector<std::string> importWarnings;
@@ -260,6 +269,7 @@ struct ModelSpec {
     const MuscleSpec* findMuscle(const std::string& name) const;
     const WrapSurfaceSpec* findWrapSurface(const std::string& name) const;
     const MarkerSpec* findMarker(const std::string& name) const;
+    const ActuatorSpec* findActuator(const std::string& name) const;
     /// The coordinate with this name in any joint, or nullptr.
     const CoordinateSpec* findCoordinate(const std::string& name) const;
 };

@@ -1,4 +1,5 @@
 #include "spec/validate.h"
+#include "spec/validate_actuators.h"
 
 #include <cmath>
 #include <cstdio>
@@ -224,6 +225,7 @@ public:
         checkMarkers();
         checkGroups();
         checkWrapSurfaces();
+        validateActuators(spec_, out_);
         out_.throwIfAny();
     }
 
