@@ -4,6 +4,7 @@
 
 #include "model/model.h"
 #include "osim_model.h"
+#include "osim_actuators.h"
 #include "osim_reader.h"
 #include "spec/validate.h"
 #include "util/xml_text.h"
@@ -216,7 +217,8 @@ ModelSpec readModel(const std::string& path, const DiagnosticPolicy& diagnostics
     readForces(ctx, model, layout, frames.get(), spec);
     readMarkers(ctx, model, layout, frames.get(), spec);
     if (frames) readLandmarks(ctx, model, *frames, spec);
-    for (const char* set : {"ControllerSet", "ContactGeometrySet", "ProbeSet", "ComponentSet"})
+    readControllers(ctx, model, spec);  // osim_actuators.cpp
+    for (const char* set : {"ContactGeometrySet", "ProbeSet", "ComponentSet"})
         listNotImported(ctx, model, set);
     ctx.throwIfErrors();
 

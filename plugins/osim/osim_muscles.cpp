@@ -6,6 +6,7 @@
 #include <set>
 
 #include "muscle/muscle_model.h"
+#include "osim_actuators.h"
 #include "osim_functions.h"
 #include "osim_reader.h"
 #include "plugin/registry.h"
@@ -236,6 +237,7 @@ void readForces(Context& ctx, const XMLElement* model, Layout layout, const Fram
     for (const XMLElement* e = objects ? objects->FirstChildElement() : nullptr; e; e = e->NextSiblingElement()) {
         const auto cls = classes.find(e->Name());
         if (cls == classes.end()) {
+            if (readActuator(ctx, e, spec)) continue;  // osim_actuators.cpp
             ctx.notImported("ForceSet: " + describe(e));
             continue;
         }

@@ -483,7 +483,7 @@ void writeModel(const ModelSpec& spec, std::ostream& out) {
     x.openSet("JointSet", "jointset");
     for (const JointSpec& j : spec.joints) writeJoint(x, ctx, j);
     x.closeSet(false);
-    emptySet(x, "ControllerSet", "controllerset");
+    writeControllerSet(x, ctx);  // osim_write_actuators.cpp
     x.openSet("ConstraintSet", "constraintset");
     for (const CouplingSpec& c : spec.couplings) writeCoupling(x, ctx, c);
     x.closeSet();

@@ -62,6 +62,10 @@ void writeFunction(XmlOut& x, WriteContext& ctx, const FunctionSpec& f, const st
 
 /// The ForceSet: muscles (with paths, wraps and curves) and muscle groups.
 void writeForceSet(XmlOut& x, WriteContext& ctx);
+/// The non-muscle actuators, as ForceSet objects (osim_write_actuators.cpp).
+void writeActuators(XmlOut& x, WriteContext& ctx);
+/// The ControllerSet: the prescribed controls as PrescribedControllers.
+void writeControllerSet(XmlOut& x, WriteContext& ctx);
 /// A segment's (or ground's) WrapObjectSet.
 void writeWrapObjects(XmlOut& x, WriteContext& ctx, const std::string& segment);
 

@@ -7,6 +7,7 @@ sinew_add_plugin(yaml
   register.cpp
   yaml_model_reader.cpp
   yaml_model_writer.cpp
+  yaml_actuators.cpp
   file_units.cpp)
 target_link_libraries(sinew_plugin_yaml PRIVATE sinew_yaml_support)
 

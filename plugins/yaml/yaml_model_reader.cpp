@@ -14,6 +14,7 @@
 #include <yaml-cpp/exceptions.h>
 
 #include "file_units.h"
+#include "yaml_actuators.h"
 #include "spec/validate.h"
 #include "yaml_model.h"
 #include "yaml_values.h"
@@ -158,7 +159,8 @@ ModelSpec ModelReader::read(const Node& root) {
                                                   "landmarks",   "markers", "groups"};
     const std::vector<std::string> modelKeys = {
         "sinew_model", "name",   "credits",   "units",  "gravity", "dynamics",  "skeleton", "include",      "segments",
-        "joints",      "couplings", "curves", "muscles", "landmarks", "markers", "groups",   "wrap_surfaces"};
+        "joints",      "couplings", "curves", "muscles", "landmarks", "markers", "groups",   "wrap_surfaces",
+        "actuators",   "controls"};
     const Fields f(problems_, Value{root, root.Mark(), "", root.Mark()}, "", base_ ? overlayKeys : modelKeys);
     if (!f.ok()) return spec;
     if (!f.find("sinew_model"))
@@ -199,6 +201,10 @@ ModelSpec ModelReader::read(const Node& root) {
     each("curves", false, spec.curves, [&](const Value& v, size_t i) { return readCurve(v, i); });
     each("wrap_surfaces", false, spec.wrapSurfaces, [&](const Value& v, size_t i) { return readWrapSurface(v, i); });
     each("muscles", false, spec.muscles, [&](const Value& v, size_t i) { return readMuscle(v, i, spec); });
+    // Non-muscle actuators and prescribed controls (yaml_actuators.cpp).
+    each("actuators", false, spec.actuators, [&](const Value& v, size_t i) { return readActuator(problems_, v, i); });
+    each("controls", false, spec.controls,
+         [&](const Value& v, size_t i) { return readControl(problems_, v, i, angleFactor_); });
     each("landmarks", false, spec.landmarks, [&](const Value& v, size_t i) { return readLandmark(v, i); });
     each("markers", false, spec.markers, [&](const Value& v, size_t i) { return readMarker(v, i); });
     each("groups", false, spec.groups, [&](const Value& v, size_t i) { return readGroup(v, i); });

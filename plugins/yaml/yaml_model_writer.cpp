@@ -3,6 +3,7 @@
 // numbers are exact (numbers.h), so that load -> save -> load changes nothing.
 #include <array>
 #include <cctype>
+#include <cmath>
 #include <ostream>
 #include <string>
 #include <utility>
@@ -294,6 +295,40 @@ Out group(const MuscleGroupSpec& g) {
     return m;
 }
 
+// A non-muscle actuator: its type's keys only; unbounded controls are left out
+// (every number of the format is finite).
+Out actuator(const ActuatorSpec& a) {
+    Out m = Out::map();
+    m.add("name", name(a.name)).add("type", Out::scalar(actuatorKindName(a.kind)));
+    switch (a.kind) {
+        case ActuatorKind::Coordinate: m.add("coordinate", name(a.coordinate)); break;
+        case ActuatorKind::Point:
+            m.add("body", name(a.body))
+                .add("point", numbers(a.point))
+                .add("direction", numbers(a.direction))
+                .add("point_is_global", boolean(a.pointIsGlobal))
+                .add("force_is_global", boolean(a.forceIsGlobal));
+            break;
+        case ActuatorKind::Torque:
+            m.add("body_a", name(a.bodyA));
+            if (!a.bodyB.empty()) m.add("body_b", name(a.bodyB));
+            m.add("axis", numbers(a.axis)).add("torque_is_global", boolean(a.torqueIsGlobal));
+            break;
+    }
+    m.add("optimal_force", number(a.optimalForce));
+    if (std::isfinite(a.minControl)) m.add("min_control", number(a.minControl));
+    if (std::isfinite(a.maxControl)) m.add("max_control", number(a.maxControl));
+    return m;
+}
+
+Out control(const ControlSpec& c) {
+    Out m = Out::map();
+    m.add("target", name(c.target));
+    if (!c.controller.empty()) m.add("controller", name(c.controller));
+    m.add("function", function(c.function, functionScales(false, false, kRadiansPerDegree)));
+    return m;
+}
+
 template <class T, class Make>
 Out listOf(const std::vector<T>& elements, Make make) {
     Out l = Out::list();
@@ -380,6 +415,8 @@ void writeModel(const ModelSpec& spec, std::ostream& out) {
         .add("groups", listOf(spec.groups, group));
     // Last, and only when there are some, so that files without markers read and write as before.
     if (!spec.markers.empty()) root.add("markers", listOf(spec.markers, marker));
+    if (!spec.actuators.empty()) root.add("actuators", listOf(spec.actuators, actuator));
+    if (!spec.controls.empty()) root.add("controls", listOf(spec.controls, control));
 
     Emitter e(out);
     e.comment("Sinew model, format version 1 (docs/model-format.md).");
