@@ -70,17 +70,36 @@ std::map<std::string, double> coordinateValues(const Model& model, const std::ve
     return out;
 }
 
-// --excite TARGET=SPEC, TARGET a muscle, group:NAME or all; later items win.
+// --excite TARGET=SPEC, TARGET a muscle, an actuator, group:NAME or all (every
+// muscle and actuator); later items win. Muscles take [0, 1], an actuator its
+// [min_control, max_control].
 void addExcitations(const Model& model, const std::vector<std::string>& items, SimulationOptions& options) {
+    const ModelSpec& spec = model.spec();
     for (const auto& item : items) {
         const auto [target, text] = assignment(item, "--excite");
-        std::shared_ptr<const ScalarFunction> u;
-        try {
-            u = parseExcitation(text);
-        } catch (const ModelError& e) {
-            throw ModelError(kCommandLine, "--excite " + target, e.what());
-        }
-        for (int m : model.selectMuscles(target)) options.excitations[model.muscleName(m)] = u;
+        const auto parsed = [&](double lo, double hi) {
+            try {
+                return parseControl(text, lo, hi);
+            } catch (const ModelError& e) {
+                throw ModelError(kCommandLine, "--excite " + target, e.what());
+            }
+        };
+        std::vector<const ActuatorSpec*> actuators;
+        if (target == "all")
+            for (const auto& a : spec.actuators) actuators.push_back(&a);
+        else if (const ActuatorSpec* a = spec.findActuator(target))
+            actuators.push_back(a);
+        const bool single = target != "all" && target.find(',') == std::string::npos && target.rfind("group:", 0) != 0;
+        if (single && actuators.empty() && model.findMuscle(target) < 0)
+            throw ModelError(kCommandLine, "--excite " + target,
+                             "'" + target + "' is neither a muscle nor an actuator of the model");
+        for (const ActuatorSpec* a : actuators) options.excitations[a->name] = parsed(a->minControl, a->maxControl);
+        // `all` on a model of actuators only selects no muscle, which is fine.
+        if (!actuators.empty() && (target != "all" || model.numMuscles() == 0)) continue;
+        const std::vector<int> muscles = model.selectMuscles(target);
+        if (muscles.empty()) continue;
+        const std::shared_ptr<const ScalarFunction> u = parsed(0.0, 1.0);
+        for (int m : muscles) options.excitations[model.muscleName(m)] = u;
     }
 }
 
@@ -90,16 +109,20 @@ void readExcitationFile(const Model& model, const std::string& path, SimulationO
     for (size_t j = 0; j < t.labels.size(); ++j) {
         std::string name = t.labels[j];
         if (name.rfind("/forceset/", 0) == 0) name = name.substr(10, name.find('/', 10) - 10);
-        if (model.findMuscle(name) < 0)
+        const ActuatorSpec* actuator = model.spec().findActuator(name);
+        if (model.findMuscle(name) < 0 && !actuator)
             throw ModelError(SourceLocation{path, t.labelLine}, "column '" + t.labels[j] + "'",
-                             "is not a muscle of the model");
+                             "is neither a muscle nor an actuator of the model");
+        // A muscle's excitation lies in [0, 1], an actuator's control in its [min_control, max_control].
+        const double lo = actuator ? actuator->minControl : 0.0, hi = actuator ? actuator->maxControl : 1.0;
         std::vector<double> u;
         for (size_t i = 0; i < t.rows.size(); ++i) {
             const double v = t.rows[i][j];
-            if (!(v >= 0 && v <= 1))
+            if (!(v >= lo && v <= hi) || !std::isfinite(v))
                 throw ModelError(SourceLocation{path, t.lines[i]}, "column '" + t.labels[j] + "'",
-                                 "excitations must lie in [0, 1], got " + numberText(v) + " at time " +
-                                     numberText(t.time[i]) + " s");
+                                 std::string(actuator ? "controls" : "excitations") + " must lie in [" +
+                                     numberText(lo) + ", " + numberText(hi) + "], got " + numberText(v) +
+                                     " at time " + numberText(t.time[i]) + " s");
             u.push_back(v);
         }
         options.excitations[name] = piecewiseLinear(t.time, u);
@@ -233,8 +256,12 @@ int runSimulate(const SimulateOptions& o) {
             throw ModelError(kCommandLine, "--set " + name, "the coordinate is prescribed by " + o.prescribe);
 
     const std::string dir = o.out.empty() || o.out.back() == '/' ? o.out : o.out + "/";
-    const std::vector<std::string> files = {dir + "states.sto", dir + "muscles.sto", dir + "moments.sto",
-                                            dir + "prescribed_forces.sto"};
+    // The tables written: states, muscles, moments, then prescribed forces and
+    // actuators (actuators.sto: controls and actuations) when there are any.
+    std::vector<std::string> files = {dir + "states.sto", dir + "muscles.sto", dir + "moments.sto"};
+    const bool withPrescribed = !options.prescribed.empty(), withActuators = !spec.actuators.empty();
+    if (withPrescribed) files.push_back(dir + "prescribed_forces.sto");
+    if (withActuators) files.push_back(dir + "actuators.sto");
     // Check where the files go before computing, but make the folder only to
     // write them: a run refused before it starts leaves nothing behind.
     struct stat st {};
@@ -268,11 +295,19 @@ int runSimulate(const SimulateOptions& o) {
     };
     options.keepRows = false;
     options.onRow = [&](const SimulationResult& r, size_t row) {
-        const Table* tables[4] = {&r.states, &r.muscles, &r.moments, &r.prescribedForces};
+        std::vector<const Table*> tables = {&r.states, &r.muscles, &r.moments};
+        std::vector<const char*> names = {"_states", "_muscles", "_moments"};
+        if (withPrescribed) {
+            tables.push_back(&r.prescribedForces);
+            names.push_back("_prescribed_forces");
+        }
+        if (withActuators) {
+            tables.push_back(&r.actuators);
+            names.push_back("_actuators");
+        }
         if (streams.empty()) {
             if (!folderExists) outputs.createFolder(o.out);
-            const char* names[4] = {"_states", "_muscles", "_moments", "_prescribed_forces"};
-            for (size_t i = 0; i < (options.prescribed.empty() ? 3u : 4u); ++i)
+            for (size_t i = 0; i < files.size(); ++i)
                 streams.push_back(std::make_unique<StorageStream>(
                     outputs.stage(files[i]), files[i], spec.name + names[i], *tables[i], expectedRows,
                     i == 0 ? std::function<bool(size_t)>(isAngle(r.states)) : std::function<bool(size_t)>()));
@@ -286,8 +321,8 @@ int runSimulate(const SimulateOptions& o) {
     outputs.commit();
     std::printf("simulated %.4g s in %.3g s of wall time (%.1f x real time, %d steps, %s)\n", r.simulatedTime,
                 r.wallTime, r.realTimeFactor(), r.steps, o.integrator.c_str());
-    std::printf("wrote %zu rows to %sstates.sto, muscles.sto, moments.sto%s\n", r.numRows, dir.c_str(),
-                options.prescribed.empty() ? "" : ", prescribed_forces.sto");
+    std::printf("wrote %zu rows to %sstates.sto, muscles.sto, moments.sto%s%s\n", r.numRows, dir.c_str(),
+                withPrescribed ? ", prescribed_forces.sto" : "", withActuators ? ", actuators.sto" : "");
     if (!r.completed) {
         std::fprintf(stderr, "error: %s (the files hold the rows before it)\n", r.failure.c_str());
         return kExitInputError;
@@ -300,10 +335,11 @@ void addSimulateCommand(CLI::App& app, std::function<int()>& run) {
     auto o = std::make_shared<SimulateOptions>();
     CLI::App* cmd = app.add_subcommand("simulate", "Forward dynamics: excited muscles, prescribed coordinates");
     cmd->footer(
-        "Excitations: U, step:U0:U1@T or sin:MEAN:AMPLITUDE:HZ, for a muscle, group:NAME or all;\n"
-        "muscles not mentioned are at 0. Coordinates in a --prescribe motion (.mot/.sto/.csv) follow\n"
+        "Excitations: U, step:U0:U1@T or sin:MEAN:AMPLITUDE:HZ, for a muscle, an actuator, group:NAME\n"
+        "or all (every muscle and actuator); muscles take [0, 1], actuators their [min_control,\n"
+        "max_control]; those not mentioned follow the model's prescribed controls or are at 0. Coordinates in a --prescribe motion (.mot/.sto/.csv) follow\n"
         "it; the others move freely. Rotational --set values are degrees, --speed degrees/s.\n"
-        "Writes DIR/states.sto, muscles.sto, moments.sto (and prescribed_forces.sto).\n\n"
+        "Writes DIR/states.sto, muscles.sto, moments.sto (and prescribed_forces.sto, actuators.sto).\n\n"
         "Examples:\n"
         "  sinew simulate delp1990 --duration 1 --excite all=0.3 --out run\n"
         "  sinew simulate delp1990 --duration 0.5 --excite group:plantarflexors=step:0:1@0.1 \\\n"
@@ -312,7 +348,7 @@ void addSimulateCommand(CLI::App& app, std::function<int()>& run) {
     addNumberOption(cmd, "--duration", o->duration, "simulated time (s)")->required()->check(CLI::PositiveNumber);
     cmd->add_option("--excite", o->excite, "TARGET=EXCITATION; repeat, later ones win")->check(finiteNumbersIn())->type_name("TARGET=U");
     cmd->add_option("--excitations", o->excitationFile, "excitations over time: a .sto or .csv with a time column "
-                                                         "and one column per muscle (linear interpolation)")
+                                                         "and one column per muscle or actuator (linear interpolation)")
         ->type_name("FILE");
     cmd->add_option("--prescribe", o->prescribe, "motion file whose coordinates are prescribed")->type_name("FILE");
     cmd->add_option("--external-loads", o->externalLoads,
