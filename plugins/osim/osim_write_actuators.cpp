@@ -22,7 +22,6 @@ void writeActuators(XmlOut& x, WriteContext& ctx) {
                                                              : "TorqueActuator";
         ctx.checkName(a.name, a.where, std::string(tag) + " '" + a.name + "'");
         x.open(tag, a.name);
-        x.leaf("appliesForce", "true");
         x.leaf("min_control", bound(a.minControl));
         x.leaf("max_control", bound(a.maxControl));
         switch (a.kind) {

@@ -111,7 +111,7 @@ TEST(SimulateCli, BadInputIsRefusedAndWritesNothing) {
         std::string args, message;
     };
     const std::vector<Case> cases = {
-        {"--excite nosuch_r=0.3", "muscle 'nosuch_r'"},
+        {"--excite nosuch_r=0.3", "'nosuch_r' is neither a muscle nor an actuator of the model"},
         {"--excite soleus_r=step:0.2@0.1", "excitation 'step:0.2@0.1'"},
         {"--excite soleus_r=1.5", "excitation '1.5' leaves [0, 1]"},
         {"--excite soleus_r", "expected NAME=VALUE, got 'soleus_r'"},
@@ -202,7 +202,7 @@ TEST(SimulateCli, ExcitationFileRefusalsNameLineColumnAndTime) {
     std::ofstream(dir + "/unknown.csv") << "time,soleus_r,nosuch_r\n0,0.5,0.5\n";
     r = sinew("simulate delp1990 --duration 0.02 --excitations " + dir + "/unknown.csv --out " + dir + "/o");
     EXPECT_EQ(r.code, 1) << r.output;
-    EXPECT_NE(r.output.find("unknown.csv:1: column 'nosuch_r': is not a muscle of the model"), std::string::npos)
+    EXPECT_NE(r.output.find("unknown.csv:1: column 'nosuch_r': is neither a muscle nor an actuator of the model"), std::string::npos)
         << r.output;
     // A prescribed motion's time that does not increase: its line.
     std::ofstream(dir + "/still.mot") << "inDegrees=yes\nendheader\ntime\tknee_angle_r\n0\t-10\n0.1\t-20\n0.1\t-30\n";

@@ -254,12 +254,12 @@ TEST_F(osim_model, UnknownJointTypeIsAnError) {
 TEST_F(osim_model, UnsupportedElementsAreListedOnce) {
     std::string text = model4("PinJoint", "q0");
     text.replace(text.find("</objects></ForceSet>"), 0,
-                 "<CoordinateActuator name=\"act\"><coordinate>q0</coordinate></CoordinateActuator>\n");
+                 "<PathActuator name=\"act\"><optimal_force>1</optimal_force></PathActuator>\n");
     text.replace(text.find("</Model>"), 0,
                  "<ConstraintSet name=\"c\"><objects><WeldConstraint name=\"w\"/></objects></ConstraintSet>\n");
     const ModelSpec spec = readModelFile(write(text));
     ASSERT_EQ(spec.importWarnings.size(), 1u);
-    EXPECT_NE(spec.importWarnings[0].find("ConstraintSet: WeldConstraint 'w'; ForceSet: CoordinateActuator 'act'"),
+    EXPECT_NE(spec.importWarnings[0].find("ConstraintSet: WeldConstraint 'w'; ForceSet: PathActuator 'act'"),
               std::string::npos)
         << spec.importWarnings[0];
 }

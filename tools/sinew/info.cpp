@@ -72,6 +72,19 @@ int runInfo(const InfoOptions& o) {
             std::printf("  %-24s on %-10s at (%.4f, %.4f, %.4f) m%s\n", k.name.c_str(), k.segment.c_str(),
                         k.location[0], k.location[1], k.location[2], k.fixed ? "  fixed" : "");
     }
+    if (!s.actuators.empty()) {
+        std::printf("\nactuators (%zu)\n", s.actuators.size());
+        for (const auto& a : s.actuators) {
+            const std::string on = a.kind == ActuatorKind::Coordinate ? a.coordinate
+                                   : a.kind == ActuatorKind::Point    ? a.body
+                                                                      : a.bodyA + (a.bodyB.empty() ? "" : " / " + a.bodyB);
+            std::printf("  %-18s %-10s on %-18s optimal force %g, control [%g, %g]\n", a.name.c_str(),
+                        actuatorKindName(a.kind), on.c_str(), a.optimalForce, a.minControl, a.maxControl);
+        }
+    }
+    for (const auto& c : s.controls)
+        std::printf("  control of %s prescribed (%s)%s%s\n", c.target.c_str(), functionKindName(c.function.kind),
+                    c.controller.empty() ? "" : " by ", c.controller.c_str());
     std::printf("\nplugins\n");
     for (const auto& e : PluginRegistry::instance().entries()) {
         std::string ext;
