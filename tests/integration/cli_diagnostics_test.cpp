@@ -9,7 +9,7 @@
 namespace sinew::test {
 namespace {
 
-// Body 'b' (line 6) has an inertia no rigid body has; a CoordinateActuator is not imported.
+// Body 'b' (line 6) has an inertia no rigid body has; a PathActuator is not imported.
 const char* const kOsim = R"(<?xml version="1.0" encoding="UTF-8" ?>
 <OpenSimDocument Version="40000">
 <Model name="m">
@@ -29,7 +29,7 @@ const char* const kOsim = R"(<?xml version="1.0" encoding="UTF-8" ?>
 </PinJoint>
 </objects></JointSet>
 <ForceSet name="forceset"><objects>
-<CoordinateActuator name="act"><coordinate>q0</coordinate></CoordinateActuator>
+<PathActuator name="act"><optimal_force>1</optimal_force></PathActuator>
 </objects></ForceSet>
 </Model>
 </OpenSimDocument>
@@ -48,7 +48,7 @@ TEST(CliDiagnostics, OsimWarningsArePrintedOnceEachWithFileLineAndElement) {
     EXPECT_EQ(r.code, 0) << r.output;
     EXPECT_EQ(count(r.output, "warning: " + path + ":6: Body 'b': inertia is not physical"), 1u) << r.output;
     EXPECT_EQ(count(r.output, "warning: " + path + ": not imported (Sinew has no counterpart yet): ForceSet: "
-                              "CoordinateActuator 'act'"),
+                              "PathActuator 'act'"),
               1u)
         << r.output;
 }

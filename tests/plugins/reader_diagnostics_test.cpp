@@ -39,7 +39,7 @@ protected:
 };
 
 // Body 'b' on line 6 has Izz 0.3 > Ixx + Iyy: no rigid body has that inertia (a
-// warning; only forward dynamics refuses it), and a CoordinateActuator is not imported.
+// warning; only forward dynamics refuses it), and a PathActuator is not imported.
 const char* const kOsim = R"(<?xml version="1.0" encoding="UTF-8" ?>
 <OpenSimDocument Version="40000">
 <Model name="m">
@@ -59,7 +59,7 @@ const char* const kOsim = R"(<?xml version="1.0" encoding="UTF-8" ?>
 </PinJoint>
 </objects></JointSet>
 <ForceSet name="forceset"><objects>
-<CoordinateActuator name="act"><coordinate>q0</coordinate></CoordinateActuator>
+<PathActuator name="act"><optimal_force>1</optimal_force></PathActuator>
 </objects></ForceSet>
 </Model>
 </OpenSimDocument>
@@ -70,7 +70,7 @@ TEST_F(reader_diagnostics, OsimWarningsReachTheGivenPolicyAndNotStderr) {
     const ModelSpec spec = readCollecting(path);
     ASSERT_EQ(warnings_.size(), 2u);
     EXPECT_EQ(warnings_[0].where.file, path);
-    EXPECT_NE(warnings_[0].message.find("not imported (Sinew has no counterpart yet): ForceSet: CoordinateActuator 'act'"),
+    EXPECT_NE(warnings_[0].message.find("not imported (Sinew has no counterpart yet): ForceSet: PathActuator 'act'"),
               std::string::npos)
         << warnings_[0].str();
     EXPECT_EQ(warnings_[1].where.file, path);
