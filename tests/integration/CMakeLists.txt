@@ -35,3 +35,5 @@ add_dependencies(opensim_models_test sinew sinew_plugin_osim sinew_plugin_zajac 
                  sinew_plugin_millard2012 sinew_plugin_sto)
 sinew_add_test(out_folder_cli_test integration out_folder_cli_test.cpp ../support/command.cpp)
 add_dependencies(out_folder_cli_test sinew)
+sinew_add_test(actuator_cli_test integration actuator_cli_test.cpp ../support/command.cpp)
+add_dependencies(actuator_cli_test sinew)
