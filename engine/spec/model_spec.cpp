@@ -139,8 +139,12 @@ const std::vector<MuscleParameterInfo>& knownMuscleParameters() {
         {"max_contraction_velocity", ParameterDimension::PerTime, true, "maximum contraction velocity (optimal fiber lengths per second)"},
         {"activation_time_constant", ParameterDimension::Time, true, "activation time constant (s)"},
         {"deactivation_time_constant", ParameterDimension::Time, true, "deactivation time constant (s)"},
-        {"fiber_damping", ParameterDimension::Dimensionless, true,
-         "fiber damping (Millard 2013): force/F0 per unit of fiber velocity / (max_contraction_velocity * l0)"},
+        {"fiber_damping", ParameterDimension::Dimensionless, false,
+         "fiber damping (Millard 2013): force/F0 per unit of fiber velocity / (max_contraction_velocity * l0); "
+         "0: the classic (undamped) millard2012 model"},
+        {"minimum_activation", ParameterDimension::Dimensionless, false, "activation floor (OpenSim's minimum_activation)"},
+        {"maximum_pennation_angle", ParameterDimension::Angle, false,
+         "largest pennation angle, which sets the shortest fiber (OpenSim's maximum_pennation_angle)"},
         // Thelen 2003 curve shapes (OpenSim's FmaxTendonStrain, FmaxMuscleStrain, KshapeActive, KshapePassive).
         {"fmax_tendon_strain", ParameterDimension::Dimensionless, true, "tendon strain at F0 (Thelen 2003)"},
         {"fmax_muscle_strain", ParameterDimension::Dimensionless, true, "passive fiber strain at F0 (Thelen 2003)"},
@@ -153,7 +157,8 @@ const std::vector<MuscleParameterInfo>& knownMuscleParameters() {
         {"active_max_norm_fiber_length", ParameterDimension::Dimensionless, true, "longest active fiber length / l0 (Millard 2012)"},
         {"active_shallow_ascending_slope", ParameterDimension::Dimensionless, false, "slope of the shallow ascending limb (Millard 2012)"},
         {"active_minimum_value", ParameterDimension::Dimensionless, false, "active force-length floor (Millard 2012)"},
-        {"passive_strain_at_zero_force", ParameterDimension::Dimensionless, false, "fiber strain where passive force starts (Millard 2012)"},
+        {"passive_strain_at_zero_force", ParameterDimension::Dimensionless, false,
+         "fiber strain where passive force starts, negative: before l0 (Millard 2012)", true},
         {"passive_strain_at_one_norm_force", ParameterDimension::Dimensionless, true, "fiber strain at passive force F0 (Millard 2012)"},
         {"passive_stiffness_at_low_force", ParameterDimension::Dimensionless, true, "passive stiffness near zero force (Millard 2012)"},
         {"passive_stiffness_at_one_norm_force", ParameterDimension::Dimensionless, true, "passive stiffness at F0 (Millard 2012)"},
@@ -162,6 +167,15 @@ const std::vector<MuscleParameterInfo>& knownMuscleParameters() {
         {"tendon_stiffness_at_one_norm_force", ParameterDimension::Dimensionless, true, "tendon stiffness at F0 (Millard 2012)"},
         {"tendon_norm_force_at_toe_end", ParameterDimension::Dimensionless, true, "tendon force / F0 where the toe ends (Millard 2012)"},
         {"tendon_curviness", ParameterDimension::Dimensionless, false, "tendon curve curviness in [0, 1] (Millard 2012)"},
+        // Millard 2012 force-velocity curve (OpenSim's ForceVelocityCurve), v = velocity / (vmax l0).
+        {"force_velocity_concentric_slope_at_vmax", ParameterDimension::Dimensionless, false, "dfv/dv at v = -1 (Millard 2012)"},
+        {"force_velocity_concentric_slope_near_vmax", ParameterDimension::Dimensionless, true, "dfv/dv at v = -0.9 (Millard 2012)"},
+        {"force_velocity_isometric_slope", ParameterDimension::Dimensionless, true, "dfv/dv at v = 0 (Millard 2012)"},
+        {"force_velocity_eccentric_slope_at_vmax", ParameterDimension::Dimensionless, false, "dfv/dv at v = 1 (Millard 2012)"},
+        {"force_velocity_eccentric_slope_near_vmax", ParameterDimension::Dimensionless, true, "dfv/dv at v = 0.9 (Millard 2012)"},
+        {"force_velocity_max_eccentric_multiplier", ParameterDimension::Dimensionless, true, "fv at v = 1 (Millard 2012)"},
+        {"force_velocity_concentric_curviness", ParameterDimension::Dimensionless, false, "fv curve bend below v = 0, in [0, 1] (Millard 2012)"},
+        {"force_velocity_eccentric_curviness", ParameterDimension::Dimensionless, false, "fv curve bend above v = 0, in [0, 1] (Millard 2012)"},
     };
     return params;
 }

@@ -276,8 +276,9 @@ enum class ParameterDimension { Force, Length, Angle, Time, PerTime, Dimensionle
 struct MuscleParameterInfo {
     const char* name;
     ParameterDimension dimension;
-    bool mustBePositive;                ///< > 0 (else >= 0)
+    bool mustBePositive;                ///< > 0 (else >= 0, unless mayBeNegative)
     const char* description;
+    bool mayBeNegative = false;         ///< any finite value (an offset, e.g. a strain where a curve starts)
 };
 /// max_isometric_force, optimal_fiber_length, tendon_slack_length, pennation_angle, ...
 const std::vector<MuscleParameterInfo>& knownMuscleParameters();

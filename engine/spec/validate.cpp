@@ -117,7 +117,7 @@ void checkMuscleParameter(const std::string& key, double value, const SourceLoca
             out.add(where, element, key + " must be in [0, 90) degrees, got " + inUnits(value, MotionType::Rotational));
     } else if (info->mustBePositive && !(value > 0)) {
         out.add(where, element, key + " must be > 0, got " + num(value));
-    } else if (!info->mustBePositive && value < 0) {
+    } else if (!info->mustBePositive && !info->mayBeNegative && value < 0) {
         out.add(where, element, key + " must be >= 0, got " + num(value));
     }
 }

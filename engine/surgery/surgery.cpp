@@ -197,7 +197,7 @@ std::string parameterProblem(const MuscleParameterInfo& info, double value) {
         if (value < 0 || value >= M_PI / 2) return "must be in [0, 90) degrees";
     } else if (info.mustBePositive && !(value > 0)) {
         return "must be > 0";
-    } else if (!info.mustBePositive && value < 0) {
+    } else if (!info.mustBePositive && !info.mayBeNegative && value < 0) {
         return "must be >= 0";
     }
     return "";

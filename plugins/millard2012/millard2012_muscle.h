@@ -28,7 +28,25 @@ struct CurveParameters {
     /// all given or none (then 1.375 / e0, 2/3, 0.5).
     double tendonStiffnessAtOneNormForce = 0, tendonNormForceAtToeEnd = 0, tendonCurviness = 0;
     bool tendonFitted = true;
+    /// force_velocity_* (ForceVelocityCurve): the fv curve as the muscle uses it.
+    ForceVelocityShape forceVelocity;
 };
+
+/// What Millard2012EquilibriumMuscle::extendFinalizeFromProperties makes of the
+/// file's curve properties before it builds the curves: with fiber damping or
+/// a rigid tendon (`singularityFree`) the active curve's floor is 0 and the fv
+/// curve's slopes at +-vmax are 0; otherwise (the classic Hill model, an
+/// elastic tendon without damping) the floor is at least 0.1 and the slopes at
+/// +-vmax at least half those near vmax, so that fv can be inverted.
+CurveParameters asOpenSimFinalizes(CurveParameters p, bool singularityFree);
+
+/// The five curves from the parameters: fl(lM/l0), fp(lM/l0), ft(lT/lTs),
+/// fv(v) and the inverse v(fv) (ForceVelocityInverseCurve: its end slopes are
+/// 1 / (half the near-vmax slopes), whatever fv's are).
+struct Curves {
+    std::shared_ptr<const QuinticBezierCurve> active, passive, tendon, forceVelocity, forceVelocityInverse;
+};
+Curves makeCurves(const CurveParameters& p);
 
 class Millard2012Muscle final : public MuscleModel {
 public:
@@ -43,8 +61,43 @@ public:
     }
     bool rigidTendon() const override { return muscle_.rigidTendon; }
 
+    // Forward dynamics (millard2012_dynamics.cpp).
+    bool supportsDynamics() const override { return true; }
+    double activationRate(double excitation, double activation) const override;
+    MuscleDynamics fiberDynamics(double lMT, double lM, double a) const override;
+    MuscleDynamics rigidTendonDynamics(double lMT, double vMT, double a) const override;
+    double minimumFiberLength() const override { return minimumFiberLength_; }
+
+    /// The curves as this muscle uses them (after asOpenSimFinalizes).
+    const Curves& curves() const { return curves_; }
+    /// The damped model (fiber_damping >= 0.001, OpenSim's switch), else the classic one.
+    bool damped() const { return damping_ > 0; }
+    double fiberDamping() const { return damping_; }
+    double minimumActivation() const { return minimumActivation_; }
+    /// OpenSim's MuscleFixedWidthPennationModel::calcPennationAngle.
+    double pennationAngle(double fiberLength) const;
+
 private:
-    hill::HillMuscle muscle_;
+    // Activation within [minimum_activation, 1], as OpenSim's clampActivation.
+    double clampActivation(double a) const;
+    // Everything but the fiber velocity at fiber length lM (>= the minimum).
+    struct Geometry {
+        double fiberLength, cosPennation, pennation, tendonLength;
+    };
+    Geometry geometryAt(double lMT, double lM) const;
+
+    hill::HillMuscle muscle_;  // scaling and curves for the static equilibrium
+    Curves curves_;
+    double maxIsometricForce_ = 0, optimalFiberLength_ = 0, tendonSlackLength_ = 0;
+    double inverseOptimalFiberLength_ = 0, inverseTendonSlackLength_ = 0;
+    double width_ = 0;                 // l0 sin(alpha0), the parallelogram height (m)
+    bool pennated_ = false;            // alpha0 > eps (OpenSim: else the angle is 0 at any length)
+    double maximumPennation_ = 0, sinMaximumPennation_ = 0;
+    double minimumFiberLength_ = 0, minimumFiberLengthAlongTendon_ = 0;
+    double maxVelocity_ = 0;           // vmax l0 (m/s)
+    double damping_ = 0.1;             // beta (0: the classic model)
+    double minimumActivation_ = 0.01;
+    double activationTime_ = 0.01, deactivationTime_ = 0.04;
 };
 
 class Millard2012Factory final : public MuscleModelFactory {
@@ -53,11 +106,5 @@ public:
     std::unique_ptr<MuscleModel> create(const MuscleSpec& muscle, bool rigidTendon) const override;
     std::vector<OpenSimMuscleClass> openSimClasses() const override;
 };
-
-/// The three curves from the parameters: fl(lM/l0), fp(lM/l0), ft(lT/lTs).
-struct Curves {
-    std::shared_ptr<QuinticBezierCurve> active, passive, tendon;
-};
-Curves makeCurves(const CurveParameters& p);
 
 }  // namespace sinew::millard2012

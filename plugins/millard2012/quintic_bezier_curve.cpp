@@ -8,36 +8,37 @@
 namespace sinew::millard2012 {
 namespace {
 
-double bezier(double u, const QuinticBezierCurve::Points& p) {
-    // Bernstein form of the quintic.
-    const double v = 1.0 - u;
-    const double u2 = u * u, v2 = v * v;
-    return v2 * v2 * v * p[0] + 5 * u * v2 * v2 * p[1] + 10 * u2 * v2 * v * p[2] + 10 * u2 * u * v2 * p[3] +
-           5 * u2 * u2 * v * p[4] + u2 * u2 * u * p[5];
+// Bernstein control points to power-form coefficients of the same quintic.
+std::array<double, 6> powerForm(const QuinticBezierCurve::Points& p) {
+    return {p[0],
+            5 * (p[1] - p[0]),
+            10 * (p[2] - 2 * p[1] + p[0]),
+            10 * (p[3] - 3 * p[2] + 3 * p[1] - p[0]),
+            5 * (p[4] - 4 * p[3] + 6 * p[2] - 4 * p[1] + p[0]),
+            p[5] - 5 * p[4] + 10 * p[3] - 10 * p[2] + 5 * p[1] - p[0]};
 }
 
-double bezierDerivative(double u, const QuinticBezierCurve::Points& p) {
-    const double v = 1.0 - u;
-    const double u2 = u * u, v2 = v * v;
-    return 5 * (v2 * v2 * (p[1] - p[0]) + 4 * u * v2 * v * (p[2] - p[1]) + 6 * u2 * v2 * (p[3] - p[2]) +
-                4 * u2 * u * v * (p[4] - p[3]) + u2 * u2 * (p[5] - p[4]));
+double poly(const std::array<double, 6>& c, double u) {
+    return c[0] + u * (c[1] + u * (c[2] + u * (c[3] + u * (c[4] + u * c[5]))));
 }
 
-// The parameter u in [0, 1] where the segment's x(u) = x: Newton from the
-// linear guess, kept inside a bisection bracket (x(u) increases on every
-// segment of these curves).
-double parameterAt(double x, const QuinticBezierCurve::Points& px) {
-    double lo = 0.0, hi = 1.0;
-    double u = std::clamp((x - px[0]) / (px[5] - px[0]), 0.0, 1.0);
-    for (int i = 0; i < 100; ++i) {
-        const double f = bezier(u, px) - x;
-        if (std::fabs(f) <= 1e2 * std::numeric_limits<double>::epsilon() * std::max(1.0, std::fabs(x))) return u;
+double polyDerivative(const std::array<double, 6>& c, double u) {
+    return c[1] + u * (2 * c[2] + u * (3 * c[3] + u * (4 * c[4] + u * 5 * c[5])));
+}
+
+// The u in [0, 1] where x(u) = x, to rounding: Newton kept inside a bisection
+// bracket (x(u) increases on every segment of these curves). For the tables.
+double solveParameter(const std::array<double, 6>& c, double x, double lo, double hi) {
+    double u = 0.5 * (lo + hi);
+    for (int i = 0; i < 200; ++i) {
+        const double f = poly(c, u) - x;
+        if (f == 0) return u;
         if (f < 0) lo = u;
         else hi = u;
-        const double d = bezierDerivative(u, px);
-        double next = d != 0 ? u - f / d : 0.5 * (lo + hi);
+        const double d = polyDerivative(c, u);
+        double next = d > 0 ? u - f / d : 0.5 * (lo + hi);
         if (!(next > lo && next < hi)) next = 0.5 * (lo + hi);
-        if (next == u) return u;
+        if (next == u || hi - lo <= 4 * std::numeric_limits<double>::epsilon()) return next;
         u = next;
     }
     return u;
@@ -49,14 +50,83 @@ double scaleCurviness(double c) { return 0.1 + 0.8 * c; }
 
 QuinticBezierCurve::QuinticBezierCurve(std::vector<Points> x, std::vector<Points> y, double x0, double x1, double y0,
                                        double y1, double dydx0, double dydx1)
-    : x_(std::move(x)), y_(std::move(y)), x0_(x0), x1_(x1), y0_(y0), y1_(y1), dydx0_(dydx0), dydx1_(dydx1) {}
+    : x0_(x0), x1_(x1), y0_(y0), y1_(y1), dydx0_(dydx0), dydx1_(dydx1) {
+    if (x.size() != y.size() || x.empty()) throw std::invalid_argument("QuinticBezierCurve: x and y segments differ");
+    segments_.resize(x.size());
+    for (size_t i = 0; i < x.size(); ++i) {
+        Segment& s = segments_[i];
+        s.xBegin = x[i][0];
+        s.xEnd = x[i][5];
+        if (!(s.xEnd > s.xBegin)) throw std::invalid_argument("QuinticBezierCurve: a segment does not increase in x");
+        s.cx = powerForm(x[i]);
+        s.cy = powerForm(y[i]);
+        s.samplesPerX = kSamples / (s.xEnd - s.xBegin);
+        for (int k = 0; k <= kSamples; ++k) {
+            const double xk = s.xBegin + (s.xEnd - s.xBegin) * k / kSamples;
+            s.u[k] = k == 0 ? 0.0 : k == kSamples ? 1.0 : solveParameter(s.cx, xk, s.u[k - 1], 1.0);
+            const double d = polyDerivative(s.cx, s.u[k]);
+            s.dudx[k] = d > 0 ? 1.0 / d : 0.0;  // a flat end: the bracket still holds
+        }
+    }
+}
+
+double QuinticBezierCurve::parameterAt(const Segment& s, double x) {
+    // Cubic Hermite interpolation of the sampled u(x), inside the bracket of
+    // its two samples, then Newton steps (each kept in the bracket). Once a
+    // step is below 1e-8 the next would be below ~1e-16 (quadratic
+    // convergence): the step's result is final. One or two evaluations.
+    const double sx = (x - s.xBegin) * s.samplesPerX;
+    const int k = std::clamp(static_cast<int>(sx), 0, kSamples - 1);
+    const double t = sx - k, h = 1.0 / s.samplesPerX;
+    double lo = s.u[k], hi = s.u[k + 1];
+    const double t2 = t * t, t3 = t2 * t;
+    double u = (2 * t3 - 3 * t2 + 1) * lo + (t3 - 2 * t2 + t) * h * s.dudx[k] + (3 * t2 - 2 * t3) * hi +
+               (t3 - t2) * h * s.dudx[k + 1];
+    u = std::clamp(u, lo, hi);
+    for (int i = 0; i < 60; ++i) {
+        const double f = poly(s.cx, u) - x;
+        if (f == 0) return u;
+        if (f < 0) lo = u;
+        else hi = u;
+        const double d = polyDerivative(s.cx, u);
+        const double step = d > 0 ? f / d : 0.0;
+        double next = u - step;
+        if (!(d > 0 && next > lo && next < hi)) next = 0.5 * (lo + hi);
+        else if (std::fabs(step) <= 1e-8) return next;
+        if (hi - lo <= 4 * std::numeric_limits<double>::epsilon()) return next;
+        u = next;
+    }
+    return u;
+}
+
+const QuinticBezierCurve::Segment& QuinticBezierCurve::segmentAt(double x) const {
+    size_t i = 0;
+    while (i + 1 < segments_.size() && x >= segments_[i].xEnd) ++i;
+    return segments_[i];
+}
 
 double QuinticBezierCurve::value(double x) const {
-    if (x < x0_) return y0_ + dydx0_ * (x - x0_);
-    if (x > x1_) return y1_ + dydx1_ * (x - x1_);
-    size_t i = 0;
-    while (i + 1 < x_.size() && x >= x_[i][5]) ++i;
-    return bezier(parameterAt(x, x_[i]), y_[i]);
+    if (x <= x0_) return y0_ + dydx0_ * (x - x0_);
+    if (x >= x1_) return y1_ + dydx1_ * (x - x1_);
+    const Segment& s = segmentAt(x);
+    return poly(s.cy, parameterAt(s, x));
+}
+
+double QuinticBezierCurve::value(double x, double& slope) const {
+    if (x <= x0_) {
+        slope = dydx0_;
+        return y0_ + dydx0_ * (x - x0_);
+    }
+    if (x >= x1_) {
+        slope = dydx1_;
+        return y1_ + dydx1_ * (x - x1_);
+    }
+    const Segment& s = segmentAt(x);
+    const double u = parameterAt(s, x);
+    const double dx = polyDerivative(s.cx, u);
+    // A flat x(u) only at a segment's end, where the curve's slope is the end's.
+    slope = dx > 0 ? polyDerivative(s.cy, u) / dx : (u < 0.5 ? dydx0_ : dydx1_);
+    return poly(s.cy, u);
 }
 
 void cornerControlPoints(double x0, double y0, double dydx0, double x1, double y1, double dydx1, double c,
@@ -125,6 +195,42 @@ QuinticBezierCurve tendonForceLengthCurve(double eIso, double kIso, double fToe,
     cornerControlPoints(x0, y0, dydx0, xToeCtrl, yToeCtrl, dydxToeMid, c, px[0], py[0]);
     cornerControlPoints(xToeCtrl, yToeCtrl, dydxToeMid, xToe, yToe, dydxIso, c, px[1], py[1]);
     return QuinticBezierCurve(px, py, x0, xToe, y0, yToe, dydx0, dydxIso);
+}
+
+namespace {
+
+// The four corners of createFiberForceVelocityCurve (and of its inverse, which
+// exchanges x and y): (-1, 0) to (-0.9, yNearC) to (0, 1) to (0.9, yNearE) to
+// (1, fmax), each "near" point on the mean of its two slopes' lines.
+void forceVelocityCorners(const ForceVelocityShape& f, std::vector<QuinticBezierCurve::Points>& px,
+                          std::vector<QuinticBezierCurve::Points>& py) {
+    const double cC = scaleCurviness(f.concentricCurviness), cE = scaleCurviness(f.eccentricCurviness);
+    const double xC = -1, yC = 0, xNearC = -0.9;
+    const double yNearC = yC + 0.5 * f.concentricSlopeNearVmax * (xNearC - xC) + 0.5 * f.concentricSlopeAtVmax * (xNearC - xC);
+    const double xIso = 0, yIso = 1;
+    const double xE = 1, yE = f.maxEccentricForce, xNearE = 0.9;
+    const double yNearE = yE + 0.5 * f.eccentricSlopeNearVmax * (xNearE - xE) + 0.5 * f.eccentricSlopeAtVmax * (xNearE - xE);
+    px.resize(4);
+    py.resize(4);
+    cornerControlPoints(xC, yC, f.concentricSlopeAtVmax, xNearC, yNearC, f.concentricSlopeNearVmax, cC, px[0], py[0]);
+    cornerControlPoints(xNearC, yNearC, f.concentricSlopeNearVmax, xIso, yIso, f.isometricSlope, cC, px[1], py[1]);
+    cornerControlPoints(xIso, yIso, f.isometricSlope, xNearE, yNearE, f.eccentricSlopeNearVmax, cE, px[2], py[2]);
+    cornerControlPoints(xNearE, yNearE, f.eccentricSlopeNearVmax, xE, yE, f.eccentricSlopeAtVmax, cE, px[3], py[3]);
+}
+
+}  // namespace
+
+QuinticBezierCurve forceVelocityCurve(const ForceVelocityShape& f) {
+    std::vector<QuinticBezierCurve::Points> px, py;
+    forceVelocityCorners(f, px, py);
+    return QuinticBezierCurve(px, py, -1, 1, 0, f.maxEccentricForce, f.concentricSlopeAtVmax, f.eccentricSlopeAtVmax);
+}
+
+QuinticBezierCurve forceVelocityInverseCurve(const ForceVelocityShape& f) {
+    std::vector<QuinticBezierCurve::Points> px, py;
+    forceVelocityCorners(f, px, py);
+    return QuinticBezierCurve(py, px, 0, f.maxEccentricForce, -1, 1, 1 / f.concentricSlopeAtVmax,
+                              1 / f.eccentricSlopeAtVmax);
 }
 
 }  // namespace sinew::millard2012

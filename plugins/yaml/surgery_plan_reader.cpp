@@ -312,7 +312,7 @@ SurgeryOperation PlanReader::readOperation(const Value& v, int index) {
                                       op.parameter + " must be in [0, 90) degrees, got '" + written + "'");
                     else if (info->mustBePositive && !(op.amount > 0))
                         problems_.add(value->mark, element, op.parameter + " must be > 0, got '" + written + "'");
-                    else if (!info->mustBePositive && op.amount < 0)
+                    else if (!info->mustBePositive && !info->mayBeNegative && op.amount < 0)
                         problems_.add(value->mark, element, op.parameter + " must be >= 0, got '" + written + "'");
                 }
                 summary = "set " + op.parameter + " of " + who + " to " + written;

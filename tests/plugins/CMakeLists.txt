@@ -42,6 +42,7 @@ target_include_directories(thelen2003_test PRIVATE ${PROJECT_SOURCE_DIR}/plugins
 add_dependencies(thelen2003_test sinew_plugin_thelen2003 sinew_plugin_osim)
 sinew_add_test(millard2012_test unit millard2012_test.cpp ../support/plugins.cpp
                ${PROJECT_SOURCE_DIR}/plugins/millard2012/millard2012_muscle.cpp
+               ${PROJECT_SOURCE_DIR}/plugins/millard2012/millard2012_dynamics.cpp
                ${PROJECT_SOURCE_DIR}/plugins/millard2012/quintic_bezier_curve.cpp)
 target_link_libraries(millard2012_test PRIVATE sinew_hill)
 target_include_directories(millard2012_test PRIVATE ${PROJECT_SOURCE_DIR}/plugins/millard2012)
@@ -71,3 +72,10 @@ target_link_libraries(osim_setup_test PRIVATE sinew_osim_setup)
 add_dependencies(osim_setup_test sinew_plugin_osim sinew_plugin_yaml sinew)
 sinew_add_test(osim_scale_setup_test unit osim_scale_setup_test.cpp ../support/command.cpp)
 target_link_libraries(osim_scale_setup_test PRIVATE sinew_osim_setup)
+sinew_add_test(millard2012_dynamics_test unit millard2012_dynamics_test.cpp ../support/plugins.cpp
+               ${PROJECT_SOURCE_DIR}/plugins/millard2012/millard2012_muscle.cpp
+               ${PROJECT_SOURCE_DIR}/plugins/millard2012/millard2012_dynamics.cpp
+               ${PROJECT_SOURCE_DIR}/plugins/millard2012/quintic_bezier_curve.cpp)
+target_link_libraries(millard2012_dynamics_test PRIVATE sinew_hill)
+target_include_directories(millard2012_dynamics_test PRIVATE ${PROJECT_SOURCE_DIR}/plugins/millard2012)
+add_dependencies(millard2012_dynamics_test sinew_plugin_millard2012 sinew_plugin_osim)

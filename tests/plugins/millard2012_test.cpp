@@ -58,7 +58,8 @@ TEST(millard2012, EquilibriumBalancesTendonAndFiber) {
     m.parameters = {{"max_isometric_force", 1000}, {"optimal_fiber_length", 0.1},
                     {"tendon_slack_length", 0.25}, {"pennation_angle", 0.2}};
     const Millard2012Muscle muscle(m, false);
-    const Curves c = makeCurves({});
+    // Damped by default (fiber_damping 0.1): OpenSim then sets the active curve's floor to 0.
+    const Curves c = makeCurves(asOpenSimFinalizes({}, true));
     for (double lMT = 0.30; lMT <= 0.42; lMT += 0.01) {
         const MuscleEquilibrium e = muscle.equilibrium(lMT, 0.7);
         EXPECT_LT(std::fabs(e.residual), 1e-6) << lMT;
