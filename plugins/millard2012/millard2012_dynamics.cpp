@@ -51,10 +51,13 @@ DampedRoot solveDamped(const QuinticBezierCurve& fvCurve, const QuinticBezierCur
     double lo = (target - afl * fvCurve.value(fvCurve.maxX())) / beta;
     if (lo > hi) std::swap(lo, hi);  // afl = 0: one point
     // OpenSim's start (calcDampedNormFiberVelocity): the undamped fv with a
-    // and fl floored at 0.01, through the inverse curve, within +-1.
-    double dummy = 0.0;
-    double v = std::clamp(inverse.value(target / std::max(afl, 1e-4), dummy), -1.0, 1.0);
-    v = std::clamp(v, lo, hi);
+    // and fl floored at 0.01 through the inverse curve, v0 = fv^-1(target /
+    // afl). Here also with the damping, along the inverse's tangent there
+    // (fv ~ target / afl + (v - v0) / s, s = dv/dfv): v = v0 afl / (afl + beta s).
+    double s = 0.0;
+    const double afl0 = std::max(afl, 1e-4);
+    const double v0 = inverse.value(target / afl0, s);
+    double v = std::clamp(v0 * afl0 / (afl0 + beta * s), lo, hi);
     const double tolerance = 1e-13 * (1.0 + std::fabs(target));
     DampedRoot r{v, 0.0, 0.0};
     for (int i = 0; i < 100; ++i) {
@@ -64,8 +67,19 @@ DampedRoot solveDamped(const QuinticBezierCurve& fvCurve, const QuinticBezierCur
         if (std::fabs(g) <= tolerance) return r;
         if (g < 0) lo = v;
         else hi = v;
-        double next = v - g / (afl * r.slope + beta);
-        if (!(next > lo && next < hi)) next = 0.5 * (lo + hi);
+        const double step = g / (afl * r.slope + beta);
+        double next = v - step;
+        if (!(next > lo && next < hi)) {
+            next = 0.5 * (lo + hi);
+        } else if (std::fabs(step) <= 1e-7) {
+            // Quadratic convergence: the balance at `next` is off by about
+            // fv'' step^2 ~ 1e-14, so `next` is final, with fv carried along
+            // the tangent (which balances it exactly; the curve's own fv
+            // there differs by that 1e-14).
+            r.v = next;
+            r.fv -= r.slope * step;
+            return r;
+        }
         if (hi - lo <= 1e-15 * (1.0 + std::fabs(v))) break;
         v = next;
     }

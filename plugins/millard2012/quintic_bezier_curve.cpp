@@ -26,6 +26,10 @@ double polyDerivative(const std::array<double, 6>& c, double u) {
     return c[1] + u * (2 * c[2] + u * (3 * c[3] + u * (4 * c[4] + u * 5 * c[5])));
 }
 
+double polySecondDerivative(const std::array<double, 6>& c, double u) {
+    return 2 * c[2] + u * (6 * c[3] + u * (12 * c[4] + u * 20 * c[5]));
+}
+
 // The u in [0, 1] where x(u) = x, to rounding: Newton kept inside a bisection
 // bracket (x(u) increases on every segment of these curves). For the tables.
 double solveParameter(const std::array<double, 6>& c, double x, double lo, double hi) {
@@ -70,11 +74,12 @@ QuinticBezierCurve::QuinticBezierCurve(std::vector<Points> x, std::vector<Points
     }
 }
 
-double QuinticBezierCurve::parameterAt(const Segment& s, double x) {
+double QuinticBezierCurve::parameterAt(const Segment& s, double x, double& dxdu) {
     // Cubic Hermite interpolation of the sampled u(x), inside the bracket of
-    // its two samples, then Newton steps (each kept in the bracket). Once a
-    // step is below 1e-8 the next would be below ~1e-16 (quadratic
-    // convergence): the step's result is final. One or two evaluations.
+    // its two samples (error ~1e-7), then one Chebyshev step (Newton's with
+    // the second-order term, cubic convergence): u1 = u0 - f/d - f^2 x''/(2 d^3),
+    // exact to rounding from there. A poor start (near a flat end) falls back
+    // to Newton steps kept in the bracket.
     const double sx = (x - s.xBegin) * s.samplesPerX;
     const int k = std::clamp(static_cast<int>(sx), 0, kSamples - 1);
     const double t = sx - k, h = 1.0 / s.samplesPerX;
@@ -83,19 +88,42 @@ double QuinticBezierCurve::parameterAt(const Segment& s, double x) {
     double u = (2 * t3 - 3 * t2 + 1) * lo + (t3 - 2 * t2 + t) * h * s.dudx[k] + (3 * t2 - 2 * t3) * hi +
                (t3 - t2) * h * s.dudx[k + 1];
     u = std::clamp(u, lo, hi);
+    {
+        const double f = poly(s.cx, u) - x, d = polyDerivative(s.cx, u);
+        if (d > 0) {
+            const double inverse = 1.0 / d, step = f * inverse;
+            if (std::fabs(step) <= 1e-5) {
+                const double dd = polySecondDerivative(s.cx, u);
+                const double du = -step - 0.5 * step * step * dd * inverse;
+                const double next = u + du;
+                if (next >= lo && next <= hi) {
+                    dxdu = d + dd * du;  // x'(next) to O(du^2)
+                    return next;
+                }
+            }
+        }
+    }
     for (int i = 0; i < 60; ++i) {
         const double f = poly(s.cx, u) - x;
-        if (f == 0) return u;
+        if (f == 0) break;
         if (f < 0) lo = u;
         else hi = u;
         const double d = polyDerivative(s.cx, u);
         const double step = d > 0 ? f / d : 0.0;
         double next = u - step;
-        if (!(d > 0 && next > lo && next < hi)) next = 0.5 * (lo + hi);
-        else if (std::fabs(step) <= 1e-8) return next;
-        if (hi - lo <= 4 * std::numeric_limits<double>::epsilon()) return next;
+        if (!(d > 0 && next > lo && next < hi)) {
+            next = 0.5 * (lo + hi);
+        } else if (std::fabs(step) <= 1e-8) {
+            u = next;
+            break;
+        }
+        if (hi - lo <= 4 * std::numeric_limits<double>::epsilon()) {
+            u = next;
+            break;
+        }
         u = next;
     }
+    dxdu = polyDerivative(s.cx, u);
     return u;
 }
 
@@ -109,7 +137,8 @@ double QuinticBezierCurve::value(double x) const {
     if (x <= x0_) return y0_ + dydx0_ * (x - x0_);
     if (x >= x1_) return y1_ + dydx1_ * (x - x1_);
     const Segment& s = segmentAt(x);
-    return poly(s.cy, parameterAt(s, x));
+    double dxdu = 0.0;
+    return poly(s.cy, parameterAt(s, x, dxdu));
 }
 
 double QuinticBezierCurve::value(double x, double& slope) const {
@@ -122,8 +151,8 @@ double QuinticBezierCurve::value(double x, double& slope) const {
         return y1_ + dydx1_ * (x - x1_);
     }
     const Segment& s = segmentAt(x);
-    const double u = parameterAt(s, x);
-    const double dx = polyDerivative(s.cx, u);
+    double dx = 0.0;
+    const double u = parameterAt(s, x, dx);
     // A flat x(u) only at a segment's end, where the curve's slope is the end's.
     slope = dx > 0 ? polyDerivative(s.cy, u) / dx : (u < 0.5 ? dydx0_ : dydx1_);
     return poly(s.cy, u);

@@ -26,15 +26,15 @@ public:
 private:
     // One segment in power form, c[0] + c[1] u + ... + c[5] u^5 (Horner, for
     // speed), with u(x) sampled at kSamples + 1 uniform x and its slope there:
-    // a cubic Hermite start that one or two Newton steps finish.
-    static constexpr int kSamples = 16;
+    // a cubic Hermite start that one Chebyshev step finishes.
+    static constexpr int kSamples = 32;
     struct Segment {
         double xBegin, xEnd, samplesPerX;
         std::array<double, 6> cx, cy;
         std::array<double, kSamples + 1> u, dudx;
     };
-    // u in [0, 1] where the segment's x(u) = x, for x inside the segment.
-    static double parameterAt(const Segment& s, double x);
+    // u in [0, 1] where the segment's x(u) = x, for x inside the segment, and x'(u).
+    static double parameterAt(const Segment& s, double x, double& dxdu);
     const Segment& segmentAt(double x) const;
     std::vector<Segment> segments_;
     double x0_, x1_, y0_, y1_, dydx0_, dydx1_;
