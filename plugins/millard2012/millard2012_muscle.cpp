@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <map>
+#include <mutex>
 #include <stdexcept>
 
 #include "spec/model_error.h"
@@ -24,31 +26,62 @@ CurveParameters asOpenSimFinalizes(CurveParameters p, bool singularityFree) {
     return p;
 }
 
+namespace {
+
+// One curve object per distinct shape, shared by every muscle that has it (a
+// model's muscles mostly have OpenSim's default curves): less memory, and the
+// curves a simulation evaluates stay in cache. Keyed by the curve's kind and
+// defining numbers; held weakly, so a curve lives as long as a muscle uses it.
+template <class Build>
+std::shared_ptr<const QuinticBezierCurve> sharedCurve(int kind, const std::vector<double>& shape, Build build) {
+    static std::mutex mutex;
+    static std::map<std::pair<int, std::vector<double>>, std::weak_ptr<const QuinticBezierCurve>> curves;
+    std::lock_guard<std::mutex> lock(mutex);
+    std::weak_ptr<const QuinticBezierCurve>& kept = curves[{kind, shape}];
+    if (auto curve = kept.lock()) return curve;
+    auto curve = std::make_shared<const QuinticBezierCurve>(build());
+    kept = curve;
+    return curve;
+}
+
+}  // namespace
+
 Curves makeCurves(const CurveParameters& p) {
     Curves c;
     // ActiveForceLengthCurve::createSimTKFunction: x2 = 1, curviness 1.
-    c.active = std::make_shared<QuinticBezierCurve>(activeForceLengthCurve(
-        p.activeMinNormFiberLength, p.activeTransitionNormFiberLength, 1.0, p.activeMaxNormFiberLength,
-        p.activeMinimumValue, p.activeShallowAscendingSlope, 1.0));
+    c.active = sharedCurve(0,
+                           {p.activeMinNormFiberLength, p.activeTransitionNormFiberLength, p.activeMaxNormFiberLength,
+                            p.activeMinimumValue, p.activeShallowAscendingSlope},
+                           [&] {
+                               return activeForceLengthCurve(p.activeMinNormFiberLength,
+                                                             p.activeTransitionNormFiberLength, 1.0,
+                                                             p.activeMaxNormFiberLength, p.activeMinimumValue,
+                                                             p.activeShallowAscendingSlope, 1.0);
+                           });
     // FiberForceLengthCurve::ensureCurveUpToDate: the fitted defaults.
     const double e0 = p.passiveStrainAtZeroForce, e1 = p.passiveStrainAtOneNormForce;
-    c.passive = std::make_shared<QuinticBezierCurve>(
-        p.passiveFitted ? fiberForceLengthCurve(e0, e1, 0.2, 2.0 / (e1 - e0), 0.75)
-                        : fiberForceLengthCurve(e0, e1, p.passiveStiffnessAtLowForce, p.passiveStiffnessAtOneNormForce,
-                                                p.passiveCurviness));
+    const double kLow = p.passiveFitted ? 0.2 : p.passiveStiffnessAtLowForce;
+    const double kIso = p.passiveFitted ? 2.0 / (e1 - e0) : p.passiveStiffnessAtOneNormForce;
+    const double cP = p.passiveFitted ? 0.75 : p.passiveCurviness;
+    c.passive = sharedCurve(1, {e0, e1, kLow, kIso, cP}, [&] { return fiberForceLengthCurve(e0, e1, kLow, kIso, cP); });
     // TendonForceLengthCurve::ensureCurveUpToDate: the fitted defaults.
     const double eT = p.tendonStrainAtOneNormForce;
-    c.tendon = std::make_shared<QuinticBezierCurve>(
-        p.tendonFitted ? tendonForceLengthCurve(eT, 1.375 / eT, 2.0 / 3.0, 0.5)
-                       : tendonForceLengthCurve(eT, p.tendonStiffnessAtOneNormForce, p.tendonNormForceAtToeEnd,
-                                                p.tendonCurviness));
-    c.forceVelocity = std::make_shared<QuinticBezierCurve>(forceVelocityCurve(p.forceVelocity));
+    const double kT = p.tendonFitted ? 1.375 / eT : p.tendonStiffnessAtOneNormForce;
+    const double fToe = p.tendonFitted ? 2.0 / 3.0 : p.tendonNormForceAtToeEnd;
+    const double cT = p.tendonFitted ? 0.5 : p.tendonCurviness;
+    c.tendon = sharedCurve(2, {eT, kT, fToe, cT}, [&] { return tendonForceLengthCurve(eT, kT, fToe, cT); });
+    const auto shapeOf = [](const ForceVelocityShape& f) {
+        return std::vector<double>{f.concentricSlopeAtVmax, f.concentricSlopeNearVmax, f.isometricSlope,
+                                   f.eccentricSlopeAtVmax,  f.eccentricSlopeNearVmax,  f.maxEccentricForce,
+                                   f.concentricCurviness,   f.eccentricCurviness};
+    };
+    c.forceVelocity = sharedCurve(3, shapeOf(p.forceVelocity), [&] { return forceVelocityCurve(p.forceVelocity); });
     // Millard2012EquilibriumMuscle::extendFinalizeFromProperties: the inverse's
     // slopes at vmax are half those near vmax, so that it stays finite.
     ForceVelocityShape inverse = p.forceVelocity;
     inverse.concentricSlopeAtVmax = 0.5 * inverse.concentricSlopeNearVmax;
     inverse.eccentricSlopeAtVmax = 0.5 * inverse.eccentricSlopeNearVmax;
-    c.forceVelocityInverse = std::make_shared<QuinticBezierCurve>(forceVelocityInverseCurve(inverse));
+    c.forceVelocityInverse = sharedCurve(4, shapeOf(inverse), [&] { return forceVelocityInverseCurve(inverse); });
     return c;
 }
 

@@ -347,6 +347,33 @@ void checkConsistency(double damping) {
 TEST(millard2012Dynamics, DampedFiberVelocityBalancesTendonAndFiber) { checkConsistency(0.1); }
 TEST(millard2012Dynamics, ClassicFiberVelocityBalancesTendonAndFiber) { checkConsistency(0.0); }
 
+TEST(millard2012Dynamics, CurveSlopesAreTheirDerivatives) {
+    // The closed-form slope y'(u) / x'(u) (the u solve from a table and one
+    // Chebyshev step) against central differences of the value, over each
+    // curve's Bezier range and its lines beyond.
+    const Millard2012Muscle m(lifterSpec(0.1, false), false);
+    const Curves& c = m.curves();
+    const QuinticBezierCurve* curves[] = {c.active.get(), c.passive.get(), c.tendon.get(), c.forceVelocity.get(),
+                                          c.forceVelocityInverse.get()};
+    double worst = 0;
+    for (const QuinticBezierCurve* curve : curves) {
+        const double lo = curve->minX(), hi = curve->maxX(), span = hi - lo;
+        for (int i = -50; i <= 1050; ++i) {
+            const double x = lo + span * (i + 0.37) / 1000, h = 1e-6 * span;
+            double slope = 0;
+            const double y = curve->value(x, slope);
+            EXPECT_EQ(y, curve->value(x));
+            const double fd = (curve->value(x + h) - curve->value(x - h)) / (2 * h);
+            worst = std::max(worst, std::fabs(fd - slope) / (1 + std::fabs(slope)));
+        }
+    }
+    std::printf("millard2012 curves: |slope - central difference| / (1 + |slope|) <= %.3g\n", worst);
+    EXPECT_LT(worst, 1e-6);
+    // Muscles with the same curve shape share one curve object.
+    const Millard2012Muscle other(lifterSpec(0.1, false), false);
+    EXPECT_EQ(other.curves().active.get(), c.active.get());
+}
+
 TEST(millard2012Dynamics, CurvesAreFinalizedAsOpenSimDoes) {
     // Damped (or rigid): the active floor 0, fv flat beyond +-vmax. Classic:
     // the floor 0.1 and fv's end slopes half its near-vmax slopes (0.25, 0.15).
