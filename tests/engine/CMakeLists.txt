@@ -20,7 +20,7 @@ sinew_add_test(marker_file_test unit marker_file_test.cpp ../support/command.cpp
 sinew_add_test(wrap_test unit wrap_test.cpp ../support/moment_arm_check.cpp ../support/plugins.cpp)
 add_dependencies(wrap_test sinew_plugin_thelen2003)
 sinew_add_test(natural_spline_test unit natural_spline_test.cpp)
-sinew_add_test(simulation_test unit simulation_test.cpp ../support/plugins.cpp)
+sinew_add_test(simulation_test unit simulation_test.cpp ../support/plugins.cpp ../support/pulley.cpp)
 add_dependencies(simulation_test sinew_plugin_yaml sinew_plugin_zajac)
 sinew_add_test(rosenbrock_integrator_test unit rosenbrock_integrator_test.cpp ../support/plugins.cpp)
 add_dependencies(rosenbrock_integrator_test sinew_plugin_yaml sinew_plugin_zajac)

@@ -33,6 +33,7 @@
 #include "simulation/excitation.h"
 #include "simulation/simulation.h"
 #include "support/plugins.h"
+#include "support/pulley.h"
 #include "support/sine_function.h"
 
 namespace sinew::test {
@@ -41,12 +42,6 @@ namespace {
 constexpr double kDeg = M_PI / 180.0;
 
 const ModelSpec& delp1990() { return delp1990Spec(); }
-
-double cell(const Table& t, size_t row, const std::string& column) {
-    const int c = t.findColumn(column);
-    if (c < 0) throw std::runtime_error("no column '" + column + "'");
-    return t.number(row, c);
-}
 
 // The independent coordinates' values in row `row` of a states table.
 std::vector<double> poseOfRow(const Model& model, const Table& states, size_t row) {
@@ -203,39 +198,8 @@ const std::vector<double> kFvX{-1, -0.5, -0.2, 0, 0.2, 0.5, 1}, kFvY{0.0, 0.3, 0
 constexpr double kFpSlope = 0.2, kFpIntercept = -0.1;
 constexpr double kTendonSlope = 30;  // ft = 30 strain (compliant variant)
 
-JointSpec fixedAxes(const std::string& name, const std::string& parent, const std::string& child) {
-    JointSpec j;
-    j.name = name;
-    j.parent = parent;
-    j.child = child;
-    const Vec3d axes[6] = {{0, 0, 1}, {1, 0, 0}, {0, 1, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
-    for (int k = 0; k < 6; ++k) {
-        j.transform[k].axis = axes[k];
-        j.transform[k].function = FunctionSpec::constant(0);
-    }
-    return j;
-}
-
 ModelSpec pulleyModel(bool rigidTendon = true) {
     loadBuildPlugins();
-    ModelSpec s;
-    s.name = "pulley";
-    SegmentSpec load;
-    load.name = "load";
-    load.mass = kLoadMass;
-    load.inertia = {0.01, 0.01, 0.01, 0, 0, 0};
-    s.segments = {load};
-    JointSpec slide = fixedAxes("slide", "ground", "load");
-    CoordinateSpec y;
-    y.name = "height";
-    y.motion = MotionType::Translational;
-    y.rangeMin = 0.0;
-    y.rangeMax = 1.0;
-    y.defaultValue = 0.815;  // lM = 0.9 - y = 0.085 m, 0.85 l0
-    slide.coordinates = {y};
-    slide.transform[4].coordinate = "height";
-    slide.transform[4].function = FunctionSpec::identity();
-    s.joints = {slide};
     MuscleSpec m;
     m.name = "lifter";
     m.rigidTendon = rigidTendon;
@@ -247,16 +211,7 @@ ModelSpec pulleyModel(bool rigidTendon = true) {
     m.curves["passive_force_length"].function = FunctionSpec::linear(kFpSlope, kFpIntercept);
     m.curves["force_velocity"].function = FunctionSpec::spline(kFvX, kFvY);
     m.curves["tendon_force_length"].function = FunctionSpec::linear(kTendonSlope, 0.0);
-    const char* const names[] = {"origin", "pulley", "insertion"};
-    const Vec3d at[] = {{0.1, 1.0, 0}, {0, 1.0, 0}, {0, 0, 0}};
-    m.path.resize(3);
-    for (int k = 0; k < 3; ++k) {
-        m.path[k].name = names[k];
-        m.path[k].segment = k < 2 ? "ground" : "load";
-        m.path[k].location = at[k];
-    }
-    s.muscles = {m};
-    return s;
+    return test::pulleyModel(m, kLoadMass, 0.815);  // lM = 0.9 - y = 0.085 m, 0.85 l0
 }
 
 // The same load as a scalar ODE, x = (y, dy/dt, a, lM), written out from the
@@ -275,7 +230,7 @@ struct PulleyOde {
     bool compliant;
     SimmSpline fl{kFlX, kFlY}, fv{kFvX, kFvY};
 
-    static double lengthAt(double y) { return 0.1 + (1.0 - y); }
+    static double lengthAt(double y) { return pulleyLength(y); }
     static double passive(double n) { return std::max(0.0, kFpSlope * n + kFpIntercept); }
     static double tendon(double lT) { return lT > kTendonSlack ? kTendonSlope * (lT - kTendonSlack) / kTendonSlack : 0.0; }
     // The increasing function a fl fv(v) + beta v - target has one root.
@@ -311,16 +266,8 @@ struct PulleyOde {
         const double ut = u.value(t);
         return {x[1], T / kLoadMass - 9.80665, (ut - x[2]) / (ut > x[2] ? kTauAct : kTauDeact), fiberVelocity};
     }
-    PulleyState step(double t, const PulleyState& x, double h) const {  // classical RK4
-        auto plus = [](PulleyState a, const PulleyState& b, double k) {
-            for (int i = 0; i < 4; ++i) a[i] += k * b[i];
-            return a;
-        };
-        const auto k1 = rate(t, x), k2 = rate(t + h / 2, plus(x, k1, h / 2)), k3 = rate(t + h / 2, plus(x, k2, h / 2)),
-                   k4 = rate(t + h, plus(x, k3, h));
-        PulleyState out = x;
-        for (int i = 0; i < 4; ++i) out[i] += h / 6 * (k1[i] + 2 * k2[i] + 2 * k3[i] + k4[i]);
-        return out;
+    PulleyState step(double t, const PulleyState& x, double h) const {
+        return rk4Step([this](double tt, const PulleyState& xx) { return rate(tt, xx); }, t, x, h);
     }
 };
 

@@ -24,6 +24,7 @@
 #include "simulation/excitation.h"
 #include "simulation/simulation.h"
 #include "support/plugins.h"
+#include "support/pulley.h"
 
 namespace sinew::test {
 namespace {
@@ -47,53 +48,10 @@ MuscleSpec lifterSpec(double damping, bool rigidTendon) {
     return m;
 }
 
-// A slider body under gravity; the muscle from a ground point over a ground
-// "pulley" point straight down to the load: lMT = 0.1 + (1 - y), dlMT/dt = -dy/dt.
+// The muscle over the pulley of tests/support/pulley.h: lMT = 0.1 + (1 - y).
 ModelSpec pulleyModel(double damping, bool rigidTendon) {
     loadBuildPlugins();
-    ModelSpec s;
-    s.name = "pulley";
-    SegmentSpec load;
-    load.name = "load";
-    load.mass = kLoadMass;
-    load.inertia = {0.01, 0.01, 0.01, 0, 0, 0};
-    s.segments = {load};
-    JointSpec j;
-    j.name = "slide";
-    j.parent = "ground";
-    j.child = "load";
-    const Vec3d axes[6] = {{0, 0, 1}, {1, 0, 0}, {0, 1, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
-    for (int k = 0; k < 6; ++k) {
-        j.transform[k].axis = axes[k];
-        j.transform[k].function = FunctionSpec::constant(0);
-    }
-    CoordinateSpec y;
-    y.name = "height";
-    y.motion = MotionType::Translational;
-    y.rangeMin = 0.0;
-    y.rangeMax = 1.0;
-    y.defaultValue = kHeight0;
-    j.coordinates = {y};
-    j.transform[4].coordinate = "height";
-    j.transform[4].function = FunctionSpec::identity();
-    s.joints = {j};
-    MuscleSpec m = lifterSpec(damping, rigidTendon);
-    const char* const names[] = {"origin", "pulley", "insertion"};
-    const Vec3d at[] = {{0.1, 1.0, 0}, {0, 1.0, 0}, {0, 0, 0}};
-    m.path.resize(3);
-    for (int k = 0; k < 3; ++k) {
-        m.path[k].name = names[k];
-        m.path[k].segment = k < 2 ? "ground" : "load";
-        m.path[k].location = at[k];
-    }
-    s.muscles = {m};
-    return s;
-}
-
-double cell(const Table& t, size_t row, const std::string& column) {
-    const int c = t.findColumn(column);
-    if (c < 0) throw std::runtime_error("no column '" + column + "'");
-    return t.number(row, c);
+    return test::pulleyModel(lifterSpec(damping, rigidTendon), kLoadMass, kHeight0);
 }
 
 // The muscle written out from Millard et al. (2013) and OpenSim's
@@ -150,21 +108,13 @@ using PulleyState = std::array<double, 4>;
 struct PulleyOde {
     const Equations& eq;
     const ScalarFunction& u;
-    static double lengthAt(double y) { return 0.1 + (1.0 - y); }
+    static double lengthAt(double y) { return pulleyLength(y); }
     PulleyState rate(double t, const PulleyState& x) const {
         const auto [T, vM] = eq.muscle(lengthAt(x[0]), -x[1], x[2], x[3]);
         return {x[1], T / kLoadMass - kG, Equations::activationRate(u.value(t), x[2]), eq.rigidTendon ? 0.0 : vM};
     }
     PulleyState step(double t, const PulleyState& x, double h) const {
-        auto plus = [](PulleyState a, const PulleyState& b, double k) {
-            for (int i = 0; i < 4; ++i) a[i] += k * b[i];
-            return a;
-        };
-        const auto k1 = rate(t, x), k2 = rate(t + h / 2, plus(x, k1, h / 2)), k3 = rate(t + h / 2, plus(x, k2, h / 2)),
-                   k4 = rate(t + h, plus(x, k3, h));
-        PulleyState out = x;
-        for (int i = 0; i < 4; ++i) out[i] += h / 6 * (k1[i] + 2 * k2[i] + 2 * k3[i] + k4[i]);
-        return out;
+        return rk4Step([this](double tt, const PulleyState& xx) { return rate(tt, xx); }, t, x, h);
     }
 };
 
