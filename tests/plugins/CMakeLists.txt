@@ -73,6 +73,7 @@ add_dependencies(osim_setup_test sinew_plugin_osim sinew_plugin_yaml sinew)
 sinew_add_test(osim_scale_setup_test unit osim_scale_setup_test.cpp ../support/command.cpp)
 target_link_libraries(osim_scale_setup_test PRIVATE sinew_osim_setup)
 sinew_add_test(millard2012_dynamics_test unit millard2012_dynamics_test.cpp ../support/plugins.cpp ../support/pulley.cpp
+               ../support/command.cpp
                ${PROJECT_SOURCE_DIR}/plugins/millard2012/millard2012_muscle.cpp
                ${PROJECT_SOURCE_DIR}/plugins/millard2012/millard2012_dynamics.cpp
                ${PROJECT_SOURCE_DIR}/plugins/millard2012/quintic_bezier_curve.cpp)

@@ -11,18 +11,23 @@
 // 4. the rigid-tendon form, its buckling and its held minimum length;
 // 5. a start in isometric equilibrium has a near-zero fiber velocity;
 // and a passive curve that starts before the optimal length (a negative
-// strain_at_zero_force, RajagopalLaiUhlrich2023) is accepted, as OpenSim does.
+// strain_at_zero_force, RajagopalLaiUhlrich2023) is accepted, as OpenSim does;
+// an .osim fixture's ForceVelocityCurve, damping, activation and pennation
+// properties are read, and it simulates.
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdio>
+#include <fstream>
 
 #include "millard2012_muscle.h"
 #include "model/model.h"
 #include "simulation/excitation.h"
+#include "plugin/registry.h"
 #include "simulation/simulation.h"
+#include "support/command.h"
 #include "support/plugins.h"
 #include "support/pulley.h"
 
@@ -455,6 +460,78 @@ TEST(millard2012Dynamics, PassiveCurveMayStartBeforeOptimalLength) {
     // Still refused: a curve that never rises.
     m.parameters["passive_strain_at_one_norm_force"] = -0.1;
     EXPECT_THROW(Millard2012Muscle(m, false), ModelError);
+}
+
+// The same through the .osim importer: a Millard2012EquilibriumMuscle with its
+// ForceVelocityCurve, fiber damping 0 (the classic model), minimum activation,
+// maximum pennation and a passive curve starting before l0 is read and simulates.
+TEST(millard2012Dynamics, OsimPropertiesAreReadAndTheModelSimulates) {
+    loadBuildPlugins();
+    const std::string path = tempDir() + "/millard.osim";
+    std::ofstream(path) << R"(<?xml version="1.0" encoding="UTF-8" ?>
+<OpenSimDocument Version="40000">
+<Model name="m">
+<Ground name="ground"/>
+<BodySet name="bodyset"><objects>
+<Body name="load"><mass>12</mass><mass_center>0 0 0</mass_center><inertia>0.01 0.01 0.01 0 0 0</inertia></Body>
+</objects></BodySet>
+<JointSet name="jointset"><objects>
+<SliderJoint name="slide">
+<socket_parent_frame>ground_offset</socket_parent_frame>
+<socket_child_frame>load_offset</socket_child_frame>
+<coordinates><Coordinate name="height"><default_value>0.79</default_value><range>0 1</range></Coordinate></coordinates>
+<frames>
+<PhysicalOffsetFrame name="ground_offset"><socket_parent>/ground</socket_parent><translation>0 0 0</translation><orientation>0 0 1.5707963267948966</orientation></PhysicalOffsetFrame>
+<PhysicalOffsetFrame name="load_offset"><socket_parent>/bodyset/load</socket_parent><translation>0 0 0</translation><orientation>0 0 1.5707963267948966</orientation></PhysicalOffsetFrame>
+</frames>
+</SliderJoint>
+</objects></JointSet>
+<ForceSet name="forceset"><objects>
+<Millard2012EquilibriumMuscle name="lifter">
+<GeometryPath name="geometrypath"><PathPointSet><objects>
+<PathPoint name="origin"><socket_parent_frame>/ground</socket_parent_frame><location>0.1 1 0</location></PathPoint>
+<PathPoint name="pulley"><socket_parent_frame>/ground</socket_parent_frame><location>0 1 0</location></PathPoint>
+<PathPoint name="insertion"><socket_parent_frame>/bodyset/load</socket_parent_frame><location>0 0 0</location></PathPoint>
+</objects></PathPointSet></GeometryPath>
+<max_isometric_force>400</max_isometric_force><optimal_fiber_length>0.1</optimal_fiber_length>
+<tendon_slack_length>0.2</tendon_slack_length><pennation_angle_at_optimal>0.2</pennation_angle_at_optimal>
+<fiber_damping>0</fiber_damping><minimum_activation>0.02</minimum_activation>
+<maximum_pennation_angle>1.4</maximum_pennation_angle>
+<ForceVelocityCurve name="fv"><concentric_slope_near_vmax>0.3</concentric_slope_near_vmax>
+<isometric_slope>4</isometric_slope><max_eccentric_velocity_force_multiplier>1.5</max_eccentric_velocity_force_multiplier>
+<concentric_curviness>0.5</concentric_curviness></ForceVelocityCurve>
+<FiberForceLengthCurve name="fp"><strain_at_zero_force>-0.0731011</strain_at_zero_force></FiberForceLengthCurve>
+</Millard2012EquilibriumMuscle>
+</objects></ForceSet>
+</Model>
+</OpenSimDocument>
+)";
+    const ModelSpec spec = readModelFile(path);
+    ASSERT_EQ(spec.muscles.size(), 1u);
+    const MuscleSpec& m = spec.muscles[0];
+    EXPECT_EQ(m.model, "millard2012");
+    EXPECT_EQ(m.parameter("fiber_damping", -1), 0.0);
+    EXPECT_EQ(m.parameter("minimum_activation", -1), 0.02);
+    EXPECT_EQ(m.parameter("maximum_pennation_angle", -1), 1.4);
+    EXPECT_EQ(m.parameter("force_velocity_concentric_slope_near_vmax", -1), 0.3);
+    EXPECT_EQ(m.parameter("force_velocity_isometric_slope", -1), 4.0);
+    EXPECT_EQ(m.parameter("force_velocity_max_eccentric_multiplier", -1), 1.5);
+    EXPECT_EQ(m.parameter("force_velocity_concentric_curviness", -1), 0.5);
+    EXPECT_EQ(m.parameter("passive_strain_at_zero_force", 0), -0.0731011);
+    const Millard2012Muscle muscle(m, false);
+    EXPECT_FALSE(muscle.damped());
+    EXPECT_EQ(muscle.minimumActivation(), 0.02);
+    EXPECT_NEAR(muscle.curves().forceVelocity->value(1.0), 1.5, 1e-14);
+    double slope = 0;
+    muscle.curves().forceVelocity->value(0.0, slope);
+    EXPECT_NEAR(slope, 4.0, 1e-9);
+    EXPECT_NEAR(muscle.minimumFiberLength(), std::max(0.4441 * 0.1, 0.1 * std::sin(0.2) / std::sin(1.4)), 1e-15);
+    SimulationOptions o;
+    o.duration = 0.2;
+    o.excitations["lifter"] = makeConstant(0.4);
+    const SimulationResult r = simulate(spec, o);
+    ASSERT_TRUE(r.completed) << r.failure;
+    EXPECT_GT(cell(r.states, r.states.numRows() - 1, "height"), 0.79);  // lifted
 }
 
 }  // namespace
