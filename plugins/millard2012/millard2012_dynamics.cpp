@@ -108,7 +108,11 @@ Millard2012Muscle::Geometry Millard2012Muscle::geometryAt(double lMT, double lM)
     Geometry g;
     g.fiberLength = std::max(lM, minimumFiberLength_);  // OpenSim's clampFiberLength
     g.pennation = pennationAngle(g.fiberLength);
-    g.cosPennation = pennated_ ? std::cos(g.pennation) : 1.0;
+    // cos(asin(w / lM)) = sqrt(1 - (w / lM)^2) below the maximum angle.
+    const double s = width_ / g.fiberLength;
+    g.cosPennation = !pennated_                     ? 1.0
+                     : g.pennation < maximumPennation_ ? std::sqrt(1.0 - s * s)
+                                                       : std::cos(maximumPennation_);
     g.tendonLength = lMT - g.fiberLength * g.cosPennation;
     return g;
 }
