@@ -146,6 +146,15 @@ const std::vector<MuscleParameterInfo>& knownMuscleParameters() {
         {"fmax_muscle_strain", ParameterDimension::Dimensionless, true, "passive fiber strain at F0 (Thelen 2003)"},
         {"kshape_active", ParameterDimension::Dimensionless, true, "active force-length Gaussian width (Thelen 2003)"},
         {"kshape_passive", ParameterDimension::Dimensionless, true, "passive force-length exponential shape (Thelen 2003)"},
+        // Thelen 2003 dynamics (OpenSim's Af, Flen, fv_linear_extrap_threshold, maximum_pennation_angle,
+        // minimum_activation: plugins/thelen2003/README.md).
+        {"af", ParameterDimension::Dimensionless, true, "force-velocity shape Af (Thelen 2003 eq. 6)"},
+        {"flen", ParameterDimension::Dimensionless, true, "eccentric force-velocity asymptote Flen, force / (a fl F0) (Thelen 2003)"},
+        {"fv_linear_extrap_threshold", ParameterDimension::Dimensionless, true,
+         "force-velocity multiplier / flen above which the curve is extended linearly (Thelen2003Muscle)"},
+        {"maximum_pennation_angle", ParameterDimension::Angle, false,
+         "largest pennation angle; sets the shortest fiber length (rad; degrees in files)"},
+        {"minimum_activation", ParameterDimension::Dimensionless, true, "activation floor in forward dynamics (Thelen2003Muscle)"},
         // Millard 2012 curve properties (OpenSim's ActiveForceLengthCurve, FiberForceLengthCurve,
         // TendonForceLengthCurve), prefixed by their curve.
         {"active_min_norm_fiber_length", ParameterDimension::Dimensionless, false, "shortest active fiber length / l0 (Millard 2012)"},

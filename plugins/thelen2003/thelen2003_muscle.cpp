@@ -52,6 +52,7 @@ Thelen2003Muscle::Thelen2003Muscle(const MuscleSpec& m, bool rigidTendon) {
     shapes_.fmaxMuscleStrain = positive("fmax_muscle_strain", shapes_.fmaxMuscleStrain, false);
     shapes_.kshapeActive = positive("kshape_active", shapes_.kshapeActive, false);
     shapes_.kshapePassive = positive("kshape_passive", shapes_.kshapePassive, false);
+    setUpDynamics(m, problems);
     for (const auto& [key, curve] : m.curves)
         problems.add(m.where, element, "the thelen2003 model has analytic curves; curve '" + key + "' cannot replace one");
     problems.throwIfAny();
@@ -75,13 +76,18 @@ std::vector<OpenSimMuscleClass> Thelen2003Factory::openSimClasses() const {
               {"", "FmaxTendonStrain", "fmax_tendon_strain"},
               {"", "FmaxMuscleStrain", "fmax_muscle_strain"},
               {"", "KshapeActive", "kshape_active"},
-              {"", "KshapePassive", "kshape_passive"}},
+              {"", "KshapePassive", "kshape_passive"},
+              {"", "Af", "af"},
+              {"", "Flen", "flen"},
+              {"", "fv_linear_extrap_threshold", "fv_linear_extrap_threshold"},
+              {"", "maximum_pennation_angle", "maximum_pennation_angle"},
+              {"", "minimum_activation", "minimum_activation"}},
              {}}};
 }
 
 std::string Thelen2003Factory::description() const {
     return "Thelen 2003 Hill-type musculotendon (OpenSim Thelen2003Muscle curves), constant-width pennation, "
-           "isometric equilibrium";
+           "isometric equilibrium and OpenSim's forward dynamics (activation, inverted force-velocity, rigid-tendon form)";
 }
 
 std::unique_ptr<MuscleModel> Thelen2003Factory::create(const MuscleSpec& muscle, bool rigidTendon) const {

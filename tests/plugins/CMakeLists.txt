@@ -36,10 +36,17 @@ sinew_add_test(osim_model_test unit osim_model_test.cpp ../support/plugins.cpp .
                ../support/moment_arm_check.cpp)
 add_dependencies(osim_model_test sinew_plugin_osim sinew_plugin_yaml)
 sinew_add_test(thelen2003_test unit thelen2003_test.cpp ../support/plugins.cpp
-               ${PROJECT_SOURCE_DIR}/plugins/thelen2003/thelen2003_muscle.cpp)
+               ${PROJECT_SOURCE_DIR}/plugins/thelen2003/thelen2003_muscle.cpp
+               ${PROJECT_SOURCE_DIR}/plugins/thelen2003/thelen2003_dynamics.cpp)
 target_link_libraries(thelen2003_test PRIVATE sinew_hill)
 target_include_directories(thelen2003_test PRIVATE ${PROJECT_SOURCE_DIR}/plugins/thelen2003)
 add_dependencies(thelen2003_test sinew_plugin_thelen2003 sinew_plugin_osim)
+sinew_add_test(thelen2003_dynamics_test unit thelen2003_dynamics_test.cpp ../support/plugins.cpp
+               ${PROJECT_SOURCE_DIR}/plugins/thelen2003/thelen2003_muscle.cpp
+               ${PROJECT_SOURCE_DIR}/plugins/thelen2003/thelen2003_dynamics.cpp)
+target_link_libraries(thelen2003_dynamics_test PRIVATE sinew_hill)
+target_include_directories(thelen2003_dynamics_test PRIVATE ${PROJECT_SOURCE_DIR}/plugins/thelen2003)
+add_dependencies(thelen2003_dynamics_test sinew_plugin_thelen2003 sinew_plugin_osim)
 sinew_add_test(millard2012_test unit millard2012_test.cpp ../support/plugins.cpp
                ${PROJECT_SOURCE_DIR}/plugins/millard2012/millard2012_muscle.cpp
                ${PROJECT_SOURCE_DIR}/plugins/millard2012/quintic_bezier_curve.cpp)
