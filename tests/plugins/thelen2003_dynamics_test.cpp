@@ -20,6 +20,7 @@
 #include <array>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <functional>
 
 #include "math/scalar_function.h"
@@ -543,6 +544,66 @@ TEST(thelen2003Dynamics, OpenSimPropertiesAreRead) {
     const thelen2003::Thelen2003Muscle m(first, false);
     EXPECT_DOUBLE_EQ(m.dynamicsProperties().af, 0.3);
     EXPECT_DOUBLE_EQ(m.dynamicsProperties().fvLinearExtrapThreshold, 0.95);  // not in the file: the default
+}
+
+// gait2354's 54 Thelen muscles (compliant and, below lTs/l0 = 1, rigid) start in
+// equilibrium: every compliant fiber's velocity at t = 0 is the static solve's
+// residual, and a short run completes.
+TEST(thelen2003Dynamics, Gait2354StartsInEquilibriumAndSimulates) {
+    std::string dir;
+    if (!referenceDir("osim-models", dir)) GTEST_SKIP() << "no reference data at " << dir;
+    loadBuildPlugins();
+    const ModelSpec spec = readModelFile(dir + "/gait2354_simbody.osim");
+    SimulationOptions o;
+    o.duration = 0.05;
+    o.accuracy = 1e-3;
+    int thelen = 0;
+    for (const MuscleSpec& m : spec.muscles) {
+        o.excitations[m.name] = makeConstant(0.3);
+        thelen += m.model == "thelen2003";
+    }
+    EXPECT_EQ(thelen, 54);
+    const SimulationResult r = simulate(spec, o);
+    ASSERT_TRUE(r.completed) << r.failure;
+    double worst = 0;
+    int compliant = 0;
+    for (const MuscleSpec& m : spec.muscles) {
+        const int c = r.states.findColumn(m.name + ".fiber_length");
+        if (c < 0) continue;  // rigid tendon: no fiber state
+        ++compliant;
+        const double vmaxl0 = m.parameter("max_contraction_velocity", 10) * m.parameter("optimal_fiber_length", 0);
+        worst = std::max(worst, std::abs(cell(r.muscles, 0, m.name + ".fiber_velocity")) / vmaxl0);
+    }
+    std::printf("gait2354: %d compliant fibers start with |dlM/dt| <= %.3g vmax l0\n", compliant, worst);
+    EXPECT_GT(compliant, 20);
+    EXPECT_LT(worst, 1e-9);
+}
+
+// OpenSim's public models with Thelen muscles that Sinew imports for dynamics
+// (the others stop at inertias or group names, outside the muscle model):
+// each runs 0.1 s at excitation 0.3. The folder is not in ../shared: env
+// SINEW_OPENSIM_MODELS names it (/work/osim34 on the project machine).
+TEST(thelen2003Dynamics, OpenSimModelCollectionThelenModelsSimulate) {
+    const char* folder = std::getenv("SINEW_OPENSIM_MODELS");
+    if (!folder) GTEST_SKIP() << "SINEW_OPENSIM_MODELS is not set";
+    loadBuildPlugins();
+    for (const char* file : {"Arm26__arm26.osim", "Gait2354_Simbody__subject01_simbody.osim",
+                             "Gait2392_Simbody__gait2392_thelen2003muscle.osim",
+                             "Hamner__FullBodyModel_Hamner2010_v2_0.osim", "Tug_of_War__Tug_of_War.osim"}) {
+        const ModelSpec spec = readModelFile(std::string(folder) + "/" + file);
+        SimulationOptions o;
+        o.duration = 0.1;
+        o.accuracy = 1e-3;
+        int thelen = 0;
+        for (const MuscleSpec& m : spec.muscles) {
+            o.excitations[m.name] = makeConstant(0.3);
+            thelen += m.model == "thelen2003";
+        }
+        EXPECT_GT(thelen, 0) << file;
+        const SimulationResult r = simulate(spec, o);
+        EXPECT_TRUE(r.completed) << file << ": " << r.failure;
+        std::printf("%s: %d thelen2003 muscles, 0.1 s in %d steps\n", file, thelen, r.steps);
+    }
 }
 
 }  // namespace
