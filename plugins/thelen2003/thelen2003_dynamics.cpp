@@ -163,9 +163,10 @@ double Thelen2003Muscle::tendonCurve(double strain, double& slope) const {
 
 double Thelen2003Muscle::activationRate(double excitation, double activation) const {
     // MuscleFirstOrderActivationDynamicModel::calcDerivative with the activation
-    // floored; the excitation too, as OpenSim's min_control defaults to (and may
-    // not be below) minimum_activation. A state below the floor (a run started at
-    // a smaller excitation) rises to it instead of staying.
+    // floored; the excitation too: Thelen2003Muscle refuses a min_control below
+    // minimum_activation, though the Manager does not clamp the control (with
+    // u < amin OpenSim's state would drift below the floor and lag when u rises).
+    // A state below the floor (a run started at a smaller excitation) rises to it.
     const double amin = dynamics_.minimumActivation;
     const double u = std::clamp(excitation, amin, 1.0), a = std::clamp(activation, amin, 1.0);
     const double scale = 0.5 + 1.5 * a;
