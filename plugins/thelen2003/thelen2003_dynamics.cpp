@@ -104,8 +104,10 @@ void Thelen2003Muscle::setUpDynamics(const MuscleSpec& m, DiagnosticList& proble
     read("flen", d.flen, [](double x) { return x > 1; }, "> 1");
     read("fv_linear_extrap_threshold", d.fvLinearExtrapThreshold, [&](double x) { return x * d.flen > 1; },
          "> 1 / flen");
-    read("maximum_pennation_angle", d.maximumPennationAngle, [](double x) { return x >= 0 && x <= M_PI / 2; },
-         "in [0, 90] degrees");
+    // OpenSim allows 90 degrees; a fiber at that floor would transmit no force
+    // (fv = ft / cos(alpha) ... is singular), so 90 is refused.
+    read("maximum_pennation_angle", d.maximumPennationAngle, [](double x) { return x >= 0 && x < M_PI / 2; },
+         "in [0, 90) degrees");
     read("activation_time_constant", d.activationTimeConstant, positive, "> 0");
     read("deactivation_time_constant", d.deactivationTimeConstant, positive, "> 0");
     read("minimum_activation", d.minimumActivation, [](double x) { return x >= 0.01 && x < 1; },
