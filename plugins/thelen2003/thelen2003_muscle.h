@@ -84,7 +84,7 @@ private:
     double width_ = 0;                 // l0 sin(alpha0): the parallelogram height (m)
     bool pennated_ = false;            // alpha0 > eps: OpenSim computes a pennation angle
     double sinMaximumPennation_ = 1, cosMaximumPennation_ = 0;
-    double minimumFiberLength_ = 0;    // width / sin(maximum pennation), or 0.01 l0 unpennated (m)
+    double minimumFiberLength_ = 0;    // width / sin(maximum pennation), or 0.01 l0 if that angle is 0 (m)
     double minimumFiberLengthAlongTendon_ = 0;
     double maxVelocity_ = 0;           // vmax l0 (m/s)
     double inverseOptimalFiberLength_ = 0, inverseTendonSlackLength_ = 0;
