@@ -546,6 +546,20 @@ TEST(thelen2003Dynamics, OpenSimPropertiesAreRead) {
     EXPECT_DOUBLE_EQ(m.dynamicsProperties().fvLinearExtrapThreshold, 0.95);  // not in the file: the default
 }
 
+// A run of `duration` s at accuracy 1e-3 with every muscle at excitation u;
+// `thelen` counts the thelen2003 muscles.
+SimulationOptions everyMuscleAt(const ModelSpec& spec, double u, double duration, int& thelen) {
+    SimulationOptions o;
+    o.duration = duration;
+    o.accuracy = 1e-3;
+    thelen = 0;
+    for (const MuscleSpec& m : spec.muscles) {
+        o.excitations[m.name] = makeConstant(u);
+        thelen += m.model == "thelen2003";
+    }
+    return o;
+}
+
 // gait2354's 54 Thelen muscles (compliant and, below lTs/l0 = 1, rigid) start in
 // equilibrium: every compliant fiber's velocity at t = 0 is the static solve's
 // residual, and a short run completes.
@@ -554,14 +568,8 @@ TEST(thelen2003Dynamics, Gait2354StartsInEquilibriumAndSimulates) {
     if (!referenceDir("osim-models", dir)) GTEST_SKIP() << "no reference data at " << dir;
     loadBuildPlugins();
     const ModelSpec spec = readModelFile(dir + "/gait2354_simbody.osim");
-    SimulationOptions o;
-    o.duration = 0.05;
-    o.accuracy = 1e-3;
     int thelen = 0;
-    for (const MuscleSpec& m : spec.muscles) {
-        o.excitations[m.name] = makeConstant(0.3);
-        thelen += m.model == "thelen2003";
-    }
+    const SimulationOptions o = everyMuscleAt(spec, 0.3, 0.05, thelen);
     EXPECT_EQ(thelen, 54);
     const SimulationResult r = simulate(spec, o);
     ASSERT_TRUE(r.completed) << r.failure;
@@ -591,14 +599,8 @@ TEST(thelen2003Dynamics, OpenSimModelCollectionThelenModelsSimulate) {
                              "Gait2392_Simbody__gait2392_thelen2003muscle.osim",
                              "Hamner__FullBodyModel_Hamner2010_v2_0.osim", "Tug_of_War__Tug_of_War.osim"}) {
         const ModelSpec spec = readModelFile(std::string(folder) + "/" + file);
-        SimulationOptions o;
-        o.duration = 0.1;
-        o.accuracy = 1e-3;
         int thelen = 0;
-        for (const MuscleSpec& m : spec.muscles) {
-            o.excitations[m.name] = makeConstant(0.3);
-            thelen += m.model == "thelen2003";
-        }
+        const SimulationOptions o = everyMuscleAt(spec, 0.3, 0.1, thelen);
         EXPECT_GT(thelen, 0) << file;
         const SimulationResult r = simulate(spec, o);
         EXPECT_TRUE(r.completed) << file << ": " << r.failure;
