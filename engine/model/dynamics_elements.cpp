@@ -1,6 +1,7 @@
 #include "model/dynamics_elements.h"
 
 #include "model/applied_loads.h"
+#include "model/force_elements.h"
 
 #include <cmath>
 
@@ -101,6 +102,7 @@ void addDynamicsElements(Skeleton& m, const ModelOptions& options) {
     SimTK::Force::Gravity(m.forces, m.matter, SimTK::Vec3(spec.gravity[0], spec.gravity[1], spec.gravity[2]));
     SimTK::Force::Custom(m.forces, new PassiveJointForce(m));
     if (options.externalLoads) addExternalLoadsForce(m, options.externalLoads);
+    addForceElements(m);  // contact, bushings, springs, coordinate limits (model/force_elements.h)
 
     // Prescribed coordinates, and locked ones (held at their default value
     // unless prescribed): a Motion where a mobilizer is driven whole (exact:

@@ -236,6 +236,14 @@ struct DynamicsSpec {
     SourceLocation where;
 };
 
+}  // namespace sinew
+
+// Contact geometry and force elements: their own header, which uses the types above.
+#define SINEW_MODEL_SPEC_BASIC_TYPES
+#include "spec/force_element_spec.h"
+
+namespace sinew {
+
 struct ModelSpec {
     std::string name;
     std::string credits;
@@ -251,6 +259,11 @@ struct ModelSpec {
     std::vector<MuscleGroupSpec> groups;
     DynamicsSpec dynamics;
     std::vector<WrapSurfaceSpec> wrapSurfaces;
+    /// Forward dynamics only: contact geometry and the force elements
+    /// (contact, bushings, springs, coordinate limits) of force_element_spec.h.
+    std::vector<ContactGeometrySpec> contactGeometry;
+    std::vector<ForceElementSpec> forceElements;
+    std::vector<PointOnLineConstraintSpec> pointOnLineConstraints;
     /// What an importer read but could not carry over, one line each (for
     /// example wrap surfaces an .osim file gives its muscles); not saved.
     std::vector<std::string> importWarnings;
@@ -260,6 +273,7 @@ struct ModelSpec {
     const MuscleSpec* findMuscle(const std::string& name) const;
     const WrapSurfaceSpec* findWrapSurface(const std::string& name) const;
     const MarkerSpec* findMarker(const std::string& name) const;
+    const ContactGeometrySpec* findContactGeometry(const std::string& name) const;
     /// The coordinate with this name in any joint, or nullptr.
     const CoordinateSpec* findCoordinate(const std::string& name) const;
 };

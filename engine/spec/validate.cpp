@@ -224,6 +224,7 @@ public:
         checkMarkers();
         checkGroups();
         checkWrapSurfaces();
+        checkForceElements(spec_, out_);  // spec/force_element_spec.cpp
         out_.throwIfAny();
     }
 

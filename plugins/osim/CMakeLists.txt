@@ -3,12 +3,14 @@ find_package(tinyxml2 CONFIG REQUIRED)
 sinew_add_plugin(osim
   register.cpp
   osim_document.cpp
+  osim_forces.cpp
   osim_frames.cpp
   osim_functions.cpp
   osim_joints.cpp
   osim_muscles.cpp
   osim_writer.cpp
   osim_write_muscles.cpp
+  osim_write_forces.cpp
   xml_values.cpp)
 target_link_libraries(sinew_plugin_osim PRIVATE tinyxml2::tinyxml2)
 

@@ -3,6 +3,7 @@
 #include <sstream>
 
 #include "model/model.h"
+#include "osim_forces.h"
 #include "osim_model.h"
 #include "osim_reader.h"
 #include "spec/validate.h"
@@ -215,8 +216,10 @@ ModelSpec readModel(const std::string& path, const DiagnosticPolicy& diagnostics
     readConstraints(ctx, model, spec);
     readForces(ctx, model, layout, frames.get(), spec);
     readMarkers(ctx, model, layout, frames.get(), spec);
+    readContactGeometry(ctx, model, layout, frames.get(), spec);
+    readPointOnLineConstraints(ctx, model, layout, frames.get(), spec);
     if (frames) readLandmarks(ctx, model, *frames, spec);
-    for (const char* set : {"ControllerSet", "ContactGeometrySet", "ProbeSet", "ComponentSet"})
+    for (const char* set : {"ControllerSet", "ProbeSet", "ComponentSet"})
         listNotImported(ctx, model, set);
     ctx.throwIfErrors();
 

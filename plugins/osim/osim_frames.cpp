@@ -80,6 +80,10 @@ FrameResolver::FrameResolver(Context& ctx, const XMLElement* model) : ctx_(ctx) 
                                                                          : nullptr;
          j; j = j->NextSiblingElement())
         indexFrames(child(j, "frames"), "/jointset/" + nameOf(j), frames_);
+    // Frames a force element owns (a BushingForce's <frames>, OpenSim's TwoFrameLinker).
+    const XMLElement* forces = child(child(model, "ForceSet"), "objects");
+    for (const XMLElement* f = forces ? forces->FirstChildElement() : nullptr; f; f = f->NextSiblingElement())
+        indexFrames(child(f, "frames"), "/forceset/" + nameOf(f), frames_);
 }
 
 bool FrameResolver::resolve(const std::string& path, const std::string& owner, const XMLElement* socket,

@@ -264,6 +264,7 @@ void readConstraints(Context& ctx, const XMLElement* model, ModelSpec& spec) {
     const XMLElement* objects = child(child(model, "ConstraintSet"), "objects");
     for (const XMLElement* e = objects ? objects->FirstChildElement() : nullptr; e; e = e->NextSiblingElement()) {
         const std::string element = describe(e);
+        if (std::strcmp(e->Name(), "PointOnLineConstraint") == 0) continue;  // readPointOnLineConstraints (osim_forces.cpp)
         if (std::strcmp(e->Name(), "CoordinateCouplerConstraint") != 0) {
             ctx.notImported("ConstraintSet: " + element);
             continue;

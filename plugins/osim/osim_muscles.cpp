@@ -6,6 +6,7 @@
 #include <set>
 
 #include "muscle/muscle_model.h"
+#include "osim_forces.h"
 #include "osim_functions.h"
 #include "osim_reader.h"
 #include "plugin/registry.h"
@@ -236,7 +237,8 @@ void readForces(Context& ctx, const XMLElement* model, Layout layout, const Fram
     for (const XMLElement* e = objects ? objects->FirstChildElement() : nullptr; e; e = e->NextSiblingElement()) {
         const auto cls = classes.find(e->Name());
         if (cls == classes.end()) {
-            ctx.notImported("ForceSet: " + describe(e));
+            // Contact and passive force elements (osim_forces.cpp); any other kind is listed.
+            if (!readForceElement(ctx, e, layout, frames, spec)) ctx.notImported("ForceSet: " + describe(e));
             continue;
         }
         const OpenSimMuscleClass& reads = cls->second.reads;

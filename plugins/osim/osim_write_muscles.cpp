@@ -417,11 +417,12 @@ void writeWrapObjects(XmlOut& x, WriteContext& ctx, const std::string& segment) 
 void writeForceSet(XmlOut& x, WriteContext& ctx) {
     x.open("ForceSet", "forceset");
     MuscleWriter muscles(x, ctx);
-    if (ctx.spec.muscles.empty()) {
+    if (ctx.spec.muscles.empty() && ctx.spec.forceElements.empty()) {
         x.empty("objects");
     } else {
         x.open("objects");
         for (const MuscleSpec& m : ctx.spec.muscles) muscles.write(m);
+        writeForceElements(x, ctx);  // osim_write_forces.cpp
         x.close();
     }
     if (ctx.spec.groups.empty()) {

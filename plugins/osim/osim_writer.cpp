@@ -486,12 +486,13 @@ void writeModel(const ModelSpec& spec, std::ostream& out) {
     emptySet(x, "ControllerSet", "controllerset");
     x.openSet("ConstraintSet", "constraintset");
     for (const CouplingSpec& c : spec.couplings) writeCoupling(x, ctx, c);
+    writePointOnLineConstraints(x, ctx);  // osim_write_forces.cpp
     x.closeSet();
     writeForceSet(x, ctx);
     x.openSet("MarkerSet", "markerset");
     for (const MarkerSpec& m : spec.markers) writeMarker(x, ctx, m);
     x.closeSet();
-    emptySet(x, "ContactGeometrySet", "contactgeometryset");
+    writeContactGeometry(x, ctx);
     emptySet(x, "ProbeSet", "probeset");
     emptySet(x, "ComponentSet", "componentset");
     x.close();

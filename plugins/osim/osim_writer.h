@@ -62,6 +62,11 @@ void writeFunction(XmlOut& x, WriteContext& ctx, const FunctionSpec& f, const st
 
 /// The ForceSet: muscles (with paths, wraps and curves) and muscle groups.
 void writeForceSet(XmlOut& x, WriteContext& ctx);
+/// Contact geometry as a ContactGeometrySet; force elements as ForceSet
+/// objects, in OpenSim's file units (osim_write_forces.cpp).
+void writeContactGeometry(XmlOut& x, WriteContext& ctx);
+void writeForceElements(XmlOut& x, WriteContext& ctx);
+void writePointOnLineConstraints(XmlOut& x, WriteContext& ctx);
 /// A segment's (or ground's) WrapObjectSet.
 void writeWrapObjects(XmlOut& x, WriteContext& ctx, const std::string& segment);
 

@@ -6,6 +6,7 @@ add_subdirectory(support)
 sinew_add_plugin(yaml
   register.cpp
   yaml_model_reader.cpp
+  yaml_force_elements.cpp
   yaml_model_writer.cpp
   file_units.cpp)
 target_link_libraries(sinew_plugin_yaml PRIVATE sinew_yaml_support)

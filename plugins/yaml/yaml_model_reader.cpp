@@ -14,6 +14,7 @@
 #include <yaml-cpp/exceptions.h>
 
 #include "file_units.h"
+#include "yaml_force_elements.h"
 #include "spec/validate.h"
 #include "yaml_model.h"
 #include "yaml_values.h"
@@ -158,7 +159,8 @@ ModelSpec ModelReader::read(const Node& root) {
                                                   "landmarks",   "markers", "groups"};
     const std::vector<std::string> modelKeys = {
         "sinew_model", "name",   "credits",   "units",  "gravity", "dynamics",  "skeleton", "include",      "segments",
-        "joints",      "couplings", "curves", "muscles", "landmarks", "markers", "groups",   "wrap_surfaces"};
+        "joints",      "couplings", "curves", "muscles", "landmarks", "markers", "groups",   "wrap_surfaces",
+        "contact_geometry", "force_elements", "point_on_line_constraints"};
     const Fields f(problems_, Value{root, root.Mark(), "", root.Mark()}, "", base_ ? overlayKeys : modelKeys);
     if (!f.ok()) return spec;
     if (!f.find("sinew_model"))
@@ -193,7 +195,21 @@ ModelSpec ModelReader::read(const Node& root) {
     // A skeleton brings its own segments and joints; the file may add more.
     const bool needSkeleton = !base_ && !skeleton;
     each("segments", needSkeleton, spec.segments, [&](const Value& v, size_t i) { return readSegment(v, i); });
+    const size_t skeletonJoints = spec.joints.size();
     each("joints", needSkeleton, spec.joints, [&](const Value& v, size_t i) { return readJoint(v, i); });
+    // A joint this file gives with the name of one of its skeleton's takes that
+    // joint's place (a variant that frees or locks a joint of a model it reuses).
+    if (skeleton && !base_)
+        for (size_t i = skeletonJoints; i < spec.joints.size();) {
+            size_t same = 0;
+            while (same < skeletonJoints && spec.joints[same].name != spec.joints[i].name) ++same;
+            if (same == skeletonJoints) {
+                ++i;
+                continue;
+            }
+            spec.joints[same] = std::move(spec.joints[i]);
+            spec.joints.erase(spec.joints.begin() + static_cast<std::ptrdiff_t>(i));
+        }
     // Couplings and moving points need every coordinate's motion to convert their functions.
     each("couplings", false, spec.couplings, [&](const Value& v, size_t i) { return readCoupling(v, i, spec); });
     each("curves", false, spec.curves, [&](const Value& v, size_t i) { return readCurve(v, i); });
@@ -202,6 +218,13 @@ ModelSpec ModelReader::read(const Node& root) {
     each("landmarks", false, spec.landmarks, [&](const Value& v, size_t i) { return readLandmark(v, i); });
     each("markers", false, spec.markers, [&](const Value& v, size_t i) { return readMarker(v, i); });
     each("groups", false, spec.groups, [&](const Value& v, size_t i) { return readGroup(v, i); });
+    // Contact and force elements (yaml_force_elements.cpp), after the joints whose coordinates they limit.
+    each("contact_geometry", false, spec.contactGeometry,
+         [&](const Value& v, size_t i) { return readContactGeometry(problems_, v, i, angleFactor_); });
+    each("force_elements", false, spec.forceElements,
+         [&](const Value& v, size_t i) { return readForceElement(problems_, v, i, angleFactor_, spec); });
+    each("point_on_line_constraints", false, spec.pointOnLineConstraints,
+         [&](const Value& v, size_t i) { return readPointOnLineConstraint(problems_, v, i); });
     if (const Value* include = base_ ? nullptr : f.find("include")) readIncludes(*include, spec);
 
     // A curve reference carries the named function, so that nothing after the

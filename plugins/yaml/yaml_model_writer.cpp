@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "file_units.h"
+#include "yaml_force_elements.h"
 #include "numbers.h"
 #include "yaml_model.h"
 
@@ -294,6 +295,101 @@ Out group(const MuscleGroupSpec& g) {
     return m;
 }
 
+// Contact geometry and force elements (yaml_force_elements.h): SI in the spec,
+// angles and per-angle quantities in degrees in the file.
+const Scale kDegrees{kRadiansPerDegree, false}, kPerDegree{kRadiansPerDegree, true};
+
+Out contactGeometry(const ContactGeometrySpec& g) {
+    Out o = Out::map();
+    o.add("name", name(g.name))
+        .add("type", Out::scalar(g.kind == ContactGeometryKind::Sphere ? "sphere" : "half_space"))
+        .add("segment", name(g.segment))
+        .add("location", numbers(g.frame.translation))
+        .add("orientation", numbers(g.frame.orientation, kDegrees));
+    if (g.kind == ContactGeometryKind::Sphere) o.add("radius", number(g.radius));
+    return o;
+}
+
+void material(Out& o, const ContactParametersSpec& p) {
+    o.add("stiffness", number(p.stiffness))
+        .add("dissipation", number(p.dissipation))
+        .add("static_friction", number(p.staticFriction))
+        .add("dynamic_friction", number(p.dynamicFriction))
+        .add("viscous_friction", number(p.viscousFriction));
+}
+
+Out attachment(const std::string& segment, const FrameSpec& f, bool point) {
+    Out o = Out::map();
+    o.add("segment", name(segment));
+    if (point) return o.add("location", numbers(f.translation));
+    return o.add("translation", numbers(f.translation)).add("orientation", numbers(f.orientation, kDegrees));
+}
+
+Out forceElement(const ModelSpec& spec, const ForceElementSpec& f) {
+    Out o = Out::map(true);
+    o.add("name", name(f.name)).add("type", Out::scalar(forceElementKindName(f.kind)));
+    switch (f.kind) {
+        case ForceElementKind::HuntCrossley: {
+            o.add("transition_velocity", number(f.transitionVelocity));
+            Out list = Out::list();
+            for (const ContactParametersSpec& p : f.contactParameters) {
+                Out m = Out::map();
+                m.add("geometry", names(p.geometry));
+                material(m, p);
+                list.items.push_back(m);
+            }
+            o.add("contact_parameters", list);
+            break;
+        }
+        case ForceElementKind::SmoothSphereHalfSpace:
+            o.add("sphere", name(f.sphere)).add("half_space", name(f.halfSpace));
+            material(o, f.material);
+            o.add("transition_velocity", number(f.transitionVelocity))
+                .add("constant_contact_force", number(f.constantContactForce))
+                .add("hertz_smoothing", number(f.hertzSmoothing))
+                .add("hunt_crossley_smoothing", number(f.huntCrossleySmoothing));
+            break;
+        case ForceElementKind::Bushing:
+            o.add("frame1", attachment(f.segment1, f.frame1, false))
+                .add("frame2", attachment(f.segment2, f.frame2, false))
+                .add("rotational_stiffness", numbers(f.rotationalStiffness, kPerDegree))
+                .add("translational_stiffness", numbers(f.translationalStiffness))
+                .add("rotational_damping", numbers(f.rotationalDamping, kPerDegree))
+                .add("translational_damping", numbers(f.translationalDamping));
+            break;
+        case ForceElementKind::PointToPointSpring:
+            o.add("point1", attachment(f.segment1, f.frame1, true))
+                .add("point2", attachment(f.segment2, f.frame2, true))
+                .add("stiffness", number(f.stiffness))
+                .add("rest_length", number(f.restLength));
+            break;
+        case ForceElementKind::CoordinateLimit: {
+            const bool angle = limitIsRotational(spec, f);
+            const Scale q = angle ? kDegrees : Scale{}, k = angle ? kPerDegree : Scale{};
+            o.add("coordinate", name(f.coordinate))
+                .add("upper_stiffness", number(f.upperStiffness, k))
+                .add("upper_limit", number(f.upperLimit, q))
+                .add("lower_stiffness", number(f.lowerStiffness, k))
+                .add("lower_limit", number(f.lowerLimit, q))
+                .add("damping", number(f.damping, k))
+                .add("transition", number(f.transition, q));
+            break;
+        }
+    }
+    return o;
+}
+
+Out pointOnLine(const PointOnLineConstraintSpec& c) {
+    Out o = Out::map();
+    o.add("name", name(c.name))
+        .add("line_segment", name(c.lineSegment))
+        .add("line_direction", numbers(c.lineDirection))
+        .add("point_on_line", numbers(c.pointOnLine))
+        .add("follower_segment", name(c.followerSegment))
+        .add("point_on_follower", numbers(c.pointOnFollower));
+    return o;
+}
+
 template <class T, class Make>
 Out listOf(const std::vector<T>& elements, Make make) {
     Out l = Out::list();
@@ -380,6 +476,13 @@ void writeModel(const ModelSpec& spec, std::ostream& out) {
         .add("groups", listOf(spec.groups, group));
     // Last, and only when there are some, so that files without markers read and write as before.
     if (!spec.markers.empty()) root.add("markers", listOf(spec.markers, marker));
+    // Likewise for contact and force elements (forward dynamics only).
+    if (!spec.contactGeometry.empty()) root.add("contact_geometry", listOf(spec.contactGeometry, contactGeometry));
+    if (!spec.forceElements.empty())
+        root.add("force_elements",
+                 listOf(spec.forceElements, [&](const ForceElementSpec& f) { return forceElement(spec, f); }));
+    if (!spec.pointOnLineConstraints.empty())
+        root.add("point_on_line_constraints", listOf(spec.pointOnLineConstraints, pointOnLine));
 
     Emitter e(out);
     e.comment("Sinew model, format version 1 (docs/model-format.md).");

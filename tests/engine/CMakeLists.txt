@@ -50,3 +50,6 @@ sinew_add_test(inverse_kinematics_test unit inverse_kinematics_test.cpp ../suppo
 add_dependencies(inverse_kinematics_test sinew_plugin_yaml sinew_plugin_zajac sinew_plugin_osim)
 sinew_add_test(inverse_dynamics_test unit inverse_dynamics_test.cpp test_models.cpp ../support/plugins.cpp)
 add_dependencies(inverse_dynamics_test sinew_plugin_yaml)
+# Contact and passive force elements against closed forms (engine/model/force_elements.h).
+sinew_add_test(force_elements_test unit force_elements_test.cpp ../support/plugins.cpp)
+add_dependencies(force_elements_test sinew_plugin_yaml sinew_plugin_zajac)

@@ -28,3 +28,6 @@ add_dependencies(osim_cli_test sinew)
 sinew_add_test(scale_cli_test integration scale_cli_test.cpp ../support/command.cpp ../support/plugins.cpp)
 target_link_libraries(scale_cli_test PRIVATE sinew_osim_setup)
 add_dependencies(scale_cli_test sinew sinew_plugin_osim sinew_plugin_yaml)
+# models/delp1990_standing stands on its floor (contact, engine/model/force_elements.h).
+sinew_add_test(delp1990_standing_test integration delp1990_standing_test.cpp ../support/plugins.cpp)
+add_dependencies(delp1990_standing_test sinew_plugin_yaml sinew_plugin_zajac)

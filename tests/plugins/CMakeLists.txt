@@ -71,3 +71,6 @@ target_link_libraries(osim_setup_test PRIVATE sinew_osim_setup)
 add_dependencies(osim_setup_test sinew_plugin_osim sinew_plugin_yaml sinew)
 sinew_add_test(osim_scale_setup_test unit osim_scale_setup_test.cpp ../support/command.cpp)
 target_link_libraries(osim_scale_setup_test PRIVATE sinew_osim_setup)
+# Contact geometry and force elements from .osim and in the native format (plugins/osim/osim_forces.cpp).
+sinew_add_test(osim_forces_test unit osim_forces_test.cpp ../support/plugins.cpp ../support/command.cpp)
+add_dependencies(osim_forces_test sinew_plugin_osim sinew_plugin_yaml sinew_plugin_zajac)
