@@ -9,16 +9,6 @@
 namespace sinew::osim {
 namespace {
 
-// A frame of a segment with an offset, as a PhysicalOffsetFrame the element owns.
-void offsetFrame(XmlOut& x, WriteContext& ctx, const std::string& name, const std::string& segment,
-                 const FrameSpec& f) {
-    x.open("PhysicalOffsetFrame", name);
-    x.leaf("socket_parent", ctx.framePath(segment));
-    x.leaf("translation", vec3(f.translation));
-    x.leaf("orientation", vec3(f.orientation));
-    x.close();
-}
-
 bool isIdentityFrame(const FrameSpec& f) {
     return f.translation == Vec3d{0, 0, 0} && f.orientation == Vec3d{0, 0, 0};
 }
@@ -105,8 +95,8 @@ void writeForceElements(XmlOut& x, WriteContext& ctx) {
                 x.leaf("socket_frame2", isIdentityFrame(f.frame2) ? ctx.framePath(f.segment2) : "frame2");
                 if (!isIdentityFrame(f.frame1) || !isIdentityFrame(f.frame2)) {
                     x.open("frames");
-                    if (!isIdentityFrame(f.frame1)) offsetFrame(x, ctx, "frame1", f.segment1, f.frame1);
-                    if (!isIdentityFrame(f.frame2)) offsetFrame(x, ctx, "frame2", f.segment2, f.frame2);
+                    if (!isIdentityFrame(f.frame1)) writeOffsetFrame(x, ctx, "frame1", f.segment1, f.frame1);
+                    if (!isIdentityFrame(f.frame2)) writeOffsetFrame(x, ctx, "frame2", f.segment2, f.frame2);
                     x.close();
                 }
                 x.leaf("rotational_stiffness", vec3(f.rotationalStiffness));

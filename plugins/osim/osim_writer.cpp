@@ -290,6 +290,8 @@ void writeCoordinate(XmlOut& x, WriteContext& ctx, const JointSpec& j, const Coo
     x.close();
 }
 
+}  // namespace
+
 void writeOffsetFrame(XmlOut& x, WriteContext& ctx, const std::string& name, const std::string& segment,
                       const FrameSpec& f) {
     x.open("PhysicalOffsetFrame", name);
@@ -298,6 +300,8 @@ void writeOffsetFrame(XmlOut& x, WriteContext& ctx, const std::string& name, con
     x.leaf("orientation", vec3(f.orientation));
     x.close();
 }
+
+namespace {
 
 // The joint's motion X_FM when every function is constant (a joint without
 // coordinates): R1 R2 R3 about the rotation axes, then the translations along

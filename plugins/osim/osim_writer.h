@@ -65,6 +65,9 @@ void writeForceSet(XmlOut& x, WriteContext& ctx);
 /// Contact geometry as a ContactGeometrySet; force elements as ForceSet
 /// objects, in OpenSim's file units (osim_write_forces.cpp).
 void writeContactGeometry(XmlOut& x, WriteContext& ctx);
+/// A PhysicalOffsetFrame `name` on `segment` at `f`.
+void writeOffsetFrame(XmlOut& x, WriteContext& ctx, const std::string& name, const std::string& segment,
+                      const FrameSpec& f);
 void writeForceElements(XmlOut& x, WriteContext& ctx);
 void writePointOnLineConstraints(XmlOut& x, WriteContext& ctx);
 /// A segment's (or ground's) WrapObjectSet.

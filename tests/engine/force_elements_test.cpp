@@ -21,6 +21,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <functional>
 
 #include "model/model_impl.h"
@@ -33,6 +34,12 @@ namespace {
 
 constexpr double kG = 9.80665;
 constexpr double kDeg = M_PI / 180.0;
+
+std::string sci(double v) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.3e", v);
+    return buf;
+}
 
 double cell(const Table& t, size_t row, const std::string& column) {
     const int c = t.findColumn(column);
@@ -124,6 +131,7 @@ TEST(HuntCrossleyForce, SphereRestsWhereHertzForceEqualsWeight) {
     const double x = R - cell(r.states, r.states.numRows() - 1, "height");
     const double expected = std::pow(m * kG / hertzK(E, R), 2.0 / 3.0);
     EXPECT_NEAR(x, expected, 1e-6 * expected) << "rest penetration " << x << " m, closed form " << expected;
+    RecordProperty("relative_error", sci(std::abs(x - expected) / expected));
     EXPECT_NEAR(cell(r.states, r.states.numRows() - 1, "height_u"), 0.0, 1e-6);
 }
 
@@ -160,8 +168,9 @@ TEST(HuntCrossleyForce, RestitutionMatchesTheImpactOde) {
     // error: the ODE gives e = 1 - c v0 + b (c v0)^2 with b from 0.99 (c v0 -> 0)
     // to 0.82 (c v0 = 0.2), close to 1 / (1 + c v0).
     EXPECT_NEAR(e, 1 - c * v0, (c * v0) * (c * v0));
-    RecordProperty("restitution", std::to_string(e));
-    RecordProperty("restitution_ode", std::to_string(eOde));
+    RecordProperty("restitution", sci(e));
+    RecordProperty("restitution_ode", sci(eOde));
+    RecordProperty("restitution_difference", sci(e - eOde));
 }
 
 TEST(SmoothSphereHalfSpaceForce, SphereRestsWhereSmoothHertzForceEqualsWeight) {
@@ -191,6 +200,7 @@ TEST(SmoothSphereHalfSpaceForce, SphereRestsWhereSmoothHertzForceEqualsWeight) {
     double lo = -0.02, hi = 0.05;
     for (int i = 0; i < 200; ++i) (force(0.5 * (lo + hi)) < m * kG ? lo : hi) = 0.5 * (lo + hi);
     EXPECT_NEAR(x, lo, 1e-6 * std::abs(lo)) << "rest penetration " << x << " m, closed form " << lo;
+    RecordProperty("relative_error", sci(std::abs(x - lo) / std::abs(lo)));
 }
 
 // The time between the first and the third upward zero crossings of column
@@ -208,18 +218,25 @@ double period(const Table& t, const std::string& q, double centre) {
     return (up.back() - up.front()) / static_cast<double>(up.size() - 1);
 }
 
-TEST(BushingForce, RotationalOscillationAtItsClosedFormFrequency) {
-    // A pin about z (coordinate "angle") with a bushing to ground: k_z / I_zz.
+// The ball (3 kg, radius 0.1) on a pin about z instead, coordinate `name`, no
+// gravity and no contact geometry.
+ModelSpec ballOnPin(const std::string& name) {
     ModelSpec spec = ballOnSlider(3.0, 0.1, 0.0);
     spec.contactGeometry.clear();
     spec.gravity = {0, 0, 0};
     JointSpec& j = spec.joints[0];
-    j.coordinates[0].name = "angle";
+    j.coordinates[0].name = name;
     j.coordinates[0].motion = MotionType::Rotational;
     j.transform[4].coordinate.clear();
     j.transform[4].function = FunctionSpec::constant(0.0);
-    j.transform[2].coordinate = "angle";
+    j.transform[2].coordinate = name;
     j.transform[2].function = FunctionSpec::identity();
+    return spec;
+}
+
+TEST(BushingForce, RotationalOscillationAtItsClosedFormFrequency) {
+    // A pin about z (coordinate "angle") with a bushing to ground: k_z / I_zz.
+    ModelSpec spec = ballOnPin("angle");
     const double Izz = 0.4 * 3.0 * 0.01, k = 5.0;
     ForceElementSpec b;
     b.name = "bushing";
@@ -237,6 +254,7 @@ TEST(BushingForce, RotationalOscillationAtItsClosedFormFrequency) {
     ASSERT_TRUE(r.completed) << r.failure;
     const double T = period(r.states, "angle", 0.0), expected = 2 * M_PI * std::sqrt(Izz / k);
     EXPECT_NEAR(T, expected, 1e-5 * expected) << "period " << T << " s, closed form " << expected;
+    RecordProperty("relative_error", sci(std::abs(T - expected) / expected));
 }
 
 TEST(PointToPointSpring, OscillationAtItsClosedFormFrequency) {
@@ -258,6 +276,7 @@ TEST(PointToPointSpring, OscillationAtItsClosedFormFrequency) {
     const SimulationResult r = run(spec, 2.0, 1e-9, 0.0005);
     const double T = period(r.states, "height", 0.5), expected = 2 * M_PI * std::sqrt(m / k);
     EXPECT_NEAR(T, expected, 1e-5 * expected) << "period " << T << " s, closed form " << expected;
+    RecordProperty("relative_error", sci(std::abs(T - expected) / expected));
 }
 
 // OpenSim's CoordinateLimitForce as its file states it: stiffness in N m/deg,
@@ -278,18 +297,9 @@ double openSimLimitMoment(double q, double u) {
 }
 
 TEST(CoordinateLimitForce, MomentIsOpenSimsFormula) {
-    ModelSpec spec = ballOnSlider(3.0, 0.1, 0.0);
-    spec.contactGeometry.clear();
-    spec.gravity = {0, 0, 0};
-    JointSpec& j = spec.joints[0];
-    j.coordinates[0].name = "knee";
-    j.coordinates[0].motion = MotionType::Rotational;
-    j.coordinates[0].rangeMin = -3;
-    j.coordinates[0].rangeMax = 3;
-    j.transform[4].coordinate.clear();
-    j.transform[4].function = FunctionSpec::constant(0.0);
-    j.transform[2].coordinate = "knee";
-    j.transform[2].function = FunctionSpec::identity();
+    ModelSpec spec = ballOnPin("knee");
+    spec.joints[0].coordinates[0].rangeMin = -3;
+    spec.joints[0].coordinates[0].rangeMax = 3;
     ForceElementSpec f;
     f.name = "knee_limit";
     f.kind = ForceElementKind::CoordinateLimit;
@@ -325,7 +335,7 @@ TEST(CoordinateLimitForce, MomentIsOpenSimsFormula) {
             const double slope = (energy(qDeg * kDeg + h) - energy(qDeg * kDeg - h)) / (2 * h);
             EXPECT_NEAR(-slope, opensim, 1e-5 * (1 + std::abs(opensim))) << qDeg << " deg";
         }
-    RecordProperty("largest_moment_difference_Nm", std::to_string(worst));
+    RecordProperty("largest_moment_difference_Nm", sci(worst));
 }
 
 void expectRefused(const ModelSpec& spec, const std::string& words) {
