@@ -329,3 +329,42 @@ TEST_F(osim_forces, OsimWriterWritesThemBack) {
 
 }  // namespace
 }  // namespace sinew::test
+
+namespace sinew::test {
+namespace {
+
+// The native format's errors name file, line and element (one problem a line is shown).
+TEST_F(osim_forces, NativeFormatErrorsNameLineAndElement) {
+    const std::string text = R"(sinew_model: 1
+name: ball
+segments:
+  - {name: ball, mass: 1, mass_center: [0, 0, 0], inertia: [0.001, 0.001, 0.001, 0, 0, 0]}
+joints:
+  - {name: slider, parent: ground, child: ball, coordinates: []}
+contact_geometry:
+  - {name: floor, type: half_space, segment: ground, orientation: [0, 0, -90]}
+  - {name: sphere, type: sphere, segment: shin, radius: 0.05}
+  - {name: pebble, type: sphere, segment: ball, radius: -0.05}
+force_elements:
+  - name: contact
+    type: hunt_crossley
+    contact_parameters:
+      - {geometry: [floor, sphere, nowhere], stiffness: 1, dissipation: 0.5}
+      - {geometry: [floor, pebble], stiffness: -1, dissipation: 0.5}
+  - {name: limit, type: coordinate_limit, coordinate: knee, upper_stiffness: 1, upper_limit: 0,
+     lower_stiffness: 1, lower_limit: 0, damping: 0, transition: 5}
+  - {name: odd, type: magnet}
+)";
+    const std::string error = modelErrorOf(write(text, "ball.yaml"));
+    for (const char* expected :
+         {"ball.yaml:9: contact geometry 'sphere': segment: unknown segment 'shin'",
+          "ball.yaml:10: contact geometry 'pebble': radius must be > 0, got -0.05",
+          "ball.yaml:15: force element 'contact': geometry: unknown contact geometry 'nowhere'",
+          "ball.yaml:16: force element 'contact': stiffness must be >= 0, got -1",
+          "ball.yaml:17: force element 'limit': unknown coordinate 'knee'",
+          "ball.yaml:19: force element 'odd': type: got 'magnet'"})
+        EXPECT_NE(error.find(expected), std::string::npos) << expected << "\nin:\n" << error;
+}
+
+}  // namespace
+}  // namespace sinew::test
