@@ -240,6 +240,9 @@ struct DynamicsSpec {
 
 // Non-muscle actuators and prescribed controls (they use the types above).
 #include "spec/actuator_spec.h"  // NOLINT(build/include_order)
+// Contact geometry and force elements: their own header, which uses the types above.
+#define SINEW_MODEL_SPEC_BASIC_TYPES
+#include "spec/force_element_spec.h"
 
 namespace sinew {
 
@@ -260,6 +263,11 @@ struct ModelSpec {
     std::vector<WrapSurfaceSpec> wrapSurfaces;
     std::vector<ActuatorSpec> actuators;   ///< non-muscle actuators (spec/actuator_spec.h)
     std::vector<ControlSpec> controls;     ///< prescribed default controls of muscles and actuators
+    /// Forward dynamics only: contact geometry and the force elements
+    /// (contact, bushings, springs, coordinate limits) of force_element_spec.h.
+    std::vector<ContactGeometrySpec> contactGeometry;
+    std::vector<ForceElementSpec> forceElements;
+    std::vector<PointOnLineConstraintSpec> pointOnLineConstraints;
     /// What an importer read but could not carry over, one line each (for
     /// example wrap surfaces an .osim file gives its muscles); not saved.
     std::vector<std::string> importWarnings;
@@ -270,6 +278,7 @@ struct ModelSpec {
     const WrapSurfaceSpec* findWrapSurface(const std::string& name) const;
     const MarkerSpec* findMarker(const std::string& name) const;
     const ActuatorSpec* findActuator(const std::string& name) const;
+    const ContactGeometrySpec* findContactGeometry(const std::string& name) const;
     /// The coordinate with this name in any joint, or nullptr.
     const CoordinateSpec* findCoordinate(const std::string& name) const;
 };

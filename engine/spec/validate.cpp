@@ -226,6 +226,7 @@ public:
         checkGroups();
         checkWrapSurfaces();
         validateActuators(spec_, out_);
+        checkForceElements(spec_, out_);  // spec/force_element_spec.cpp
         out_.throwIfAny();
     }
 

@@ -4,6 +4,7 @@ sinew_add_plugin(osim
   register.cpp
   osim_actuators.cpp
   osim_document.cpp
+  osim_forces.cpp
   osim_frames.cpp
   osim_functions.cpp
   osim_joints.cpp
@@ -11,6 +12,7 @@ sinew_add_plugin(osim
   osim_writer.cpp
   osim_write_actuators.cpp
   osim_write_muscles.cpp
+  osim_write_forces.cpp
   xml_values.cpp)
 target_link_libraries(sinew_plugin_osim PRIVATE tinyxml2::tinyxml2)
 

@@ -3,6 +3,7 @@
 #include <sstream>
 
 #include "model/model.h"
+#include "osim_forces.h"
 #include "osim_model.h"
 #include "osim_actuators.h"
 #include "osim_reader.h"
@@ -260,9 +261,11 @@ ModelSpec readModel(const std::string& path, const DiagnosticPolicy& diagnostics
     readConstraints(ctx, model, spec);
     readForces(ctx, model, layout, frames.get(), spec);
     readMarkers(ctx, model, layout, frames.get(), spec);
+    readContactGeometry(ctx, model, layout, frames.get(), spec);
+    readPointOnLineConstraints(ctx, model, layout, frames.get(), spec);
     if (frames) readLandmarks(ctx, model, *frames, spec);
     readControllers(ctx, model, spec);  // osim_actuators.cpp
-    for (const char* set : {"ContactGeometrySet", "ProbeSet", "ComponentSet"})
+    for (const char* set : {"ProbeSet", "ComponentSet"})
         listNotImported(ctx, model, set);
     ctx.throwIfErrors();
 

@@ -7,6 +7,7 @@
 
 #include "muscle/muscle_model.h"
 #include "osim_actuators.h"
+#include "osim_forces.h"
 #include "osim_functions.h"
 #include "osim_reader.h"
 #include "plugin/registry.h"
@@ -242,7 +243,8 @@ void readForces(Context& ctx, const XMLElement* model, Layout layout, const Fram
         const auto cls = classes.find(e->Name());
         if (cls == classes.end()) {
             if (readActuator(ctx, e, spec)) continue;  // osim_actuators.cpp
-            ctx.notImported("ForceSet: " + describe(e));
+            // Contact and passive force elements (osim_forces.cpp); any other kind is listed.
+            if (!readForceElement(ctx, e, layout, frames, spec)) ctx.notImported("ForceSet: " + describe(e));
             continue;
         }
         const OpenSimMuscleClass& reads = cls->second.reads;

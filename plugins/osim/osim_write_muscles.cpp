@@ -417,12 +417,13 @@ void writeWrapObjects(XmlOut& x, WriteContext& ctx, const std::string& segment) 
 void writeForceSet(XmlOut& x, WriteContext& ctx) {
     x.open("ForceSet", "forceset");
     MuscleWriter muscles(x, ctx);
-    if (ctx.spec.muscles.empty() && ctx.spec.actuators.empty()) {
+    if (ctx.spec.muscles.empty() && ctx.spec.actuators.empty() && ctx.spec.forceElements.empty()) {
         x.empty("objects");
     } else {
         x.open("objects");
         for (const MuscleSpec& m : ctx.spec.muscles) muscles.write(m);
         writeActuators(x, ctx);  // osim_write_actuators.cpp
+        writeForceElements(x, ctx);  // osim_write_forces.cpp
         x.close();
     }
     if (ctx.spec.groups.empty()) {

@@ -290,6 +290,8 @@ void writeCoordinate(XmlOut& x, WriteContext& ctx, const JointSpec& j, const Coo
     x.close();
 }
 
+}  // namespace
+
 void writeOffsetFrame(XmlOut& x, WriteContext& ctx, const std::string& name, const std::string& segment,
                       const FrameSpec& f) {
     x.open("PhysicalOffsetFrame", name);
@@ -298,6 +300,8 @@ void writeOffsetFrame(XmlOut& x, WriteContext& ctx, const std::string& name, con
     x.leaf("orientation", vec3(f.orientation));
     x.close();
 }
+
+namespace {
 
 // The joint's motion X_FM when every function is constant (a joint without
 // coordinates): R1 R2 R3 about the rotation axes, then the translations along
@@ -486,12 +490,13 @@ void writeModel(const ModelSpec& spec, std::ostream& out) {
     writeControllerSet(x, ctx);  // osim_write_actuators.cpp
     x.openSet("ConstraintSet", "constraintset");
     for (const CouplingSpec& c : spec.couplings) writeCoupling(x, ctx, c);
+    writePointOnLineConstraints(x, ctx);  // osim_write_forces.cpp
     x.closeSet();
     writeForceSet(x, ctx);
     x.openSet("MarkerSet", "markerset");
     for (const MarkerSpec& m : spec.markers) writeMarker(x, ctx, m);
     x.closeSet();
-    emptySet(x, "ContactGeometrySet", "contactgeometryset");
+    writeContactGeometry(x, ctx);
     emptySet(x, "ProbeSet", "probeset");
     emptySet(x, "ComponentSet", "componentset");
     x.close();

@@ -52,3 +52,6 @@ sinew_add_test(inverse_dynamics_test unit inverse_dynamics_test.cpp test_models.
 add_dependencies(inverse_dynamics_test sinew_plugin_yaml)
 sinew_add_test(actuator_test unit actuator_test.cpp ../support/plugins.cpp)
 add_dependencies(actuator_test sinew_plugin_yaml sinew_plugin_osim)
+# Contact and passive force elements against closed forms (engine/model/force_elements.h).
+sinew_add_test(force_elements_test unit force_elements_test.cpp ../support/plugins.cpp)
+add_dependencies(force_elements_test sinew_plugin_yaml sinew_plugin_zajac)

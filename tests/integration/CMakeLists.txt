@@ -37,3 +37,6 @@ sinew_add_test(out_folder_cli_test integration out_folder_cli_test.cpp ../suppor
 add_dependencies(out_folder_cli_test sinew)
 sinew_add_test(actuator_cli_test integration actuator_cli_test.cpp ../support/command.cpp)
 add_dependencies(actuator_cli_test sinew)
+# models/delp1990_standing stands on its floor (contact, engine/model/force_elements.h).
+sinew_add_test(delp1990_standing_test integration delp1990_standing_test.cpp ../support/plugins.cpp)
+add_dependencies(delp1990_standing_test sinew_plugin_yaml sinew_plugin_zajac)

@@ -90,3 +90,6 @@ sinew_add_test(millard2012_dynamics_test unit millard2012_dynamics_test.cpp ../s
 target_link_libraries(millard2012_dynamics_test PRIVATE sinew_hill)
 target_include_directories(millard2012_dynamics_test PRIVATE ${PROJECT_SOURCE_DIR}/plugins/millard2012)
 add_dependencies(millard2012_dynamics_test sinew_plugin_millard2012 sinew_plugin_osim)
+# Contact geometry and force elements from .osim and in the native format (plugins/osim/osim_forces.cpp).
+sinew_add_test(osim_forces_test unit osim_forces_test.cpp ../support/plugins.cpp ../support/command.cpp)
+add_dependencies(osim_forces_test sinew_plugin_osim sinew_plugin_yaml sinew_plugin_zajac)
