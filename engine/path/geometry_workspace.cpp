@@ -54,6 +54,11 @@ struct GeometryWorkspace::Impl {
         bool known = true;  // its segment is in the model
     };
     std::vector<MarkerPlacement> markers;
+    // Each body's mobilized body, looked up once (the handle lookup checks its
+    // index on every call).
+    std::vector<const SimTK::MobilizedBody*> mobods;
+    // No FunctionBased mobilizer: setPose realizes the position kinematics alone (update()).
+    bool kinematicsOnly = true;
     size_t numMuscles;  // for the index checks, without a division per call
     uint64_t parameterVersion = 0;  // the model's, when the pose was last realized
 
@@ -65,6 +70,8 @@ struct GeometryWorkspace::Impl {
         followerScrew.assign(m.followers.size() * 6, 0.0);
         R_GB.resize(nb);
         p_GB.resize(nb);
+        for (int b = 0; b < nb; ++b) mobods.push_back(&m.matter.getMobilizedBody(SimTK::MobilizedBodyIndex(b)));
+        for (const auto& [joint, kind] : m.mobilizerKind) kinematicsOnly = kinematicsOnly && kind.find("FunctionBased") == std::string::npos;
         driven.resize(m.drivenFrames.size());
         dLdq.assign(m.coordinates.size(), 0.0);
         bodyCoordinates.resize(nb);
@@ -148,10 +155,22 @@ struct GeometryWorkspace::Impl {
     void update() {
         parameterVersion = m.parameterVersion;
         m.setCoordinateValues(state, pose);
-        m.system.realize(state, SimTK::Stage::Position);
+        // Only the position kinematics (body poses and hinge columns H): the
+        // rest of Stage::Position (constraint errors, the force subsystems'
+        // position stage, the system's bookkeeping) is a quarter of the
+        // realization on delp1990 and geometry needs none of it; updState()
+        // and getState() complete the stage for callers of the state. Not with
+        // a FunctionBased mobilizer: Simbody 3.7 keeps its H in a cache entry
+        // that only its Stage::Position hook marks stale (MobilizedBodyImpl.h,
+        // FunctionBasedImpl::realizePosition), so kinematics alone would reuse
+        // the previous pose's H.
+        if (kinematicsOnly)
+            m.matter.realizePositionKinematics(state);
+        else
+            m.system.realize(state, SimTK::Stage::Position);
         const int nb = m.matter.getNumBodies();
         for (int b = 0; b < nb; ++b) {
-            const SimTK::Transform& X = m.matter.getMobilizedBody(SimTK::MobilizedBodyIndex(b)).getBodyTransform(state);
+            const SimTK::Transform& X = mobods[b]->getBodyTransform(state);
             R_GB[b] = X.R().asMat33();
             p_GB[b] = X.p();
         }
@@ -164,7 +183,7 @@ struct GeometryWorkspace::Impl {
 
     void storeHingeColumn(double* S, SimTK::MobilizedBodyIndex b, int mobility) {
         // H_PB_G: velocity of B in its parent, at B's origin, expressed in ground.
-        const SimTK::SpatialVec H = m.matter.getMobilizedBody(b).getHCol(state, SimTK::MobilizerUIndex(mobility));
+        const SimTK::SpatialVec H = mobods[b]->getHCol(state, SimTK::MobilizerUIndex(mobility));
         const Vec3 v0 = H[1] - H[0] % p_GB[b];
         for (int k = 0; k < 3; ++k) {
             S[k] = H[0][k];
@@ -211,8 +230,17 @@ void GeometryWorkspace::setPose(const double* pose, size_t size) {
     impl_->update();
 }
 
-SimTK::State& GeometryWorkspace::updState() { return impl_->state; }
-const SimTK::State& GeometryWorkspace::getState() const { return impl_->state; }
+// setPose realizes only the position kinematics: the state is realized to
+// Stage::Position (the cache, which Simbody realizes through a const State)
+// when it is asked for.
+SimTK::State& GeometryWorkspace::updState() {
+    if (impl_->state.getSystemStage() < SimTK::Stage::Position) impl_->m.system.realize(impl_->state, SimTK::Stage::Position);
+    return impl_->state;
+}
+const SimTK::State& GeometryWorkspace::getState() const {
+    if (impl_->state.getSystemStage() < SimTK::Stage::Position) impl_->m.system.realize(impl_->state, SimTK::Stage::Position);
+    return impl_->state;
+}
 
 const std::vector<double>& GeometryWorkspace::pose() const { return impl_->pose; }
 const Model& GeometryWorkspace::model() const { return impl_->model; }

@@ -3,7 +3,7 @@
 // A GeometryWorkspace owns a SimTK::State for one Model and all the scratch its
 // evaluations need (allocated at construction: nothing thread_local, nothing
 // mutable behind a const method); make one per thread. It is the path part of
-// a Workspace (muscle/workspace.h). setPose() realizes positions and the system
+// a Workspace (muscle/workspace.h). setPose() realizes the position kinematics and the system
 // Jacobian once; then each muscle's length and moment arms cost only a pass
 // over its points (Jacobian computed once per pose, not once per muscle).
 //
@@ -102,7 +102,8 @@ public:
     /// increasing: the only columns of its Jacobian that can be non-zero.
     std::vector<int> markerCoordinates(int marker) const;
 
-    /// The state, realized to Position at pose(). A caller that changes its q
+    /// The state, realized to Position at pose() (setPose realizes only the
+    /// position kinematics; these complete the stage). A caller that changes its q
     /// (simulate() does) calls setPose() again before asking for geometry.
     SimTK::State& updState();
     const SimTK::State& getState() const;

@@ -12,6 +12,12 @@
 //                        without (0) the totals, which add a passive equilibrium.
 //   FiniteDifference     the baseline: central differences of the length, two
 //                        realizations per coordinate, as a naive engine would.
+//   Geometry/<model>     setPose and every muscle's length and all moment arms,
+//                        one thread, on 256 random poses within the coordinates'
+//                        ranges: delp1990 and four OpenSim models of
+//                        ../shared/reference/osim-models (the ones MuJoCo's
+//                        MyoHub conversions exist for; skipped when absent).
+//                        Per (pose x muscle), `per_pose_muscle`.
 //
 // Freed memory is kept in the heap (mallopt), so that Sweep measures the engine
 // in steady state rather than the first-touch page faults of its 12 MB output
@@ -19,7 +25,10 @@
 #include <benchmark/benchmark.h>
 
 #include <malloc.h>
+#include <sys/stat.h>
 #include <cmath>
+#include <map>
+#include <memory>
 #include <random>
 
 #include "analysis/geometry_sweep.h"
@@ -177,6 +186,41 @@ void BM_FiniteDifference(benchmark::State& state) {
     perPoseMuscle(state, m.numMuscles());
 }
 BENCHMARK(BM_FiniteDifference)->Name("FiniteDifference/baseline");
+
+// Geometry/<model>: lengths and all moment arms per (pose x muscle).
+void BM_Geometry(benchmark::State& state, const std::string& path) {
+    struct stat st;
+    if (stat(path.c_str(), &st) != 0) {
+        state.SkipWithError(("no model file " + path).c_str());
+        return;
+    }
+    // Built once per file (the benchmark runs this function several times).
+    static std::map<std::string, std::unique_ptr<Model>> models;
+    std::unique_ptr<Model>& built = models[path];
+    if (!built) {
+        PluginRegistry::instance().loadFrom({SINEW_PLUGIN_DIR});
+        built = std::make_unique<Model>(readModelFile(path), ModelOptions());
+    }
+    const Model& m = *built;
+    GeometryWorkspace ws(m);
+    const auto poses = randomPoses(m, 256);
+    std::vector<double> arms(m.coordinates().size());
+    size_t i = 0;
+    for (auto _ : state) {
+        ws.setPose(poses[i++ % poses.size()]);
+        for (int k = 0; k < m.numMuscles(); ++k) benchmark::DoNotOptimize(ws.lengthAndMomentArms(k, arms.data()));
+    }
+    perPoseMuscle(state, m.numMuscles());
+    state.counters["muscles"] = m.numMuscles();
+}
+const std::string kOsimModels = std::string(SINEW_REFERENCE_DIR) + "/osim-models/";
+BENCHMARK_CAPTURE(BM_Geometry, delp1990, std::string(SINEW_MODELS_DIR) + "/delp1990/model.yaml")
+    ->Name("Geometry/delp1990");
+BENCHMARK_CAPTURE(BM_Geometry, gait2354, kOsimModels + "gait2354_simbody.osim")->Name("Geometry/gait2354");
+BENCHMARK_CAPTURE(BM_Geometry, gait10dof18musc, kOsimModels + "gait10dof18musc.osim")
+    ->Name("Geometry/gait10dof18musc");
+BENCHMARK_CAPTURE(BM_Geometry, leg6dof9musc, kOsimModels + "leg6dof9musc.osim")->Name("Geometry/leg6dof9musc");
+BENCHMARK_CAPTURE(BM_Geometry, arm26, kOsimModels + "arm26.osim")->Name("Geometry/arm26");
 
 }  // namespace
 
