@@ -77,15 +77,17 @@ bool bushingFrame(const JointPlan& p, SimTK::Rotation& C) {
 }
 
 // rotation1 = identity(q0) about n, translation1 = identity(q1) along e1,
-// translation2 = identity(q2) along e2, everything else constant 0, with
-// C = [e1 e2 n] orthonormal: X_FM = T(q1 e1 + q2 e2) R_n(q0), Simbody's Planar
-// (z rotation, x-y translation in F; q = angle, x, y) on frames turned by C.
+// translation2 = identity(q2) along e2, translation3 constant 0, rotations 2
+// and 3 constant, with C = [e1 e2 n] orthonormal: X_FM = T(q1 e1 + q2 e2)
+// R_n(q0) C_t, Simbody's Planar (z rotation, x-y translation in F; q = angle,
+// x, y) on frames turned by C, the trailing constant rotations C_t (the
+// pelvis of leg6dof9musc turns 0.8 deg about y after its tilt) moved into M.
 bool planarFrame(const JointPlan& p, SimTK::Rotation& C) {
     if (p.numCoordinates != 3) return false;
     if (p.argument[0] != 0 || !p.identity[0] || p.argument[3] != 1 || !p.identity[3] || p.argument[4] != 2 ||
         !p.identity[4])
         return false;
-    if (!isZero(p, 1) || !isZero(p, 2) || !isZero(p, 5)) return false;
+    if (p.argument[1] >= 0 || p.argument[2] >= 0 || !isZero(p, 5)) return false;
     return orthonormalFrame(p.axes[3], p.axes[4], p.axes[0], C);
 }
 
@@ -123,7 +125,9 @@ AddedMobilizer addMobilizer(SimTK::MobilizedBody& parent, const SimTK::Body& bod
                 "Bushing"};
     }
     if (p.specialize && planarFrame(p, C)) {
-        return {SimTK::MobilizedBody::Planar(parent, p.X_PF * SimTK::Transform(C), body, p.X_BM * SimTK::Transform(C)),
+        // X_FM = C Planar C^T C_t, so X_BM' = X_BM C_t^T C (C_t = identity exactly when both are 0).
+        return {SimTK::MobilizedBody::Planar(parent, p.X_PF * SimTK::Transform(C), body,
+                                             p.X_BM * SimTK::Transform(~constantRotations(p, 1, 3) * C)),
                 "Planar"};
     }
     if (p.specialize && gimbalFrame(p, C)) {

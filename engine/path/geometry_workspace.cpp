@@ -163,11 +163,18 @@ struct GeometryWorkspace::Impl {
         // a FunctionBased mobilizer: Simbody 3.7 keeps its H in a cache entry
         // that only its Stage::Position hook marks stale (MobilizedBodyImpl.h,
         // FunctionBasedImpl::realizePosition), so kinematics alone would reuse
-        // the previous pose's H.
+        // the previous pose's H: then the matter subsystem's whole Position
+        // stage (its hooks and constraints too), still not the force
+        // subsystems' nor the system's (a later System::realize skips a
+        // subsystem already at the stage).
         if (kinematicsOnly)
             m.matter.realizePositionKinematics(state);
         else
-            m.system.realize(state, SimTK::Stage::Position);
+        {
+            const SimTK::Subsystem::Guts& matter = m.matter.getSubsystemGuts();
+            matter.realizeSubsystemTime(state);  // a no-op when already at Time
+            matter.realizeSubsystemPosition(state);
+        }
         const int nb = m.matter.getNumBodies();
         for (int b = 0; b < nb; ++b) {
             const SimTK::Transform& X = mobods[b]->getBodyTransform(state);

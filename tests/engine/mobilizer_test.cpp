@@ -202,6 +202,31 @@ TEST(Mobilizer, GimbalOnAlignedFrameEqualsFunctionBased) {
     expectSame(compare(p, "Gimbal"));
 }
 
+TEST(Mobilizer, PlanarWithTrailingConstantRotationsEqualsFunctionBased) {
+    // leg6dof9musc's pelvis: tilt about z, then a constant -0.0139 rad about y
+    // and 0 about x, translations along x and y; and one turned 0.3 rad about x too.
+    for (const double about_x : {0.0, 0.3}) {
+        JointPlan p = plan(3);
+        p.functions[0] = fn(FunctionSpec::identity());
+        p.argument[0] = 0;
+        p.identity[0] = true;
+        p.axes[0] = SimTK::UnitVec3(SimTK::ZAxis);
+        p.functions[1] = fn(FunctionSpec::constant(-0.01391361));
+        p.axes[1] = SimTK::UnitVec3(SimTK::YAxis);
+        p.functions[2] = fn(FunctionSpec::constant(about_x));
+        p.axes[2] = SimTK::UnitVec3(SimTK::XAxis);
+        for (int k = 3; k < 5; ++k) {
+            p.functions[k] = fn(FunctionSpec::identity());
+            p.argument[k] = k - 2;
+            p.identity[k] = true;
+        }
+        p.axes[3] = SimTK::UnitVec3(SimTK::XAxis);
+        p.axes[4] = SimTK::UnitVec3(SimTK::YAxis);
+        p.axes[5] = SimTK::UnitVec3(SimTK::ZAxis);
+        expectSame(compare(p, "Planar"));
+    }
+}
+
 TEST(Mobilizer, SpatialFunctionKneeEqualsFunctionBased) {
     // A knee with rotation and spline translations, plus a second varying
     // rotation so that the product rule in H-dot is exercised.
