@@ -63,17 +63,32 @@ bool gimbalFrame(const JointPlan& p, SimTK::Rotation& C) {
 
 bool isZero(const JointPlan& p, int k) { return p.argument[k] < 0 && p.functions[k]->value(0.0) == 0.0; }
 
-// Six identity functions, coordinates in order, the translation axes equal to
-// the rotation axes C = [a1 a2 a3]: X_FM = T(C t) C Rx Ry Rz C^T, which is
-// Simbody's Bushing (translate in F, then body-fixed 1-2-3; u = dq/dt) on
-// frames turned by C. URDF floating joints and floating bases are this.
-bool bushingFrame(const JointPlan& p, SimTK::Rotation& C) {
+// Six identity functions, the rotations' coordinates in order, each
+// translation along one of the rotation axes C = [a1 a2 a3]: X_FM = T(C t)
+// C Rx Ry Rz C^T, which is Simbody's Bushing (translate in F, then body-fixed
+// 1-2-3; u = dq/dt) on frames turned by C, its translation t_j along a_j. URDF
+// floating joints and floating bases are this with t in coordinate order;
+// OpenSim's pelvis (rotations about z, x, y, translations along x, y, z) with
+// t = (tz, tx, ty): `mobility` maps each coordinate to its Bushing q.
+bool bushingFrame(const JointPlan& p, SimTK::Rotation& C, std::array<int, 6>& mobility) {
     if (p.numCoordinates != 6) return false;
     for (int k = 0; k < 6; ++k)
-        if (p.argument[k] != k || !p.identity[k]) return false;
-    for (int k = 0; k < 3; ++k)
-        if ((SimTK::Vec3(p.axes[k]) - SimTK::Vec3(p.axes[k + 3])).norm() > 1e-12) return false;
-    return orthonormalFrame(p.axes[0], p.axes[1], p.axes[2], C);
+        if (p.argument[k] < 0 || !p.identity[k] || (k < 3 && p.argument[k] != k)) return false;
+    std::array<int, 6> m{0, 1, 2, -1, -1, -1};
+    for (int k = 3; k < 6; ++k) {
+        int along = -1;
+        for (int j = 0; j < 3; ++j)
+            if ((SimTK::Vec3(p.axes[k]) - SimTK::Vec3(p.axes[j])).norm() <= 1e-12) along = j;
+        const int c = p.argument[k];
+        if (along < 0 || c < 3 || m[c] >= 0) return false;
+        m[c] = 3 + along;
+    }
+    for (int k = 3; k < 6; ++k)
+        for (int l = 3; l < k; ++l)
+            if (m[k] == m[l]) return false;  // two translations along one axis
+    if (!orthonormalFrame(p.axes[0], p.axes[1], p.axes[2], C)) return false;
+    mobility = m;
+    return true;
 }
 
 // rotation1 = identity(q0) about n, translation1 = identity(q1) along e1,
@@ -120,9 +135,13 @@ AddedMobilizer addMobilizer(SimTK::MobilizedBody& parent, const SimTK::Body& bod
         return {SimTK::MobilizedBody::Slider(parent, X_PFslide, body, X_BMslide), "Slider"};
     }
     SimTK::Rotation C;
-    if (p.specialize && bushingFrame(p, C)) {
-        return {SimTK::MobilizedBody::Bushing(parent, p.X_PF * SimTK::Transform(C), body, p.X_BM * SimTK::Transform(C)),
-                "Bushing"};
+    std::array<int, 6> mobility;
+    if (p.specialize && bushingFrame(p, C, mobility)) {
+        AddedMobilizer added{
+            SimTK::MobilizedBody::Bushing(parent, p.X_PF * SimTK::Transform(C), body, p.X_BM * SimTK::Transform(C)),
+            "Bushing"};
+        added.mobility = mobility;
+        return added;
     }
     if (p.specialize && planarFrame(p, C)) {
         // X_FM = C Planar C^T C_t, so X_BM' = X_BM C_t^T C (C_t = identity exactly when both are 0).

@@ -2,7 +2,8 @@
 //   no coordinates, constant functions          -> Weld
 //   one rotation = identity(q), rest constant    -> Pin on an aligned frame (exact)
 //   one translation = identity(q), rest constant -> Slider on an aligned frame (exact)
-//   six identity functions, translations along the rotation axes -> Bushing (free joint)
+//   six identity functions, translations along the rotation axes (in any
+//   order: OpenSim's pelvis turns about z, x, y and moves along x, y, z) -> Bushing (free joint)
 //   rotation + two translations in its plane     -> Planar on an aligned frame (exact)
 //   three identity rotations, orthonormal axes   -> Gimbal on an aligned frame (exact)
 //   any other one-coordinate joint               -> SpatialFunctionMobilizer (the knee)
@@ -33,6 +34,10 @@ struct AddedMobilizer {
     SimTK::MobilizedBody mobod;
     std::string kind;                            ///< "Weld", "Pin", "Slider", "Bushing", "Planar", "Gimbal", "SpatialFunction", "FunctionBased"
     SpatialFunctionMobilizer* custom = nullptr;  ///< owned by Simbody; bind its state indices after topology
+    /// The mobility (index among the mobilizer's q and u) of each of the
+    /// joint's local coordinates: the identity but for a Bushing whose
+    /// translations come in another order than its rotation axes.
+    std::array<int, 6> mobility{0, 1, 2, 3, 4, 5};
 };
 
 /// Adds the mobilizer for `plan` between `parent` and a new body.

@@ -303,7 +303,7 @@ private:
             m_.coordinates.push_back(
                 {c->name, c->motion, c->defaultValue, c->rangeMin, c->rangeMax, c->clamped, c->locked, j.name});
             m_.coordinateBody.push_back(body);
-            m_.coordinateMobility.push_back(static_cast<int>(i));
+            m_.coordinateMobility.push_back(added.mobility[i]);
         }
     }
 

@@ -202,6 +202,59 @@ TEST(Mobilizer, GimbalOnAlignedFrameEqualsFunctionBased) {
     expectSame(compare(p, "Gimbal"));
 }
 
+TEST(Mobilizer, OpenSimPelvisBushingEqualsFunctionBased) {
+    // gait2354's ground_pelvis: tilt, list, rotation about z, x, y, then tx,
+    // ty, tz along x, y, z: a Bushing on frames turned by [z x y], its
+    // translations (tz, tx, ty). compare() sets q and u in mobilizer order, so
+    // both mobilizers see the same joint coordinates only through the
+    // mapping: check it, then compare with the FunctionBased one at equal joint
+    // coordinates.
+    JointPlan p = plan(6);
+    const SimTK::CoordinateAxis zxy[3] = {SimTK::ZAxis, SimTK::XAxis, SimTK::YAxis};
+    for (int k = 0; k < 6; ++k) {
+        p.functions[k] = fn(FunctionSpec::identity());
+        p.argument[k] = k;
+        p.identity[k] = true;
+        p.axes[k] = SimTK::UnitVec3(k < 3 ? zxy[k] : SimTK::CoordinateAxis(k - 3));
+    }
+    SimTK::MultibodySystem sys[2];
+    std::unique_ptr<SimTK::SimbodyMatterSubsystem> matter[2];
+    const SimTK::Body::Rigid body(SimTK::MassProperties(1.0, SimTK::Vec3(0.1, 0.2, 0), SimTK::UnitInertia(1)));
+    AddedMobilizer added[2];
+    for (int i = 0; i < 2; ++i) {
+        matter[i] = std::make_unique<SimTK::SimbodyMatterSubsystem>(sys[i]);
+        p.specialize = (i == 0);
+        added[i] = addMobilizer(matter[i]->updGround(), body, p);
+        sys[i].realizeTopology();
+    }
+    EXPECT_EQ(added[0].kind, "Bushing");
+    EXPECT_EQ(added[1].kind, "FunctionBased");
+    const std::array<int, 6> expected{0, 1, 2, 4, 5, 3};
+    EXPECT_EQ(added[0].mobility, expected);
+    std::mt19937 rng(7);
+    std::uniform_real_distribution<double> d(-1, 1);
+    for (int trial = 0; trial < 10; ++trial) {
+        double joint[6], rate[6];
+        for (int k = 0; k < 6; ++k) joint[k] = d(rng), rate[k] = d(rng);
+        SimTK::Transform X[2];
+        SimTK::SpatialVec V[2];
+        for (int i = 0; i < 2; ++i) {
+            SimTK::State s = sys[i].getDefaultState();
+            for (int k = 0; k < 6; ++k) {
+                s.updQ()[added[i].mobility[k]] = joint[k];
+                s.updU()[added[i].mobility[k]] = rate[k];
+            }
+            sys[i].realize(s, SimTK::Stage::Velocity);
+            X[i] = added[i].mobod.getBodyTransform(s);
+            V[i] = added[i].mobod.getBodyVelocity(s);
+        }
+        EXPECT_LT((X[0].p() - X[1].p()).norm(), 1e-14);
+        EXPECT_LT((X[0].R().asMat33() - X[1].R().asMat33()).norm(), 1e-14);
+        EXPECT_LT((V[0][0] - V[1][0]).norm(), 1e-13);
+        EXPECT_LT((V[0][1] - V[1][1]).norm(), 1e-13);
+    }
+}
+
 TEST(Mobilizer, PlanarWithTrailingConstantRotationsEqualsFunctionBased) {
     // leg6dof9musc's pelvis: tilt about z, then a constant -0.0139 rad about y
     // and 0 about x, translations along x and y; and one turned 0.3 rad about x too.
