@@ -84,8 +84,8 @@ void perPoseMuscle(benchmark::State& state, double pairsPerIteration) {
         benchmark::Counter(pairsPerIteration, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
 }
 
-void BM_Jacobian(benchmark::State& state) {
-    const Model& m = delp1990();
+// setPose and every muscle's length and moment arms, per iteration.
+void lengthsAndMomentArms(benchmark::State& state, const Model& m) {
     GeometryWorkspace ws(m);
     const auto poses = randomPoses(m, 256);
     std::vector<double> arms(m.coordinates().size());
@@ -96,6 +96,8 @@ void BM_Jacobian(benchmark::State& state) {
     }
     perPoseMuscle(state, m.numMuscles());
 }
+
+void BM_Jacobian(benchmark::State& state) { lengthsAndMomentArms(state, delp1990()); }
 BENCHMARK(BM_Jacobian)->Name("Jacobian/1thread");
 
 void BM_SetPoseOnly(benchmark::State& state) {
@@ -201,17 +203,8 @@ void BM_Geometry(benchmark::State& state, const std::string& path) {
         PluginRegistry::instance().loadFrom({SINEW_PLUGIN_DIR});
         built = std::make_unique<Model>(readModelFile(path), ModelOptions());
     }
-    const Model& m = *built;
-    GeometryWorkspace ws(m);
-    const auto poses = randomPoses(m, 256);
-    std::vector<double> arms(m.coordinates().size());
-    size_t i = 0;
-    for (auto _ : state) {
-        ws.setPose(poses[i++ % poses.size()]);
-        for (int k = 0; k < m.numMuscles(); ++k) benchmark::DoNotOptimize(ws.lengthAndMomentArms(k, arms.data()));
-    }
-    perPoseMuscle(state, m.numMuscles());
-    state.counters["muscles"] = m.numMuscles();
+    lengthsAndMomentArms(state, *built);
+    state.counters["muscles"] = built->numMuscles();
 }
 const std::string kOsimModels = std::string(SINEW_REFERENCE_DIR) + "/osim-models/";
 BENCHMARK_CAPTURE(BM_Geometry, delp1990, std::string(SINEW_MODELS_DIR) + "/delp1990/model.yaml")

@@ -117,9 +117,13 @@ BENCHMARK_CAPTURE(BM_Simulate, rigid/rosenbrock, true, IntegratorKind::Rosenbroc
 BENCHMARK_CAPTURE(BM_Simulate, compliant/cpodes, false, IntegratorKind::CPodes)
     ->Unit(benchmark::kMillisecond)->Iterations(1);
 
-void BM_SimulateReuse(benchmark::State& state, bool rigidTendon, IntegratorKind integrator) {
-    const SimulationOptions o = benchOptions(rigidTendon, integrator);
-    const Model model(delp1990Spec(), simulationModelOptions(o));
+// The timed loop of runs on one Model and Workspace; sets real_time_factor
+// (wall clock), cpu_real_time_factor (simulated seconds per CPU second of the
+// whole simulate() call, the initial equilibrium too: the wall-clock factor on
+// an idle core, as the MuJoCo and OpenSim figures were measured),
+// steps and max_dq.
+void runReused(benchmark::State& state, const ModelSpec& spec, const SimulationOptions& o) {
+    const Model model(spec, simulationModelOptions(o));
     Workspace workspace(model);
     SimulationResult last;
     double wall = 0.0, simulated = 0.0;
@@ -130,7 +134,14 @@ void BM_SimulateReuse(benchmark::State& state, bool rigidTendon, IntegratorKind 
         simulated += last.simulatedTime;
     }
     state.counters["real_time_factor"] = wall > 0 ? simulated / wall : 0.0;
-    state.counters["max_dq"] = maxCoordinateError(delp1990Spec(), o, last);
+    state.counters["cpu_real_time_factor"] =
+        benchmark::Counter(last.simulatedTime, benchmark::Counter::kIsIterationInvariantRate);
+    state.counters["steps"] = last.steps;
+    state.counters["max_dq"] = maxCoordinateError(spec, o, last);
+}
+
+void BM_SimulateReuse(benchmark::State& state, bool rigidTendon, IntegratorKind integrator) {
+    runReused(state, delp1990Spec(), benchOptions(rigidTendon, integrator));
 }
 BENCHMARK_CAPTURE(BM_SimulateReuse, compliant/rk-merson, false, IntegratorKind::RungeKuttaMerson)
     ->Name("Simulate/reuse/compliant/rk-merson")->Unit(benchmark::kMillisecond)->Iterations(3);
@@ -156,24 +167,7 @@ void BM_SimulateOsim(benchmark::State& state, const std::string& file) {
     o.integrator = IntegratorKind::RungeKuttaMerson;
     const auto u = std::shared_ptr<const ScalarFunction>(makeConstant(0.3));
     for (const auto& m : spec.muscles) o.excitations[m.name] = u;
-    const Model model(spec, simulationModelOptions(o));
-    Workspace workspace(model);
-    SimulationResult last;
-    double wall = 0.0, simulated = 0.0;
-    for (auto _ : state) {
-        last = simulate(model, workspace, o);
-        if (!last.completed) state.SkipWithError(last.failure.c_str());
-        wall += last.wallTime;
-        simulated += last.simulatedTime;
-    }
-    state.counters["real_time_factor"] = wall > 0 ? simulated / wall : 0.0;
-    // Simulated seconds per CPU second of the whole simulate() call (the
-    // initial equilibrium too): what the wall-clock factor would be on an idle
-    // core, as the MuJoCo and OpenSim figures were measured.
-    state.counters["cpu_real_time_factor"] =
-        benchmark::Counter(last.simulatedTime, benchmark::Counter::kIsIterationInvariantRate);
-    state.counters["steps"] = last.steps;
-    state.counters["max_dq"] = maxCoordinateError(spec, o, last);
+    runReused(state, spec, o);
 }
 BENCHMARK_CAPTURE(BM_SimulateOsim, gait2354, std::string("gait2354_simbody.osim"))
     ->Name("Simulate/gait2354")->Unit(benchmark::kMillisecond)->Iterations(3);
