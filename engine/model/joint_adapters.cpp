@@ -63,29 +63,46 @@ bool gimbalFrame(const JointPlan& p, SimTK::Rotation& C) {
 
 bool isZero(const JointPlan& p, int k) { return p.argument[k] < 0 && p.functions[k]->value(0.0) == 0.0; }
 
-// Six identity functions, coordinates in order, the translation axes equal to
-// the rotation axes C = [a1 a2 a3]: X_FM = T(C t) C Rx Ry Rz C^T, which is
-// Simbody's Bushing (translate in F, then body-fixed 1-2-3; u = dq/dt) on
-// frames turned by C. URDF floating joints and floating bases are this.
-bool bushingFrame(const JointPlan& p, SimTK::Rotation& C) {
+// Six identity functions, the rotations' coordinates in order, each
+// translation along one of the rotation axes C = [a1 a2 a3]: X_FM = T(C t)
+// C Rx Ry Rz C^T, which is Simbody's Bushing (translate in F, then body-fixed
+// 1-2-3; u = dq/dt) on frames turned by C, its translation t_j along a_j. URDF
+// floating joints and floating bases are this with t in coordinate order;
+// OpenSim's pelvis (rotations about z, x, y, translations along x, y, z) with
+// t = (tz, tx, ty): `mobility` maps each coordinate to its Bushing q.
+bool bushingFrame(const JointPlan& p, SimTK::Rotation& C, std::array<int, 6>& mobility) {
     if (p.numCoordinates != 6) return false;
     for (int k = 0; k < 6; ++k)
-        if (p.argument[k] != k || !p.identity[k]) return false;
-    for (int k = 0; k < 3; ++k)
-        if ((SimTK::Vec3(p.axes[k]) - SimTK::Vec3(p.axes[k + 3])).norm() > 1e-12) return false;
-    return orthonormalFrame(p.axes[0], p.axes[1], p.axes[2], C);
+        if (p.argument[k] < 0 || !p.identity[k] || (k < 3 && p.argument[k] != k)) return false;
+    std::array<int, 6> m{0, 1, 2, -1, -1, -1};
+    for (int k = 3; k < 6; ++k) {
+        int along = -1;
+        for (int j = 0; j < 3; ++j)
+            if ((SimTK::Vec3(p.axes[k]) - SimTK::Vec3(p.axes[j])).norm() <= 1e-12) along = j;
+        const int c = p.argument[k];
+        if (along < 0 || c < 3 || m[c] >= 0) return false;
+        m[c] = 3 + along;
+    }
+    for (int k = 3; k < 6; ++k)
+        for (int l = 3; l < k; ++l)
+            if (m[k] == m[l]) return false;  // two translations along one axis
+    if (!orthonormalFrame(p.axes[0], p.axes[1], p.axes[2], C)) return false;
+    mobility = m;
+    return true;
 }
 
 // rotation1 = identity(q0) about n, translation1 = identity(q1) along e1,
-// translation2 = identity(q2) along e2, everything else constant 0, with
-// C = [e1 e2 n] orthonormal: X_FM = T(q1 e1 + q2 e2) R_n(q0), Simbody's Planar
-// (z rotation, x-y translation in F; q = angle, x, y) on frames turned by C.
+// translation2 = identity(q2) along e2, translation3 constant 0, rotations 2
+// and 3 constant, with C = [e1 e2 n] orthonormal: X_FM = T(q1 e1 + q2 e2)
+// R_n(q0) C_t, Simbody's Planar (z rotation, x-y translation in F; q = angle,
+// x, y) on frames turned by C, the trailing constant rotations C_t (the
+// pelvis of leg6dof9musc turns 0.8 deg about y after its tilt) moved into M.
 bool planarFrame(const JointPlan& p, SimTK::Rotation& C) {
     if (p.numCoordinates != 3) return false;
     if (p.argument[0] != 0 || !p.identity[0] || p.argument[3] != 1 || !p.identity[3] || p.argument[4] != 2 ||
         !p.identity[4])
         return false;
-    if (!isZero(p, 1) || !isZero(p, 2) || !isZero(p, 5)) return false;
+    if (p.argument[1] >= 0 || p.argument[2] >= 0 || !isZero(p, 5)) return false;
     return orthonormalFrame(p.axes[3], p.axes[4], p.axes[0], C);
 }
 
@@ -118,12 +135,18 @@ AddedMobilizer addMobilizer(SimTK::MobilizedBody& parent, const SimTK::Body& bod
         return {SimTK::MobilizedBody::Slider(parent, X_PFslide, body, X_BMslide), "Slider"};
     }
     SimTK::Rotation C;
-    if (p.specialize && bushingFrame(p, C)) {
-        return {SimTK::MobilizedBody::Bushing(parent, p.X_PF * SimTK::Transform(C), body, p.X_BM * SimTK::Transform(C)),
-                "Bushing"};
+    std::array<int, 6> mobility;
+    if (p.specialize && bushingFrame(p, C, mobility)) {
+        AddedMobilizer added{
+            SimTK::MobilizedBody::Bushing(parent, p.X_PF * SimTK::Transform(C), body, p.X_BM * SimTK::Transform(C)),
+            "Bushing"};
+        added.mobility = mobility;
+        return added;
     }
     if (p.specialize && planarFrame(p, C)) {
-        return {SimTK::MobilizedBody::Planar(parent, p.X_PF * SimTK::Transform(C), body, p.X_BM * SimTK::Transform(C)),
+        // X_FM = C Planar C^T C_t, so X_BM' = X_BM C_t^T C (C_t = identity exactly when both are 0).
+        return {SimTK::MobilizedBody::Planar(parent, p.X_PF * SimTK::Transform(C), body,
+                                             p.X_BM * SimTK::Transform(~constantRotations(p, 1, 3) * C)),
                 "Planar"};
     }
     if (p.specialize && gimbalFrame(p, C)) {
