@@ -38,8 +38,10 @@ struct Shot {
     SimTK::Vec3 mid;   ///< the point halfway along
 };
 
+// Always inlined: called four times per Runge-Kutta step, an out-of-line call
+// (GCC's choice) cost about as much as the arithmetic (callgrind on arm26).
 template <class Surface>
-SimTK::Vec3 acceleration(const Surface& surface, const SimTK::Vec3& x, const SimTK::Vec3& v) {
+[[gnu::always_inline]] inline SimTK::Vec3 acceleration(const Surface& surface, const SimTK::Vec3& x, const SimTK::Vec3& v) {
     const SimTK::Vec3 w = surface.w(x);
     return -(SimTK::dot(v, surface.dw(x, v)) / w.normSqr()) * w;
 }
@@ -116,10 +118,30 @@ Solution solve(const Surface& surface, const Start& start, const SimTK::Vec3& s,
     // Newton runs on coarse shots first (kCoarseSteps), then finishes on precise
     // ones; dg/dtheta always comes from coarse shots (a forward difference),
     // close enough to keep the convergence fast.
-    bool precise = false;
+    // The first precise shot is Richardson-extrapolated (shoot); the later ones,
+    // within Newton's last steps of it (about the coarse shots' discretisation
+    // error, 1e-6 rad), reuse its correction (fine - coarse) / 15 instead of
+    // shooting the half-step geodesic again: the correction is the smooth h^4
+    // error term, so it moves by its own size times that step, below 1e-15 m.
+    bool precise = false, haveCorrection = false;
+    SimTK::Vec3 correctionX, correctionV;
     auto evaluate = [&](bool fine, double th, double l, Shot& e, SimTK::Vec2& g, SimTK::Vec2& dgdl) {
         start(th, t1, v1);
-        e = fine ? shoot(surface, t1, v1, l, steps) : shootSteps(surface, t1, v1, l, kCoarseSteps * steps / kSteps);
+        if (!fine) {
+            e = shootSteps(surface, t1, v1, l, kCoarseSteps * steps / kSteps);
+        } else if (!haveCorrection) {
+            e = shootSteps(surface, t1, v1, l, steps);
+            const Shot half = shootSteps(surface, t1, v1, l, steps / 2);
+            correctionX = (e.x - half.x) / 15;
+            correctionV = (e.v - half.v) / 15;
+            e.x += correctionX;
+            e.v += correctionV;
+            haveCorrection = true;
+        } else {
+            e = shootSteps(surface, t1, v1, l, steps);
+            e.x += correctionX;
+            e.v += correctionV;
+        }
         endConditions(surface, e, s, g, dgdl);
     };
     Shot e;
@@ -143,6 +165,13 @@ Solution solve(const Surface& surface, const Start& start, const SimTK::Vec3& s,
         const double reach = std::max(std::fabs(stepTheta) / kMaxThetaStep,
                                       std::fabs(stepLength) / (kMaxLengthStep * std::max(length, 0.1 * scale)));
         if (reach > 1) stepTheta /= reach, stepLength /= reach;
+        // On precise shots, a Newton step already below the stopping size is not
+        // taken: it would cost a precise shot (a third of arm26's solve) only to
+        // move theta and the length by less than 1e-10, and the wrapped length,
+        // stationary there, by far less (1e-12 m on 1000 random arm26 poses).
+        if (precise && std::fabs(stepTheta) < 1e-10 && std::fabs(stepLength) < 1e-10 * scale &&
+            g.norm() < 1e-10 * scale)
+            break;
         // Backtrack until |g| does not grow and the length stays positive.
         double lambda = 1.0;
         bool accepted = false;
