@@ -109,9 +109,11 @@ struct Solution {
 /// from P through it. `scale` is the surface's size (m), for the tolerances.
 /// Converged only with a positive length, S ahead of T2, and g below 1e-10 scale.
 /// `steps`: Runge-Kutta steps of a precise shot (more for sharply curved surfaces).
+/// `coarseOnly`: solved on coarse shots alone (within their discretisation error,
+/// ~1e-5 rad), for a starting point of another solve.
 template <class Surface, class Start>
 Solution solve(const Surface& surface, const Start& start, const SimTK::Vec3& s, double theta0, double length0,
-               double scale, int steps = kSteps) {
+               double scale, int steps = kSteps, bool coarseOnly = false) {
     Solution out;
     double theta = theta0, length = length0;
     SimTK::Vec3 t1, v1;
@@ -199,6 +201,7 @@ Solution solve(const Surface& surface, const Start& start, const SimTK::Vec3& s,
         if (precise && (small || !accepted)) break;
         if (!precise && std::fabs(lambda * stepTheta) < 1e-8 && std::fabs(lambda * stepLength) < 1e-8 * scale) {
             precise = true;
+            if (coarseOnly) break;  // the coarse shots' solution, converged
             evaluate(precise, theta, length, e, g, dgdl);
         }
     }

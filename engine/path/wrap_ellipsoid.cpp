@@ -217,7 +217,8 @@ bool sphereWayRound(const Vec3& p, const Vec3& s, double r, WrapQuadrant q, Vec3
 
 // The geodesic wrap over the ellipsoid of radii a, Newton started from T1 near
 // `t1Guess` (projected onto P's silhouette) and the length `lengthGuess`.
-geodesic::Solution solveFrom(const Vec3& a, const Vec3& p, const Vec3& s, const Vec3& t1Guess, double lengthGuess) {
+geodesic::Solution solveFrom(const Vec3& a, const Vec3& p, const Vec3& s, const Vec3& t1Guess, double lengthGuess,
+                             bool coarseOnly = false) {
     const EllipsoidSurface surface{Vec3(1 / (a[0] * a[0]), 1 / (a[1] * a[1]), 1 / (a[2] * a[2]))};
     const double scale = (a[0] + a[1] + a[2]) / 3;
     // T1 on P's silhouette: in scaled coordinates the circle of centre e / |P^|,
@@ -242,7 +243,7 @@ geodesic::Solution solveFrom(const Vec3& a, const Vec3& p, const Vec3& s, const 
     const double ratio = std::max({a[0], a[1], a[2]}) / std::min({a[0], a[1], a[2]});
     const int steps = 2 * static_cast<int>(std::ceil(0.5 * geodesic::kSteps *
                                                      std::min(16.0, std::max(1.0, SimTK::square(ratio / 1.75)))));
-    return geodesic::solve(surface, start, s, 0.0, lengthGuess, scale, steps);
+    return geodesic::solve(surface, start, s, 0.0, lengthGuess, scale, steps, coarseOnly);
 }
 
 }  // namespace
@@ -281,7 +282,10 @@ WrapResult wrapEllipsoid(const Vec3& p, const Vec3& s, const Vec3& a, WrapQuadra
         double done = 0, step = 0.125;
         while (done < 1) {
             const double next = std::min(1.0, done + step);
-            const geodesic::Solution trial = solveFrom(Vec3(r0) + next * (a - Vec3(r0)), p, s, t1, length);
+            // The intermediate ellipsoids only give the next one its starting
+            // point: their geodesics need not be precise (two precise shots, most
+            // of a solve, saved at each of the four or more steps).
+            const geodesic::Solution trial = solveFrom(Vec3(r0) + next * (a - Vec3(r0)), p, s, t1, length, next < 1);
             if (!trial.converged) {
                 step *= 0.5;
                 if (step < 1.0 / 1024) return planarResult(c);
