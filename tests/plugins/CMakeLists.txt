@@ -41,7 +41,7 @@ sinew_add_test(thelen2003_test unit thelen2003_test.cpp ../support/plugins.cpp
 target_link_libraries(thelen2003_test PRIVATE sinew_hill)
 target_include_directories(thelen2003_test PRIVATE ${PROJECT_SOURCE_DIR}/plugins/thelen2003)
 add_dependencies(thelen2003_test sinew_plugin_thelen2003 sinew_plugin_osim)
-sinew_add_test(thelen2003_dynamics_test unit thelen2003_dynamics_test.cpp ../support/plugins.cpp
+sinew_add_test(thelen2003_dynamics_test unit thelen2003_dynamics_test.cpp ../support/plugins.cpp ../support/pulley.cpp
                ${PROJECT_SOURCE_DIR}/plugins/thelen2003/thelen2003_muscle.cpp
                ${PROJECT_SOURCE_DIR}/plugins/thelen2003/thelen2003_dynamics.cpp)
 target_link_libraries(thelen2003_dynamics_test PRIVATE sinew_hill)

@@ -29,6 +29,7 @@
 #include "simulation/simulation.h"
 #include "spec/model_error.h"
 #include "support/plugins.h"
+#include "support/pulley.h"
 #include "thelen2003_muscle.h"
 
 namespace sinew::test {
@@ -131,58 +132,11 @@ MuscleSpec thelenSpec(const Thelen& t, bool rigidTendon) {
 constexpr double kLoadMass = 12.0;  // kg
 constexpr double kY0 = 0.815;
 
-JointSpec slider() {
-    JointSpec j;
-    j.name = "slide";
-    j.parent = "ground";
-    j.child = "load";
-    const Vec3d axes[6] = {{0, 0, 1}, {1, 0, 0}, {0, 1, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
-    for (int k = 0; k < 6; ++k) {
-        j.transform[k].axis = axes[k];
-        j.transform[k].function = FunctionSpec::constant(0);
-    }
-    CoordinateSpec y;
-    y.name = "height";
-    y.motion = MotionType::Translational;
-    y.rangeMin = 0.0;
-    y.rangeMax = 1.0;
-    y.defaultValue = kY0;
-    j.coordinates = {y};
-    j.transform[4].coordinate = "height";
-    j.transform[4].function = FunctionSpec::identity();
-    return j;
-}
-
-ModelSpec pulleyModel(const Thelen& t, bool rigidTendon) {
+// The shared pulley model (tests/support/pulley.h) with the test's Thelen muscle.
+ModelSpec thelenPulley(const Thelen& t, bool rigidTendon) {
     loadBuildPlugins();
-    ModelSpec s;
-    s.name = "pulley";
-    SegmentSpec load;
-    load.name = "load";
-    load.mass = kLoadMass;
-    load.inertia = {0.01, 0.01, 0.01, 0, 0, 0};
-    s.segments = {load};
-    s.joints = {slider()};
-    MuscleSpec m = thelenSpec(t, rigidTendon);
-    const char* const names[] = {"origin", "pulley", "insertion"};
-    const Vec3d at[] = {{0.1, 1.0, 0}, {0, 1.0, 0}, {0, 0, 0}};
-    m.path.resize(3);
-    for (int k = 0; k < 3; ++k) {
-        m.path[k].name = names[k];
-        m.path[k].segment = k < 2 ? "ground" : "load";
-        m.path[k].location = at[k];
-    }
-    s.muscles = {m};
-    return s;
+    return pulleyModel(thelenSpec(t, rigidTendon), kLoadMass, kY0);
 }
-
-double cell(const Table& table, size_t row, const std::string& column) {
-    const int c = table.findColumn(column);
-    if (c < 0) throw std::runtime_error("no column '" + column + "'");
-    return table.number(row, c);
-}
-
-double lengthAt(double y) { return 0.1 + (1.0 - y); }
 
 // x = (y, dy/dt, a, lM): m y'' = T - m g, the activation ODE, dlM/dt from calcdlceN.
 using State = std::array<double, 4>;
@@ -192,24 +146,16 @@ struct PulleyOde {
     const ScalarFunction& u;
     bool rigid;
     std::pair<double, double> muscle(const State& x) const {
-        if (rigid) return {t.rigid(lengthAt(x[0]), -x[1], x[2]), 0.0};
-        return t.compliant(lengthAt(x[0]), x[3], x[2]);
+        if (rigid) return {t.rigid(pulleyLength(x[0]), -x[1], x[2]), 0.0};
+        return t.compliant(pulleyLength(x[0]), x[3], x[2]);
     }
     State rate(double time, const State& x) const {
         const auto [T, fiberVelocity] = muscle(x);
         return {x[1], T / kLoadMass - 9.80665, t.activationRate(std::clamp(u.value(time), 0.0, 1.0), x[2]),
                 fiberVelocity};
     }
-    State step(double time, const State& x, double h) const {  // classical RK4
-        const auto plus = [](State a, const State& b, double k) {
-            for (int i = 0; i < 4; ++i) a[i] += k * b[i];
-            return a;
-        };
-        const State k1 = rate(time, x), k2 = rate(time + h / 2, plus(x, k1, h / 2)),
-                    k3 = rate(time + h / 2, plus(x, k2, h / 2)), k4 = rate(time + h, plus(x, k3, h));
-        State out = x;
-        for (int i = 0; i < 4; ++i) out[i] += h / 6 * (k1[i] + 2 * k2[i] + 2 * k3[i] + k4[i]);
-        return out;
+    State step(double time, const State& x, double h) const {
+        return rk4Step<4>([this](double tt, const State& xx) { return rate(tt, xx); }, time, x, h);
     }
 };
 
@@ -232,12 +178,12 @@ void liftAgainstTheOde(bool rigid, IntegratorKind integrator) {
     o.accuracy = integrator == IntegratorKind::Rosenbrock ? 1e-8 : 1e-10;
     const auto u = parseExcitation("sin:0.4:0.3:3");
     o.excitations["lifter"] = u;
-    const SimulationResult r = simulate(pulleyModel(t, rigid), o);
+    const SimulationResult r = simulate(thelenPulley(t, rigid), o);
     ASSERT_TRUE(r.completed) << r.failure;
 
     const PulleyOde ode{t, *u, rigid};
     const double a0 = u->value(0);
-    State x{kY0, 0.0, a0, rigid ? 0.0 : equilibriumFiberLength(t, lengthAt(kY0), a0)};
+    State x{kY0, 0.0, a0, rigid ? 0.0 : equilibriumFiberLength(t, pulleyLength(kY0), a0)};
     const double h = 1e-5;
     double worstY = 0, worstV = 0, worstA = 0, worstT = 0, worstFiber = 0, worstFiberVelocity = 0, yMin = 1, yMax = 0;
     long k = 0;
@@ -320,7 +266,7 @@ double activationError(const std::string& excitation, double u0, double u1, doub
     o.accuracy = 1e-8;
     o.excitations["lifter"] = parseExcitation(excitation);
     o.prescribed["height"] = makeConstant(kY0);
-    const SimulationResult r = simulate(pulleyModel(t, false), o);
+    const SimulationResult r = simulate(thelenPulley(t, false), o);
     EXPECT_TRUE(r.completed) << r.failure;
     double worst = 0;
     for (size_t row = 0; row < r.states.numRows(); ++row) {
